@@ -1,0 +1,172 @@
+//! The cubic Bézier curve on the rotation group and on SE(3), evaluated by de Casteljau's
+//! construction with geodesic interpolation: Eq. 5 of Coburn & Crisco (Shoemake 1985, §4.2).
+//!
+//! For control points `c0, c1, c2, c3` (for a rotation spline segment `qₙ, aₙ, bₙ₊₁, qₙ₊₁`):
+//!
+//! ```text
+//! p1 = (c0 : c1)_s   p2 = (c1 : c2)_s   p3 = (c2 : c3)_s
+//! p4 = (p1 : p2)_s   p5 = (p2 : p3)_s   q(s) = (p4 : p5)_s
+//! ```
+//!
+//! With rotations only, `(x : y)_s` is slerp (Eq. 3). Lifted to rigid motions it is the screw
+//! linear interpolation ScLERP, `X (X⁻¹Y)^s` on SE(3) (Kavan et al. 2008, "Geometric skinning
+//! with approximate dual quaternion blending"), which is what the unit-dual-quaternion form
+//! computes; this module works with `Isometry3` (rotation quaternion + translation), the same
+//! group element.
+//!
+//! The derivative with respect to `s` is carried exactly through every level (forward-mode
+//! differentiation of each geodesic interpolation, with the Jacobians of [`crate::lie`]), so
+//! angular and linear velocities are analytic, not finite differences.
+
+use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
+
+use crate::lie::{
+    left_jacobian, left_jacobian_derivative, left_jacobian_inverse, right_jacobian, right_jacobian_inverse,
+    rotate_inv,
+};
+use crate::slerp::{from_rotvec, rotvec, slerp};
+
+/// A point of the curve with its derivative in `s`: orientation `q`, body-frame angular velocity
+/// `w` (rad per unit `s`, full angle), position `p` and its velocity `v` (space frame).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Jet {
+    pub q: UnitQuaternion<f64>,
+    pub w: Vector3<f64>,
+    pub p: Vector3<f64>,
+    pub v: Vector3<f64>,
+}
+
+impl Jet {
+    pub fn fixed(x: &Isometry3<f64>) -> Self {
+        Jet { q: x.rotation, w: Vector3::zeros(), p: x.translation.vector, v: Vector3::zeros() }
+    }
+}
+
+/// Geodesic interpolation `a (a⁻¹ b)^s` of two moving points, with its derivative in `s`.
+/// With `with_translation == false` only the rotation part (slerp) is computed.
+fn interpolate_jet(a: &Jet, b: &Jet, s: f64, with_translation: bool) -> Jet {
+    // c = a⁻¹ b and its body angular velocity ω_c = ω_b − R_cᵀ ω_a.
+    let qc = a.q.inverse() * b.q;
+    let wc = b.w - rotate_inv(&qc, &a.w);
+    let l = rotvec(&qc);
+    let ld = right_jacobian_inverse(&l) * wc; // d/ds log(c)
+    let u = l * s;
+    let ud = l + ld * s;
+    let eu = from_rotvec(&u);
+    let q = a.q * eu;
+    let w = rotate_inv(&eu, &a.w) + right_jacobian(&u) * ud;
+    if !with_translation {
+        return Jet { q, w, p: Vector3::zeros(), v: Vector3::zeros() };
+    }
+    // Translation of c, pc = R_aᵀ (p_b − p_a), and its rate.
+    let dp = b.p - a.p;
+    let pc = rotate_inv(&a.q, &dp);
+    let pcd = -a.w.cross(&pc) + rotate_inv(&a.q, &(b.v - a.v));
+    let jinv = left_jacobian_inverse(&l);
+    let rho = jinv * pc;
+    let rhod = jinv * (pcd - left_jacobian_derivative(&l, &ld) * rho);
+    let wv = rho * s;
+    let wvd = rho + rhod * s;
+    let jl = left_jacobian(&u);
+    let sv = jl * wv;
+    let svd = left_jacobian_derivative(&u, &ud) * wv + jl * wvd;
+    let p = a.p + a.q * sv;
+    let v = a.v + a.q * (a.w.cross(&sv) + svd);
+    Jet { q, w, p, v }
+}
+
+/// de Casteljau evaluation of a rotation Bézier segment, value only (six slerps, Eq. 5).
+pub(crate) fn rotation_value(c: &[UnitQuaternion<f64>; 4], s: f64) -> UnitQuaternion<f64> {
+    let p1 = slerp(&c[0], &c[1], s);
+    let p2 = slerp(&c[1], &c[2], s);
+    let p3 = slerp(&c[2], &c[3], s);
+    let p4 = slerp(&p1, &p2, s);
+    let p5 = slerp(&p2, &p3, s);
+    slerp(&p4, &p5, s)
+}
+
+/// de Casteljau evaluation (Eq. 5) with the exact derivative in `s`.
+pub(crate) fn jet(c: &[Isometry3<f64>; 4], s: f64, with_translation: bool) -> Jet {
+    let c0 = Jet::fixed(&c[0]);
+    let c1 = Jet::fixed(&c[1]);
+    let c2 = Jet::fixed(&c[2]);
+    let c3 = Jet::fixed(&c[3]);
+    let p1 = interpolate_jet(&c0, &c1, s, with_translation);
+    let p2 = interpolate_jet(&c1, &c2, s, with_translation);
+    let p3 = interpolate_jet(&c2, &c3, s, with_translation);
+    let p4 = interpolate_jet(&p1, &p2, s, with_translation);
+    let p5 = interpolate_jet(&p2, &p3, s, with_translation);
+    interpolate_jet(&p4, &p5, s, with_translation)
+}
+
+/// Screw linear interpolation `x (x⁻¹ y)^s` on SE(3) (ScLERP), value only.
+pub fn sclerp(x: &Isometry3<f64>, y: &Isometry3<f64>, s: f64) -> Isometry3<f64> {
+    let c = x.inverse() * y;
+    let l = rotvec(&c.rotation);
+    let rho = left_jacobian_inverse(&l) * c.translation.vector;
+    let u = l * s;
+    let step = Isometry3::from_parts(Translation3::from(left_jacobian(&u) * (rho * s)), from_rotvec(&u));
+    x * step
+}
+
+/// de Casteljau evaluation of a screw Bézier segment, value only (six ScLERPs).
+pub(crate) fn screw_value(c: &[Isometry3<f64>; 4], s: f64) -> Isometry3<f64> {
+    let p1 = sclerp(&c[0], &c[1], s);
+    let p2 = sclerp(&c[1], &c[2], s);
+    let p3 = sclerp(&c[2], &c[3], s);
+    let p4 = sclerp(&p1, &p2, s);
+    let p5 = sclerp(&p2, &p3, s);
+    sclerp(&p4, &p5, s)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn iso(r: [f64; 3], p: [f64; 3]) -> Isometry3<f64> {
+        Isometry3::from_parts(Translation3::new(p[0], p[1], p[2]), from_rotvec(&Vector3::from(r)))
+    }
+
+    fn controls() -> [Isometry3<f64>; 4] {
+        [
+            iso([0.0, 0.0, 0.0], [0.0, 0.0, 0.0]),
+            iso([0.3, 0.1, 0.0], [10.0, 2.0, 0.0]),
+            iso([0.5, 0.4, -0.2], [15.0, 8.0, 3.0]),
+            iso([0.9, 0.3, -0.6], [20.0, 10.0, 1.0]),
+        ]
+    }
+
+    #[test]
+    fn jet_derivative_matches_central_difference() {
+        let c = controls();
+        for &s in &[0.0, 0.17, 0.5, 0.93, 1.0] {
+            let j = jet(&c, s, true);
+            let h = 1e-6;
+            let a = screw_value(&c, s - h);
+            let b = screw_value(&c, s + h);
+            let w_fd = rotvec(&(a.rotation.inverse() * b.rotation)) / (2.0 * h);
+            let v_fd = (b.translation.vector - a.translation.vector) / (2.0 * h);
+            assert!((j.w - w_fd).norm() < 1e-7, "s={s} {} {}", j.w, w_fd);
+            assert!((j.v - v_fd).norm() < 1e-6, "s={s} {} {}", j.v, v_fd);
+            let v = screw_value(&c, s);
+            assert!((v.rotation.coords - j.q.coords).norm() < 1e-14);
+            assert!((v.translation.vector - j.p).norm() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn rotation_jet_matches_slerp_value() {
+        let c = controls();
+        let q = c.map(|x| x.rotation);
+        let j = jet(&c, 0.4, false);
+        assert!((j.q.coords - rotation_value(&q, 0.4).coords).norm() < 1e-15);
+    }
+
+    #[test]
+    fn endpoint_derivative_is_three_times_first_leg() {
+        let c = controls();
+        let j = jet(&c, 0.0, false);
+        let leg = rotvec(&(c[0].rotation.inverse() * c[1].rotation));
+        assert!((j.w - leg * 3.0).norm() < 1e-13);
+    }
+}

@@ -1,0 +1,306 @@
+//! The helical axis of motion (HAM, also finite helical axis or screw axis) of a rigid motion
+//! `x' = R x + d`: rotation `φ` about the axis direction `n`, translation `t_ham` along it, and a
+//! point `Q_L` on it (Coburn & Crisco, Eq. 2 and "C¹-continuous piecewise Cartesian spline").
+//!
+//! Closed forms (Spoor & Veldpaus 1980, "Rigid body motion calculated from spatial co-ordinates
+//! of markers", *J Biomech* 13:391–393):
+//!
+//! ```text
+//! q = [cos(φ/2), n sin(φ/2)]        t_ham = n · d
+//! point nearest the origin:  s₀ = ½[d − (n·d) n] + ½ cot(φ/2) (n × d)
+//! point nearest P:           s_P = s₀ + ((P − s₀)·n) n
+//! inverse:                   R = R(n, φ),  d = (I − R) Q_L + t_ham n
+//! ```
+//!
+//! **Conditioning.** The axis location's sensitivity to pose errors grows like `cot(φ/2)/2 ≈ 1/φ`
+//! (Woltring et al. 1985, *J Biomech* 18:379–389). A key whose rotation from the reference is
+//! below [`AXIS_MIN_ANGLE`] (or the caller's threshold) has no trusted axis location: its `Q_L`
+//! is interpolated from the neighbouring well-conditioned keys, and the small part of its
+//! translation that this `Q_L` no longer explains is kept as a residual, so that the pose is
+//! still reproduced exactly (see [`helical_series`]).
+//!
+//! **Sign.** `(n, φ)` and `(−n, −φ)` are the same motion. A motion that passes through the
+//! reference would flip `n` if `φ` were kept positive; [`helical_series`] keeps `n` continuous
+//! from key to key and lets `φ` (and `t_ham`) change sign instead.
+
+use nalgebra::{Isometry3, Matrix3, Translation3, Unit, UnitQuaternion, Vector3};
+
+/// Default threshold below which a key's axis location is treated as ill-conditioned: 1°, the
+/// value used by Ancillao's `calcFHA` (finite helical axis) code and in the notes §1.6; at 1° a
+/// pose error of 1 mm already moves the axis by ~57 mm.
+pub const AXIS_MIN_ANGLE: f64 = std::f64::consts::PI / 180.0;
+
+/// The helical axis of one rigid motion.
+#[doc(alias = "HAM")]
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct HelicalAxis {
+    /// Rotation angle `φ` about `direction` (rad, signed).
+    pub angle: f64,
+    /// Axis direction `n`.
+    pub direction: Unit<Vector3<f64>>,
+    /// Translation along the axis, `t_ham = n · d`.
+    pub translation: f64,
+    /// A point `Q_L` on the axis.
+    pub location: Vector3<f64>,
+}
+
+impl HelicalAxis {
+    /// The helical axis of the motion `x' = R x + d`, with `φ ∈ [0, 2π)` taken from the given
+    /// quaternion's sign (`[w, v]` with `w < 0` gives `φ > π`) and `Q_L` the point nearest the
+    /// origin. For a pure translation (`φ = 0`) the direction is `d/|d|` and `Q_L` is the
+    /// origin; for the identity, the direction is `x` and everything else zero.
+    pub fn of_motion(m: &Isometry3<f64>) -> Self {
+        let q = m.rotation;
+        let d = m.translation.vector;
+        let v = q.imag();
+        let s = v.norm();
+        if s == 0.0 {
+            let dn = d.norm();
+            let direction = if dn > 0.0 { Unit::new_unchecked(d / dn) } else { Vector3::x_axis() };
+            return HelicalAxis { angle: 0.0, direction, translation: dn, location: Vector3::zeros() };
+        }
+        let n = Unit::new_unchecked(v / s);
+        let angle = 2.0 * s.atan2(q.w);
+        let mut axis = HelicalAxis { angle, direction: n, translation: n.dot(&d), location: Vector3::zeros() };
+        axis.location = axis.point_nearest_origin(&d);
+        axis
+    }
+
+    /// `s₀ = ½[d − (n·d)n] + ½ cot(φ/2)(n × d)`, the point of the axis nearest the origin
+    /// (Spoor & Veldpaus 1980), for the motion's translation `d`.
+    fn point_nearest_origin(&self, d: &Vector3<f64>) -> Vector3<f64> {
+        let n = self.direction.into_inner();
+        let half = 0.5 * self.angle;
+        let cot = half.cos() / half.sin();
+        (d - n * n.dot(d)) * 0.5 + n.cross(d) * (0.5 * cot)
+    }
+
+    /// The same axis with `Q_L` moved along it to the point nearest `p` (the paper's rule for
+    /// `Q_Ln`, with `p = Q_L1`).
+    pub fn with_location_nearest(&self, p: &Vector3<f64>) -> Self {
+        let n = self.direction.into_inner();
+        let location = self.location + n * (p - self.location).dot(&n);
+        HelicalAxis { location, ..*self }
+    }
+
+    /// The same motion described by `(−n, −φ, −t_ham)`.
+    pub fn flipped(&self) -> Self {
+        HelicalAxis { angle: -self.angle, direction: -self.direction, translation: -self.translation, location: self.location }
+    }
+
+    /// The rotation `[cos(φ/2), n sin(φ/2)]`.
+    pub fn rotation(&self) -> UnitQuaternion<f64> {
+        let half = 0.5 * self.angle;
+        let v = self.direction.into_inner() * half.sin();
+        UnitQuaternion::new_unchecked(nalgebra::Quaternion::new(half.cos(), v.x, v.y, v.z))
+    }
+
+    /// The motion: `R = R(n, φ)`, `d = (I − R) Q_L + t_ham n`.
+    pub fn to_isometry(&self) -> Isometry3<f64> {
+        let q = self.rotation();
+        let r: Matrix3<f64> = q.to_rotation_matrix().into_inner();
+        let d = (Matrix3::identity() - r) * self.location + self.direction.into_inner() * self.translation;
+        Isometry3::from_parts(Translation3::from(d), q)
+    }
+}
+
+/// The pose the helical axes are measured from.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub enum HamReference {
+    /// The first key (the paper's choice).
+    #[default]
+    FirstKey,
+    /// The key with this index.
+    Key(usize),
+    /// The identity: the poses are already relative motions (e.g. CT scans registered to a
+    /// neutral scan).
+    Identity,
+    /// A pose given by the caller.
+    Pose(Isometry3<f64>),
+}
+
+/// The helical axis of one key of a series, relative to the reference.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct KeyAxis {
+    /// The axis, with the series' sign convention and `Q_L` rule applied.
+    pub axis: HelicalAxis,
+    /// Whether `|φ|` reached the conditioning threshold (the axis location is trusted).
+    pub well_conditioned: bool,
+    /// The part of the motion's translation `d` not explained by `(I − R) Q_L + t_ham n`:
+    /// zero for well-conditioned keys, small (of the order of `φ · |ΔQ_L|`) for the others.
+    pub residual: Vector3<f64>,
+}
+
+/// The helical axes of a series of motions `x' = Rₙ x + dₙ` (each already relative to the
+/// reference) at parameters `times`, by the paper's rule and the conditioning rule above:
+///
+/// 1. `n` is kept continuous: each key's `(n, φ, t_ham)` is flipped when `n` would point away
+///    from the previous key's `n` (signed `φ`).
+/// 2. `Q_L1` is the point nearest the origin of the first key with `|φ| ≥ min_angle`; every
+///    other well-conditioned key's `Q_Ln` is the point of its axis nearest `Q_L1`.
+/// 3. A key with `|φ| < min_angle` takes `Q_L` interpolated linearly in the parameter between
+///    the nearest well-conditioned keys (held constant beyond them; the origin when there are
+///    none), and the translation left unexplained is returned as its residual.
+pub fn helical_series(motions: &[Isometry3<f64>], times: &[f64], min_angle: f64) -> Vec<KeyAxis> {
+    // Quaternion sign: the one that puts the first key with a rotation at φ ∈ [0, π]; the others
+    // follow by hemisphere continuity, so φ stays continuous.
+    let mut motions = motions.to_vec();
+    let mut rotations: Vec<UnitQuaternion<f64>> = motions.iter().map(|m| m.rotation).collect();
+    crate::slerp::make_hemisphere_continuous(&mut rotations);
+    if let Some(first) = rotations.iter().find(|q| q.imag().norm() > 0.0) {
+        if first.w < 0.0 {
+            rotations.iter_mut().for_each(|q| *q = UnitQuaternion::new_unchecked(-q.into_inner()));
+        }
+    }
+    for (m, q) in motions.iter_mut().zip(rotations) {
+        m.rotation = q;
+    }
+    let motions = &motions[..];
+    let mut axes: Vec<HelicalAxis> = motions.iter().map(HelicalAxis::of_motion).collect();
+    let defined: Vec<bool> = motions.iter().map(|m| m.rotation.imag().norm() > 0.0).collect();
+    // (1) Sign continuity, starting from the first key with a defined axis.
+    if let Some(first) = defined.iter().position(|&d| d) {
+        let mut prev = axes[first].direction;
+        for i in first + 1..axes.len() {
+            if defined[i] {
+                if axes[i].direction.dot(&prev) < 0.0 {
+                    axes[i] = axes[i].flipped();
+                }
+                prev = axes[i].direction;
+            }
+        }
+        let mut next = axes[first].direction;
+        for i in (0..first).rev() {
+            if defined[i] {
+                if axes[i].direction.dot(&next) < 0.0 {
+                    axes[i] = axes[i].flipped();
+                }
+                next = axes[i].direction;
+            }
+        }
+        // Keys without a rotation borrow the nearest defined key's direction (their rotation is
+        // the identity, so the direction only carries t_ham = n·d).
+        for i in 0..axes.len() {
+            if !defined[i] {
+                let j = nearest(&defined, i).unwrap_or(first);
+                let n = axes[j].direction;
+                let d = motions[i].translation.vector;
+                axes[i] = HelicalAxis { angle: 0.0, direction: n, translation: n.dot(&d), location: Vector3::zeros() };
+            }
+        }
+    }
+    let good: Vec<bool> = axes.iter().map(|a| a.angle.abs() >= min_angle).collect();
+    // (2) The paper's Q_L rule.
+    if let Some(first) = good.iter().position(|&g| g) {
+        let ql1 = axes[first].location;
+        for (a, &g) in axes.iter_mut().zip(&good) {
+            if g {
+                *a = a.with_location_nearest(&ql1);
+            }
+        }
+    }
+    // (3) Ill-conditioned keys: Q_L from the neighbours, residual keeps the pose exact.
+    let good_idx: Vec<usize> = (0..axes.len()).filter(|&i| good[i]).collect();
+    (0..axes.len())
+        .map(|i| {
+            let mut axis = axes[i];
+            if !good[i] {
+                axis.location = interpolate_location(&axes, &good_idx, times, i);
+            }
+            let r = axis.rotation().to_rotation_matrix().into_inner();
+            let explained = (Matrix3::identity() - r) * axis.location + axis.direction.into_inner() * axis.translation;
+            let residual = if good[i] { Vector3::zeros() } else { motions[i].translation.vector - explained };
+            KeyAxis { axis, well_conditioned: good[i], residual }
+        })
+        .collect()
+}
+
+fn nearest(flags: &[bool], i: usize) -> Option<usize> {
+    (1..flags.len()).find_map(|k| {
+        if i >= k && flags[i - k] {
+            Some(i - k)
+        } else if i + k < flags.len() && flags[i + k] {
+            Some(i + k)
+        } else {
+            None
+        }
+    })
+}
+
+fn interpolate_location(axes: &[HelicalAxis], good: &[usize], times: &[f64], i: usize) -> Vector3<f64> {
+    let after = good.partition_point(|&g| g < i);
+    match (after.checked_sub(1).map(|k| good[k]), good.get(after).copied()) {
+        (Some(a), Some(b)) => {
+            let w = (times[i] - times[a]) / (times[b] - times[a]);
+            axes[a].location * (1.0 - w) + axes[b].location * w
+        }
+        (Some(a), None) => axes[a].location,
+        (None, Some(b)) => axes[b].location,
+        (None, None) => Vector3::zeros(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn iso(r: [f64; 3], p: [f64; 3]) -> Isometry3<f64> {
+        Isometry3::from_parts(Translation3::new(p[0], p[1], p[2]), UnitQuaternion::from_scaled_axis(Vector3::from(r)))
+    }
+
+    #[test]
+    fn pure_screw_about_an_offset_axis() {
+        // Rotation of 90° about z through (1, 0, 0), with 5 along z.
+        let q = UnitQuaternion::from_scaled_axis(Vector3::z() * std::f64::consts::FRAC_PI_2);
+        let c = Vector3::new(1.0, 0.0, 0.0);
+        let d = c - q * c + Vector3::z() * 5.0;
+        let h = HelicalAxis::of_motion(&Isometry3::from_parts(Translation3::from(d), q));
+        assert!((h.angle - std::f64::consts::FRAC_PI_2).abs() < 1e-15);
+        assert!((h.direction.into_inner() - Vector3::z()).norm() < 1e-15);
+        assert!((h.translation - 5.0).abs() < 1e-14);
+        assert!((h.location - c).norm() < 1e-14);
+    }
+
+    #[test]
+    fn pose_ham_pose_round_trip() {
+        for (r, p) in [([0.3, -0.2, 0.5], [10.0, -3.0, 2.0]), ([0.0, 2.9, 0.1], [0.0, 0.0, 1.0]), ([1e-3, 0.0, 0.0], [1.0, 2.0, 3.0])] {
+            let m = iso(r, p);
+            let back = HelicalAxis::of_motion(&m).to_isometry();
+            assert!((back.translation.vector - m.translation.vector).norm() < 1e-12, "{r:?}");
+            assert!((back.rotation.coords - m.rotation.coords).norm() < 1e-15);
+            let moved = HelicalAxis::of_motion(&m).with_location_nearest(&Vector3::new(5.0, 5.0, 5.0)).to_isometry();
+            assert!((moved.translation.vector - m.translation.vector).norm() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn series_keeps_axis_continuous_through_the_reference() {
+        // Flexion from −30° to +30° about x: n stays +x, φ changes sign, t_ham stays continuous.
+        let motions: Vec<_> = [-0.5, -0.25, 0.0, 0.25, 0.5]
+            .iter()
+            .map(|&a| {
+                let q = UnitQuaternion::from_scaled_axis(Vector3::x() * a);
+                let c = Vector3::new(0.0, 10.0, 0.0);
+                Isometry3::from_parts(Translation3::from(c - q * c + Vector3::x() * (2.0 * a)), q)
+            })
+            .collect();
+        let times = [0.0, 1.0, 2.0, 3.0, 4.0];
+        let s = helical_series(&motions, &times, AXIS_MIN_ANGLE);
+        let n0 = s[0].axis.direction;
+        for k in &s {
+            assert!(k.axis.direction.dot(&n0) > 0.999);
+        }
+        assert!(s[0].axis.angle * s[4].axis.angle < 0.0, "φ changes sign through the reference");
+        assert!((s[0].axis.translation + 1.0 * n0.x.signum()).abs() < 1e-12);
+        // Q_L1 is the point nearest the origin of the first axis; the others nearest to it.
+        for k in &s {
+            assert!((k.axis.location - Vector3::new(0.0, 10.0, 0.0)).norm() < 1e-9, "{:?}", k.axis.location);
+        }
+        assert!(!s[2].well_conditioned);
+        // Every key is reproduced exactly, the ill-conditioned one through its residual.
+        for (k, m) in s.iter().zip(&motions) {
+            let back = k.axis.to_isometry().translation.vector + k.residual;
+            assert!((back - m.translation.vector).norm() < 1e-12);
+        }
+    }
+}

@@ -1,0 +1,254 @@
+//! Cubic Hermite curves through points in ℝᴰ: the Catmull–Rom curve the paper uses for the
+//! helical-axis location `Q_L` and the translation `t_ham`, the same for the body origin, and
+//! the C² cubic spline that pairs with the C² rotation spline.
+//!
+//! Segment `i` runs over `u ∈ [0, 1]` with knot spacing `h_i`:
+//! `x(u) = h00 xᵢ + h10 m0ᵢ + h01 xᵢ₊₁ + h11 m1ᵢ` with `h00 = 2u³ − 3u² + 1`,
+//! `h10 = u³ − 2u² + u`, `h01 = −2u³ + 3u²`, `h11 = u³ − u²` (the cubic Hermite basis), and end
+//! tangents `m0ᵢ = hᵢ vᵢ`, `m1ᵢ = hᵢ vᵢ₊₁` from knot velocities `v`. The spacing is 1 for the
+//! paper's uniform (index) parameterisation, the time step for the time-aware curves, or the
+//! rotational arc length for the arc-synchronised translation.
+
+use nalgebra::SVector;
+
+use crate::banded::{self, Row};
+use crate::tangents::{catmull_rom_velocities, EndCondition};
+use crate::Error;
+
+/// Two consecutive points closer than this, relative to the larger of 1 and their magnitude,
+/// are taken as identical (a stationary segment): that is a few units of f64 rounding, so only
+/// repeated keys qualify.
+pub(crate) const STATIONARY_RELATIVE_DISTANCE: f64 = 1e-13;
+
+/// The order of a vector curve.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Order {
+    /// C¹ Catmull–Rom (uniform or non-uniform by the spacing).
+    CatmullRom,
+    /// C² cubic spline (global solve).
+    Cubic,
+}
+
+/// A piecewise cubic Hermite curve in ℝᴰ.
+#[derive(Clone, Debug)]
+pub(crate) struct VectorCurve<const D: usize> {
+    x: Vec<SVector<f64, D>>,
+    /// Per segment: (m0, m1), tangents in units per unit segment parameter.
+    m: Vec<(SVector<f64, D>, SVector<f64, D>)>,
+}
+
+/// Value, first and second derivative in the segment parameter.
+pub(crate) type Hermite3<const D: usize> = (SVector<f64, D>, SVector<f64, D>, SVector<f64, D>);
+
+impl<const D: usize> VectorCurve<D> {
+    /// Builds the curve through `x` (knots `0..=N`) with spacing `h` (N values).
+    pub fn new(
+        x: Vec<SVector<f64, D>>,
+        h: &[f64],
+        order: Order,
+        ends: EndCondition,
+        closed: bool,
+        detect_stationary: bool,
+    ) -> Result<Self, Error> {
+        let n = h.len();
+        debug_assert_eq!(x.len(), n + 1);
+        let chords: Vec<SVector<f64, D>> = (0..n).map(|i| (x[i + 1] - x[i]) / h[i]).collect();
+        let stationary: Vec<bool> = (0..n)
+            .map(|i| {
+                detect_stationary
+                    && (x[i + 1] - x[i]).norm()
+                        <= STATIONARY_RELATIVE_DISTANCE * x[i].norm().max(x[i + 1].norm()).max(1.0)
+            })
+            .collect();
+        let v = match order {
+            Order::CatmullRom => {
+                let mut v = catmull_rom_velocities(&chords, h, closed, &stationary, SVector::zeros());
+                if !closed && ends == EndCondition::Natural && n >= 2 {
+                    // Zero second derivative: v₀ = 3d₀/2 − v₁/2 (and mirrored).
+                    if !stationary[0] {
+                        v[0] = chords[0] * 1.5 - v[1] * 0.5;
+                    }
+                    if !stationary[n - 1] {
+                        v[n] = chords[n - 1] * 1.5 - v[n - 1] * 0.5;
+                    }
+                }
+                v
+            }
+            Order::Cubic => cubic_velocities(&chords, h, ends, closed, &stationary)?,
+        };
+        let m = (0..n).map(|i| (v[i] * h[i], v[i + 1] * h[i])).collect();
+        Ok(VectorCurve { x, m })
+    }
+
+    /// Value and derivatives of segment `i` at `u`.
+    #[inline]
+    pub fn eval(&self, i: usize, u: f64) -> Hermite3<D> {
+        let (x0, x1) = (self.x[i], self.x[i + 1]);
+        let (m0, m1) = self.m[i];
+        let u2 = u * u;
+        let u3 = u2 * u;
+        let value = x0 * (2.0 * u3 - 3.0 * u2 + 1.0) + m0 * (u3 - 2.0 * u2 + u) + x1 * (3.0 * u2 - 2.0 * u3) + m1 * (u3 - u2);
+        let d1 = x0 * (6.0 * u2 - 6.0 * u) + m0 * (3.0 * u2 - 4.0 * u + 1.0) + x1 * (6.0 * u - 6.0 * u2) + m1 * (3.0 * u2 - 2.0 * u);
+        let d2 = x0 * (12.0 * u - 6.0) + m0 * (6.0 * u - 4.0) + x1 * (6.0 - 12.0 * u) + m1 * (6.0 * u - 2.0);
+        (value, d1, d2)
+    }
+}
+
+/// Knot velocities of the C² cubic spline (continuous second derivative at interior knots):
+/// `vₖ₋₁/hₖ₋₁ + 2(1/hₖ₋₁ + 1/hₖ) vₖ + vₖ₊₁/hₖ = 3(dₖ₋₁/hₖ₋₁ + dₖ/hₖ)` (de Boor, *A Practical
+/// Guide to Splines*, 1978, ch. IV), with natural, not-a-knot or chord-rate (reflect) ends.
+fn cubic_velocities<const D: usize>(
+    chords: &[SVector<f64, D>],
+    h: &[f64],
+    ends: EndCondition,
+    closed: bool,
+    stationary: &[bool],
+) -> Result<Vec<SVector<f64, D>>, Error> {
+    if closed {
+        return Err(Error::Unsupported("closed curves with the C² spline"));
+    }
+    let n = chords.len();
+    let ones = vec![1.0f64; n];
+    let zero = vec![SVector::<f64, D>::zeros(); n];
+    // Position chords ρᵢ = dᵢ hᵢ; with identity Jacobians the rotation equations reduce to
+    // the Euclidean cubic spline.
+    let rho: Vec<SVector<f64, D>> = chords.iter().zip(h).map(|(d, hi)| d * *hi).collect();
+    let rows = c2_rows(&rho, h, &ones, &ones, &zero, ends, stationary);
+    banded::solve(rows).ok_or(Error::SingularSystem)
+}
+
+/// The rows of the C² knot-velocity system, shared by the Euclidean spline (`J = M = 1`,
+/// `nonlinear = 0`) and the rotation spline of [`crate::rotation_c2`].
+///
+/// Segment `i` carries the chord `ρᵢ`, spacing `Δᵢ`, and the blocks `Jᵢ` (maps the segment's
+/// end derivative into the next key's frame) and `Mᵢ = Jᵢ⁻¹`; `nonlinear[i]` is the
+/// velocity-dependent acceleration term at the end of segment `i`. Interior row `k`:
+/// `(2/Δₖ₋₁) Jₖ₋₁ vₖ₋₁ + (4/Δₖ₋₁ + 4/Δₖ) vₖ + (2/Δₖ) Mₖ vₖ₊₁ = 6ρₖ₋₁/Δₖ₋₁² + 6ρₖ/Δₖ² − Nₖ₋₁`.
+pub(crate) fn c2_rows<B, V>(
+    rho: &[V],
+    h: &[f64],
+    jac: &[B],
+    jinv: &[B],
+    nonlinear: &[V],
+    ends: EndCondition,
+    stationary: &[bool],
+) -> Vec<Row<B, V>>
+where
+    B: banded::Block<V>,
+    V: Copy + std::ops::Add<Output = V> + std::ops::Sub<Output = V> + std::ops::Mul<f64, Output = V>,
+{
+    let n = rho.len();
+    let zero_b = B::zero();
+    let zero_v = rho[0] * 0.0;
+    let mut rows = Vec::with_capacity(n + 1);
+    let ends = if ends == EndCondition::NotAKnot && n < 3 { EndCondition::Natural } else { ends };
+    // Row 0.
+    rows.push(match ends {
+        EndCondition::Natural => Row {
+            lower: zero_b,
+            diag: B::identity().scale(4.0 / h[0]),
+            upper: jinv[0].scale(2.0 / h[0]),
+            extra: zero_b,
+            rhs: rho[0] * (6.0 / (h[0] * h[0])),
+        },
+        EndCondition::Reflect => Row { lower: zero_b, diag: B::identity(), upper: zero_b, extra: zero_b, rhs: rho[0] * (1.0 / h[0]) },
+        EndCondition::NotAKnot => {
+            let (a2, b2) = (h[0] * h[0], h[1] * h[1]);
+            Row {
+                lower: zero_b,
+                diag: jac[0].scale(6.0 / a2),
+                upper: B::identity().scale(6.0 / a2 - 6.0 / b2),
+                extra: jinv[1].scale(-6.0 / b2),
+                rhs: rho[0] * (12.0 / (a2 * h[0])) - rho[1] * (12.0 / (b2 * h[1])),
+            }
+        }
+    });
+    for k in 1..n {
+        let (hl, hr) = (h[k - 1], h[k]);
+        rows.push(Row {
+            lower: jac[k - 1].scale(2.0 / hl),
+            diag: B::identity().scale(4.0 / hl + 4.0 / hr),
+            upper: jinv[k].scale(2.0 / hr),
+            extra: zero_b,
+            rhs: rho[k - 1] * (6.0 / (hl * hl)) + rho[k] * (6.0 / (hr * hr)) - nonlinear[k - 1],
+        });
+    }
+    // Row N.
+    let l = n - 1;
+    rows.push(match ends {
+        EndCondition::Natural => Row {
+            lower: jac[l].scale(2.0 / h[l]),
+            diag: B::identity().scale(4.0 / h[l]),
+            upper: zero_b,
+            extra: zero_b,
+            rhs: rho[l] * (6.0 / (h[l] * h[l])) - nonlinear[l],
+        },
+        EndCondition::Reflect => Row { lower: zero_b, diag: B::identity(), upper: zero_b, extra: zero_b, rhs: rho[l] * (1.0 / h[l]) },
+        EndCondition::NotAKnot => {
+            let (a, b) = (l - 1, l);
+            let (a2, b2) = (h[a] * h[a], h[b] * h[b]);
+            Row {
+                lower: B::identity().scale(6.0 / a2 - 6.0 / b2),
+                diag: jinv[b].scale(-6.0 / b2),
+                upper: zero_b,
+                extra: jac[a].scale(6.0 / a2),
+                rhs: rho[a] * (12.0 / (a2 * h[a])) - rho[b] * (12.0 / (b2 * h[b])),
+            }
+        }
+    });
+    // Stationary segments rest: zero velocity at both of their knots.
+    for (i, &still) in stationary.iter().enumerate() {
+        if still {
+            for k in [i, i + 1] {
+                rows[k] = Row { lower: zero_b, diag: B::identity(), upper: zero_b, extra: zero_b, rhs: zero_v };
+            }
+        }
+    }
+    rows
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::Vector1;
+
+    fn curve(order: Order, ends: EndCondition, t: &[f64], f: impl Fn(f64) -> f64) -> VectorCurve<1> {
+        let x = t.iter().map(|&s| Vector1::new(f(s))).collect();
+        let h: Vec<f64> = t.windows(2).map(|w| w[1] - w[0]).collect();
+        VectorCurve::new(x, &h, order, ends, false, true).unwrap()
+    }
+
+    #[test]
+    fn not_a_knot_cubic_reproduces_a_cubic() {
+        let t = [0.0, 0.7, 1.5, 2.0, 3.1, 4.0];
+        let f = |s: f64| 0.3 * s * s * s - s * s + 2.0 * s - 1.0;
+        let c = curve(Order::Cubic, EndCondition::NotAKnot, &t, f);
+        for i in 0..t.len() - 1 {
+            let (x, _, _) = c.eval(i, 0.37);
+            let s = t[i] + 0.37 * (t[i + 1] - t[i]);
+            assert!((x.x - f(s)).abs() < 1e-12, "segment {i}");
+        }
+    }
+
+    #[test]
+    fn natural_cubic_has_zero_end_curvature_and_c2_interior() {
+        let t = [0.0, 1.0, 1.3, 2.5, 4.0];
+        let c = curve(Order::Cubic, EndCondition::Natural, &t, |s| s.sin());
+        let h: Vec<f64> = t.windows(2).map(|w| w[1] - w[0]).collect();
+        assert!(c.eval(0, 0.0).2.x.abs() < 1e-12);
+        assert!(c.eval(3, 1.0).2.x.abs() < 1e-12);
+        for k in 1..4 {
+            let left = c.eval(k - 1, 1.0).2.x / (h[k - 1] * h[k - 1]);
+            let right = c.eval(k, 0.0).2.x / (h[k] * h[k]);
+            assert!((left - right).abs() < 1e-12, "knot {k}");
+        }
+    }
+
+    #[test]
+    fn catmull_rom_natural_end_has_zero_curvature() {
+        let t = [0.0, 1.0, 2.0, 3.0];
+        let c = curve(Order::CatmullRom, EndCondition::Natural, &t, |s| s * s);
+        assert!(c.eval(0, 0.0).2.x.abs() < 1e-12);
+        assert!(c.eval(2, 1.0).2.x.abs() < 1e-12);
+    }
+}

@@ -1,0 +1,137 @@
+//! # kinspline
+//!
+//! Interpolation of three-dimensional rigid-body kinematics: poses (rotation + translation)
+//! known at a few, possibly irregular, parameter values, turned into a smooth motion that
+//! passes through every key, with analytic velocities.
+//!
+//! It implements Coburn & Crisco, *Interpolating three dimensional kinematic data using
+//! quaternions* (the source paper of this project; journal version J Biomech Eng
+//! 127(2):311–317, 2005, [doi:10.1115/1.1865195](https://doi.org/10.1115/1.1865195)), exactly in
+//! [`SplineOptions::paper`], and the fixes for the paper's own limitations as options.
+//!
+//! ## Conventions (stated once, used everywhere)
+//!
+//! * A pose is an `nalgebra::Isometry3<f64>` mapping body coordinates to global ones:
+//!   **`x_global = R · x_body + d`**. `R` is the rotation (a unit quaternion `[w, x, y, z]`,
+//!   scalar first in every text form), `d` the position of the body origin.
+//! * The parameter (time, or any independent variable such as a flexion angle) must increase
+//!   strictly; derivatives are per unit of it. Lengths keep the caller's units.
+//! * Angles are radians; rotation vectors (`φ n`) carry the full angle.
+//! * Quaternions are made hemisphere-continuous before anything else
+//!   ([`slerp::make_hemisphere_continuous`]); no result depends on their signs.
+//!
+//! ## Example
+//!
+//! ```
+//! use kinspline::{KinematicSpline, SplineOptions};
+//! use nalgebra::{Isometry3, Vector3};
+//!
+//! let times = [0.0, 0.4, 1.0, 1.5];
+//! let poses: Vec<Isometry3<f64>> = times
+//!     .iter()
+//!     .map(|&t| Isometry3::new(Vector3::new(10.0 * t, 2.0 * t * t, 0.0), Vector3::new(0.0, 0.0, 0.8 * t)))
+//!     .collect();
+//! let spline = KinematicSpline::new(&times, &poses, &SplineOptions::default())?;
+//! let s = spline.sample(0.7)?;            // pose + angular and linear velocity
+//! assert!((s.angular_velocity.z - 0.8).abs() < 1e-3);
+//! let paper = KinematicSpline::new(&times, &poses, &SplineOptions::paper())?;
+//! let p = paper.pose(0.4)?;              // passes through the keys
+//! assert!((p.translation.vector - poses[1].translation.vector).norm() < 1e-12);
+//! # Ok::<(), kinspline::Error>(())
+//! ```
+//!
+//! ## What implements what
+//!
+//! | Module | Implements | Source |
+//! |---|---|---|
+//! | [`slerp`] | slerp `q₀(q₀⁻¹q₁)ᵗ`, `Double`, `Bisect`, hemisphere continuity | Eq. 3; Shoemake (1985) §3, §4.2 |
+//! | `bezier` | de Casteljau over six slerps (or ScLERPs), exact derivatives | Eq. 5; Shoemake (1985) §4.2 |
+//! | `tangents` | Shoemake tangents + ⅓ rule; non-uniform Catmull–Rom; phantom (reflected), natural and cyclic ends | Shoemake (1985); Catmull & Rom (1974); Kim et al. (1995) |
+//! | `rotation_c2` | C² rotation spline (block-tridiagonal, O(N)) | after scipy `RotationSpline`; Barfoot (2017) Jacobians |
+//! | `hermite` | Catmull–Rom / Hermite and C² cubic curves for `Q_L`, `t_ham`, body origin | the paper; de Boor (1978) |
+//! | [`helical_axis`] | HAM `(φ, n, t_ham, Q_L)`, the paper's `Q_L` rule, conditioning rule | Eq. 2; Spoor & Veldpaus (1980); Woltring et al. (1985) |
+//! | [`arc_length`] | arc-length re-timing of the translation | Eq. 6 |
+//! | [`lie`] | SO(3)/SE(3) exponential Jacobians | Barfoot (2017) §7.1 |
+//! | [`continuity`] | C⁰/C¹/C² jumps at every knot | the paper's "C¹-continuity was verified" |
+//!
+//! ## Direction dependence and invariance
+//!
+//! [`RotationMode::TimeAware`], [`RotationMode::C2`] (with symmetric ends) and
+//! [`TranslationMode::Screw`] give the same curve for reversed keys. The paper's configuration
+//! is direction-dependent through its `Q_L` rule (`Q_L1` is taken at the first key) and, with
+//! uneven spacing, through Eq. 6. Moving all keys by one rigid transform moves the curve by it
+//! in every mode except [`TranslationMode::Helical`] with [`HamReference::Identity`] (the
+//! origin's position matters there); only [`TranslationMode::Screw`] is also invariant to a change
+//! of body frame.
+//!
+//! ## Known breaks of C¹ (kept on purpose, measured by tests)
+//!
+//! * [`RotationMode::Shoemake`] is C¹ in the key index; with uneven spacing the velocity in the
+//!   real parameter jumps by the ratio of neighbouring intervals (the paper's "large changes in
+//!   data point increments cause artifacts").
+//! * [`Synchronisation::ArcFraction`] (Eq. 6) multiplies the translation velocity by `|ω|/Sₙ`,
+//!   which differs on both sides of a knot when consecutive segments rotate by different
+//!   amounts. [`Synchronisation::CumulativeArc`] is the C¹ fix.
+//!
+//! ## References
+//!
+//! * J. C. Coburn, J. J. Crisco, *Interpolating three dimensional kinematic data using
+//!   quaternions* (and J Biomech Eng 127:311–317, 2005).
+//! * K. Shoemake, *Animating rotation with quaternion curves*, SIGGRAPH '85, 19(3):245–254.
+//! * M.-J. Kim, M.-S. Kim, S. Y. Shin, *A C²-continuous B-spline quaternion curve interpolating a
+//!   given sequence of solid orientations*, Computer Animation '95, 72–81.
+//! * E. Catmull, R. Rom, *A class of local interpolating splines*, Computer Aided Geometric
+//!   Design, 1974.
+//! * C. W. Spoor, F. E. Veldpaus, *Rigid body motion calculated from spatial co-ordinates of
+//!   markers*, J Biomech 13:391–393, 1980.
+//! * H. J. Woltring et al., *Finite centroid and helical axis estimation from noisy landmark
+//!   measurements*, J Biomech 18:379–389, 1985.
+//! * T. D. Barfoot, *State Estimation for Robotics*, Cambridge University Press, 2017.
+//! * L. Kavan et al., *Geometric skinning with approximate dual quaternion blending*, ACM TOG
+//!   27(4), 2008 (ScLERP).
+//! * C. de Boor, *A Practical Guide to Splines*, Springer, 1978.
+
+#![warn(missing_docs)]
+
+pub mod arc_length;
+mod banded;
+mod bezier;
+pub mod continuity;
+mod error;
+pub mod helical_axis;
+mod hermite;
+pub mod lie;
+mod options;
+mod rotation_c2;
+pub mod slerp;
+mod spline;
+mod tangents;
+
+pub use bezier::sclerp;
+pub use error::Error;
+pub use helical_axis::{helical_series, HamReference, HelicalAxis, KeyAxis, AXIS_MIN_ANGLE};
+pub use options::{
+    Closure, OutOfRange, RotationMode, SplineOptions, Synchronisation, TranslationMode, DEFAULT_TIME_WEIGHT,
+};
+pub use rotation_c2::{C2_ITERATION_TOLERANCE, C2_MAX_ITERATIONS};
+pub use spline::{
+    Acceleration, KinematicSpline, Sample, CLOSING_TOLERANCE, HALF_TURN_TOLERANCE, STATIONARY_ANGLE,
+    UNIT_NORM_TOLERANCE,
+};
+pub use tangents::EndCondition;
+
+/// The helical axes of `poses` relative to `reference`, by the paper's rule (see
+/// [`helical_series`]); the function behind the `kinspline ham` command.
+pub fn helical_axes(times: &[f64], poses: &[nalgebra::Isometry3<f64>], reference: &HamReference, min_angle: f64) -> Result<Vec<KeyAxis>, Error> {
+    if times.len() != poses.len() {
+        return Err(Error::LengthMismatch { times: times.len(), poses: poses.len() });
+    }
+    let r = match reference {
+        HamReference::FirstKey => *poses.first().ok_or(Error::TooFewKeys { found: 0 })?,
+        HamReference::Key(k) => *poses.get(*k).ok_or(Error::ReferenceOutOfRange { index: *k, keys: poses.len() })?,
+        HamReference::Identity => nalgebra::Isometry3::identity(),
+        HamReference::Pose(p) => *p,
+    };
+    let motions: Vec<_> = poses.iter().map(|p| spline::relative_motion(p, &r)).collect();
+    Ok(helical_series(&motions, times, min_angle))
+}

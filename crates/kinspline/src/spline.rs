@@ -1,0 +1,621 @@
+//! The kinematic spline: one type built once from keys and [`SplineOptions`], evaluated at any
+//! parameter value, with analytic first derivatives.
+
+use nalgebra::{Isometry3, Matrix3, Translation3, UnitQuaternion, Vector3, Vector6, SVector};
+
+use crate::arc_length::{ArcTable, MIN_SEGMENT_ARC};
+use crate::bezier::{self, Jet};
+use crate::helical_axis::{helical_series, HamReference};
+use crate::hermite::{Order, VectorCurve, STATIONARY_RELATIVE_DISTANCE};
+use crate::lie::{se3_exp, se3_log};
+use crate::options::{Closure, OutOfRange, RotationMode, SplineOptions, Synchronisation, TranslationMode};
+use crate::rotation_c2::{self, CubicSegment};
+use crate::slerp::{angle_between, from_rotvec, make_hemisphere_continuous, rotvec, same_hemisphere};
+use crate::tangents::{catmull_rom_velocities, natural_end_controls, shoemake_controls, EndCondition};
+use crate::Error;
+
+/// Input quaternions must have a norm within this of 1: nalgebra's `UnitQuaternion` is unit by
+/// construction up to rounding (~1e-16); a larger deviation means it was built unchecked from
+/// raw data, which the reader should normalise first.
+pub const UNIT_NORM_TOLERANCE: f64 = 1e-9;
+
+/// Consecutive keys whose relative rotation is within this (rad) of a half turn are rejected:
+/// the two ways round are then equally short, and an input perturbation of this size (the
+/// precision of single-precision exports is ~1e-7) could reverse the direction of travel.
+pub const HALF_TURN_TOLERANCE: f64 = 1e-6;
+
+/// Consecutive keys closer than this in orientation (rad) are the same orientation (a
+/// stationary rotation segment): about the resolution of an f64 unit quaternion, with margin
+/// for the rounding of a matrix-to-quaternion conversion.
+pub const STATIONARY_ANGLE: f64 = 1e-13;
+
+/// A closed curve without a period closes only if its last key is within this of the first
+/// (rad in orientation; relative distance in position, as [`STATIONARY_ANGLE`]). Looser than
+/// rounding so that a cycle written to CSV with ~12 significant digits still closes.
+pub const CLOSING_TOLERANCE: f64 = 1e-9;
+
+/// A pose of the interpolated motion with its first derivatives, in units per unit of the
+/// parameter.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sample {
+    /// The pose: `x_global = R x_body + d`.
+    pub pose: Isometry3<f64>,
+    /// Angular velocity in the global (space) frame, `ω = 2 q̇ q⁻¹` (rad per parameter unit).
+    pub angular_velocity: Vector3<f64>,
+    /// Angular velocity in the body frame, `Rᵀ ω`.
+    pub body_angular_velocity: Vector3<f64>,
+    /// Velocity of the body origin, `ḋ`.
+    pub linear_velocity: Vector3<f64>,
+}
+
+/// Second derivatives, where the mode has them analytically ([`RotationMode::C2`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Acceleration {
+    /// Angular acceleration in the global frame, `ω̇`.
+    pub angular: Vector3<f64>,
+    /// Acceleration of the body origin (`None` unless the translation is the C² cubic spline of
+    /// the body origin without re-timing).
+    pub linear: Option<Vector3<f64>>,
+}
+
+#[derive(Clone, Debug)]
+enum RotationCurve {
+    Bezier(Vec<[UnitQuaternion<f64>; 4]>),
+    Cubic(Vec<CubicSegment>),
+    Screw(Vec<[Isometry3<f64>; 4]>),
+}
+
+#[derive(Clone, Debug)]
+enum TranslationCurve {
+    Direct(VectorCurve<3>),
+    Helical {
+        /// Per key: `[Q_L, t_ham, residual]`.
+        curve: VectorCurve<7>,
+        /// Key axis directions (sign-continuous).
+        directions: Vec<Vector3<f64>>,
+        reference: Isometry3<f64>,
+    },
+    /// Carried by [`RotationCurve::Screw`].
+    Screw,
+}
+
+/// Per-segment re-timing of the translation curve, `u(s) = (A(s) + c s)/den`.
+#[derive(Clone, Debug)]
+struct Retiming {
+    tables: Vec<ArcTable>,
+    /// `(c, den)` per segment; `den == 0` means "plain parameter" (Eq. 6 fallback).
+    coefficients: Vec<(f64, f64)>,
+}
+
+/// A smooth interpolated rigid-body motion through keys at strictly increasing parameters.
+///
+/// See the crate documentation for the conventions and an example.
+#[derive(Clone, Debug)]
+pub struct KinematicSpline {
+    knots: Vec<f64>,
+    period: Option<f64>,
+    keys: Vec<Isometry3<f64>>,
+    flipped: usize,
+    rotation: RotationCurve,
+    translation: TranslationCurve,
+    retiming: Option<Retiming>,
+    options: SplineOptions,
+}
+
+fn check_keys(times: &[f64], poses: &[Isometry3<f64>]) -> Result<(), Error> {
+    if times.len() != poses.len() {
+        return Err(Error::LengthMismatch { times: times.len(), poses: poses.len() });
+    }
+    if times.len() < 2 {
+        return Err(Error::TooFewKeys { found: times.len() });
+    }
+    for (i, (t, p)) in times.iter().zip(poses).enumerate() {
+        if !t.is_finite() {
+            return Err(Error::NonFinite { index: i, what: "parameter" });
+        }
+        if !p.rotation.coords.iter().all(|c| c.is_finite()) {
+            return Err(Error::NonFinite { index: i, what: "rotation" });
+        }
+        if !p.translation.vector.iter().all(|c| c.is_finite()) {
+            return Err(Error::NonFinite { index: i, what: "translation" });
+        }
+        let norm = p.rotation.coords.norm();
+        if norm == 0.0 {
+            return Err(Error::ZeroQuaternion { index: i });
+        }
+        if (norm - 1.0).abs() > UNIT_NORM_TOLERANCE {
+            return Err(Error::NotUnitQuaternion { index: i, norm });
+        }
+        if i > 0 && *t <= times[i - 1] {
+            return Err(Error::NotIncreasing { index: i, previous: times[i - 1], value: *t });
+        }
+    }
+    Ok(())
+}
+
+impl KinematicSpline {
+    /// Builds the spline through `poses` at the strictly increasing parameters `times`.
+    ///
+    /// The quaternions are first made hemisphere-continuous
+    /// ([`crate::slerp::make_hemisphere_continuous`]), so no result depends on their signs.
+    pub fn new(times: &[f64], poses: &[Isometry3<f64>], options: &SplineOptions) -> Result<Self, Error> {
+        check_keys(times, poses)?;
+        let mut knots = times.to_vec();
+        let mut keys = poses.to_vec();
+        let mut period = None;
+        let closed = matches!(options.closure, Closure::Closed { .. });
+        if let Closure::Closed { period: p } = options.closure {
+            let span = knots[knots.len() - 1] - knots[0];
+            match p {
+                Some(p) => {
+                    if !(p.is_finite() && p > span) {
+                        return Err(Error::InvalidPeriod { period: p, span });
+                    }
+                    knots.push(knots[0] + p);
+                    keys.push(keys[0]);
+                    period = Some(p);
+                }
+                None => {
+                    let (a, b) = (keys[0], keys[keys.len() - 1]);
+                    let dist = (a.translation.vector - b.translation.vector).norm();
+                    let scale = a.translation.vector.norm().max(1.0);
+                    if angle_between(&a.rotation, &b.rotation) > CLOSING_TOLERANCE || dist > CLOSING_TOLERANCE * scale {
+                        return Err(Error::NotClosing);
+                    }
+                    if keys.len() < 3 {
+                        return Err(Error::TooFewKeys { found: keys.len() });
+                    }
+                    period = Some(span);
+                }
+            }
+        }
+        let mut quats: Vec<UnitQuaternion<f64>> = keys.iter().map(|k| k.rotation).collect();
+        let flipped = make_hemisphere_continuous(&mut quats);
+        for (k, q) in keys.iter_mut().zip(&quats) {
+            k.rotation = *q;
+        }
+        let n = knots.len() - 1;
+        for i in 0..n {
+            let angle = angle_between(&quats[i], &quats[i + 1]);
+            if angle > std::f64::consts::PI - HALF_TURN_TOLERANCE {
+                let wrap = |j: usize| if period.is_some() && j == n { 0 } else { j };
+                return Err(Error::HalfTurn { first: wrap(i), second: wrap(i + 1), angle_deg: angle.to_degrees() });
+            }
+        }
+        let dt: Vec<f64> = knots.windows(2).map(|w| w[1] - w[0]).collect();
+        let uniform = vec![1.0; n];
+        let spacing: &[f64] = if options.rotation == RotationMode::Shoemake { &uniform } else { &dt };
+        let still_rotation: Vec<bool> = (0..n).map(|i| angle_between(&quats[i], &quats[i + 1]) < STATIONARY_ANGLE).collect();
+        if options.ends == EndCondition::NotAKnot && options.rotation != RotationMode::C2 {
+            return Err(Error::Unsupported("not-a-knot ends need the C² rotation mode"));
+        }
+        if closed && options.rotation == RotationMode::C2 {
+            return Err(Error::Unsupported("closed curves with the C² rotation mode"));
+        }
+        let two_keys = n == 1;
+        let ends = if two_keys { EndCondition::Reflect } else { options.ends };
+
+        let rotation = match (options.translation, options.rotation) {
+            (TranslationMode::Screw, RotationMode::C2) => {
+                return Err(Error::Unsupported("the screw mode with the C² rotation mode"))
+            }
+            (TranslationMode::Screw, _) => RotationCurve::Screw(screw_controls(&keys, spacing, ends, closed, &still_rotation)),
+            (_, RotationMode::Shoemake) => {
+                let mut c = shoemake_controls(&quats, closed, &still_rotation)?;
+                if ends == EndCondition::Natural && !closed {
+                    natural_end_controls(&mut c);
+                }
+                RotationCurve::Bezier(c)
+            }
+            (_, RotationMode::TimeAware) => {
+                let mut c = time_aware_controls(&quats, &dt, closed, &still_rotation);
+                if ends == EndCondition::Natural && !closed {
+                    natural_end_controls(&mut c);
+                }
+                RotationCurve::Bezier(c)
+            }
+            (_, RotationMode::C2) => RotationCurve::Cubic(rotation_c2::build(&quats, &dt, ends, &still_rotation)?),
+        };
+
+        let mut spline = KinematicSpline {
+            knots,
+            period,
+            keys,
+            flipped,
+            rotation,
+            translation: TranslationCurve::Screw,
+            retiming: None,
+            options: *options,
+        };
+        if options.translation == TranslationMode::Screw {
+            return Ok(spline);
+        }
+
+        // Re-timing by rotational arc length (Eq. 6 or cumulative).
+        let mut knot_spacing = spacing.to_vec();
+        if options.synchronisation != Synchronisation::Off {
+            let tables: Vec<ArcTable> = (0..n)
+                .map(|i| ArcTable::new(|s| spline.rotation_jet(i, s).1.norm()))
+                .collect();
+            let coefficients: Vec<(f64, f64)> = match options.synchronisation {
+                Synchronisation::ArcFraction => {
+                    tables.iter().map(|t| if t.total() < MIN_SEGMENT_ARC { (0.0, 0.0) } else { (0.0, t.total()) }).collect()
+                }
+                Synchronisation::CumulativeArc { time_weight } => {
+                    if !(time_weight.is_finite() && time_weight > 0.0) {
+                        return Err(Error::Unsupported("the cumulative-arc time weight must be positive and finite"));
+                    }
+                    let arc: f64 = tables.iter().map(ArcTable::total).sum();
+                    let span: f64 = dt.iter().sum();
+                    let lambda = if arc > MIN_SEGMENT_ARC { time_weight * arc / span } else { 1.0 };
+                    let c: Vec<(f64, f64)> = tables.iter().zip(&dt).map(|(t, d)| (lambda * d, t.total() + lambda * d)).collect();
+                    knot_spacing = c.iter().map(|&(_, den)| den).collect();
+                    c
+                }
+                Synchronisation::Off => unreachable!(),
+            };
+            spline.retiming = Some(Retiming { tables, coefficients });
+        }
+        let order = if options.rotation == RotationMode::C2 { Order::Cubic } else { Order::CatmullRom };
+
+        spline.translation = match options.translation {
+            TranslationMode::Direct => {
+                let x = spline.keys.iter().map(|k| k.translation.vector).collect();
+                TranslationCurve::Direct(VectorCurve::new(x, &knot_spacing, order, ends, closed, true)?)
+            }
+            TranslationMode::Helical => {
+                let reference = match options.reference {
+                    HamReference::FirstKey => spline.keys[0],
+                    HamReference::Key(k) => {
+                        let count = times.len();
+                        *poses.get(k).ok_or(Error::ReferenceOutOfRange { index: k, keys: count })?
+                    }
+                    HamReference::Identity => Isometry3::identity(),
+                    HamReference::Pose(p) => p,
+                };
+                let motions: Vec<Isometry3<f64>> = spline.keys.iter().map(|k| relative_motion(k, &reference)).collect();
+                let series = helical_series(&motions, &spline.knots, options.axis_min_angle);
+                let x: Vec<SVector<f64, 7>> = series
+                    .iter()
+                    .map(|k| {
+                        let (l, r) = (k.axis.location, k.residual);
+                        SVector::<f64, 7>::from([l.x, l.y, l.z, k.axis.translation, r.x, r.y, r.z])
+                    })
+                    .collect();
+                let directions = series.iter().map(|k| k.axis.direction.into_inner()).collect();
+                TranslationCurve::Helical { curve: VectorCurve::new(x, &knot_spacing, order, ends, closed, false)?, directions, reference }
+            }
+            TranslationMode::Screw => unreachable!(),
+        };
+        Ok(spline)
+    }
+
+    /// The options the spline was built with.
+    pub fn options(&self) -> &SplineOptions {
+        &self.options
+    }
+
+    /// The parameter range `[t_first, t_last]` (a closed curve's range includes its closing
+    /// segment).
+    pub fn range(&self) -> (f64, f64) {
+        (self.knots[0], self.knots[self.knots.len() - 1])
+    }
+
+    /// The knot parameters (a closed curve with a period has its closing knot appended).
+    pub fn knots(&self) -> &[f64] {
+        &self.knots
+    }
+
+    /// The keys after the hemisphere-continuity step.
+    pub fn keys(&self) -> &[Isometry3<f64>] {
+        &self.keys
+    }
+
+    /// How many input quaternions the hemisphere-continuity step negated.
+    pub fn flipped_quaternions(&self) -> usize {
+        self.flipped
+    }
+
+    /// Number of segments.
+    pub fn segments(&self) -> usize {
+        self.knots.len() - 1
+    }
+
+    /// Maps a query to (segment, segment parameter s ∈ [0, 1]).
+    fn locate(&self, t: f64) -> Result<(usize, f64), Error> {
+        if t.is_nan() {
+            return Err(Error::NanQuery { index: 0 });
+        }
+        let (start, end) = self.range();
+        let t = match self.period {
+            Some(p) if !(start..=end).contains(&t) => start + (t - start).rem_euclid(p),
+            _ => match self.options.outside {
+                OutOfRange::Error if t < start || t > end => return Err(Error::OutOfRange { t, start, end }),
+                _ => t.clamp(start, end),
+            },
+        };
+        let i = self.knots.partition_point(|&k| k <= t).saturating_sub(1).min(self.segments() - 1);
+        Ok((i, self.segment_parameter(i, t)))
+    }
+
+    #[inline]
+    fn segment_parameter(&self, i: usize, t: f64) -> f64 {
+        ((t - self.knots[i]) / (self.knots[i + 1] - self.knots[i])).clamp(0.0, 1.0)
+    }
+
+    /// Orientation and body angular velocity per unit `s` on segment `i`.
+    fn rotation_jet(&self, i: usize, s: f64) -> (UnitQuaternion<f64>, Vector3<f64>) {
+        match &self.rotation {
+            RotationCurve::Bezier(c) => {
+                let iso = c[i].map(|q| Isometry3::from_parts(Translation3::identity(), q));
+                let j = bezier::jet(&iso, s, false);
+                (j.q, j.w)
+            }
+            RotationCurve::Cubic(c) => {
+                let j = c[i].jet(s);
+                (j.q, j.w)
+            }
+            RotationCurve::Screw(c) => {
+                let j = bezier::jet(&c[i], s, false);
+                (j.q, j.w)
+            }
+        }
+    }
+
+    /// `u(s)` and `du/ds` of the translation curve on segment `i`.
+    #[inline]
+    fn retime(&self, i: usize, s: f64) -> (f64, f64) {
+        match &self.retiming {
+            None => (s, 1.0),
+            Some(r) => {
+                let (c, den) = r.coefficients[i];
+                if den == 0.0 {
+                    return (s, 1.0);
+                }
+                let (a, da) = r.tables[i].at(s);
+                ((a + c * s) / den, (da + c) / den)
+            }
+        }
+    }
+
+    /// The pose at segment `i`, parameter `s` (value only).
+    fn pose_on_segment(&self, i: usize, s: f64) -> Isometry3<f64> {
+        let q = match &self.rotation {
+            RotationCurve::Bezier(c) => bezier::rotation_value(&c[i], s),
+            RotationCurve::Cubic(c) => c[i].value(s),
+            RotationCurve::Screw(c) => return bezier::screw_value(&c[i], s),
+        };
+        let (u, _) = self.retime(i, s);
+        let d = match &self.translation {
+            TranslationCurve::Direct(curve) => curve.eval(i, u).0,
+            TranslationCurve::Helical { curve, directions, reference } => {
+                helical_translation(&q, curve.eval(i, u).0, None, directions, i, s, reference).0
+            }
+            TranslationCurve::Screw => unreachable!(),
+        };
+        Isometry3::from_parts(Translation3::from(d), q)
+    }
+
+    /// The pose and its first derivatives at segment `i`, parameter `s ∈ [0, 1]`: the one-sided
+    /// value at a knot (`s = 1` of segment `i − 1` or `s = 0` of segment `i`), used by the
+    /// continuity report.
+    pub fn sample_on_segment(&self, i: usize, s: f64) -> Sample {
+        let dt = self.knots[i + 1] - self.knots[i];
+        let (q, w, p, v) = match &self.rotation {
+            RotationCurve::Screw(c) => {
+                let Jet { q, w, p, v } = bezier::jet(&c[i], s, true);
+                (q, w, p, v)
+            }
+            _ => {
+                let (q, w) = self.rotation_jet(i, s);
+                let (u, du) = self.retime(i, s);
+                let (p, v) = match &self.translation {
+                    TranslationCurve::Direct(curve) => {
+                        let (x, xu, _) = curve.eval(i, u);
+                        (x, xu * du)
+                    }
+                    TranslationCurve::Helical { curve, directions, reference } => {
+                        let (y, yu, _) = curve.eval(i, u);
+                        let w_space = q * w;
+                        helical_translation(&q, y, Some((yu * du, w_space)), directions, i, s, reference)
+                    }
+                    TranslationCurve::Screw => unreachable!(),
+                };
+                (q, w, p, v)
+            }
+        };
+        let wb = w / dt;
+        Sample {
+            pose: Isometry3::from_parts(Translation3::from(p), q),
+            angular_velocity: q * wb,
+            body_angular_velocity: wb,
+            linear_velocity: v / dt,
+        }
+    }
+
+    /// The pose at parameter `t`.
+    ///
+    /// ```
+    /// use kinspline::{KinematicSpline, SplineOptions};
+    /// use nalgebra::{Isometry3, Vector3};
+    /// let keys = [Isometry3::identity(), Isometry3::new(Vector3::new(1.0, 0.0, 0.0), Vector3::new(0.0, 0.0, 0.5))];
+    /// let spline = KinematicSpline::new(&[0.0, 1.0], &keys, &SplineOptions::default()).unwrap();
+    /// let mid = spline.pose(0.5).unwrap();
+    /// assert!((mid.rotation.angle() - 0.25).abs() < 1e-12);
+    /// assert!(spline.pose(2.0).is_err());
+    /// ```
+    pub fn pose(&self, t: f64) -> Result<Isometry3<f64>, Error> {
+        let (i, s) = self.locate(t)?;
+        Ok(self.pose_on_segment(i, s))
+    }
+
+    /// The pose and its first derivatives at parameter `t`.
+    pub fn sample(&self, t: f64) -> Result<Sample, Error> {
+        let (i, s) = self.locate(t)?;
+        Ok(self.sample_on_segment(i, s))
+    }
+
+    /// Angular (and, for the C² cubic body-origin spline, linear) acceleration at `t`, for
+    /// [`RotationMode::C2`]; `None` for the C¹ modes.
+    pub fn acceleration(&self, t: f64) -> Result<Option<Acceleration>, Error> {
+        let (i, s) = self.locate(t)?;
+        Ok(self.acceleration_on_segment(i, s))
+    }
+
+    /// [`KinematicSpline::acceleration`] on segment `i` at `s ∈ [0, 1]` (one-sided at knots).
+    pub fn acceleration_on_segment(&self, i: usize, s: f64) -> Option<Acceleration> {
+        let RotationCurve::Cubic(c) = &self.rotation else { return None };
+        let dt = self.knots[i + 1] - self.knots[i];
+        let j = c[i].jet(s);
+        let linear = match (&self.translation, &self.retiming) {
+            (TranslationCurve::Direct(curve), None) => Some(curve.eval(i, s).2 / (dt * dt)),
+            _ => None,
+        };
+        Some(Acceleration { angular: j.q * j.wd / (dt * dt), linear })
+    }
+
+    /// Poses at many parameters. Sorted queries are walked segment by segment (no search per
+    /// query); unsorted ones are located one by one. The error names the query's index.
+    pub fn poses(&self, ts: &[f64]) -> Result<Vec<Isometry3<f64>>, Error> {
+        self.map_queries(ts, |i, s| self.pose_on_segment(i, s))
+    }
+
+    /// Samples (poses with derivatives) at many parameters, as [`KinematicSpline::poses`].
+    pub fn samples(&self, ts: &[f64]) -> Result<Vec<Sample>, Error> {
+        self.map_queries(ts, |i, s| self.sample_on_segment(i, s))
+    }
+
+    fn map_queries<T>(&self, ts: &[f64], f: impl Fn(usize, f64) -> T) -> Result<Vec<T>, Error> {
+        let mut out = Vec::with_capacity(ts.len());
+        let (start, end) = self.range();
+        let mut seg = 0usize;
+        let mut last = f64::NEG_INFINITY;
+        for (k, &t) in ts.iter().enumerate() {
+            if t.is_nan() {
+                return Err(Error::NanQuery { index: k });
+            }
+            let inside = (start..=end).contains(&t);
+            if inside && t >= last {
+                // Walk forward from the previous query's segment.
+                while seg + 1 < self.segments() && self.knots[seg + 1] <= t {
+                    seg += 1;
+                }
+                last = t;
+                out.push(f(seg, self.segment_parameter(seg, t)));
+            } else {
+                let (i, s) = self.locate(t)?;
+                if inside {
+                    seg = i;
+                    last = t;
+                }
+                out.push(f(i, s));
+            }
+        }
+        Ok(out)
+    }
+}
+
+/// `T_key · T_ref⁻¹`: the motion `x' = R x + d` carrying the reference pose onto the key.
+pub(crate) fn relative_motion(key: &Isometry3<f64>, reference: &Isometry3<f64>) -> Isometry3<f64> {
+    let q = key.rotation * reference.rotation.inverse();
+    let d = key.translation.vector - q * reference.translation.vector;
+    Isometry3::from_parts(Translation3::from(d), q)
+}
+
+/// The body origin from the interpolated helical parameters (the paper's reconstruction):
+/// `d = R_rel d_ref + (I − R_rel) Q_L + t_ham n + e`, with `R_rel = R R_refᵀ` and `n` the axis
+/// of `R_rel`, its sign chosen to agree with the keys' directions. With `rates = (ẏ, ω)`
+/// (parameter rates of `y = [Q_L, t_ham, e]` and the space angular velocity) also returns `ḋ`.
+fn helical_translation(
+    q: &UnitQuaternion<f64>,
+    y: SVector<f64, 7>,
+    rates: Option<(SVector<f64, 7>, Vector3<f64>)>,
+    directions: &[Vector3<f64>],
+    i: usize,
+    s: f64,
+    reference: &Isometry3<f64>,
+) -> (Vector3<f64>, Vector3<f64>) {
+    let ql = Vector3::new(y[0], y[1], y[2]);
+    let t_ham = y[3];
+    let e = Vector3::new(y[4], y[5], y[6]);
+    let q_rel = q * reference.rotation.inverse();
+    let v = q_rel.imag();
+    let vn = v.norm();
+    let hint = directions[i] * (1.0 - s) + directions[i + 1] * s;
+    let hint = if hint.norm() > 0.0 { hint } else { directions[i] };
+    let (n, sign) = if vn > 0.0 {
+        let n = v / vn;
+        if n.dot(&hint) < 0.0 {
+            (-n, -1.0)
+        } else {
+            (n, 1.0)
+        }
+    } else {
+        (hint.normalize(), 1.0)
+    };
+    let r: Matrix3<f64> = q_rel.to_rotation_matrix().into_inner();
+    let lever = reference.translation.vector - ql;
+    let d = r * lever + ql + n * t_ham + e;
+    let Some((yd, w)) = rates else { return (d, Vector3::zeros()) };
+    let qld = Vector3::new(yd[0], yd[1], yd[2]);
+    let ed = Vector3::new(yd[4], yd[5], yd[6]);
+    // q̇_rel = ½ (0, ω) q_rel  ⇒  v̇ = ½ (w ω + ω × v);  ṅ = sign (v̇ − n̂(n̂·v̇))/|v|.
+    let nd = if vn > 0.0 {
+        let vd = (w * q_rel.w + w.cross(&v)) * 0.5;
+        let nh = v / vn;
+        (vd - nh * nh.dot(&vd)) * (sign / vn)
+    } else {
+        Vector3::zeros()
+    };
+    let dd = w.cross(&(r * lever)) + (Matrix3::identity() - r) * qld + n * yd[3] + nd * t_ham + ed;
+    (d, dd)
+}
+
+/// Time-aware (non-uniform Catmull–Rom) quaternion controls, notes §1.4: `aᵢ = exp(Δᵢ ω̃ᵢ/3) qᵢ`,
+/// `bᵢ = exp(−Δᵢ₋₁ ω̃ᵢ/3) qᵢ`, with `ω̃ᵢ` the spacing-weighted mean of the space-frame chord rates
+/// `log(qᵢ₊₁ qᵢ⁻¹)/Δᵢ`.
+fn time_aware_controls(q: &[UnitQuaternion<f64>], dt: &[f64], closed: bool, still: &[bool]) -> Vec<[UnitQuaternion<f64>; 4]> {
+    let n = dt.len();
+    let chords: Vec<Vector3<f64>> =
+        (0..n).map(|i| rotvec(&same_hemisphere(&(q[i + 1] * q[i].inverse()), &UnitQuaternion::identity())) / dt[i]).collect();
+    let v = catmull_rom_velocities(&chords, dt, closed, still, Vector3::zeros());
+    (0..n)
+        .map(|i| {
+            let a = from_rotvec(&(v[i] * (dt[i] / 3.0))) * q[i];
+            let b = from_rotvec(&(v[i + 1] * (-dt[i] / 3.0))) * q[i + 1];
+            [q[i], a, b, q[i + 1]]
+        })
+        .collect()
+}
+
+/// Screw controls: the same Catmull–Rom construction in the tangent space of SE(3),
+/// `aᵢ = exp(hᵢ ξᵢ/3) Xᵢ`, `bᵢ = exp(−hᵢ₋₁ ξᵢ/3) Xᵢ`, chords `log(Xᵢ₊₁ Xᵢ⁻¹)/hᵢ`.
+fn screw_controls(
+    keys: &[Isometry3<f64>],
+    h: &[f64],
+    ends: EndCondition,
+    closed: bool,
+    still_rotation: &[bool],
+) -> Vec<[Isometry3<f64>; 4]> {
+    let n = h.len();
+    let chords: Vec<Vector6<f64>> = (0..n).map(|i| se3_log(&(keys[i + 1] * keys[i].inverse())) / h[i]).collect();
+    let still: Vec<bool> = (0..n)
+        .map(|i| {
+            let (a, b) = (keys[i].translation.vector, keys[i + 1].translation.vector);
+            still_rotation[i] && (b - a).norm() <= STATIONARY_RELATIVE_DISTANCE * a.norm().max(b.norm()).max(1.0)
+        })
+        .collect();
+    let v = catmull_rom_velocities(&chords, h, closed, &still, Vector6::zeros());
+    let mut c: Vec<[Isometry3<f64>; 4]> = (0..n)
+        .map(|i| {
+            let a = se3_exp(&(v[i] * (h[i] / 3.0))) * keys[i];
+            let b = se3_exp(&(v[i + 1] * (-h[i] / 3.0))) * keys[i + 1];
+            [keys[i], a, b, keys[i + 1]]
+        })
+        .collect();
+    if ends == EndCondition::Natural && !closed && n >= 2 {
+        c[0][1] = bezier::sclerp(&c[0][0], &c[0][2], 0.5);
+        c[n - 1][2] = bezier::sclerp(&c[n - 1][3], &c[n - 1][1], 0.5);
+    }
+    c
+}

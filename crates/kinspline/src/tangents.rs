@@ -1,0 +1,172 @@
+//! Tangents of the interpolating splines: knot velocities from chords, for any group whose
+//! tangent space is a vector space (rotations: `Vector3`, rigid motions: `Vector6`, points).
+//!
+//! * Non-uniform Catmull–Rom (time-aware): the velocity at key `i` is the spacing-weighted mean of
+//!   the two chord rates, `v_i = (Δ_i d_{i−1} + Δ_{i−1} d_i)/(Δ_{i−1} + Δ_i)` with
+//!   `d_i = log(x_{i+1} x_i⁻¹)/Δ_i` (Catmull & Rom 1974; the non-uniform form as in the notes §1.4
+//!   and §1.5). With uniform spacing it is the uniform Catmull–Rom tangent.
+//! * Shoemake's quaternion construction (`Double`/`Bisect` and the 1/3 rule, Shoemake 1985 §4.2)
+//!   lives in [`shoemake_controls`].
+//! * End conditions: phantom end points by reflection, `x_{−1} = x_0 x_1⁻¹ x_0`, which makes the
+//!   end velocity the first chord's rate (the paper's "simple end-point tangent", Kim et al. 1995;
+//!   the same rule as numpy-quaternion's squad); natural ends, whose end control point is the
+//!   midpoint of the key and the neighbouring control point (zero second derivative); cyclic
+//!   wrap-around.
+
+use std::ops::{Add, Mul};
+
+use nalgebra::UnitQuaternion;
+
+use crate::slerp::{bisect, double, same_hemisphere, slerp};
+use crate::Error;
+
+/// How the two ends of an open curve are closed off.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum EndCondition {
+    /// Phantom end points by reflection, `q₋₁ = q₀ q̄₁ q₀` (and `x₋₁ = 2x₀ − x₁`): the end
+    /// velocity equals the first (last) chord's rate. The paper's "simple end-point tangent
+    /// (Kim 1995)".
+    #[default]
+    Reflect,
+    /// Zero second derivative at the ends ("natural" spline).
+    Natural,
+    /// Not-a-knot: the first two and the last two segments share one cubic (C² splines only;
+    /// needs at least four keys, otherwise natural ends are used).
+    NotAKnot,
+}
+
+/// Velocities at the knots from the chord rates `chords[i] = log(x_{i+1} x_i⁻¹)/h_i`.
+///
+/// `closed` wraps around (the last key repeats the first); `stationary[i]` marks segment `i` as
+/// a stationary one: the velocity at both its ends is set to zero, so the curve rests there.
+/// Natural ends are not handled here (they are a property of the control points, see
+/// [`natural_end_controls`]); for them the reflected velocity is returned at the ends.
+pub(crate) fn catmull_rom_velocities<T>(chords: &[T], h: &[f64], closed: bool, stationary: &[bool], zero: T) -> Vec<T>
+where
+    T: Copy + Add<Output = T> + Mul<f64, Output = T>,
+{
+    let n = chords.len(); // segments; knots 0..=n
+    let mut v = Vec::with_capacity(n + 1);
+    let weighted = |dl: T, hl: f64, dr: T, hr: f64| (dl * hr + dr * hl) * (1.0 / (hl + hr));
+    for i in 0..=n {
+        let vi = if i > 0 && i < n {
+            weighted(chords[i - 1], h[i - 1], chords[i], h[i])
+        } else if closed && n >= 2 {
+            weighted(chords[n - 1], h[n - 1], chords[0], h[0])
+        } else if i == 0 {
+            chords[0]
+        } else {
+            chords[n - 1]
+        };
+        v.push(vi);
+    }
+    for (i, &still) in stationary.iter().enumerate() {
+        if still {
+            v[i] = zero;
+            v[i + 1] = zero;
+            if closed && i == 0 {
+                v[n] = zero;
+            }
+            if closed && i + 1 == n {
+                v[0] = zero;
+            }
+        }
+    }
+    v
+}
+
+/// Natural end controls for a quaternion Bézier spline: `a₀ = (q₀ : b₁)_{½}` and
+/// `b_N = (q_N : a_{N−1})_{½}` (zero second derivative at the ends; `splines` documentation,
+/// "end-conditions-natural").
+pub(crate) fn natural_end_controls(controls: &mut [[UnitQuaternion<f64>; 4]]) {
+    let n = controls.len();
+    if n < 2 {
+        return;
+    }
+    controls[0][1] = slerp(&controls[0][0], &controls[0][2], 0.5);
+    controls[n - 1][2] = slerp(&controls[n - 1][3], &controls[n - 1][1], 0.5);
+}
+
+/// Shoemake's control quaternions (Shoemake 1985 §4.2, as used by Coburn & Crisco, Fig. 1):
+/// `aₙ = Bisect(Double(qₙ₋₁, qₙ), qₙ₊₁)`, `bₙ = Double(aₙ, qₙ)`, then the 1/3 rule
+/// `aₙ ← (qₙ : aₙ)_{⅓}`, `bₙ ← (qₙ : bₙ)_{⅓}`. Returns, per segment, `[qₙ, aₙ, bₙ₊₁, qₙ₊₁]`.
+/// Ends: reflection (`a₀ = (q₀ : q₁)_{⅓}`) unless `closed`; the caller applies natural ends.
+pub(crate) fn shoemake_controls(
+    q: &[UnitQuaternion<f64>],
+    closed: bool,
+    stationary: &[bool],
+) -> Result<Vec<[UnitQuaternion<f64>; 4]>, Error> {
+    let n = q.len() - 1;
+    let third = 1.0 / 3.0;
+    let mut a = Vec::with_capacity(n + 1);
+    let mut b = Vec::with_capacity(n + 1);
+    for i in 0..=n {
+        let prev = if i > 0 {
+            Some(q[i - 1])
+        } else if closed && n >= 2 {
+            Some(same_hemisphere(&q[n - 1], &q[0]))
+        } else {
+            None
+        };
+        let next = if i < n {
+            Some(q[i + 1])
+        } else if closed && n >= 2 {
+            Some(same_hemisphere(&q[1], &q[n]))
+        } else {
+            None
+        };
+        let (ai, bi) = match (prev, next) {
+            (Some(p), Some(nx)) => {
+                let full = bisect(&double(&p, &q[i]), &nx).ok_or(Error::DegenerateTangent { index: i })?;
+                let back = double(&full, &q[i]);
+                (slerp(&q[i], &full, third), slerp(&q[i], &back, third))
+            }
+            // Reflected phantom point: a₀ = (q₀ : q₁)_{⅓}, b_N = (q_N : q_{N−1})_{⅓}.
+            (None, Some(nx)) => (slerp(&q[i], &nx, third), q[i]),
+            (Some(p), None) => (q[i], slerp(&q[i], &p, third)),
+            (None, None) => (q[i], q[i]),
+        };
+        a.push(ai);
+        b.push(bi);
+    }
+    for (i, &still) in stationary.iter().enumerate() {
+        if still {
+            a[i] = q[i];
+            b[i] = q[i];
+            a[i + 1] = q[i + 1];
+            b[i + 1] = q[i + 1];
+        }
+    }
+    Ok((0..n).map(|i| [q[i], a[i], b[i + 1], q[i + 1]]).collect())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::Vector3;
+
+    #[test]
+    fn uniform_catmull_rom_is_central_difference() {
+        let chords = [Vector3::new(1.0, 0.0, 0.0), Vector3::new(3.0, 0.0, 0.0)];
+        let v = catmull_rom_velocities(&chords, &[1.0, 1.0], false, &[false, false], Vector3::zeros());
+        assert_eq!(v[1], Vector3::new(2.0, 0.0, 0.0));
+        assert_eq!(v[0], chords[0]);
+        assert_eq!(v[2], chords[1]);
+    }
+
+    #[test]
+    fn non_uniform_weights_favour_the_shorter_interval() {
+        // x = t² sampled at 0, 1, 3: exact derivative at t = 1 is 2; the weighted mean is exact
+        // for quadratics.
+        let chords = [1.0f64, (9.0 - 1.0) / 2.0];
+        let v = catmull_rom_velocities(&chords, &[1.0, 2.0], false, &[false, false], 0.0);
+        assert!((v[1] - 2.0).abs() < 1e-15);
+    }
+
+    #[test]
+    fn stationary_segment_has_zero_end_velocities() {
+        let chords = [1.0f64, 0.0, 2.0];
+        let v = catmull_rom_velocities(&chords, &[1.0, 1.0, 1.0], false, &[false, true, false], 0.0);
+        assert_eq!((v[1], v[2]), (0.0, 0.0));
+    }
+}
