@@ -16,6 +16,7 @@ pub(crate) trait Block<V>: Copy {
     fn compose(&self, other: &Self) -> Self;
     fn minus(&self, other: &Self) -> Self;
     fn try_inverse(&self) -> Option<Self>;
+    fn is_zero(&self) -> bool;
 }
 
 /// Smallest pivot magnitude accepted: a block whose determinant (or value) is below this is
@@ -48,6 +49,9 @@ impl Block<Vector3<f64>> for Matrix3<f64> {
         }
         nalgebra::Matrix3::try_inverse(*self)
     }
+    fn is_zero(&self) -> bool {
+        self.iter().all(|&x| x == 0.0)
+    }
 }
 
 impl<const D: usize> Block<SVector<f64, D>> for f64 {
@@ -71,6 +75,9 @@ impl<const D: usize> Block<SVector<f64, D>> for f64 {
     }
     fn try_inverse(&self) -> Option<Self> {
         (self.abs() >= MIN_PIVOT && self.is_finite()).then(|| 1.0 / self)
+    }
+    fn is_zero(&self) -> bool {
+        *self == 0.0
     }
 }
 
@@ -96,7 +103,7 @@ where
     if n == 0 {
         return Some(Vec::new());
     }
-    if n >= 3 {
+    if n >= 3 && !rows[0].extra.is_zero() {
         // Row 0 has `extra · x₂`; row 1 is `L₁x₀ + D₁x₁ + U₁x₂ = r₁`: subtract E₀U₁⁻¹·row 1.
         let e = rows[0].extra;
         let f = e.compose(&rows[1].upper.try_inverse()?);
@@ -104,6 +111,8 @@ where
         rows[0].diag = rows[0].diag.minus(&f.compose(&r1.lower));
         rows[0].upper = rows[0].upper.minus(&f.compose(&r1.diag));
         rows[0].rhs = rows[0].rhs - f.apply(&r1.rhs);
+    }
+    if n >= 3 && !rows[n - 1].extra.is_zero() {
         // Row N has `extra · x_{N−2}`; row N−1 is `L x_{N−2} + D x_{N−1} + U x_N`.
         let e = rows[n - 1].extra;
         let f = e.compose(&rows[n - 2].lower.try_inverse()?);

@@ -30,6 +30,11 @@ use nalgebra::{Isometry3, Matrix3, Translation3, Unit, UnitQuaternion, Vector3};
 /// pose error of 1 mm already moves the axis by ~57 mm.
 pub const AXIS_MIN_ANGLE: f64 = std::f64::consts::PI / 180.0;
 
+/// Below this rotation (rad) a motion's axis *direction* is rounding noise: the quaternion's
+/// vector part is then within a few hundred units of f64 rounding of zero. Such a key (the
+/// reference itself, typically) borrows the direction of its nearest key with a rotation.
+pub const AXIS_DIRECTION_MIN_ANGLE: f64 = 1e-12;
+
 /// The helical axis of one rigid motion.
 #[doc(alias = "HAM")]
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -147,7 +152,7 @@ pub fn helical_series(motions: &[Isometry3<f64>], times: &[f64], min_angle: f64)
     let mut motions = motions.to_vec();
     let mut rotations: Vec<UnitQuaternion<f64>> = motions.iter().map(|m| m.rotation).collect();
     crate::slerp::make_hemisphere_continuous(&mut rotations);
-    if let Some(first) = rotations.iter().find(|q| q.imag().norm() > 0.0) {
+    if let Some(first) = rotations.iter().find(|q| 2.0 * q.imag().norm() > AXIS_DIRECTION_MIN_ANGLE) {
         if first.w < 0.0 {
             rotations.iter_mut().for_each(|q| *q = UnitQuaternion::new_unchecked(-q.into_inner()));
         }
@@ -157,7 +162,7 @@ pub fn helical_series(motions: &[Isometry3<f64>], times: &[f64], min_angle: f64)
     }
     let motions = &motions[..];
     let mut axes: Vec<HelicalAxis> = motions.iter().map(HelicalAxis::of_motion).collect();
-    let defined: Vec<bool> = motions.iter().map(|m| m.rotation.imag().norm() > 0.0).collect();
+    let defined: Vec<bool> = motions.iter().map(|m| 2.0 * m.rotation.imag().norm() > AXIS_DIRECTION_MIN_ANGLE).collect();
     // (1) Sign continuity, starting from the first key with a defined axis.
     if let Some(first) = defined.iter().position(|&d| d) {
         let mut prev = axes[first].direction;

@@ -110,26 +110,29 @@ fn cubic_velocities<const D: usize>(
     let n = chords.len();
     let ones = vec![1.0f64; n];
     let zero = vec![SVector::<f64, D>::zeros(); n];
-    // Position chords ρᵢ = dᵢ hᵢ; with identity Jacobians the rotation equations reduce to
-    // the Euclidean cubic spline.
+    // Position chords ρᵢ = dᵢ hᵢ; with identity blocks the rotation equations reduce to the
+    // Euclidean cubic spline.
     let rho: Vec<SVector<f64, D>> = chords.iter().zip(h).map(|(d, hi)| d * *hi).collect();
-    let rows = c2_rows(&rho, h, &ones, &ones, &zero, ends, stationary);
+    let rows = c2_rows(&rho, h, &ones, &ones, &zero, &zero, ends, stationary);
     banded::solve(rows).ok_or(Error::SingularSystem)
 }
 
 /// The rows of the C² knot-velocity system, shared by the Euclidean spline (`J = M = 1`,
 /// `nonlinear = 0`) and the rotation spline of [`crate::rotation_c2`].
 ///
-/// Segment `i` carries the chord `ρᵢ`, spacing `Δᵢ`, and the blocks `Jᵢ` (maps the segment's
-/// end derivative into the next key's frame) and `Mᵢ = Jᵢ⁻¹`; `nonlinear[i]` is the
-/// velocity-dependent acceleration term at the end of segment `i`. Interior row `k`:
-/// `(2/Δₖ₋₁) Jₖ₋₁ vₖ₋₁ + (4/Δₖ₋₁ + 4/Δₖ) vₖ + (2/Δₖ) Mₖ vₖ₊₁ = 6ρₖ₋₁/Δₖ₋₁² + 6ρₖ/Δₖ² − Nₖ₋₁`.
+/// Segment `i` carries the chord `ρᵢ`, spacing `Δᵢ`, the blocks `Pᵢ` (carries the start
+/// velocity `vᵢ` into the frame of key `i + 1`) and `Qᵢ = Pᵢ⁻¹` (the end velocity into the frame
+/// of key `i`), and the velocity-dependent acceleration terms at its end (`nl_end[i]`) and start
+/// (`nl_start[i]`). Interior row `k`:
+/// `(2/Δₖ₋₁) Pₖ₋₁ vₖ₋₁ + (4/Δₖ₋₁ + 4/Δₖ) vₖ + (2/Δₖ) Qₖ vₖ₊₁ = 6ρₖ₋₁/Δₖ₋₁² + 6ρₖ/Δₖ² − Nᵉₖ₋₁ + Nˢₖ`.
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn c2_rows<B, V>(
     rho: &[V],
     h: &[f64],
     jac: &[B],
     jinv: &[B],
-    nonlinear: &[V],
+    nl_end: &[V],
+    nl_start: &[V],
     ends: EndCondition,
     stationary: &[bool],
 ) -> Vec<Row<B, V>>
@@ -141,15 +144,19 @@ where
     let zero_b = B::zero();
     let zero_v = rho[0] * 0.0;
     let mut rows = Vec::with_capacity(n + 1);
-    let ends = if ends == EndCondition::NotAKnot && n < 3 { EndCondition::Natural } else { ends };
+    // Not-a-knot couples the first (last) three knots; it needs three segments and falls back to
+    // natural at an end where one of the first (last) two segments is stationary.
+    let not_a_knot = ends == EndCondition::NotAKnot && n >= 3;
+    let start = if ends == EndCondition::NotAKnot && !(not_a_knot && !stationary[0] && !stationary[1]) { EndCondition::Natural } else { ends };
+    let finish = if ends == EndCondition::NotAKnot && !(not_a_knot && !stationary[n - 1] && !stationary[n - 2]) { EndCondition::Natural } else { ends };
     // Row 0.
-    rows.push(match ends {
+    rows.push(match start {
         EndCondition::Natural => Row {
             lower: zero_b,
             diag: B::identity().scale(4.0 / h[0]),
             upper: jinv[0].scale(2.0 / h[0]),
             extra: zero_b,
-            rhs: rho[0] * (6.0 / (h[0] * h[0])),
+            rhs: rho[0] * (6.0 / (h[0] * h[0])) + nl_start[0],
         },
         EndCondition::Reflect => Row { lower: zero_b, diag: B::identity(), upper: zero_b, extra: zero_b, rhs: rho[0] * (1.0 / h[0]) },
         EndCondition::NotAKnot => {
@@ -170,18 +177,18 @@ where
             diag: B::identity().scale(4.0 / hl + 4.0 / hr),
             upper: jinv[k].scale(2.0 / hr),
             extra: zero_b,
-            rhs: rho[k - 1] * (6.0 / (hl * hl)) + rho[k] * (6.0 / (hr * hr)) - nonlinear[k - 1],
+            rhs: rho[k - 1] * (6.0 / (hl * hl)) + rho[k] * (6.0 / (hr * hr)) - nl_end[k - 1] + nl_start[k],
         });
     }
     // Row N.
     let l = n - 1;
-    rows.push(match ends {
+    rows.push(match finish {
         EndCondition::Natural => Row {
             lower: jac[l].scale(2.0 / h[l]),
             diag: B::identity().scale(4.0 / h[l]),
             upper: zero_b,
             extra: zero_b,
-            rhs: rho[l] * (6.0 / (h[l] * h[l])) - nonlinear[l],
+            rhs: rho[l] * (6.0 / (h[l] * h[l])) - nl_end[l],
         },
         EndCondition::Reflect => Row { lower: zero_b, diag: B::identity(), upper: zero_b, extra: zero_b, rhs: rho[l] * (1.0 / h[l]) },
         EndCondition::NotAKnot => {

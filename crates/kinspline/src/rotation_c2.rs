@@ -2,12 +2,13 @@
 //! cubic rotation vector, `r(0) = 0`, `r(Δᵢ) = ρᵢ = log(Rᵢ⁻¹Rᵢ₊₁)`; the body angular velocities
 //! `ωᵢ` at the keys are chosen so that the angular acceleration is continuous at every knot.
 //!
-//! This is the construction of scipy's `RotationSpline` (after Jia, "Rotation spline", and
-//! McEnnan's qspline), derived here with the right Jacobian: `ω = J_r(r) ṙ` and
-//! `ω̇ = J_r(r) r̈ + dJ_r(r)[ṙ] ṙ`. At the start of a segment `r = 0`, so `ṙ(0) = ωᵢ` and
-//! `r̈(0) = ω̇`; at its end `ṙ(Δ) = J_r(ρ)⁻¹ ωᵢ₊₁`. Continuity of `ω̇` gives a block-tridiagonal
-//! system in the `ωᵢ` whose only non-linear part is the term `dJ_r[ṙ]ṙ`; it is solved by fixed
-//! point iteration, each step an O(N) block solve ([`crate::banded`]).
+//! This is the construction of scipy's `RotationSpline` (cubic rotation vectors between keys),
+//! derived here with the right Jacobian, `ω = J_r(r) ṙ` and `ω̇ = J_r(r) r̈ + dJ_r(r)[ṙ] ṙ`, and
+//! with one change: the rotation vector is taken in the chart of the segment's geodesic
+//! midpoint instead of its first key, which makes the spline exactly direction-independent.
+//! Continuity of `ω̇` gives a block-tridiagonal system in the `ωᵢ` whose only non-linear part is
+//! the terms `dJ_r[ṙ]ṙ`; it is solved by fixed-point iteration, each step an O(N) block solve
+//! ([`crate::banded`]).
 
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 
@@ -27,11 +28,13 @@ pub const C2_ITERATION_TOLERANCE: f64 = 1e-13;
 /// the rotation per segment, and steps near 180° may not converge at all (reported as an error).
 pub const C2_MAX_ITERATIONS: usize = 200;
 
-/// One segment: `q(s) = q0 · exp(c1 s + c2 s² + c3 s³)` for `s ∈ [0, 1]` (`s = τ/Δ`).
+/// One segment in its midpoint chart: `q(s) = q_mid · exp(r(s))`, `r(s) = c₀ + c₁ s + c₂ s² + c₃ s³`,
+/// `s ∈ [0, 1]`, with `r(0) = −ρ/2` and `r(1) = ρ/2`. The midpoint chart makes the construction
+/// symmetric: the reversed keys give the same segments traversed backwards.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct CubicSegment {
-    pub q0: UnitQuaternion<f64>,
-    pub c: [Vector3<f64>; 3],
+    pub q_mid: UnitQuaternion<f64>,
+    pub c: [Vector3<f64>; 4],
 }
 
 /// Orientation, body angular velocity and body angular acceleration (per unit `s`).
@@ -44,18 +47,18 @@ pub(crate) struct RotationJet2 {
 impl CubicSegment {
     #[inline]
     pub fn value(&self, s: f64) -> UnitQuaternion<f64> {
-        let r = (self.c[0] + (self.c[1] + self.c[2] * s) * s) * s;
-        self.q0 * from_rotvec(&r)
+        let r = self.c[0] + (self.c[1] + (self.c[2] + self.c[3] * s) * s) * s;
+        self.q_mid * from_rotvec(&r)
     }
 
     pub fn jet(&self, s: f64) -> RotationJet2 {
-        let [c1, c2, c3] = self.c;
-        let r = (c1 + (c2 + c3 * s) * s) * s;
+        let [c0, c1, c2, c3] = self.c;
+        let r = c0 + (c1 + (c2 + c3 * s) * s) * s;
         let rd = c1 + (c2 * 2.0 + c3 * (3.0 * s)) * s;
         let rdd = c2 * 2.0 + c3 * (6.0 * s);
         let j = right_jacobian(&r);
         RotationJet2 {
-            q: self.q0 * from_rotvec(&r),
+            q: self.q_mid * from_rotvec(&r),
             w: j * rd,
             wd: j * rdd + right_jacobian_derivative(&r, &rd) * rd,
         }
@@ -63,6 +66,11 @@ impl CubicSegment {
 }
 
 /// Builds the C² segments through hemisphere-continuous keys `q` with spacings `h`.
+///
+/// In segment `i`'s midpoint chart, `ṙ(0) = Aᵢ ωᵢ` with `Aᵢ = J_r(−ρᵢ/2)⁻¹` and
+/// `ṙ(Δ) = Bᵢ ωᵢ₊₁` with `Bᵢ = J_r(ρᵢ/2)⁻¹`; the angular acceleration at the ends is
+/// `J_r(∓ρ/2) r̈ + dJ_r(∓ρ/2)[ṙ] ṙ`. Continuity at each knot is a row of
+/// [`crate::hermite::c2_rows`] with `Pᵢ = J_r(ρᵢ/2) Aᵢ`, `Qᵢ = J_r(−ρᵢ/2) Bᵢ`.
 pub(crate) fn build(
     q: &[UnitQuaternion<f64>],
     h: &[f64],
@@ -71,13 +79,16 @@ pub(crate) fn build(
 ) -> Result<Vec<CubicSegment>, Error> {
     let n = h.len();
     let rho: Vec<Vector3<f64>> = (0..n).map(|i| rotvec(&(q[i].inverse() * q[i + 1]))).collect();
-    let jac: Vec<Matrix3<f64>> = rho.iter().map(right_jacobian).collect();
-    let jinv: Vec<Matrix3<f64>> = rho.iter().map(right_jacobian_inverse).collect();
-    let mut nonlinear = vec![Vector3::zeros(); n];
+    let a: Vec<Matrix3<f64>> = rho.iter().map(|r| right_jacobian_inverse(&(-r * 0.5))).collect();
+    let b: Vec<Matrix3<f64>> = rho.iter().map(|r| right_jacobian_inverse(&(r * 0.5))).collect();
+    let p: Vec<Matrix3<f64>> = (0..n).map(|i| right_jacobian(&(rho[i] * 0.5)) * a[i]).collect();
+    let pq: Vec<Matrix3<f64>> = (0..n).map(|i| right_jacobian(&(-rho[i] * 0.5)) * b[i]).collect();
+    let mut nl_end = vec![Vector3::zeros(); n];
+    let mut nl_start = vec![Vector3::zeros(); n];
     let mut omega = vec![Vector3::zeros(); n + 1];
     let mut converged = false;
     for _ in 0..C2_MAX_ITERATIONS {
-        let rows = c2_rows(&rho, h, &jac, &jinv, &nonlinear, ends, stationary);
+        let rows = c2_rows(&rho, h, &p, &pq, &nl_end, &nl_start, ends, stationary);
         let next = banded::solve(rows).ok_or(Error::SingularSystem)?;
         let change = (0..=n)
             .map(|k| (next[k] - omega[k]).norm() * h[k.min(n - 1)])
@@ -86,10 +97,11 @@ pub(crate) fn build(
         if !change.is_finite() {
             break;
         }
-        // N_i = dJ_r(ρᵢ)[ṙ] ṙ at the end of segment i, ṙ = J_r⁻¹(ρᵢ) ωᵢ₊₁.
+        // The velocity-dependent terms dJ_r(r)[ṙ] ṙ at both ends of every segment.
         for i in 0..n {
-            let rd = jinv[i] * omega[i + 1];
-            nonlinear[i] = right_jacobian_derivative(&rho[i], &rd) * rd;
+            let (half, m0, m1) = (rho[i] * 0.5, a[i] * omega[i], b[i] * omega[i + 1]);
+            nl_start[i] = right_jacobian_derivative(&-half, &m0) * m0;
+            nl_end[i] = right_jacobian_derivative(&half, &m1) * m1;
         }
         if change < C2_ITERATION_TOLERANCE {
             converged = true;
@@ -101,11 +113,14 @@ pub(crate) fn build(
     }
     Ok((0..n)
         .map(|i| {
-            // Hermite cubic in s: r(0) = 0, r(1) = ρ, r'(0) = Δ ωᵢ, r'(1) = Δ J_r⁻¹(ρ) ωᵢ₊₁.
-            let m0 = omega[i] * h[i];
-            let m1 = jinv[i] * omega[i + 1] * h[i];
-            let p = rho[i];
-            CubicSegment { q0: q[i], c: [m0, p * 3.0 - m0 * 2.0 - m1, m0 + m1 - p * 2.0] }
+            // Hermite cubic in s: r(0) = −ρ/2, r(1) = ρ/2, r'(0) = Δ Aᵢ ωᵢ, r'(1) = Δ Bᵢ ωᵢ₊₁.
+            let m0 = a[i] * omega[i] * h[i];
+            let m1 = b[i] * omega[i + 1] * h[i];
+            let r = rho[i];
+            CubicSegment {
+                q_mid: q[i] * from_rotvec(&(r * 0.5)),
+                c: [-r * 0.5, m0, r * 3.0 - m0 * 2.0 - m1, m0 + m1 - r * 2.0],
+            }
         })
         .collect())
 }

@@ -5,7 +5,7 @@ use nalgebra::{Isometry3, Matrix3, Translation3, UnitQuaternion, Vector3, Vector
 
 use crate::arc_length::{ArcTable, MIN_SEGMENT_ARC};
 use crate::bezier::{self, Jet};
-use crate::helical_axis::{helical_series, HamReference};
+use crate::helical_axis::{helical_series, HamReference, AXIS_DIRECTION_MIN_ANGLE};
 use crate::hermite::{Order, VectorCurve, STATIONARY_RELATIVE_DISTANCE};
 use crate::lie::{se3_exp, se3_log};
 use crate::options::{Closure, OutOfRange, RotationMode, SplineOptions, Synchronisation, TranslationMode};
@@ -274,7 +274,13 @@ impl KinematicSpline {
                     HamReference::Pose(p) => p,
                 };
                 let motions: Vec<Isometry3<f64>> = spline.keys.iter().map(|k| relative_motion(k, &reference)).collect();
-                let series = helical_series(&motions, &spline.knots, options.axis_min_angle);
+                let mut series = helical_series(&motions, &spline.knots, options.axis_min_angle);
+                if closed {
+                    // The closing key is the first key: give it the first key's parameters so the
+                    // wrap-around tangents see one point (its own chain of signs and Q_L
+                    // interpolation could differ).
+                    series[n] = series[0];
+                }
                 let x: Vec<SVector<f64, 7>> = series
                     .iter()
                     .map(|k| {
@@ -543,7 +549,8 @@ fn helical_translation(
     let vn = v.norm();
     let hint = directions[i] * (1.0 - s) + directions[i + 1] * s;
     let hint = if hint.norm() > 0.0 { hint } else { directions[i] };
-    let (n, sign) = if vn > 0.0 {
+    let defined = 2.0 * vn > AXIS_DIRECTION_MIN_ANGLE;
+    let (n, sign) = if defined {
         let n = v / vn;
         if n.dot(&hint) < 0.0 {
             (-n, -1.0)
@@ -560,7 +567,7 @@ fn helical_translation(
     let qld = Vector3::new(yd[0], yd[1], yd[2]);
     let ed = Vector3::new(yd[4], yd[5], yd[6]);
     // q̇_rel = ½ (0, ω) q_rel  ⇒  v̇ = ½ (w ω + ω × v);  ṅ = sign (v̇ − n̂(n̂·v̇))/|v|.
-    let nd = if vn > 0.0 {
+    let nd = if defined {
         let vd = (w * q_rel.w + w.cross(&v)) * 0.5;
         let nh = v / vn;
         (vd - nh * nh.dot(&vd)) * (sign / vn)
