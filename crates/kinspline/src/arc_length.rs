@@ -6,16 +6,26 @@
 //! sum is a Riemann sum of the exact fraction `A(s)/S` with `A(s) = ∫₀ˢ |ω(σ)| dσ`; this module
 //! computes the exact fraction, to within [`ARC_FRACTION_ACCURACY`], at any `s`.
 //!
-//! Each segment stores `A` and `|ω|` at [`ARC_TABLE_INTERVALS`]` + 1` equally spaced nodes
-//! (`A` by Gauss–Legendre quadrature on each interval) and evaluates `A(s)` by the cubic Hermite
-//! interpolant of those values and slopes, which is C¹ in `s` and exact at the nodes.
+//! Each segment is split into intervals; on each, `|ω|` is sampled at the five Gauss–Legendre
+//! nodes and replaced by its degree-4 interpolating polynomial, whose integral is `A` (so the
+//! tabulated total is five-point Gauss–Legendre quadrature). `A(s)` is then a degree-5
+//! polynomial on each interval. The intervals start as [`ARC_TABLE_INTERVALS`] equal ones and are
+//! halved where the interval's polynomial misses the quadrature of its halves (their sum, or the
+//! arc up to the midpoint) by more than [`ARC_REFINE_TOLERANCE`] of the segment's arc: where
+//! `|ω|` varies fast, or has a kink (where the angular velocity passes through zero).
 
 use nalgebra::SVector;
 
-/// Sub-intervals of the arc-length table of one segment. With cubic Hermite interpolation the
-/// error is `h⁴/384 · max|A⁗|`; at 24 intervals it stays under 1e-10 of the segment's arc for
-/// the key spacings of real data (measured by the test `eq6_matches_fine_integration`).
-pub const ARC_TABLE_INTERVALS: usize = 24;
+/// Initial intervals of the arc-length table of one segment.
+pub const ARC_TABLE_INTERVALS: usize = 8;
+
+/// Refinement threshold, relative to the segment's arc: an order of magnitude below
+/// [`ARC_FRACTION_ACCURACY`] so that the accumulated error of the table stays within it.
+pub const ARC_REFINE_TOLERANCE: f64 = 1e-11;
+
+/// Deepest halving of an initial interval (2⁻²⁰ of it): enough to isolate a kink of `|ω|` to
+/// below the refinement tolerance.
+const MAX_REFINE_DEPTH: u32 = 20;
 
 /// The accuracy promised for the arc-length fraction `A(s)/S` (checked by tests against a fine
 /// numerical integration).
@@ -38,46 +48,110 @@ const GAUSS5: [(f64, f64); 5] = [
 /// Cumulative arc length of one segment as a function of its parameter `s ∈ [0, 1]`.
 #[derive(Clone, Debug)]
 pub(crate) struct ArcTable {
-    /// `(A(s_k), |ω(s_k)|)` at `s_k = k / ARC_TABLE_INTERVALS`.
-    nodes: SVector<f64, { 2 * (ARC_TABLE_INTERVALS + 1) }>,
+    /// Interval starts, then 1.0.
+    breaks: Vec<f64>,
+    /// Per interval: `A` at its start and the coefficients `c₀..c₄` of `|ω|` in the local
+    /// variable `x ∈ [0, 1]`.
+    data: Vec<[f64; 6]>,
+    total: f64,
+}
+
+/// The inverse of the 5×5 Vandermonde matrix of the Gauss nodes: maps node values to monomial
+/// coefficients of the interpolating polynomial.
+fn vandermonde_inverse() -> nalgebra::SMatrix<f64, 5, 5> {
+    let v = nalgebra::SMatrix::<f64, 5, 5>::from_fn(|r, c| GAUSS5[r].0.powi(c as i32));
+    v.try_inverse().expect("distinct Gauss nodes")
+}
+
+/// Node values and Gauss integral of `speed` on `[a, b]`.
+fn gauss(speed: &impl Fn(f64) -> f64, a: f64, b: f64) -> (SVector<f64, 5>, f64) {
+    let h = b - a;
+    let f = SVector::<f64, 5>::from_fn(|m, _| speed(a + GAUSS5[m].0 * h));
+    let integral = GAUSS5
+        .iter()
+        .zip(f.iter())
+        .map(|(&(_, w), fm)| w * fm)
+        .sum::<f64>()
+        * h;
+    (f, integral)
 }
 
 impl ArcTable {
     /// Tabulates the arc length of a segment with angular speed `speed(s)` (rad per unit `s`).
     pub fn new(speed: impl Fn(f64) -> f64) -> Self {
         let k = ARC_TABLE_INTERVALS;
-        let h = 1.0 / k as f64;
-        let mut nodes = SVector::<f64, { 2 * (ARC_TABLE_INTERVALS + 1) }>::zeros();
+        let base: Vec<(f64, f64, SVector<f64, 5>, f64)> = (0..k)
+            .map(|j| {
+                let (a, b) = (j as f64 / k as f64, (j + 1) as f64 / k as f64);
+                let (f, i) = gauss(&speed, a, b);
+                (a, b, f, i)
+            })
+            .collect();
+        let estimate: f64 = base.iter().map(|x| x.3).sum();
+        let tol = ARC_REFINE_TOLERANCE * estimate.max(f64::MIN_POSITIVE);
+        let vinv = vandermonde_inverse();
+        let mut breaks = Vec::new();
+        let mut data = Vec::new();
         let mut acc = 0.0;
-        nodes[1] = speed(0.0);
-        for j in 0..k {
-            let s0 = j as f64 * h;
-            acc += GAUSS5.iter().map(|&(x, w)| w * speed(s0 + x * h)).sum::<f64>() * h;
-            nodes[2 * (j + 1)] = acc;
-            nodes[2 * (j + 1) + 1] = speed(s0 + h);
+        // Depth-first, left to right, so intervals come out in order.
+        let mut stack: Vec<(f64, f64, SVector<f64, 5>, f64, u32)> = base
+            .into_iter()
+            .rev()
+            .map(|(a, b, f, i)| (a, b, f, i, 0))
+            .collect();
+        while let Some((a, b, f, whole, depth)) = stack.pop() {
+            let m = 0.5 * (a + b);
+            let (fl, il) = gauss(&speed, a, m);
+            let (fr, ir) = gauss(&speed, m, b);
+            // Pointwise check: the whole interval's polynomial must reproduce the arc of its left
+            // half (Gauss quadrature alone is accurate far beyond the pointwise fit).
+            let c = vinv * f;
+            let at_mid = (b - a)
+                * 0.5
+                * (c[0]
+                    + 0.5
+                        * (c[1] / 2.0
+                            + 0.5 * (c[2] / 3.0 + 0.5 * (c[3] / 4.0 + 0.5 * c[4] / 5.0))));
+            if depth < MAX_REFINE_DEPTH
+                && ((whole - il - ir).abs() > tol || (at_mid - il).abs() > tol)
+            {
+                stack.push((m, b, fr, ir, depth + 1));
+                stack.push((a, m, fl, il, depth + 1));
+                continue;
+            }
+            breaks.push(a);
+            data.push([acc, c[0], c[1], c[2], c[3], c[4]]);
+            acc += whole;
         }
-        ArcTable { nodes }
+        breaks.push(1.0);
+        ArcTable {
+            breaks,
+            data,
+            total: acc,
+        }
     }
 
     /// The whole segment's arc length `S`.
     pub fn total(&self) -> f64 {
-        self.nodes[2 * ARC_TABLE_INTERVALS]
+        self.total
     }
 
     /// `A(s)` and `dA/ds`.
     #[inline]
     pub fn at(&self, s: f64) -> (f64, f64) {
-        let k = ARC_TABLE_INTERVALS;
-        let x = (s.clamp(0.0, 1.0)) * k as f64;
-        let j = (x as usize).min(k - 1);
-        let u = x - j as f64;
-        let h = 1.0 / k as f64;
-        let (a0, v0, a1, v1) = (self.nodes[2 * j], self.nodes[2 * j + 1], self.nodes[2 * j + 2], self.nodes[2 * j + 3]);
-        let (m0, m1) = (v0 * h, v1 * h);
-        let u2 = u * u;
-        let u3 = u2 * u;
-        let a = a0 * (2.0 * u3 - 3.0 * u2 + 1.0) + m0 * (u3 - 2.0 * u2 + u) + a1 * (3.0 * u2 - 2.0 * u3) + m1 * (u3 - u2);
-        let da = (a0 * (6.0 * u2 - 6.0 * u) + m0 * (3.0 * u2 - 4.0 * u + 1.0) + a1 * (6.0 * u - 6.0 * u2) + m1 * (3.0 * u2 - 2.0 * u)) / h;
-        (a, da)
+        let s = s.clamp(0.0, 1.0);
+        let j = self
+            .breaks
+            .partition_point(|&b| b <= s)
+            .saturating_sub(1)
+            .min(self.data.len() - 1);
+        let (a, b) = (self.breaks[j], self.breaks[j + 1]);
+        let h = b - a;
+        let x = (s - a) / h;
+        let [a0, c0, c1, c2, c3, c4] = self.data[j];
+        // ∫₀ˣ Σ cₘ ξᵐ dξ = Σ cₘ x^{m+1}/(m+1), by Horner.
+        let speed = c0 + x * (c1 + x * (c2 + x * (c3 + x * c4)));
+        let integral = x * (c0 + x * (c1 / 2.0 + x * (c2 / 3.0 + x * (c3 / 4.0 + x * c4 / 5.0))));
+        (a0 + h * integral, speed)
     }
 }

@@ -33,12 +33,10 @@ fn alt_series(x: f64, m: u32, k0: u32) -> f64 {
         term /= f64::from(j);
     }
     let mut sum = 0.0;
-    let mut k = k0;
-    for _ in 0..9 {
+    for k in k0..k0 + 9 {
         sum += term;
         let d = f64::from((2 * k + m + 1) * (2 * k + m + 2));
         term *= -x2 / d;
-        k += 1;
     }
     sum
 }
@@ -105,7 +103,8 @@ fn coef_c(t: f64) -> f64 {
     const C_SERIES_BELOW: f64 = 0.1;
     if t < C_SERIES_BELOW {
         let t2 = t * t;
-        1.0 / 12.0 + t2 * (1.0 / 720.0 + t2 * (1.0 / 30240.0 + t2 * (1.0 / 1209600.0 + t2 / 47900160.0)))
+        1.0 / 12.0
+            + t2 * (1.0 / 720.0 + t2 * (1.0 / 30240.0 + t2 * (1.0 / 1209600.0 + t2 / 47900160.0)))
     } else {
         let h = 0.5 * t;
         (1.0 - h * h.cos() / h.sin()) / (t * t)
@@ -147,7 +146,10 @@ pub fn left_jacobian_derivative(phi: &Vector3<f64>, delta: &Vector3<f64>) -> Mat
     let pd = phi.dot(delta);
     let kp = skew(phi);
     let kd = skew(delta);
-    kp * (coef_da(t) * pd) + kd * coef_a(t) + kp * kp * (coef_db(t) * pd) + (kd * kp + kp * kd) * coef_b(t)
+    kp * (coef_da(t) * pd)
+        + kd * coef_a(t)
+        + kp * kp * (coef_db(t) * pd)
+        + (kd * kp + kp * kd) * coef_b(t)
 }
 
 /// Directional derivative of the right Jacobian, `d/dε J_r(φ + ε δ) = −dJ_l(−φ)[δ]`.
@@ -166,7 +168,10 @@ pub fn se3_log(x: &Isometry3<f64>) -> Vector6<f64> {
 pub fn se3_exp(xi: &Vector6<f64>) -> Isometry3<f64> {
     let phi = xi.fixed_rows::<3>(0).into_owned();
     let rho = xi.fixed_rows::<3>(3).into_owned();
-    Isometry3::from_parts(Translation3::from(left_jacobian(&phi) * rho), from_rotvec(&phi))
+    Isometry3::from_parts(
+        Translation3::from(left_jacobian(&phi) * rho),
+        from_rotvec(&phi),
+    )
 }
 
 /// Rotation of `v` by the inverse of `q`.
@@ -196,7 +201,12 @@ mod tests {
 
     #[test]
     fn jacobian_inverse_is_inverse() {
-        for phi in [Vector3::new(0.0, 0.0, 0.0), Vector3::new(1e-9, 0.0, 0.0), Vector3::new(0.3, -1.0, 2.0), Vector3::new(0.05, 0.02, 0.0)] {
+        for phi in [
+            Vector3::new(0.0, 0.0, 0.0),
+            Vector3::new(1e-9, 0.0, 0.0),
+            Vector3::new(0.3, -1.0, 2.0),
+            Vector3::new(0.05, 0.02, 0.0),
+        ] {
             let e = left_jacobian(&phi) * left_jacobian_inverse(&phi) - Matrix3::identity();
             assert!(e.norm() < 1e-13, "{phi:?} {e}");
         }
@@ -204,7 +214,11 @@ mod tests {
 
     #[test]
     fn jacobian_derivative_matches_finite_difference() {
-        for phi in [Vector3::new(0.01, 0.02, -0.01), Vector3::new(0.3, -1.0, 2.0), Vector3::new(0.2, 0.3, 0.1)] {
+        for phi in [
+            Vector3::new(0.01, 0.02, -0.01),
+            Vector3::new(0.3, -1.0, 2.0),
+            Vector3::new(0.2, 0.3, 0.1),
+        ] {
             let delta = Vector3::new(0.7, -0.2, 0.4);
             let e = left_jacobian_derivative(&phi, &delta) - fd_jl(phi, delta);
             assert!(e.norm() < 1e-8, "{phi:?} {e}");

@@ -78,11 +78,23 @@ pub(crate) fn build(
     stationary: &[bool],
 ) -> Result<Vec<CubicSegment>, Error> {
     let n = h.len();
-    let rho: Vec<Vector3<f64>> = (0..n).map(|i| rotvec(&(q[i].inverse() * q[i + 1]))).collect();
-    let a: Vec<Matrix3<f64>> = rho.iter().map(|r| right_jacobian_inverse(&(-r * 0.5))).collect();
-    let b: Vec<Matrix3<f64>> = rho.iter().map(|r| right_jacobian_inverse(&(r * 0.5))).collect();
-    let p: Vec<Matrix3<f64>> = (0..n).map(|i| right_jacobian(&(rho[i] * 0.5)) * a[i]).collect();
-    let pq: Vec<Matrix3<f64>> = (0..n).map(|i| right_jacobian(&(-rho[i] * 0.5)) * b[i]).collect();
+    let rho: Vec<Vector3<f64>> = (0..n)
+        .map(|i| rotvec(&(q[i].inverse() * q[i + 1])))
+        .collect();
+    let a: Vec<Matrix3<f64>> = rho
+        .iter()
+        .map(|r| right_jacobian_inverse(&(-r * 0.5)))
+        .collect();
+    let b: Vec<Matrix3<f64>> = rho
+        .iter()
+        .map(|r| right_jacobian_inverse(&(r * 0.5)))
+        .collect();
+    let p: Vec<Matrix3<f64>> = (0..n)
+        .map(|i| right_jacobian(&(rho[i] * 0.5)) * a[i])
+        .collect();
+    let pq: Vec<Matrix3<f64>> = (0..n)
+        .map(|i| right_jacobian(&(-rho[i] * 0.5)) * b[i])
+        .collect();
     let mut nl_end = vec![Vector3::zeros(); n];
     let mut nl_start = vec![Vector3::zeros(); n];
     let mut omega = vec![Vector3::zeros(); n + 1];
