@@ -1,0 +1,204 @@
+//! Inputs and outputs by path or `-` (standard input / output), with outputs written atomically:
+//! a temporary file in the destination's directory, renamed over the destination only when
+//! everything has been written and flushed. An interrupted or failed run leaves no partial file
+//! under the output's name, and an output that would overwrite one of the inputs is refused.
+
+use std::fs::File;
+use std::io::{self, BufWriter, Read, Write};
+use std::path::{Path, PathBuf};
+
+/// Where data comes from.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Input {
+    /// Standard input (`-`).
+    Stdin,
+    /// A file.
+    File(PathBuf),
+}
+
+impl Input {
+    /// `-` is standard input, anything else a path.
+    pub fn parse(s: &str) -> Self {
+        if s == "-" {
+            Input::Stdin
+        } else {
+            Input::File(PathBuf::from(s))
+        }
+    }
+
+    /// The name used in messages.
+    pub fn display_name(&self) -> String {
+        match self {
+            Input::Stdin => "<stdin>".into(),
+            Input::File(p) => p.display().to_string(),
+        }
+    }
+
+    /// Reads everything, opened read-only.
+    pub fn read_all(&self) -> Result<Vec<u8>, OutputError> {
+        let mut buf = Vec::new();
+        match self {
+            Input::Stdin => io::stdin().lock().read_to_end(&mut buf).map_err(|e| OutputError::Read { path: "<stdin>".into(), source: e })?,
+            Input::File(p) => {
+                if p.is_dir() {
+                    return Err(OutputError::IsDirectory { path: p.display().to_string() });
+                }
+                File::open(p)
+                    .and_then(|mut f| f.read_to_end(&mut buf))
+                    .map_err(|e| OutputError::Read { path: p.display().to_string(), source: e })?
+            }
+        };
+        Ok(buf)
+    }
+}
+
+/// Errors of opening, reading or writing files.
+#[derive(Debug, thiserror::Error)]
+pub enum OutputError {
+    /// An input could not be read.
+    #[error("{path}: cannot read: {source}")]
+    Read {
+        /// The path.
+        path: String,
+        /// The cause.
+        source: io::Error,
+    },
+    /// A path that must be a file is a directory.
+    #[error("{path}: is a directory")]
+    IsDirectory {
+        /// The path.
+        path: String,
+    },
+    /// The output would overwrite an input.
+    #[error("{path}: refusing to overwrite an input file; choose another output")]
+    WouldOverwriteInput {
+        /// The path.
+        path: String,
+    },
+    /// Writing failed (nothing was left under the output's name).
+    #[error("{path}: cannot write: {source}")]
+    Write {
+        /// The path.
+        path: String,
+        /// The cause.
+        source: io::Error,
+    },
+}
+
+/// An output being written: standard output, or a temporary file that becomes the destination
+/// on [`Output::commit`]. Dropping it without committing removes the temporary file.
+pub struct Output {
+    target: Target,
+    name: String,
+}
+
+enum Target {
+    Stdout(BufWriter<io::Stdout>),
+    File { writer: BufWriter<tempfile::NamedTempFile>, dest: PathBuf },
+}
+
+impl Output {
+    /// Opens `spec` (`-` for standard output) for writing, refusing any path that is the same
+    /// file as one of `inputs`.
+    pub fn create(spec: &str, inputs: &[&Input]) -> Result<Self, OutputError> {
+        if spec == "-" {
+            return Ok(Output { target: Target::Stdout(BufWriter::new(io::stdout())), name: "<stdout>".into() });
+        }
+        let dest = PathBuf::from(spec);
+        let name = dest.display().to_string();
+        if dest.is_dir() {
+            return Err(OutputError::IsDirectory { path: name });
+        }
+        for input in inputs {
+            if let Input::File(p) = input {
+                if same_file::is_same_file(p, &dest).unwrap_or(false) {
+                    return Err(OutputError::WouldOverwriteInput { path: name });
+                }
+            }
+        }
+        let dir = match dest.parent() {
+            Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+            _ => PathBuf::from("."),
+        };
+        let tmp = tempfile::Builder::new()
+            .prefix(".kinspline-")
+            .suffix(".partial")
+            .tempfile_in(&dir)
+            .map_err(|e| OutputError::Write { path: name.clone(), source: e })?;
+        Ok(Output { target: Target::File { writer: BufWriter::new(tmp), dest }, name })
+    }
+
+    /// The name used in messages.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// Flushes and, for a file, renames the temporary file over the destination.
+    pub fn commit(self) -> Result<(), OutputError> {
+        let name = self.name;
+        let err = |e: io::Error| OutputError::Write { path: name.clone(), source: e };
+        match self.target {
+            Target::Stdout(mut w) => w.flush().map_err(err),
+            Target::File { writer, dest } => {
+                let tmp = writer.into_inner().map_err(|e| err(e.into_error()))?;
+                tmp.as_file().sync_all().map_err(err)?;
+                tmp.persist(&dest).map_err(|e| err(e.error))?;
+                Ok(())
+            }
+        }
+    }
+}
+
+impl Write for Output {
+    fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
+        match &mut self.target {
+            Target::Stdout(w) => w.write(buf),
+            Target::File { writer, .. } => writer.write(buf),
+        }
+    }
+    fn flush(&mut self) -> io::Result<()> {
+        match &mut self.target {
+            Target::Stdout(w) => w.flush(),
+            Target::File { writer, .. } => writer.flush(),
+        }
+    }
+}
+
+/// Writes a whole file atomically (for small outputs such as JSON reports).
+pub fn write_atomically(path: &Path, inputs: &[&Input], bytes: &[u8]) -> Result<(), OutputError> {
+    let mut out = Output::create(&path.display().to_string(), inputs)?;
+    out.write_all(bytes).map_err(|e| OutputError::Write { path: path.display().to_string(), source: e })?;
+    out.commit()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn uncommitted_output_leaves_nothing() {
+        let dir = tempfile::tempdir().unwrap();
+        let dest = dir.path().join("out.csv");
+        {
+            let mut o = Output::create(dest.to_str().unwrap(), &[]).unwrap();
+            o.write_all(b"partial").unwrap();
+        }
+        assert!(!dest.exists());
+        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0, "temporary file removed");
+        let mut o = Output::create(dest.to_str().unwrap(), &[]).unwrap();
+        o.write_all(b"done").unwrap();
+        o.commit().unwrap();
+        assert_eq!(std::fs::read(&dest).unwrap(), b"done");
+    }
+
+    #[test]
+    fn refuses_to_overwrite_an_input() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("in.csv");
+        std::fs::write(&p, "x").unwrap();
+        let input = Input::File(p.clone());
+        let other = dir.path().join(".").join("in.csv");
+        assert!(matches!(Output::create(other.to_str().unwrap(), &[&input]), Err(OutputError::WouldOverwriteInput { .. })));
+        assert_eq!(std::fs::read(&p).unwrap(), b"x");
+    }
+}

@@ -1,0 +1,499 @@
+//! Pose tables: CSV with a header, columns found by name in any order.
+//!
+//! * parameter: `time`, or the column named by [`TableOptions::parameter`];
+//! * rotation: `qw,qx,qy,qz` (scalar first), or `r11..r33` (row-major rotation matrix), or
+//!   `m11..m44` (row-major homogeneous 4×4, which also carries the translation);
+//! * translation: `x,y,z` (not with `m11..m44`);
+//! * optional `body`: several bodies in one long table, each with its own rows.
+//!
+//! A pose maps body to global coordinates, `x_global = R x_body + d`. Other columns are
+//! ignored. Rows are numbered as in a text editor: the header is row 1.
+
+use std::fmt;
+use std::io::Write;
+
+use nalgebra::{Isometry3, Matrix3, Quaternion, Rotation3, Translation3, UnitQuaternion, Vector3};
+
+/// A quaternion whose norm is within this (relative) of 1 is normalised: tables written with
+/// four decimals (0.7071) have norms within ~2e-4 of 1; a norm further off is not rounding but
+/// a wrong column, a scaled value or a corrupt row, and is an error.
+pub const QUATERNION_NORM_TOLERANCE: f64 = 1e-3;
+
+/// A rotation matrix whose `‖RᵀR − I‖_F` is within this is replaced by the nearest rotation (SVD
+/// polar factor), with a warning that counts them: the same rounding budget as
+/// [`QUATERNION_NORM_TOLERANCE`]. Beyond it the matrix is not a rotation and the row is an error.
+pub const MATRIX_ORTHONORMAL_TOLERANCE: f64 = 1e-3;
+
+/// The last row of a homogeneous matrix must be `(0, 0, 0, 1)` to within this.
+pub const HOMOGENEOUS_ROW_TOLERANCE: f64 = 1e-6;
+
+/// How a table gives its rotations.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RotationForm {
+    /// `qw,qx,qy,qz`, scalar first.
+    Quaternion,
+    /// `r11..r33`, row-major.
+    Matrix,
+    /// `m11..m44`, row-major homogeneous.
+    Homogeneous,
+}
+
+impl RotationForm {
+    /// The column names of this form (rotation, plus translation for the 3×3 forms).
+    pub fn columns(self) -> Vec<String> {
+        match self {
+            RotationForm::Quaternion => ["qw", "qx", "qy", "qz", "x", "y", "z"].map(String::from).to_vec(),
+            RotationForm::Matrix => {
+                let mut c: Vec<String> = (1..=3).flat_map(|i| (1..=3).map(move |j| format!("r{i}{j}"))).collect();
+                c.extend(["x", "y", "z"].map(String::from));
+                c
+            }
+            RotationForm::Homogeneous => (1..=4).flat_map(|i| (1..=4).map(move |j| format!("m{i}{j}"))).collect(),
+        }
+    }
+}
+
+/// Reading options.
+#[derive(Clone, Debug)]
+pub struct TableOptions {
+    /// Name of the parameter column (default `time`).
+    pub parameter: String,
+}
+
+impl Default for TableOptions {
+    fn default() -> Self {
+        TableOptions { parameter: "time".into() }
+    }
+}
+
+/// The keys of one body.
+#[derive(Clone, Debug, Default)]
+pub struct BodyTrack {
+    /// The `body` label, if the table has that column.
+    pub name: Option<String>,
+    /// Parameter values.
+    pub times: Vec<f64>,
+    /// Poses.
+    pub poses: Vec<Isometry3<f64>>,
+    /// Row of each key in the file (header = 1).
+    pub rows: Vec<usize>,
+}
+
+/// A whole table.
+#[derive(Clone, Debug)]
+pub struct PoseTable {
+    /// Name of the parameter column.
+    pub parameter: String,
+    /// Rotation form used by the table.
+    pub form: RotationForm,
+    /// Whether the table has a `body` column.
+    pub has_body: bool,
+    /// Bodies in order of first appearance.
+    pub bodies: Vec<BodyTrack>,
+    /// Quaternions normalised (norm within tolerance but not 1 to 1e-12).
+    pub normalised: usize,
+    /// Matrices replaced by the nearest rotation.
+    pub orthonormalised: usize,
+}
+
+/// A reading error: `file:row:column: message`.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct ReadError {
+    /// File name as given.
+    pub file: String,
+    /// Row (header = 1), if known.
+    pub row: Option<usize>,
+    /// Column (1-based) and its name, if known.
+    pub column: Option<(usize, String)>,
+    /// What is wrong.
+    pub message: String,
+}
+
+impl fmt::Display for ReadError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}", self.file)?;
+        if let Some(r) = self.row {
+            write!(f, ":{r}")?;
+            if let Some((c, name)) = &self.column {
+                write!(f, ":{c}: column '{name}'")?;
+            }
+        }
+        write!(f, ": {}", self.message)
+    }
+}
+
+impl std::error::Error for ReadError {}
+
+struct Columns {
+    parameter: usize,
+    body: Option<usize>,
+    form: RotationForm,
+    rotation: Vec<usize>,
+    translation: Vec<usize>,
+}
+
+fn find_columns(header: &[String], opts: &TableOptions, err: &dyn Fn(Option<usize>, String) -> ReadError) -> Result<Columns, ReadError> {
+    for (i, h) in header.iter().enumerate() {
+        if let Some(j) = header[..i].iter().position(|g| g == h) {
+            return Err(err(Some(i), format!("duplicated column (also column {})", j + 1)));
+        }
+    }
+    let find = |name: &str| header.iter().position(|h| h == name);
+    let parameter = find(&opts.parameter).ok_or_else(|| {
+        err(None, format!("missing column '{}' (the parameter; columns are: {})", opts.parameter, header.join(",")))
+    })?;
+    let candidates = [RotationForm::Quaternion, RotationForm::Matrix, RotationForm::Homogeneous];
+    let rotation_names = |f: RotationForm| -> Vec<String> {
+        let mut c = f.columns();
+        if f != RotationForm::Homogeneous {
+            c.truncate(c.len() - 3);
+        }
+        c
+    };
+    let complete = candidates.iter().copied().find(|&f| rotation_names(f).iter().all(|n| find(n).is_some()));
+    let form = match complete {
+        Some(f) => f,
+        None => {
+            // Name what is missing of the most complete form.
+            let best = candidates
+                .iter()
+                .copied()
+                .max_by_key(|&f| rotation_names(f).iter().filter(|n| find(n).is_some()).count())
+                .unwrap();
+            let present = rotation_names(best).iter().filter(|n| find(n).is_some()).count();
+            if present == 0 {
+                return Err(err(None, "no rotation columns: need qw,qx,qy,qz or r11..r33 or m11..m44".into()));
+            }
+            let missing: Vec<String> = rotation_names(best).into_iter().filter(|n| find(n).is_none()).collect();
+            return Err(err(None, format!("missing column(s) {}", missing.join(","))));
+        }
+    };
+    let rotation = rotation_names(form).iter().map(|n| find(n).unwrap()).collect();
+    let translation = if form == RotationForm::Homogeneous {
+        Vec::new()
+    } else {
+        let t: Vec<Option<usize>> = ["x", "y", "z"].iter().map(|n| find(n)).collect();
+        if let Some(k) = t.iter().position(Option::is_none) {
+            return Err(err(None, format!("missing column '{}' (translation x,y,z)", ["x", "y", "z"][k])));
+        }
+        t.into_iter().map(Option::unwrap).collect()
+    };
+    Ok(Columns { parameter, body: find("body"), form, rotation, translation })
+}
+
+/// The nearest rotation to `m` (the orthogonal polar factor, by SVD), if `m` is within
+/// tolerance of one; the error says why not.
+fn nearest_rotation(m: &Matrix3<f64>) -> Result<(Rotation3<f64>, bool), String> {
+    let det = m.determinant();
+    if det <= 0.0 {
+        return Err(format!("rotation matrix has determinant {det:.6} ≤ 0 (a reflection or degenerate)"));
+    }
+    let dev = (m.transpose() * m - Matrix3::identity()).norm();
+    if dev > MATRIX_ORTHONORMAL_TOLERANCE {
+        return Err(format!("matrix is not a rotation: ‖RᵀR − I‖ = {dev:.3e} exceeds {MATRIX_ORTHONORMAL_TOLERANCE:e}"));
+    }
+    let svd = m.svd(true, true);
+    let (u, vt) = (svd.u.ok_or("SVD failed")?, svd.v_t.ok_or("SVD failed")?);
+    let r = u * vt;
+    Ok((Rotation3::from_matrix_unchecked(r), dev > 1e-12))
+}
+
+/// Reads a pose table from `bytes` (`file` names it in errors).
+pub fn read_pose_table(bytes: &[u8], file: &str, opts: &TableOptions) -> Result<PoseTable, ReadError> {
+    let err_at = |row: Option<usize>, col: Option<(usize, String)>, message: String| ReadError { file: file.to_string(), row, column: col, message };
+    let bytes = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes);
+    if bytes.iter().all(|b| b.is_ascii_whitespace()) {
+        return Err(err_at(None, None, "empty file (expected a header and at least two rows)".into()));
+    }
+    // Row numbers from byte offsets (the csv crate's own line count is off with CRLF endings).
+    let newlines: Vec<usize> = bytes.iter().enumerate().filter(|(_, &b)| b == b'\n').map(|(i, _)| i).collect();
+    // A record's offset may point at the `\n` ending the previous line (CRLF): skip line ends.
+    let line_of = |byte: u64| {
+        let mut b = byte as usize;
+        while b < bytes.len() && (bytes[b] == b'\n' || bytes[b] == b'\r') {
+            b += 1;
+        }
+        newlines.partition_point(|&n| n < b) + 1
+    };
+    let mut rdr = csv::ReaderBuilder::new().has_headers(true).flexible(false).from_reader(bytes);
+    let header: Vec<String> = rdr
+        .headers()
+        .map_err(|e| err_at(Some(1), None, format!("cannot read the header: {e}")))?
+        .iter()
+        .map(|h| h.trim().to_string())
+        .collect();
+    let cols = find_columns(&header, opts, &|c, m| err_at(Some(1), c.map(|i| (i + 1, header[i].clone())), m))?;
+    let mut table = PoseTable {
+        parameter: opts.parameter.clone(),
+        form: cols.form,
+        has_body: cols.body.is_some(),
+        bodies: Vec::new(),
+        normalised: 0,
+        orthonormalised: 0,
+    };
+    let mut record = csv::StringRecord::new();
+    loop {
+        match rdr.read_record(&mut record) {
+            Ok(false) => break,
+            Ok(true) => {}
+            Err(e) => {
+                let row = e.position().map(|p| line_of(p.byte()));
+                let message = match e.kind() {
+                    csv::ErrorKind::UnequalLengths { expected_len, len, .. } => {
+                        format!("row has {len} fields but the header has {expected_len}")
+                    }
+                    csv::ErrorKind::Utf8 { .. } => "not valid UTF-8 text".into(),
+                    _ => format!("{e}"),
+                };
+                return Err(err_at(row, None, message));
+            }
+        }
+        let row = record.position().map(|p| line_of(p.byte())).unwrap_or(0);
+        let num = |c: usize| -> Result<f64, ReadError> {
+            let cell = err_at(Some(row), Some((c + 1, header[c].clone())), String::new());
+            let s = record.get(c).unwrap_or("").trim();
+            if s.is_empty() {
+                return Err(ReadError { message: "missing value".into(), ..cell });
+            }
+            let v: f64 = s.parse().map_err(|_| ReadError { message: format!("'{s}' is not a number"), ..cell.clone() })?;
+            if !v.is_finite() {
+                return Err(ReadError { message: format!("'{s}' is not a finite number"), ..cell });
+            }
+            Ok(v)
+        };
+        let t = num(cols.parameter)?;
+        let r: Vec<f64> = cols.rotation.iter().map(|&c| num(c)).collect::<Result<_, _>>()?;
+        let first_rot = (cols.rotation[0] + 1, header[cols.rotation[0]].clone());
+        let rot_err = |m: String| err_at(Some(row), Some(first_rot.clone()), m);
+        // Squares of the inputs must be finite for norms and determinants.
+        if r.iter().any(|v| v.abs() > 1e150) {
+            return Err(rot_err("rotation value too large".into()));
+        }
+        let (rotation, translation) = match cols.form {
+            RotationForm::Quaternion => {
+                let q = Quaternion::new(r[0], r[1], r[2], r[3]);
+                let n = q.norm();
+                if n == 0.0 {
+                    return Err(rot_err("zero quaternion".into()));
+                }
+                if (n - 1.0).abs() > QUATERNION_NORM_TOLERANCE {
+                    return Err(rot_err(format!("quaternion norm {n:.6} is not 1 (tolerance {QUATERNION_NORM_TOLERANCE:e})")));
+                }
+                if (n - 1.0).abs() > 1e-12 {
+                    table.normalised += 1;
+                }
+                (UnitQuaternion::new_normalize(q), None)
+            }
+            RotationForm::Matrix | RotationForm::Homogeneous => {
+                let stride = if cols.form == RotationForm::Matrix { 3 } else { 4 };
+                let m = Matrix3::from_fn(|i, j| r[i * stride + j]);
+                let (rot, fixed) = nearest_rotation(&m).map_err(rot_err)?;
+                if fixed {
+                    table.orthonormalised += 1;
+                }
+                let d = if stride == 4 {
+                    let last = [r[12], r[13], r[14], r[15]];
+                    if (last[0].abs() + last[1].abs() + last[2].abs() + (last[3] - 1.0).abs()) > HOMOGENEOUS_ROW_TOLERANCE {
+                        return Err(err_at(Some(row), Some((cols.rotation[12] + 1, header[cols.rotation[12]].clone())), "the last row of a homogeneous matrix must be 0,0,0,1".into()));
+                    }
+                    Some(Vector3::new(r[3], r[7], r[11]))
+                } else {
+                    None
+                };
+                (UnitQuaternion::from_rotation_matrix(&rot), d)
+            }
+        };
+        let d = match translation {
+            Some(d) => d,
+            None => Vector3::new(num(cols.translation[0])?, num(cols.translation[1])?, num(cols.translation[2])?),
+        };
+        let name = cols.body.map(|c| record.get(c).unwrap_or("").trim().to_string());
+        let idx = match table.bodies.iter().position(|b| b.name == name) {
+            Some(i) => i,
+            None => {
+                table.bodies.push(BodyTrack { name: name.clone(), ..Default::default() });
+                table.bodies.len() - 1
+            }
+        };
+        let body = &mut table.bodies[idx];
+        if let Some(&prev) = body.times.last() {
+            if t <= prev {
+                let what = if t == prev { "repeats" } else { "is smaller than" };
+                let whose = name.as_deref().map(|n| format!(" of body '{n}'")).unwrap_or_default();
+                return Err(err_at(
+                    Some(row),
+                    Some((cols.parameter + 1, header[cols.parameter].clone())),
+                    format!("{} {t} {what} the previous row's {prev}{whose} (row {}): values must increase", table.parameter, body.rows.last().unwrap()),
+                ));
+            }
+        }
+        body.times.push(t);
+        body.poses.push(Isometry3::from_parts(Translation3::from(d), rotation));
+        body.rows.push(row);
+    }
+    if table.bodies.is_empty() {
+        return Err(err_at(None, None, "header only: no data rows (at least two keys are needed)".into()));
+    }
+    for b in &table.bodies {
+        if b.times.len() < 2 {
+            let whose = b.name.as_deref().map(|n| format!("body '{n}' has")).unwrap_or_else(|| "the table has".into());
+            return Err(err_at(Some(b.rows[0]), None, format!("{whose} only one row; at least two keys are needed")));
+        }
+    }
+    Ok(table)
+}
+
+/// One output row.
+pub struct WriteRow<'a> {
+    /// Body label (written when the table has a body column).
+    pub body: Option<&'a str>,
+    /// Parameter value.
+    pub t: f64,
+    /// Pose.
+    pub pose: &'a Isometry3<f64>,
+    /// Angular velocity (space frame) and linear velocity, if requested.
+    pub velocity: Option<(Vector3<f64>, Vector3<f64>)>,
+}
+
+/// The header line of an output table.
+pub fn header_line(parameter: &str, form: RotationForm, has_body: bool, velocities: bool) -> String {
+    let mut cols: Vec<String> = Vec::new();
+    if has_body {
+        cols.push("body".into());
+    }
+    cols.push(parameter.into());
+    cols.extend(form.columns());
+    if velocities {
+        cols.extend(["wx", "wy", "wz", "vx", "vy", "vz"].map(String::from));
+    }
+    cols.join(",")
+}
+
+fn push_num(line: &mut String, v: f64) {
+    use std::fmt::Write as _;
+    line.push(',');
+    // `{}` prints the shortest decimal that reads back to the same f64 (round trip).
+    let _ = write!(line, "{v}");
+}
+
+/// Appends one row (without the leading comma handling of the first field) to `line`.
+pub fn format_row(line: &mut String, form: RotationForm, row: &WriteRow<'_>) {
+    use std::fmt::Write as _;
+    line.clear();
+    if let Some(b) = row.body {
+        if b.contains([',', '"', '\n', '\r']) {
+            let _ = write!(line, "\"{}\",", b.replace('"', "\"\""));
+        } else {
+            line.push_str(b);
+            line.push(',');
+        }
+    }
+    let _ = write!(line, "{}", row.t);
+    let d = row.pose.translation.vector;
+    match form {
+        RotationForm::Quaternion => {
+            let q = row.pose.rotation;
+            for v in [q.w, q.i, q.j, q.k, d.x, d.y, d.z] {
+                push_num(line, v);
+            }
+        }
+        RotationForm::Matrix => {
+            let m = row.pose.rotation.to_rotation_matrix();
+            for i in 0..3 {
+                for j in 0..3 {
+                    push_num(line, m[(i, j)]);
+                }
+            }
+            for v in [d.x, d.y, d.z] {
+                push_num(line, v);
+            }
+        }
+        RotationForm::Homogeneous => {
+            let m = row.pose.to_homogeneous();
+            for i in 0..4 {
+                for j in 0..4 {
+                    push_num(line, m[(i, j)]);
+                }
+            }
+        }
+    }
+    if let Some((w, v)) = row.velocity {
+        for x in [w.x, w.y, w.z, v.x, v.y, v.z] {
+            push_num(line, x);
+        }
+    }
+    line.push('\n');
+}
+
+/// Writes a header and rows.
+pub fn write_pose_table<'a, W: Write>(
+    w: &mut W,
+    parameter: &str,
+    form: RotationForm,
+    has_body: bool,
+    velocities: bool,
+    rows: impl IntoIterator<Item = WriteRow<'a>>,
+) -> std::io::Result<()> {
+    writeln!(w, "{}", header_line(parameter, form, has_body, velocities))?;
+    let mut line = String::with_capacity(256);
+    for r in rows {
+        format_row(&mut line, form, &r);
+        w.write_all(line.as_bytes())?;
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn read(s: &str) -> Result<PoseTable, ReadError> {
+        read_pose_table(s.as_bytes(), "t.csv", &TableOptions::default())
+    }
+
+    #[test]
+    fn reads_quaternions_in_any_column_order_with_bom_and_crlf() {
+        let t = read("\u{feff}x,qw,time,y,qx,z,qy,qz,note\r\n1,1,0,2,0,3,0,0,a\r\n1,0.7071068,1,2,0.7071068,3,0,0,b\r\n").unwrap();
+        assert_eq!(t.form, RotationForm::Quaternion);
+        let b = &t.bodies[0];
+        assert_eq!(b.times, vec![0.0, 1.0]);
+        assert_eq!(b.rows, vec![2, 3]);
+        assert!((b.poses[1].rotation.angle() - std::f64::consts::FRAC_PI_2).abs() < 1e-6);
+        assert_eq!(b.poses[0].translation.vector, Vector3::new(1.0, 2.0, 3.0));
+    }
+
+    #[test]
+    fn errors_name_row_and_column() {
+        let e = read("time,qw,qx,qy,qz,x,y,z\n0,1,0,0,0,0,0,0\n1,1,0,abc,0,0,0,0\n").unwrap_err();
+        assert_eq!((e.row, e.column.clone()), (Some(3), Some((4, "qy".into()))));
+        assert_eq!(e.to_string(), "t.csv:3:4: column 'qy': 'abc' is not a number");
+        let e = read("time,qw,qx,qy,qz,x,y,z\n0,1,0,0,0,0,0,0\n0,1,0,0,0,0,0,0\n").unwrap_err();
+        assert!(e.to_string().starts_with("t.csv:3:1: column 'time': time 0 repeats"), "{e}");
+        let e = read("time,qw,qx,qy\n0,1,0,0\n").unwrap_err();
+        assert!(e.to_string().contains("missing column(s) qz"), "{e}");
+    }
+
+    #[test]
+    fn matrices_are_orthonormalised_within_tolerance_and_reflections_refused() {
+        let ok = "time,r11,r12,r13,r21,r22,r23,r31,r32,r33,x,y,z\n0,1,0,0,0,1,0,0,0,1,0,0,0\n1,1.0001,0,0,0,1,0,0,0,1,0,0,0\n";
+        let t = read(ok).unwrap();
+        assert_eq!(t.orthonormalised, 1);
+        let bad = "time,r11,r12,r13,r21,r22,r23,r31,r32,r33,x,y,z\n0,1,0,0,0,1,0,0,0,1,0,0,0\n1,-1,0,0,0,1,0,0,0,1,0,0,0\n";
+        let e = read(bad).unwrap_err();
+        assert!(e.to_string().contains("determinant"), "{e}");
+        assert_eq!(e.row, Some(3));
+    }
+
+    #[test]
+    fn round_trip_precision() {
+        let pose = Isometry3::new(Vector3::new(0.1, 1.0 / 3.0, -2e-17), Vector3::new(0.3, -0.2, 0.1));
+        let mut buf = Vec::new();
+        let rows = [WriteRow { body: Some("cap,itate"), t: 0.1 + 0.2, pose: &pose, velocity: None }, WriteRow { body: Some("cap,itate"), t: 1.0, pose: &pose, velocity: None }];
+        write_pose_table(&mut buf, "time", RotationForm::Quaternion, true, false, rows).unwrap();
+        let t = read(std::str::from_utf8(&buf).unwrap()).unwrap();
+        assert_eq!(t.bodies[0].name.as_deref(), Some("cap,itate"));
+        assert_eq!(t.bodies[0].times[0], 0.1 + 0.2);
+        assert_eq!(t.bodies[0].poses[0].translation.vector, pose.translation.vector);
+        assert!((t.bodies[0].poses[0].rotation.coords - pose.rotation.coords).norm() < 1e-16);
+    }
+}
