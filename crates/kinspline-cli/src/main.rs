@@ -1,1 +1,66 @@
-fn main() {}
+//! `kinspline`: interpolate rigid-body kinematics from pose tables. A thin front over the
+//! `kinspline` library (the math), `kinspline-io` (reading and writing) and
+//! `kinspline-validate` (the gold-standard study): no math here.
+//!
+//! Exit codes: 0 success, 1 bad input data, 2 usage error, 3 file-system error.
+
+mod cmd_demo;
+mod cmd_ham;
+mod cmd_interpolate;
+mod errors;
+mod spline_args;
+
+use clap::{Parser, Subcommand};
+
+use errors::CliError;
+
+const AFTER_HELP: &str = "\
+Pose tables are CSV with a header: a parameter column (`time`, or the one named by --by),
+rotation as qw,qx,qy,qz (scalar first) or r11..r33 or m11..m44, translation x,y,z, and an
+optional `body` column. Poses map body to global coordinates: x_global = R·x_body + d.
+
+Exit codes: 0 success, 1 bad input data, 2 usage error, 3 file-system error.
+
+Examples:
+  kinspline demo
+  kinspline interpolate keys.csv --rate 100 -o dense.csv
+  kinspline ham poses.csv --reference identity";
+
+#[derive(Parser)]
+#[command(name = "kinspline", version, about = "Smooth, verifiable interpolation of 3-D rigid-body kinematics (Coburn & Crisco's quaternion + helical-axis splines)", after_help = AFTER_HELP)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Interpolate a pose table at query parameters, a rate, a step or per segment.
+    Interpolate(cmd_interpolate::Args),
+    /// The helical axis of motion (φ, n, t_ham, Q_L) of every pose, by the paper's rule.
+    Ham(cmd_ham::Args),
+    /// The paper's gold-standard study on the project's own embedded 30 Hz motion.
+    Demo(cmd_demo::Args),
+}
+
+fn main() {
+    let cli = match Cli::try_parse() {
+        Ok(c) => c,
+        Err(e) => {
+            // clap prints help/version with exit code 0 and usage errors with 2.
+            e.exit();
+        }
+    };
+    let result = match cli.command {
+        Command::Interpolate(a) => cmd_interpolate::run(a),
+        Command::Ham(a) => cmd_ham::run(a),
+        Command::Demo(a) => cmd_demo::run(a),
+    };
+    if let Err(e) = result {
+        eprintln!("kinspline: {e}");
+        std::process::exit(e.exit_code());
+    }
+}
+
+#[allow(dead_code)]
+fn _assert_error_is_send(_: CliError) {}

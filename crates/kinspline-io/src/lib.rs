@@ -9,4 +9,7 @@ pub mod output;
 pub mod table;
 
 pub use output::{Input, Output, OutputError};
-pub use table::{read_pose_table, write_pose_table, BodyTrack, PoseTable, ReadError, RotationForm, TableOptions, WriteRow};
+pub use table::{
+    read_column, read_pose_table, write_pose_table, BodyTrack, PoseTable, ReadError, RotationForm,
+    TableOptions, WriteRow,
+};

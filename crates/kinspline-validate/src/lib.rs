@@ -8,4 +8,6 @@
 pub mod study;
 pub mod synthetic;
 
-pub use study::{compare, decimate, standard_configurations, Comparison, Configuration, Decimation, Summary};
+pub use study::{
+    compare, decimate, standard_configurations, Comparison, Configuration, Decimation, Summary,
+};

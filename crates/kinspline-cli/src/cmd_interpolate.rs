@@ -1,0 +1,244 @@
+//! `kinspline interpolate`: keys in, interpolated poses out.
+
+use std::io::{IsTerminal, Write};
+
+use clap::{ArgGroup, ValueEnum};
+use kinspline::KinematicSpline;
+use kinspline_io::table::{format_row, header_line};
+use kinspline_io::{
+    read_column, read_pose_table, Input, Output, RotationForm, TableOptions, WriteRow,
+};
+
+use crate::errors::{explain, write_error, CliError};
+use crate::spline_args::SplineArgs;
+
+const EXAMPLES: &str = "\
+Examples:
+  kinspline interpolate keys.csv --rate 100 -o dense.csv
+  kinspline interpolate scans.csv --by flexion_deg --step 1 --preset paper
+  kinspline interpolate keys.csv --at frames.csv --velocities -o -
+  cat keys.csv | kinspline interpolate - --per-segment 10 > out.csv";
+
+/// Output rotation form.
+#[derive(Clone, Copy, Debug, ValueEnum)]
+pub enum Form {
+    /// The input table's form.
+    Same,
+    /// qw,qx,qy,qz (scalar first).
+    Quaternion,
+    /// r11..r33.
+    Matrix,
+    /// m11..m44.
+    Homogeneous,
+}
+
+#[derive(clap::Args)]
+#[command(after_help = EXAMPLES, group(ArgGroup::new("queries").required(true).args(["at", "rate", "step", "per_segment"])))]
+pub struct Args {
+    /// Pose table with the keys (`-` for standard input).
+    pub keys: String,
+    /// Query parameters: a CSV file with a `time` column (or the `--by` column).
+    #[arg(long)]
+    pub at: Option<String>,
+    /// Queries at this rate (per parameter unit, e.g. Hz) from each body's first key.
+    #[arg(long)]
+    pub rate: Option<f64>,
+    /// Queries at this parameter step from each body's first key.
+    #[arg(long)]
+    pub step: Option<f64>,
+    /// This many equal steps in every segment (the keys included).
+    #[arg(long)]
+    pub per_segment: Option<usize>,
+    /// Name of the parameter column (e.g. a flexion angle), in the keys and the query file.
+    #[arg(long, default_value = "time")]
+    pub by: String,
+    /// Output file (`-` for standard output).
+    #[arg(short, long, default_value = "-")]
+    pub output: String,
+    /// Add angular velocity (wx,wy,wz; space frame, rad per parameter unit) and linear velocity (vx,vy,vz).
+    #[arg(long)]
+    pub velocities: bool,
+    /// Rotation form of the output.
+    #[arg(long, value_enum, default_value = "same")]
+    pub rotation_form: Form,
+    /// Leave out queries outside a body's range instead of failing (multi-body tables).
+    #[arg(long)]
+    pub skip_outside: bool,
+    #[command(flatten)]
+    pub spline: SplineArgs,
+}
+
+/// Evaluation chunk: bounds memory whatever the output size.
+const CHUNK: usize = 1 << 16;
+
+/// Outputs with more rows than this get a progress bar on a terminal.
+const PROGRESS_MIN_ROWS: usize = 200_000;
+
+pub fn run(a: Args) -> Result<(), CliError> {
+    let options = a.spline.options()?;
+    let keys_in = Input::parse(&a.keys);
+    let file = keys_in.display_name();
+    let table = read_pose_table(
+        &keys_in.read_all()?,
+        &file,
+        &TableOptions {
+            parameter: a.by.clone(),
+        },
+    )?;
+    if table.normalised > 0 {
+        eprintln!(
+            "kinspline: warning: {file}: {} quaternion(s) normalised (norm within {:e} of 1)",
+            table.normalised,
+            kinspline_io::table::QUATERNION_NORM_TOLERANCE
+        );
+    }
+    if table.orthonormalised > 0 {
+        eprintln!(
+            "kinspline: warning: {file}: {} rotation matrix(es) replaced by the nearest rotation",
+            table.orthonormalised
+        );
+    }
+    for (name, v) in [("--rate", a.rate), ("--step", a.step)] {
+        if let Some(v) = v {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(CliError::Usage(format!(
+                    "{name} {v} must be a positive number"
+                )));
+            }
+        }
+    }
+    if a.per_segment == Some(0) {
+        return Err(CliError::Usage("--per-segment must be at least 1".into()));
+    }
+    let at_in = a.at.as_deref().map(Input::parse);
+    let at: Option<Vec<(f64, usize)>> = match &at_in {
+        Some(i) => Some(read_column(&i.read_all()?, &i.display_name(), &a.by)?),
+        None => None,
+    };
+    let mut inputs = vec![&keys_in];
+    if let Some(i) = &at_in {
+        inputs.push(i);
+    }
+    let mut out = Output::create(&a.output, &inputs)?;
+    let form = match a.rotation_form {
+        Form::Same => table.form,
+        Form::Quaternion => RotationForm::Quaternion,
+        Form::Matrix => RotationForm::Matrix,
+        Form::Homogeneous => RotationForm::Homogeneous,
+    };
+    // Build every spline first: a bad body fails before anything is written.
+    let mut splines = Vec::with_capacity(table.bodies.len());
+    for b in &table.bodies {
+        let s = KinematicSpline::new(&b.times, &b.poses, &options)
+            .map_err(|e| explain(&e, &file, b.name.as_deref(), &b.rows))?;
+        splines.push(s);
+    }
+    let queries: Vec<Vec<(f64, usize)>> = splines
+        .iter()
+        .map(|s| match &at {
+            Some(q) => {
+                let (lo, hi) = s.range();
+                q.iter()
+                    .copied()
+                    .filter(|(t, _)| !a.skip_outside || (lo..=hi).contains(t))
+                    .collect()
+            }
+            None => grid(s, &a).into_iter().map(|t| (t, 0)).collect(),
+        })
+        .collect();
+    let total: usize = queries.iter().map(Vec::len).sum();
+    let bar = (std::io::stderr().is_terminal() && total >= PROGRESS_MIN_ROWS).then(|| {
+        let b = indicatif::ProgressBar::new(total as u64);
+        b.set_style(
+            indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} rows {eta}")
+                .expect("valid template"),
+        );
+        b
+    });
+    let name = out.name().to_string();
+    writeln!(
+        out,
+        "{}",
+        header_line(&table.parameter, form, table.has_body, a.velocities)
+    )
+    .map_err(|e| write_error(&name, e))?;
+    let mut line = String::with_capacity(256);
+    for ((body, spline), q) in table.bodies.iter().zip(&splines).zip(&queries) {
+        for chunk in q.chunks(CHUNK) {
+            let ts: Vec<f64> = chunk.iter().map(|c| c.0).collect();
+            let result = if a.velocities {
+                spline.samples(&ts).map(|v| {
+                    v.into_iter()
+                        .map(|s| (s.pose, Some((s.angular_velocity, s.linear_velocity))))
+                        .collect::<Vec<_>>()
+                })
+            } else {
+                spline
+                    .poses(&ts)
+                    .map(|v| v.into_iter().map(|p| (p, None)).collect())
+            };
+            let rows = result.map_err(|e| {
+                query_error(&e, chunk, at_in.as_ref(), body.name.as_deref(), spline)
+            })?;
+            for ((pose, velocity), &(t, _)) in rows.iter().zip(chunk) {
+                format_row(
+                    &mut line,
+                    form,
+                    &WriteRow {
+                        body: body.name.as_deref(),
+                        t,
+                        pose,
+                        velocity: *velocity,
+                    },
+                );
+                out.write_all(line.as_bytes())
+                    .map_err(|e| write_error(&name, e))?;
+            }
+            if let Some(b) = &bar {
+                b.inc(chunk.len() as u64);
+            }
+        }
+    }
+    if let Some(b) = bar {
+        b.finish_and_clear();
+    }
+    out.commit()?;
+    Ok(())
+}
+
+/// The query grid of `--rate`, `--step` or `--per-segment`.
+fn grid(s: &KinematicSpline, a: &Args) -> Vec<f64> {
+    if let Some(n) = a.per_segment {
+        let k = s.knots();
+        let mut g: Vec<f64> = k
+            .windows(2)
+            .flat_map(|w| (0..n).map(move |j| w[0] + (w[1] - w[0]) * j as f64 / n as f64))
+            .collect();
+        g.push(k[k.len() - 1]);
+        return g;
+    }
+    let step = a
+        .step
+        .or(a.rate.map(|r| 1.0 / r))
+        .expect("clap requires one query option");
+    s.uniform_parameters(step)
+}
+
+fn query_error(
+    e: &kinspline::Error,
+    chunk: &[(f64, usize)],
+    at: Option<&Input>,
+    body: Option<&str>,
+    s: &KinematicSpline,
+) -> CliError {
+    let whose = body.map(|b| format!(" of body '{b}'")).unwrap_or_default();
+    if let (kinspline::Error::OutOfRange { t, start, end }, Some(input)) = (e, at) {
+        let row = chunk.iter().find(|c| c.0 == *t).map(|c| c.1).unwrap_or(0);
+        return CliError::Data(format!(
+            "{}:{row}: query {t} is outside the range [{start}, {end}]{whose} (use --clamp or --skip-outside)",
+            input.display_name()
+        ));
+    }
+    let _ = s;
+    CliError::Data(format!("{e}{whose}"))
+}
