@@ -45,21 +45,11 @@ pub fn run(a: Args) -> Result<(), CliError> {
     let (times, poses) = recording(RATE, DURATION, DEMO_SEED, ROTATION_NOISE, TRANSLATION_NOISE);
     let d = decimate(times.len(), DECIMATE);
     let mut configs = vec![
-        Configuration {
-            name: "paper".into(),
-            options: kinspline::SplineOptions::paper(),
-        },
-        Configuration {
-            name: "default".into(),
-            options: kinspline::SplineOptions::default(),
-        },
+        Configuration { name: "paper".into(), options: kinspline::SplineOptions::paper() },
+        Configuration { name: "default".into(), options: kinspline::SplineOptions::default() },
     ];
     if a.all {
-        configs.extend(
-            standard_configurations()
-                .into_iter()
-                .filter(|c| c.name != "paper"),
-        );
+        configs.extend(standard_configurations().into_iter().filter(|c| c.name != "paper"));
     }
     let results: Vec<Comparison> = configs
         .iter()
@@ -74,8 +64,15 @@ pub fn run(a: Args) -> Result<(), CliError> {
         ROTATION_NOISE.to_degrees(),
         TRANSLATION_NOISE
     );
-    println!("keys every {DECIMATE}th pose (6 Hz, {} keys), {} poses held out and compared with the truth.", d.keys.len(), d.held_out.len());
-    println!("Differences at the held-out poses, mean ± SD (HAM relative to the first pose; rows with φ < {:.0}° skipped):", STUDY_MIN_ANGLE.to_degrees());
+    println!(
+        "keys every {DECIMATE}th pose (6 Hz, {} keys), {} poses held out and compared with the truth.",
+        d.keys.len(),
+        d.held_out.len()
+    );
+    println!(
+        "Differences at the held-out poses, mean ± SD (HAM relative to the first pose; rows with φ < {:.0}° skipped):",
+        STUDY_MIN_ANGLE.to_degrees()
+    );
     print!("{}", render_table(&results));
     println!("The paper (Coburn & Crisco, 30 → 6 Hz Optotrak data): Δφ 0.01 ± 0.06°, Δt_ham 0.3 ± 1.8 mm, axis orientation 0.55 ± 0.8°, axis location 4.5 ± 7.4 mm.");
     if let Some(dir) = &a.output {
@@ -91,29 +88,15 @@ fn cell(s: &Summary) -> String {
 
 /// The comparison as a text table: one row per measure, one column per configuration.
 pub fn render_table(results: &[Comparison]) -> String {
-    let rows: Vec<(&str, Box<dyn Fn(&Comparison) -> String>)> = vec![
-        (
-            "rotation error (°)",
-            Box::new(|c: &Comparison| cell(&c.rotation_deg)),
-        ),
-        (
-            "translation error (mm)",
-            Box::new(|c: &Comparison| cell(&c.translation)),
-        ),
-        ("Δφ (°)", Box::new(|c: &Comparison| cell(&c.phi_deg))),
-        ("Δt_ham (mm)", Box::new(|c: &Comparison| cell(&c.t_ham))),
-        (
-            "axis orientation (°)",
-            Box::new(|c: &Comparison| cell(&c.axis_orientation_deg)),
-        ),
-        (
-            "axis location (mm)",
-            Box::new(|c: &Comparison| cell(&c.axis_location)),
-        ),
-        (
-            "HAM rows skipped",
-            Box::new(|c: &Comparison| c.ham_skipped.to_string()),
-        ),
+    type Measure = fn(&Comparison) -> String;
+    let rows: [(&str, Measure); 7] = [
+        ("rotation error (°)", |c| cell(&c.rotation_deg)),
+        ("translation error (mm)", |c| cell(&c.translation)),
+        ("Δφ (°)", |c| cell(&c.phi_deg)),
+        ("Δt_ham (mm)", |c| cell(&c.t_ham)),
+        ("axis orientation (°)", |c| cell(&c.axis_orientation_deg)),
+        ("axis location (mm)", |c| cell(&c.axis_location)),
+        ("HAM rows skipped", |c| c.ham_skipped.to_string()),
     ];
     let width = 24;
     let col = 20;
@@ -152,35 +135,20 @@ fn write_outputs(
             RotationForm::Quaternion,
             false,
             false,
-            rows.iter().map(|(t, p)| WriteRow {
-                body: None,
-                t: *t,
-                pose: p,
-                velocity: None,
-            }),
+            rows.iter().map(|(t, p)| WriteRow { body: None, t: *t, pose: p, velocity: None }),
         )
         .map_err(|e| write_error(&label, e))?;
         out.commit()?;
         Ok(())
     };
-    table(
-        "gold.csv",
-        times.iter().copied().zip(poses.iter().copied()).collect(),
-    )?;
+    table("gold.csv", times.iter().copied().zip(poses.iter().copied()).collect())?;
     let kt: Vec<f64> = d.keys.iter().map(|&i| times[i]).collect();
     let kp: Vec<_> = d.keys.iter().map(|&i| poses[i]).collect();
-    table(
-        "keys.csv",
-        kt.iter().copied().zip(kp.iter().copied()).collect(),
-    )?;
+    table("keys.csv", kt.iter().copied().zip(kp.iter().copied()).collect())?;
     for c in configs {
-        let s = KinematicSpline::new(&kt, &kp, &c.options)
-            .map_err(|e| CliError::Data(e.to_string()))?;
+        let s = KinematicSpline::new(&kt, &kp, &c.options).map_err(|e| CliError::Data(e.to_string()))?;
         let p = s.poses(times).map_err(|e| CliError::Data(e.to_string()))?;
-        table(
-            &format!("interpolated-{}.csv", c.name),
-            times.iter().copied().zip(p).collect(),
-        )?;
+        table(&format!("interpolated-{}.csv", c.name), times.iter().copied().zip(p).collect())?;
     }
     let path = dir.join("comparison.csv");
     let mut out = Output::create(&path.display().to_string(), &[])?;
@@ -195,14 +163,10 @@ fn write_outputs(
             ("axis_orientation_deg", &c.axis_orientation_deg),
             ("axis_location_mm", &c.axis_location),
         ] {
-            text.push_str(&format!(
-                "{},{m},{},{},{},{},{}\n",
-                c.name, s.n, s.mean, s.sd, s.median, s.max
-            ));
+            text.push_str(&format!("{},{m},{},{},{},{},{}\n", c.name, s.n, s.mean, s.sd, s.median, s.max));
         }
     }
-    out.write_all(text.as_bytes())
-        .map_err(|e| write_error(&label, e))?;
+    out.write_all(text.as_bytes()).map_err(|e| write_error(&label, e))?;
     out.commit()?;
     Ok(())
 }

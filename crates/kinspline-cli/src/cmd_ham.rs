@@ -42,13 +42,7 @@ pub struct Args {
 pub fn run(a: Args) -> Result<(), CliError> {
     let input = Input::parse(&a.poses);
     let file = input.display_name();
-    let table = read_pose_table(
-        &input.read_all()?,
-        &file,
-        &TableOptions {
-            parameter: a.by.clone(),
-        },
-    )?;
+    let table = read_pose_table(&input.read_all()?, &file, &TableOptions { parameter: a.by.clone() })?;
     if !(a.axis_min_angle.is_finite() && a.axis_min_angle >= 0.0) {
         return Err(CliError::Usage(format!(
             "--axis-min-angle {} must be a non-negative number of degrees",
@@ -63,23 +57,13 @@ pub fn run(a: Args) -> Result<(), CliError> {
     }
     header.push_str(&table.parameter);
     header.push_str(",phi_deg,nx,ny,nz,t_ham,qlx,qly,qlz,conditioned\n");
-    out.write_all(header.as_bytes())
-        .map_err(|e| write_error(&name, e))?;
+    out.write_all(header.as_bytes()).map_err(|e| write_error(&name, e))?;
     for b in &table.bodies {
-        let axes = kinspline::helical_axes(
-            &b.times,
-            &b.poses,
-            &a.reference,
-            a.axis_min_angle.to_radians(),
-        )
-        .map_err(|e| explain(&e, &file, b.name.as_deref(), &b.rows))?;
+        let axes = kinspline::helical_axes(&b.times, &b.poses, &a.reference, a.axis_min_angle.to_radians())
+            .map_err(|e| explain(&e, &file, b.name.as_deref(), &b.rows))?;
         for (t, k) in b.times.iter().zip(&axes) {
             let (n, q) = (k.axis.direction, k.axis.location);
-            let body = b
-                .name
-                .as_deref()
-                .map(|s| format!("{s},"))
-                .unwrap_or_default();
+            let body = b.name.as_deref().map(|s| format!("{s},")).unwrap_or_default();
             writeln!(
                 out,
                 "{body}{t},{},{},{},{},{},{},{},{},{}",

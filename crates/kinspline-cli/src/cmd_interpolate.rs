@@ -5,9 +5,7 @@ use std::io::{IsTerminal, Write};
 use clap::{ArgGroup, ValueEnum};
 use kinspline::KinematicSpline;
 use kinspline_io::table::{format_row, header_line};
-use kinspline_io::{
-    read_column, read_pose_table, Input, Output, RotationForm, TableOptions, WriteRow,
-};
+use kinspline_io::{read_column, read_pose_table, Input, Output, RotationForm, TableOptions, WriteRow};
 
 use crate::errors::{explain, write_error, CliError};
 use crate::spline_args::SplineArgs;
@@ -78,13 +76,7 @@ pub fn run(a: Args) -> Result<(), CliError> {
     let options = a.spline.options()?;
     let keys_in = Input::parse(&a.keys);
     let file = keys_in.display_name();
-    let table = read_pose_table(
-        &keys_in.read_all()?,
-        &file,
-        &TableOptions {
-            parameter: a.by.clone(),
-        },
-    )?;
+    let table = read_pose_table(&keys_in.read_all()?, &file, &TableOptions { parameter: a.by.clone() })?;
     if table.normalised > 0 {
         eprintln!(
             "kinspline: warning: {file}: {} quaternion(s) normalised (norm within {:e} of 1)",
@@ -101,9 +93,7 @@ pub fn run(a: Args) -> Result<(), CliError> {
     for (name, v) in [("--rate", a.rate), ("--step", a.step)] {
         if let Some(v) = v {
             if !(v.is_finite() && v > 0.0) {
-                return Err(CliError::Usage(format!(
-                    "{name} {v} must be a positive number"
-                )));
+                return Err(CliError::Usage(format!("{name} {v} must be a positive number")));
             }
         }
     }
@@ -138,10 +128,7 @@ pub fn run(a: Args) -> Result<(), CliError> {
         .map(|s| match &at {
             Some(q) => {
                 let (lo, hi) = s.range();
-                q.iter()
-                    .copied()
-                    .filter(|(t, _)| !a.skip_outside || (lo..=hi).contains(t))
-                    .collect()
+                q.iter().copied().filter(|(t, _)| !a.skip_outside || (lo..=hi).contains(t)).collect()
             }
             None => grid(s, &a).into_iter().map(|t| (t, 0)).collect(),
         })
@@ -150,49 +137,28 @@ pub fn run(a: Args) -> Result<(), CliError> {
     let bar = (std::io::stderr().is_terminal() && total >= PROGRESS_MIN_ROWS).then(|| {
         let b = indicatif::ProgressBar::new(total as u64);
         b.set_style(
-            indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} rows {eta}")
-                .expect("valid template"),
+            indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} rows {eta}").expect("valid template"),
         );
         b
     });
     let name = out.name().to_string();
-    writeln!(
-        out,
-        "{}",
-        header_line(&table.parameter, form, table.has_body, a.velocities)
-    )
-    .map_err(|e| write_error(&name, e))?;
+    writeln!(out, "{}", header_line(&table.parameter, form, table.has_body, a.velocities))
+        .map_err(|e| write_error(&name, e))?;
     let mut line = String::with_capacity(256);
     for ((body, spline), q) in table.bodies.iter().zip(&splines).zip(&queries) {
         for chunk in q.chunks(CHUNK) {
             let ts: Vec<f64> = chunk.iter().map(|c| c.0).collect();
             let result = if a.velocities {
                 spline.samples(&ts).map(|v| {
-                    v.into_iter()
-                        .map(|s| (s.pose, Some((s.angular_velocity, s.linear_velocity))))
-                        .collect::<Vec<_>>()
+                    v.into_iter().map(|s| (s.pose, Some((s.angular_velocity, s.linear_velocity)))).collect::<Vec<_>>()
                 })
             } else {
-                spline
-                    .poses(&ts)
-                    .map(|v| v.into_iter().map(|p| (p, None)).collect())
+                spline.poses(&ts).map(|v| v.into_iter().map(|p| (p, None)).collect())
             };
-            let rows = result.map_err(|e| {
-                query_error(&e, chunk, at_in.as_ref(), body.name.as_deref(), spline)
-            })?;
+            let rows = result.map_err(|e| query_error(&e, chunk, at_in.as_ref(), body.name.as_deref(), spline))?;
             for ((pose, velocity), &(t, _)) in rows.iter().zip(chunk) {
-                format_row(
-                    &mut line,
-                    form,
-                    &WriteRow {
-                        body: body.name.as_deref(),
-                        t,
-                        pose,
-                        velocity: *velocity,
-                    },
-                );
-                out.write_all(line.as_bytes())
-                    .map_err(|e| write_error(&name, e))?;
+                format_row(&mut line, form, &WriteRow { body: body.name.as_deref(), t, pose, velocity: *velocity });
+                out.write_all(line.as_bytes()).map_err(|e| write_error(&name, e))?;
             }
             if let Some(b) = &bar {
                 b.inc(chunk.len() as u64);
@@ -210,17 +176,12 @@ pub fn run(a: Args) -> Result<(), CliError> {
 fn grid(s: &KinematicSpline, a: &Args) -> Vec<f64> {
     if let Some(n) = a.per_segment {
         let k = s.knots();
-        let mut g: Vec<f64> = k
-            .windows(2)
-            .flat_map(|w| (0..n).map(move |j| w[0] + (w[1] - w[0]) * j as f64 / n as f64))
-            .collect();
+        let mut g: Vec<f64> =
+            k.windows(2).flat_map(|w| (0..n).map(move |j| w[0] + (w[1] - w[0]) * j as f64 / n as f64)).collect();
         g.push(k[k.len() - 1]);
         return g;
     }
-    let step = a
-        .step
-        .or(a.rate.map(|r| 1.0 / r))
-        .expect("clap requires one query option");
+    let step = a.step.or(a.rate.map(|r| 1.0 / r)).expect("clap requires one query option");
     s.uniform_parameters(step)
 }
 

@@ -2,8 +2,7 @@
 
 use clap::{Args, ValueEnum};
 use kinspline::{
-    Closure, EndCondition, HamReference, OutOfRange, RotationMode, SplineOptions, Synchronisation,
-    TranslationMode,
+    Closure, EndCondition, HamReference, OutOfRange, RotationMode, SplineOptions, Synchronisation, TranslationMode,
 };
 
 use crate::errors::CliError;
@@ -132,10 +131,7 @@ impl SplineArgs {
             };
             // Not-a-knot belongs to C²; a C¹ rotation asked for on top of a C² preset gets the
             // reflected ends unless ends are given too.
-            if o.rotation != RotationMode::C2
-                && o.ends == EndCondition::NotAKnot
-                && self.ends.is_none()
-            {
+            if o.rotation != RotationMode::C2 && o.ends == EndCondition::NotAKnot && self.ends.is_none() {
                 o.ends = EndCondition::Reflect;
             }
         }
@@ -154,17 +150,13 @@ impl SplineArgs {
             };
         }
         if self.closed {
-            o.closure = Closure::Closed {
-                period: self.period,
-            };
+            o.closure = Closure::Closed { period: self.period };
         }
         if let Some(s) = self.sync {
             o.synchronisation = match s {
                 Sync::Off => Synchronisation::Off,
                 Sync::Eq6 => Synchronisation::ArcFraction,
-                Sync::Cumulative => Synchronisation::CumulativeArc {
-                    time_weight: self.time_weight,
-                },
+                Sync::Cumulative => Synchronisation::CumulativeArc { time_weight: self.time_weight },
             };
         }
         if let Some(r) = self.reference {

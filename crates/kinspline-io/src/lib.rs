@@ -10,6 +10,6 @@ pub mod table;
 
 pub use output::{Input, Output, OutputError};
 pub use table::{
-    read_column, read_pose_table, write_pose_table, BodyTrack, PoseTable, ReadError, RotationForm,
-    TableOptions, WriteRow,
+    read_column, read_pose_table, write_pose_table, BodyTrack, PoseTable, ReadError, RotationForm, TableOptions,
+    WriteRow,
 };

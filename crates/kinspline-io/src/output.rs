@@ -38,27 +38,17 @@ impl Input {
     pub fn read_all(&self) -> Result<Vec<u8>, OutputError> {
         let mut buf = Vec::new();
         match self {
-            Input::Stdin => {
-                io::stdin()
-                    .lock()
-                    .read_to_end(&mut buf)
-                    .map_err(|e| OutputError::Read {
-                        path: "<stdin>".into(),
-                        source: e,
-                    })?
-            }
+            Input::Stdin => io::stdin()
+                .lock()
+                .read_to_end(&mut buf)
+                .map_err(|e| OutputError::Read { path: "<stdin>".into(), source: e })?,
             Input::File(p) => {
                 if p.is_dir() {
-                    return Err(OutputError::IsDirectory {
-                        path: p.display().to_string(),
-                    });
+                    return Err(OutputError::IsDirectory { path: p.display().to_string() });
                 }
                 File::open(p)
                     .and_then(|mut f| f.read_to_end(&mut buf))
-                    .map_err(|e| OutputError::Read {
-                        path: p.display().to_string(),
-                        source: e,
-                    })?
+                    .map_err(|e| OutputError::Read { path: p.display().to_string(), source: e })?
             }
         };
         Ok(buf)
@@ -107,10 +97,7 @@ pub struct Output {
 
 enum Target {
     Stdout(BufWriter<io::Stdout>),
-    File {
-        writer: BufWriter<tempfile::NamedTempFile>,
-        dest: PathBuf,
-    },
+    File { writer: BufWriter<tempfile::NamedTempFile>, dest: PathBuf },
 }
 
 impl Output {
@@ -118,10 +105,7 @@ impl Output {
     /// file as one of `inputs`.
     pub fn create(spec: &str, inputs: &[&Input]) -> Result<Self, OutputError> {
         if spec == "-" {
-            return Ok(Output {
-                target: Target::Stdout(BufWriter::new(io::stdout())),
-                name: "<stdout>".into(),
-            });
+            return Ok(Output { target: Target::Stdout(BufWriter::new(io::stdout())), name: "<stdout>".into() });
         }
         let dest = PathBuf::from(spec);
         let name = dest.display().to_string();
@@ -143,17 +127,8 @@ impl Output {
             .prefix(".kinspline-")
             .suffix(".partial")
             .tempfile_in(&dir)
-            .map_err(|e| OutputError::Write {
-                path: name.clone(),
-                source: e,
-            })?;
-        Ok(Output {
-            target: Target::File {
-                writer: BufWriter::new(tmp),
-                dest,
-            },
-            name,
-        })
+            .map_err(|e| OutputError::Write { path: name.clone(), source: e })?;
+        Ok(Output { target: Target::File { writer: BufWriter::new(tmp), dest }, name })
     }
 
     /// The name used in messages.
@@ -164,10 +139,7 @@ impl Output {
     /// Flushes and, for a file, renames the temporary file over the destination.
     pub fn commit(self) -> Result<(), OutputError> {
         let name = self.name;
-        let err = |e: io::Error| OutputError::Write {
-            path: name.clone(),
-            source: e,
-        };
+        let err = |e: io::Error| OutputError::Write { path: name.clone(), source: e };
         match self.target {
             Target::Stdout(mut w) => w.flush().map_err(err),
             Target::File { writer, dest } => {
@@ -198,10 +170,7 @@ impl Write for Output {
 /// Writes a whole file atomically (for small outputs such as JSON reports).
 pub fn write_atomically(path: &Path, inputs: &[&Input], bytes: &[u8]) -> Result<(), OutputError> {
     let mut out = Output::create(&path.display().to_string(), inputs)?;
-    out.write_all(bytes).map_err(|e| OutputError::Write {
-        path: path.display().to_string(),
-        source: e,
-    })?;
+    out.write_all(bytes).map_err(|e| OutputError::Write { path: path.display().to_string(), source: e })?;
     out.commit()
 }
 
@@ -218,11 +187,7 @@ mod tests {
             o.write_all(b"partial").unwrap();
         }
         assert!(!dest.exists());
-        assert_eq!(
-            std::fs::read_dir(dir.path()).unwrap().count(),
-            0,
-            "temporary file removed"
-        );
+        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0, "temporary file removed");
         let mut o = Output::create(dest.to_str().unwrap(), &[]).unwrap();
         o.write_all(b"done").unwrap();
         o.commit().unwrap();

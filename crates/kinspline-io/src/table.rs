@@ -42,19 +42,13 @@ impl RotationForm {
     /// The column names of this form (rotation, plus translation for the 3×3 forms).
     pub fn columns(self) -> Vec<String> {
         match self {
-            RotationForm::Quaternion => ["qw", "qx", "qy", "qz", "x", "y", "z"]
-                .map(String::from)
-                .to_vec(),
+            RotationForm::Quaternion => ["qw", "qx", "qy", "qz", "x", "y", "z"].map(String::from).to_vec(),
             RotationForm::Matrix => {
-                let mut c: Vec<String> = (1..=3)
-                    .flat_map(|i| (1..=3).map(move |j| format!("r{i}{j}")))
-                    .collect();
+                let mut c: Vec<String> = (1..=3).flat_map(|i| (1..=3).map(move |j| format!("r{i}{j}"))).collect();
                 c.extend(["x", "y", "z"].map(String::from));
                 c
             }
-            RotationForm::Homogeneous => (1..=4)
-                .flat_map(|i| (1..=4).map(move |j| format!("m{i}{j}")))
-                .collect(),
+            RotationForm::Homogeneous => (1..=4).flat_map(|i| (1..=4).map(move |j| format!("m{i}{j}"))).collect(),
         }
     }
 }
@@ -68,9 +62,7 @@ pub struct TableOptions {
 
 impl Default for TableOptions {
     fn default() -> Self {
-        TableOptions {
-            parameter: "time".into(),
-        }
+        TableOptions { parameter: "time".into() }
     }
 }
 
@@ -147,28 +139,14 @@ fn find_columns(
 ) -> Result<Columns, ReadError> {
     for (i, h) in header.iter().enumerate() {
         if let Some(j) = header[..i].iter().position(|g| g == h) {
-            return Err(err(
-                Some(i),
-                format!("duplicated column (also column {})", j + 1),
-            ));
+            return Err(err(Some(i), format!("duplicated column (also column {})", j + 1)));
         }
     }
     let find = |name: &str| header.iter().position(|h| h == name);
     let parameter = find(&opts.parameter).ok_or_else(|| {
-        err(
-            None,
-            format!(
-                "missing column '{}' (the parameter; columns are: {})",
-                opts.parameter,
-                header.join(",")
-            ),
-        )
+        err(None, format!("missing column '{}' (the parameter; columns are: {})", opts.parameter, header.join(",")))
     })?;
-    let candidates = [
-        RotationForm::Quaternion,
-        RotationForm::Matrix,
-        RotationForm::Homogeneous,
-    ];
+    let candidates = [RotationForm::Quaternion, RotationForm::Matrix, RotationForm::Homogeneous];
     let rotation_names = |f: RotationForm| -> Vec<String> {
         let mut c = f.columns();
         if f != RotationForm::Homogeneous {
@@ -176,10 +154,7 @@ fn find_columns(
         }
         c
     };
-    let complete = candidates
-        .iter()
-        .copied()
-        .find(|&f| rotation_names(f).iter().all(|n| find(n).is_some()));
+    let complete = candidates.iter().copied().find(|&f| rotation_names(f).iter().all(|n| find(n).is_some()));
     let form = match complete {
         Some(f) => f,
         None => {
@@ -187,59 +162,27 @@ fn find_columns(
             let best = candidates
                 .iter()
                 .copied()
-                .max_by_key(|&f| {
-                    rotation_names(f)
-                        .iter()
-                        .filter(|n| find(n).is_some())
-                        .count()
-                })
+                .max_by_key(|&f| rotation_names(f).iter().filter(|n| find(n).is_some()).count())
                 .unwrap();
-            let present = rotation_names(best)
-                .iter()
-                .filter(|n| find(n).is_some())
-                .count();
+            let present = rotation_names(best).iter().filter(|n| find(n).is_some()).count();
             if present == 0 {
-                return Err(err(
-                    None,
-                    "no rotation columns: need qw,qx,qy,qz or r11..r33 or m11..m44".into(),
-                ));
+                return Err(err(None, "no rotation columns: need qw,qx,qy,qz or r11..r33 or m11..m44".into()));
             }
-            let missing: Vec<String> = rotation_names(best)
-                .into_iter()
-                .filter(|n| find(n).is_none())
-                .collect();
-            return Err(err(
-                None,
-                format!("missing column(s) {}", missing.join(",")),
-            ));
+            let missing: Vec<String> = rotation_names(best).into_iter().filter(|n| find(n).is_none()).collect();
+            return Err(err(None, format!("missing column(s) {}", missing.join(","))));
         }
     };
-    let rotation = rotation_names(form)
-        .iter()
-        .map(|n| find(n).unwrap())
-        .collect();
+    let rotation = rotation_names(form).iter().map(|n| find(n).unwrap()).collect();
     let translation = if form == RotationForm::Homogeneous {
         Vec::new()
     } else {
         let t: Vec<Option<usize>> = ["x", "y", "z"].iter().map(|n| find(n)).collect();
         if let Some(k) = t.iter().position(Option::is_none) {
-            return Err(err(
-                None,
-                format!(
-                    "missing column '{}' (translation x,y,z)",
-                    ["x", "y", "z"][k]
-                ),
-            ));
+            return Err(err(None, format!("missing column '{}' (translation x,y,z)", ["x", "y", "z"][k])));
         }
         t.into_iter().map(Option::unwrap).collect()
     };
-    Ok(Columns {
-        parameter,
-        body: find("body"),
-        form,
-        rotation,
-        translation,
-    })
+    Ok(Columns { parameter, body: find("body"), form, rotation, translation })
 }
 
 /// The nearest rotation to `m` (the orthogonal polar factor, by SVD), if `m` is within
@@ -247,13 +190,13 @@ fn find_columns(
 fn nearest_rotation(m: &Matrix3<f64>) -> Result<(Rotation3<f64>, bool), String> {
     let det = m.determinant();
     if det <= 0.0 {
-        return Err(format!(
-            "rotation matrix has determinant {det:.6} ≤ 0 (a reflection or degenerate)"
-        ));
+        return Err(format!("rotation matrix has determinant {det:.6} ≤ 0 (a reflection or degenerate)"));
     }
     let dev = (m.transpose() * m - Matrix3::identity()).norm();
     if dev > MATRIX_ORTHONORMAL_TOLERANCE {
-        return Err(format!("matrix is not a rotation: ‖RᵀR − I‖ = {dev:.3e} exceeds {MATRIX_ORTHONORMAL_TOLERANCE:e}"));
+        return Err(format!(
+            "matrix is not a rotation: ‖RᵀR − I‖ = {dev:.3e} exceeds {MATRIX_ORTHONORMAL_TOLERANCE:e}"
+        ));
     }
     let svd = m.svd(true, true);
     let (u, vt) = (svd.u.ok_or("SVD failed")?, svd.v_t.ok_or("SVD failed")?);
@@ -262,11 +205,7 @@ fn nearest_rotation(m: &Matrix3<f64>) -> Result<(Rotation3<f64>, bool), String> 
 }
 
 /// Reads a pose table from `bytes` (`file` names it in errors).
-pub fn read_pose_table(
-    bytes: &[u8],
-    file: &str,
-    opts: &TableOptions,
-) -> Result<PoseTable, ReadError> {
+pub fn read_pose_table(bytes: &[u8], file: &str, opts: &TableOptions) -> Result<PoseTable, ReadError> {
     let err_at = |row: Option<usize>, col: Option<(usize, String)>, message: String| ReadError {
         file: file.to_string(),
         row,
@@ -275,19 +214,10 @@ pub fn read_pose_table(
     };
     let bytes = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes);
     if bytes.iter().all(|b| b.is_ascii_whitespace()) {
-        return Err(err_at(
-            None,
-            None,
-            "empty file (expected a header and at least two rows)".into(),
-        ));
+        return Err(err_at(None, None, "empty file (expected a header and at least two rows)".into()));
     }
     // Row numbers from byte offsets (the csv crate's own line count is off with CRLF endings).
-    let newlines: Vec<usize> = bytes
-        .iter()
-        .enumerate()
-        .filter(|(_, &b)| b == b'\n')
-        .map(|(i, _)| i)
-        .collect();
+    let newlines: Vec<usize> = bytes.iter().enumerate().filter(|(_, &b)| b == b'\n').map(|(i, _)| i).collect();
     // A record's offset may point at the `\n` ending the previous line (CRLF): skip line ends.
     let line_of = |byte: u64| {
         let mut b = byte as usize;
@@ -296,19 +226,14 @@ pub fn read_pose_table(
         }
         newlines.partition_point(|&n| n < b) + 1
     };
-    let mut rdr = csv::ReaderBuilder::new()
-        .has_headers(true)
-        .flexible(false)
-        .from_reader(bytes);
+    let mut rdr = csv::ReaderBuilder::new().has_headers(true).flexible(false).from_reader(bytes);
     let header: Vec<String> = rdr
         .headers()
         .map_err(|e| err_at(Some(1), None, format!("cannot read the header: {e}")))?
         .iter()
         .map(|h| h.trim().to_string())
         .collect();
-    let cols = find_columns(&header, opts, &|c, m| {
-        err_at(Some(1), c.map(|i| (i + 1, header[i].clone())), m)
-    })?;
+    let cols = find_columns(&header, opts, &|c, m| err_at(Some(1), c.map(|i| (i + 1, header[i].clone())), m))?;
     let mut table = PoseTable {
         parameter: opts.parameter.clone(),
         form: cols.form,
@@ -325,9 +250,7 @@ pub fn read_pose_table(
             Err(e) => {
                 let row = e.position().map(|p| line_of(p.byte()));
                 let message = match e.kind() {
-                    csv::ErrorKind::UnequalLengths {
-                        expected_len, len, ..
-                    } => {
+                    csv::ErrorKind::UnequalLengths { expected_len, len, .. } => {
                         format!("row has {len} fields but the header has {expected_len}")
                     }
                     csv::ErrorKind::Utf8 { .. } => "not valid UTF-8 text".into(),
@@ -341,29 +264,17 @@ pub fn read_pose_table(
             let cell = err_at(Some(row), Some((c + 1, header[c].clone())), String::new());
             let s = record.get(c).unwrap_or("").trim();
             if s.is_empty() {
-                return Err(ReadError {
-                    message: "missing value".into(),
-                    ..cell
-                });
+                return Err(ReadError { message: "missing value".into(), ..cell });
             }
-            let v: f64 = s.parse().map_err(|_| ReadError {
-                message: format!("'{s}' is not a number"),
-                ..cell.clone()
-            })?;
+            let v: f64 =
+                s.parse().map_err(|_| ReadError { message: format!("'{s}' is not a number"), ..cell.clone() })?;
             if !v.is_finite() {
-                return Err(ReadError {
-                    message: format!("'{s}' is not a finite number"),
-                    ..cell
-                });
+                return Err(ReadError { message: format!("'{s}' is not a finite number"), ..cell });
             }
             Ok(v)
         };
         let t = num(cols.parameter)?;
-        let r: Vec<f64> = cols
-            .rotation
-            .iter()
-            .map(|&c| num(c))
-            .collect::<Result<_, _>>()?;
+        let r: Vec<f64> = cols.rotation.iter().map(|&c| num(c)).collect::<Result<_, _>>()?;
         let first_rot = (cols.rotation[0] + 1, header[cols.rotation[0]].clone());
         let rot_err = |m: String| err_at(Some(row), Some(first_rot.clone()), m);
         // Squares of the inputs must be finite for norms and determinants.
@@ -388,11 +299,7 @@ pub fn read_pose_table(
                 (UnitQuaternion::new_normalize(q), None)
             }
             RotationForm::Matrix | RotationForm::Homogeneous => {
-                let stride = if cols.form == RotationForm::Matrix {
-                    3
-                } else {
-                    4
-                };
+                let stride = if cols.form == RotationForm::Matrix { 3 } else { 4 };
                 let m = Matrix3::from_fn(|i, j| r[i * stride + j]);
                 let (rot, fixed) = nearest_rotation(&m).map_err(rot_err)?;
                 if fixed {
@@ -418,68 +325,43 @@ pub fn read_pose_table(
         };
         let d = match translation {
             Some(d) => d,
-            None => Vector3::new(
-                num(cols.translation[0])?,
-                num(cols.translation[1])?,
-                num(cols.translation[2])?,
-            ),
+            None => Vector3::new(num(cols.translation[0])?, num(cols.translation[1])?, num(cols.translation[2])?),
         };
-        let name = cols
-            .body
-            .map(|c| record.get(c).unwrap_or("").trim().to_string());
+        let name = cols.body.map(|c| record.get(c).unwrap_or("").trim().to_string());
         let idx = match table.bodies.iter().position(|b| b.name == name) {
             Some(i) => i,
             None => {
-                table.bodies.push(BodyTrack {
-                    name: name.clone(),
-                    ..Default::default()
-                });
+                table.bodies.push(BodyTrack { name: name.clone(), ..Default::default() });
                 table.bodies.len() - 1
             }
         };
         let body = &mut table.bodies[idx];
         if let Some(&prev) = body.times.last() {
             if t <= prev {
-                let what = if t == prev {
-                    "repeats"
-                } else {
-                    "is smaller than"
-                };
-                let whose = name
-                    .as_deref()
-                    .map(|n| format!(" of body '{n}'"))
-                    .unwrap_or_default();
+                let what = if t == prev { "repeats" } else { "is smaller than" };
+                let whose = name.as_deref().map(|n| format!(" of body '{n}'")).unwrap_or_default();
                 return Err(err_at(
                     Some(row),
                     Some((cols.parameter + 1, header[cols.parameter].clone())),
-                    format!("{} {t} {what} the previous row's {prev}{whose} (row {}): values must increase", table.parameter, body.rows.last().unwrap()),
+                    format!(
+                        "{} {t} {what} the previous row's {prev}{whose} (row {}): values must increase",
+                        table.parameter,
+                        body.rows.last().unwrap()
+                    ),
                 ));
             }
         }
         body.times.push(t);
-        body.poses
-            .push(Isometry3::from_parts(Translation3::from(d), rotation));
+        body.poses.push(Isometry3::from_parts(Translation3::from(d), rotation));
         body.rows.push(row);
     }
     if table.bodies.is_empty() {
-        return Err(err_at(
-            None,
-            None,
-            "header only: no data rows (at least two keys are needed)".into(),
-        ));
+        return Err(err_at(None, None, "header only: no data rows (at least two keys are needed)".into()));
     }
     for b in &table.bodies {
         if b.times.len() < 2 {
-            let whose = b
-                .name
-                .as_deref()
-                .map(|n| format!("body '{n}' has"))
-                .unwrap_or_else(|| "the table has".into());
-            return Err(err_at(
-                Some(b.rows[0]),
-                None,
-                format!("{whose} only one row; at least two keys are needed"),
-            ));
+            let whose = b.name.as_deref().map(|n| format!("body '{n}' has")).unwrap_or_else(|| "the table has".into());
+            return Err(err_at(Some(b.rows[0]), None, format!("{whose} only one row; at least two keys are needed")));
         }
     }
     Ok(table)
@@ -498,12 +380,7 @@ pub struct WriteRow<'a> {
 }
 
 /// The header line of an output table.
-pub fn header_line(
-    parameter: &str,
-    form: RotationForm,
-    has_body: bool,
-    velocities: bool,
-) -> String {
+pub fn header_line(parameter: &str, form: RotationForm, has_body: bool, velocities: bool) -> String {
     let mut cols: Vec<String> = Vec::new();
     if has_body {
         cols.push("body".into());
@@ -590,95 +467,6 @@ pub fn write_pose_table<'a, W: Write>(
     Ok(())
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn read(s: &str) -> Result<PoseTable, ReadError> {
-        read_pose_table(s.as_bytes(), "t.csv", &TableOptions::default())
-    }
-
-    #[test]
-    fn reads_quaternions_in_any_column_order_with_bom_and_crlf() {
-        let t = read("\u{feff}x,qw,time,y,qx,z,qy,qz,note\r\n1,1,0,2,0,3,0,0,a\r\n1,0.7071068,1,2,0.7071068,3,0,0,b\r\n").unwrap();
-        assert_eq!(t.form, RotationForm::Quaternion);
-        let b = &t.bodies[0];
-        assert_eq!(b.times, vec![0.0, 1.0]);
-        assert_eq!(b.rows, vec![2, 3]);
-        assert!((b.poses[1].rotation.angle() - std::f64::consts::FRAC_PI_2).abs() < 1e-6);
-        assert_eq!(b.poses[0].translation.vector, Vector3::new(1.0, 2.0, 3.0));
-    }
-
-    #[test]
-    fn errors_name_row_and_column() {
-        let e = read("time,qw,qx,qy,qz,x,y,z\n0,1,0,0,0,0,0,0\n1,1,0,abc,0,0,0,0\n").unwrap_err();
-        assert_eq!((e.row, e.column.clone()), (Some(3), Some((4, "qy".into()))));
-        assert_eq!(
-            e.to_string(),
-            "t.csv:3:4: column 'qy': 'abc' is not a number"
-        );
-        let e = read("time,qw,qx,qy,qz,x,y,z\n0,1,0,0,0,0,0,0\n0,1,0,0,0,0,0,0\n").unwrap_err();
-        assert!(
-            e.to_string()
-                .starts_with("t.csv:3:1: column 'time': time 0 repeats"),
-            "{e}"
-        );
-        let e = read("time,qw,qx,qy\n0,1,0,0\n").unwrap_err();
-        assert!(e.to_string().contains("missing column(s) qz"), "{e}");
-    }
-
-    #[test]
-    fn matrices_are_orthonormalised_within_tolerance_and_reflections_refused() {
-        let ok = "time,r11,r12,r13,r21,r22,r23,r31,r32,r33,x,y,z\n0,1,0,0,0,1,0,0,0,1,0,0,0\n1,1.0001,0,0,0,1,0,0,0,1,0,0,0\n";
-        let t = read(ok).unwrap();
-        assert_eq!(t.orthonormalised, 1);
-        let bad = "time,r11,r12,r13,r21,r22,r23,r31,r32,r33,x,y,z\n0,1,0,0,0,1,0,0,0,1,0,0,0\n1,-1,0,0,0,1,0,0,0,1,0,0,0\n";
-        let e = read(bad).unwrap_err();
-        assert!(e.to_string().contains("determinant"), "{e}");
-        assert_eq!(e.row, Some(3));
-    }
-
-    #[test]
-    fn round_trip_precision() {
-        let pose = Isometry3::new(
-            Vector3::new(0.1, 1.0 / 3.0, -2e-17),
-            Vector3::new(0.3, -0.2, 0.1),
-        );
-        let mut buf = Vec::new();
-        let rows = [
-            WriteRow {
-                body: Some("cap,itate"),
-                t: 0.1 + 0.2,
-                pose: &pose,
-                velocity: None,
-            },
-            WriteRow {
-                body: Some("cap,itate"),
-                t: 1.0,
-                pose: &pose,
-                velocity: None,
-            },
-        ];
-        write_pose_table(
-            &mut buf,
-            "time",
-            RotationForm::Quaternion,
-            true,
-            false,
-            rows,
-        )
-        .unwrap();
-        let t = read(std::str::from_utf8(&buf).unwrap()).unwrap();
-        assert_eq!(t.bodies[0].name.as_deref(), Some("cap,itate"));
-        assert_eq!(t.bodies[0].times[0], 0.1 + 0.2);
-        assert_eq!(
-            t.bodies[0].poses[0].translation.vector,
-            pose.translation.vector
-        );
-        assert!((t.bodies[0].poses[0].rotation.coords - pose.rotation.coords).norm() < 1e-16);
-    }
-}
-
 /// Reads one numeric column (by name) of a CSV file: the query parameters of
 /// `kinspline interpolate --at`. Returns the values with their rows.
 pub fn read_column(bytes: &[u8], file: &str, column: &str) -> Result<Vec<(f64, usize)>, ReadError> {
@@ -690,16 +478,9 @@ pub fn read_column(bytes: &[u8], file: &str, column: &str) -> Result<Vec<(f64, u
     };
     let bytes = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes);
     if bytes.iter().all(|b| b.is_ascii_whitespace()) {
-        return Err(err_at(
-            None,
-            None,
-            format!("empty file (expected a header with a '{column}' column)"),
-        ));
+        return Err(err_at(None, None, format!("empty file (expected a header with a '{column}' column)")));
     }
-    let mut rdr = csv::ReaderBuilder::new()
-        .has_headers(true)
-        .flexible(true)
-        .from_reader(bytes);
+    let mut rdr = csv::ReaderBuilder::new().has_headers(true).flexible(true).from_reader(bytes);
     let header: Vec<String> = rdr
         .headers()
         .map_err(|e| err_at(Some(1), None, format!("cannot read the header: {e}")))?
@@ -707,14 +488,7 @@ pub fn read_column(bytes: &[u8], file: &str, column: &str) -> Result<Vec<(f64, u
         .map(|h| h.trim().to_string())
         .collect();
     let c = header.iter().position(|h| h == column).ok_or_else(|| {
-        err_at(
-            Some(1),
-            None,
-            format!(
-                "missing column '{column}' (columns are: {})",
-                header.join(",")
-            ),
-        )
+        err_at(Some(1), None, format!("missing column '{column}' (columns are: {})", header.join(",")))
     })?;
     let mut out = Vec::new();
     let mut record = csv::StringRecord::new();
@@ -728,20 +502,74 @@ pub fn read_column(bytes: &[u8], file: &str, column: &str) -> Result<Vec<(f64, u
         let cell = || err_at(Some(row), Some((c + 1, column.to_string())), String::new());
         let s = record.get(c).unwrap_or("").trim();
         let v: f64 = s.parse().map_err(|_| ReadError {
-            message: if s.is_empty() {
-                "missing value".into()
-            } else {
-                format!("'{s}' is not a number")
-            },
+            message: if s.is_empty() { "missing value".into() } else { format!("'{s}' is not a number") },
             ..cell()
         })?;
         if v.is_nan() {
-            return Err(ReadError {
-                message: "NaN query".into(),
-                ..cell()
-            });
+            return Err(ReadError { message: "NaN query".into(), ..cell() });
         }
         out.push((v, row));
     }
     Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn read(s: &str) -> Result<PoseTable, ReadError> {
+        read_pose_table(s.as_bytes(), "t.csv", &TableOptions::default())
+    }
+
+    #[test]
+    fn reads_quaternions_in_any_column_order_with_bom_and_crlf() {
+        let t =
+            read("\u{feff}x,qw,time,y,qx,z,qy,qz,note\r\n1,1,0,2,0,3,0,0,a\r\n1,0.7071068,1,2,0.7071068,3,0,0,b\r\n")
+                .unwrap();
+        assert_eq!(t.form, RotationForm::Quaternion);
+        let b = &t.bodies[0];
+        assert_eq!(b.times, vec![0.0, 1.0]);
+        assert_eq!(b.rows, vec![2, 3]);
+        assert!((b.poses[1].rotation.angle() - std::f64::consts::FRAC_PI_2).abs() < 1e-6);
+        assert_eq!(b.poses[0].translation.vector, Vector3::new(1.0, 2.0, 3.0));
+    }
+
+    #[test]
+    fn errors_name_row_and_column() {
+        let e = read("time,qw,qx,qy,qz,x,y,z\n0,1,0,0,0,0,0,0\n1,1,0,abc,0,0,0,0\n").unwrap_err();
+        assert_eq!((e.row, e.column.clone()), (Some(3), Some((4, "qy".into()))));
+        assert_eq!(e.to_string(), "t.csv:3:4: column 'qy': 'abc' is not a number");
+        let e = read("time,qw,qx,qy,qz,x,y,z\n0,1,0,0,0,0,0,0\n0,1,0,0,0,0,0,0\n").unwrap_err();
+        assert!(e.to_string().starts_with("t.csv:3:1: column 'time': time 0 repeats"), "{e}");
+        let e = read("time,qw,qx,qy\n0,1,0,0\n").unwrap_err();
+        assert!(e.to_string().contains("missing column(s) qz"), "{e}");
+    }
+
+    #[test]
+    fn matrices_are_orthonormalised_within_tolerance_and_reflections_refused() {
+        let ok = "time,r11,r12,r13,r21,r22,r23,r31,r32,r33,x,y,z\n0,1,0,0,0,1,0,0,0,1,0,0,0\n1,1.0001,0,0,0,1,0,0,0,1,0,0,0\n";
+        let t = read(ok).unwrap();
+        assert_eq!(t.orthonormalised, 1);
+        let bad =
+            "time,r11,r12,r13,r21,r22,r23,r31,r32,r33,x,y,z\n0,1,0,0,0,1,0,0,0,1,0,0,0\n1,-1,0,0,0,1,0,0,0,1,0,0,0\n";
+        let e = read(bad).unwrap_err();
+        assert!(e.to_string().contains("determinant"), "{e}");
+        assert_eq!(e.row, Some(3));
+    }
+
+    #[test]
+    fn round_trip_precision() {
+        let pose = Isometry3::new(Vector3::new(0.1, 1.0 / 3.0, -2e-17), Vector3::new(0.3, -0.2, 0.1));
+        let mut buf = Vec::new();
+        let rows = [
+            WriteRow { body: Some("cap,itate"), t: 0.1 + 0.2, pose: &pose, velocity: None },
+            WriteRow { body: Some("cap,itate"), t: 1.0, pose: &pose, velocity: None },
+        ];
+        write_pose_table(&mut buf, "time", RotationForm::Quaternion, true, false, rows).unwrap();
+        let t = read(std::str::from_utf8(&buf).unwrap()).unwrap();
+        assert_eq!(t.bodies[0].name.as_deref(), Some("cap,itate"));
+        assert_eq!(t.bodies[0].times[0], 0.1 + 0.2);
+        assert_eq!(t.bodies[0].poses[0].translation.vector, pose.translation.vector);
+        assert!((t.bodies[0].poses[0].rotation.coords - pose.rotation.coords).norm() < 1e-16);
+    }
 }

@@ -8,6 +8,4 @@
 pub mod study;
 pub mod synthetic;
 
-pub use study::{
-    compare, decimate, standard_configurations, Comparison, Configuration, Decimation, Summary,
-};
+pub use study::{compare, decimate, standard_configurations, Comparison, Configuration, Decimation, Summary};

@@ -16,10 +16,7 @@ pub struct Configuration {
 /// The configurations compared side by side by default.
 pub fn standard_configurations() -> Vec<Configuration> {
     use kinspline::{EndCondition, Synchronisation, TranslationMode};
-    let c = |name: &str, options: SplineOptions| Configuration {
-        name: name.into(),
-        options,
-    };
+    let c = |name: &str, options: SplineOptions| Configuration { name: name.into(), options };
     vec![
         c("paper", SplineOptions::paper()),
         c("time-aware", SplineOptions::time_aware()),
@@ -27,20 +24,12 @@ pub fn standard_configurations() -> Vec<Configuration> {
             "time-aware-helical",
             SplineOptions {
                 translation: TranslationMode::Helical,
-                synchronisation: Synchronisation::CumulativeArc {
-                    time_weight: kinspline::DEFAULT_TIME_WEIGHT,
-                },
+                synchronisation: Synchronisation::CumulativeArc { time_weight: kinspline::DEFAULT_TIME_WEIGHT },
                 ..SplineOptions::time_aware()
             },
         ),
         c("c2", SplineOptions::c2()),
-        c(
-            "c2-natural",
-            SplineOptions {
-                ends: EndCondition::Natural,
-                ..SplineOptions::c2()
-            },
-        ),
+        c("c2-natural", SplineOptions { ends: EndCondition::Natural, ..SplineOptions::c2() }),
         c("screw", SplineOptions::screw()),
     ]
 }
@@ -85,35 +74,15 @@ impl Summary {
     pub fn of(values: &[f64]) -> Self {
         let n = values.len();
         if n == 0 {
-            return Summary {
-                n,
-                mean: f64::NAN,
-                sd: f64::NAN,
-                median: f64::NAN,
-                max: f64::NAN,
-            };
+            return Summary { n, mean: f64::NAN, sd: f64::NAN, median: f64::NAN, max: f64::NAN };
         }
         let mean = values.iter().sum::<f64>() / n as f64;
-        let var = if n > 1 {
-            values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1) as f64
-        } else {
-            0.0
-        };
+        let var = if n > 1 { values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1) as f64 } else { 0.0 };
         let mut sorted = values.to_vec();
         sorted.sort_by(f64::total_cmp);
-        let median = if n % 2 == 1 {
-            sorted[n / 2]
-        } else {
-            0.5 * (sorted[n / 2 - 1] + sorted[n / 2])
-        };
+        let median = if n % 2 == 1 { sorted[n / 2] } else { 0.5 * (sorted[n / 2 - 1] + sorted[n / 2]) };
         let max = values.iter().map(|v| v.abs()).fold(0.0, f64::max);
-        Summary {
-            n,
-            mean,
-            sd: var.sqrt(),
-            median,
-            max,
-        }
+        Summary { n, mean, sd: var.sqrt(), median, max }
     }
 }
 
@@ -157,22 +126,12 @@ pub fn compare(
     let qt: Vec<f64> = decimation.held_out.iter().map(|&i| times[i]).collect();
     let interpolated = spline.poses(&qt)?;
     let gold: Vec<Isometry3<f64>> = decimation.held_out.iter().map(|&i| poses[i]).collect();
-    Ok(compare_poses(
-        &config.name,
-        &qt,
-        &gold,
-        &interpolated,
-        reference,
-        min_angle,
-    ))
+    Ok(compare_poses(&config.name, &qt, &gold, &interpolated, reference, min_angle))
 }
 
 fn relative(p: &Isometry3<f64>, r: &Isometry3<f64>) -> Isometry3<f64> {
     let q = p.rotation * r.rotation.inverse();
-    Isometry3::from_parts(
-        Translation3::from(p.translation.vector - q * r.translation.vector),
-        q,
-    )
+    Isometry3::from_parts(Translation3::from(p.translation.vector - q * r.translation.vector), q)
 }
 
 /// Compares interpolated poses with gold poses at the same instants.
@@ -190,16 +149,10 @@ pub fn compare_poses(
     let (mut dphi, mut dt, mut dn, mut dq) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
     let mut skipped = 0;
     // Q_L1: the first well-conditioned gold axis' point nearest the origin.
-    let gold_axes: Vec<HelicalAxis> = gold
-        .iter()
-        .map(|g| HelicalAxis::of_motion(&relative(g, reference)))
-        .collect();
+    let gold_axes: Vec<HelicalAxis> = gold.iter().map(|g| HelicalAxis::of_motion(&relative(g, reference))).collect();
     let canonical = |a: HelicalAxis| {
         if a.angle > std::f64::consts::PI {
-            HelicalAxis {
-                angle: a.angle - std::f64::consts::TAU,
-                ..a
-            }
+            HelicalAxis { angle: a.angle - std::f64::consts::TAU, ..a }
         } else {
             a
         }
@@ -227,17 +180,8 @@ pub fn compare_poses(
         }
         dphi.push((pa.angle - ga.angle).to_degrees());
         dt.push(pa.translation - ga.translation);
-        dn.push(
-            pa.direction
-                .dot(&ga.direction)
-                .clamp(-1.0, 1.0)
-                .acos()
-                .to_degrees(),
-        );
-        dq.push(
-            (pa.with_location_nearest(&ql1).location - ga.with_location_nearest(&ql1).location)
-                .norm(),
-        );
+        dn.push(pa.direction.dot(&ga.direction).clamp(-1.0, 1.0).acos().to_degrees());
+        dq.push((pa.with_location_nearest(&ql1).location - ga.with_location_nearest(&ql1).location).norm());
     }
     Comparison {
         name: name.to_string(),

@@ -28,11 +28,7 @@ pub fn wrist_motion(t: f64) -> Isometry3<f64> {
     let pronation = 0.15 * (tau * 0.2 * t).sin();
     let rotation = UnitQuaternion::from_euler_angles(pronation, deviation, flexion);
     // The joint centre drifts with the forearm; the segment origin sits 80 mm distal.
-    let joint = Vector3::new(
-        5.0 * (tau * 0.1 * t).sin(),
-        3.0 * t,
-        4.0 * (tau * 0.25 * t).cos(),
-    );
+    let joint = Vector3::new(5.0 * (tau * 0.1 * t).sin(), 3.0 * t, 4.0 * (tau * 0.25 * t).cos());
     let lever = Vector3::new(80.0, 0.0, 10.0);
     Isometry3::from_parts(Translation3::from(joint + rotation * lever), rotation)
 }
@@ -48,19 +44,11 @@ pub fn recording(
 ) -> (Vec<f64>, Vec<Isometry3<f64>>) {
     let n = (duration * rate).round() as usize + 1;
     let times: Vec<f64> = (0..n).map(|i| i as f64 / rate).collect();
-    (
-        times.clone(),
-        add_noise(&times, seed, rotation_noise, translation_noise),
-    )
+    (times.clone(), add_noise(&times, seed, rotation_noise, translation_noise))
 }
 
 /// The motion at the given times with noise.
-pub fn add_noise(
-    times: &[f64],
-    seed: u64,
-    rotation_noise: f64,
-    translation_noise: f64,
-) -> Vec<Isometry3<f64>> {
+pub fn add_noise(times: &[f64], seed: u64, rotation_noise: f64, translation_noise: f64) -> Vec<Isometry3<f64>> {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let rn = Normal::new(0.0, rotation_noise.max(0.0)).expect("finite sd");
     let tn = Normal::new(0.0, translation_noise.max(0.0)).expect("finite sd");
@@ -68,16 +56,8 @@ pub fn add_noise(
         .iter()
         .map(|&t| {
             let p = wrist_motion(t);
-            let dr = Vector3::new(
-                rn.sample(&mut rng),
-                rn.sample(&mut rng),
-                rn.sample(&mut rng),
-            );
-            let dt = Vector3::new(
-                tn.sample(&mut rng),
-                tn.sample(&mut rng),
-                tn.sample(&mut rng),
-            );
+            let dr = Vector3::new(rn.sample(&mut rng), rn.sample(&mut rng), rn.sample(&mut rng));
+            let dt = Vector3::new(tn.sample(&mut rng), tn.sample(&mut rng), tn.sample(&mut rng));
             Isometry3::from_parts(
                 Translation3::from(p.translation.vector + dt),
                 UnitQuaternion::from_scaled_axis(dr) * p.rotation,
@@ -94,11 +74,7 @@ pub fn jittered_times(rate: f64, duration: f64, jitter: f64, seed: u64) -> Vec<f
     let n = (duration * rate).round() as usize + 1;
     (0..n)
         .map(|i| {
-            let j = if i == 0 || i + 1 == n {
-                0.0
-            } else {
-                rng.gen_range(-jitter..=jitter)
-            };
+            let j = if i == 0 || i + 1 == n { 0.0 } else { rng.gen_range(-jitter..=jitter) };
             (i as f64 + j) / rate
         })
         .collect()

@@ -67,12 +67,7 @@ fn vandermonde_inverse() -> nalgebra::SMatrix<f64, 5, 5> {
 fn gauss(speed: &impl Fn(f64) -> f64, a: f64, b: f64) -> (SVector<f64, 5>, f64) {
     let h = b - a;
     let f = SVector::<f64, 5>::from_fn(|m, _| speed(a + GAUSS5[m].0 * h));
-    let integral = GAUSS5
-        .iter()
-        .zip(f.iter())
-        .map(|(&(_, w), fm)| w * fm)
-        .sum::<f64>()
-        * h;
+    let integral = GAUSS5.iter().zip(f.iter()).map(|(&(_, w), fm)| w * fm).sum::<f64>() * h;
     (f, integral)
 }
 
@@ -94,11 +89,8 @@ impl ArcTable {
         let mut data = Vec::new();
         let mut acc = 0.0;
         // Depth-first, left to right, so intervals come out in order.
-        let mut stack: Vec<(f64, f64, SVector<f64, 5>, f64, u32)> = base
-            .into_iter()
-            .rev()
-            .map(|(a, b, f, i)| (a, b, f, i, 0))
-            .collect();
+        let mut stack: Vec<(f64, f64, SVector<f64, 5>, f64, u32)> =
+            base.into_iter().rev().map(|(a, b, f, i)| (a, b, f, i, 0)).collect();
         while let Some((a, b, f, whole, depth)) = stack.pop() {
             let m = 0.5 * (a + b);
             let (fl, il) = gauss(&speed, a, m);
@@ -108,13 +100,8 @@ impl ArcTable {
             let c = vinv * f;
             let at_mid = (b - a)
                 * 0.5
-                * (c[0]
-                    + 0.5
-                        * (c[1] / 2.0
-                            + 0.5 * (c[2] / 3.0 + 0.5 * (c[3] / 4.0 + 0.5 * c[4] / 5.0))));
-            if depth < MAX_REFINE_DEPTH
-                && ((whole - il - ir).abs() > tol || (at_mid - il).abs() > tol)
-            {
+                * (c[0] + 0.5 * (c[1] / 2.0 + 0.5 * (c[2] / 3.0 + 0.5 * (c[3] / 4.0 + 0.5 * c[4] / 5.0))));
+            if depth < MAX_REFINE_DEPTH && ((whole - il - ir).abs() > tol || (at_mid - il).abs() > tol) {
                 stack.push((m, b, fr, ir, depth + 1));
                 stack.push((a, m, fl, il, depth + 1));
                 continue;
@@ -124,11 +111,7 @@ impl ArcTable {
             acc += whole;
         }
         breaks.push(1.0);
-        ArcTable {
-            breaks,
-            data,
-            total: acc,
-        }
+        ArcTable { breaks, data, total: acc }
     }
 
     /// The whole segment's arc length `S`.
@@ -140,11 +123,7 @@ impl ArcTable {
     #[inline]
     pub fn at(&self, s: f64) -> (f64, f64) {
         let s = s.clamp(0.0, 1.0);
-        let j = self
-            .breaks
-            .partition_point(|&b| b <= s)
-            .saturating_sub(1)
-            .min(self.data.len() - 1);
+        let j = self.breaks.partition_point(|&b| b <= s).saturating_sub(1).min(self.data.len() - 1);
         let (a, b) = (self.breaks[j], self.breaks[j + 1]);
         let h = b - a;
         let x = (s - a) / h;

@@ -132,10 +132,7 @@ where
     let mut x = vec![rows[n - 1].rhs; n];
     x[n - 1] = rows[n - 1].diag.try_inverse()?.apply(&rows[n - 1].rhs);
     for k in (0..n - 1).rev() {
-        x[k] = rows[k]
-            .diag
-            .try_inverse()?
-            .apply(&(rows[k].rhs - rows[k].upper.apply(&x[k + 1])));
+        x[k] = rows[k].diag.try_inverse()?.apply(&(rows[k].rhs - rows[k].upper.apply(&x[k + 1])));
     }
     Some(x)
 }
@@ -156,10 +153,7 @@ mod tests {
             [0.0, 0.0, -0.3, 2.0, 5.0],
         ];
         let x_true = [1.0, -2.0, 0.5, 3.0, -1.0];
-        let b: Vec<f64> = a
-            .iter()
-            .map(|r| r.iter().zip(&x_true).map(|(p, q)| p * q).sum())
-            .collect();
+        let b: Vec<f64> = a.iter().map(|r| r.iter().zip(&x_true).map(|(p, q)| p * q).sum()).collect();
         let rows: Vec<Row<f64, Vector1<f64>>> = (0..5)
             .map(|k| Row {
                 lower: if k > 0 { a[k][k - 1] } else { 0.0 },

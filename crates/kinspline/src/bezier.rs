@@ -21,8 +21,7 @@
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 
 use crate::lie::{
-    left_jacobian, left_jacobian_derivative, left_jacobian_inverse, right_jacobian,
-    right_jacobian_inverse, rotate_inv,
+    left_jacobian, left_jacobian_derivative, left_jacobian_inverse, right_jacobian, right_jacobian_inverse, rotate_inv,
 };
 use crate::slerp::{from_rotvec, rotvec, slerp};
 
@@ -38,12 +37,7 @@ pub(crate) struct Jet {
 
 impl Jet {
     pub fn fixed(x: &Isometry3<f64>) -> Self {
-        Jet {
-            q: x.rotation,
-            w: Vector3::zeros(),
-            p: x.translation.vector,
-            v: Vector3::zeros(),
-        }
+        Jet { q: x.rotation, w: Vector3::zeros(), p: x.translation.vector, v: Vector3::zeros() }
     }
 }
 
@@ -61,12 +55,7 @@ fn interpolate_jet(a: &Jet, b: &Jet, s: f64, with_translation: bool) -> Jet {
     let q = a.q * eu;
     let w = rotate_inv(&eu, &a.w) + right_jacobian(&u) * ud;
     if !with_translation {
-        return Jet {
-            q,
-            w,
-            p: Vector3::zeros(),
-            v: Vector3::zeros(),
-        };
+        return Jet { q, w, p: Vector3::zeros(), v: Vector3::zeros() };
     }
     // Translation of c, pc = R_aᵀ (p_b − p_a), and its rate.
     let dp = b.p - a.p;
@@ -115,10 +104,7 @@ pub fn sclerp(x: &Isometry3<f64>, y: &Isometry3<f64>, s: f64) -> Isometry3<f64> 
     let l = rotvec(&c.rotation);
     let rho = left_jacobian_inverse(&l) * c.translation.vector;
     let u = l * s;
-    let step = Isometry3::from_parts(
-        Translation3::from(left_jacobian(&u) * (rho * s)),
-        from_rotvec(&u),
-    );
+    let step = Isometry3::from_parts(Translation3::from(left_jacobian(&u) * (rho * s)), from_rotvec(&u));
     x * step
 }
 
@@ -137,10 +123,7 @@ mod tests {
     use super::*;
 
     fn iso(r: [f64; 3], p: [f64; 3]) -> Isometry3<f64> {
-        Isometry3::from_parts(
-            Translation3::new(p[0], p[1], p[2]),
-            from_rotvec(&Vector3::from(r)),
-        )
+        Isometry3::from_parts(Translation3::new(p[0], p[1], p[2]), from_rotvec(&Vector3::from(r)))
     }
 
     fn controls() -> [Isometry3<f64>; 4] {

@@ -52,10 +52,9 @@ pub fn report(spline: &KinematicSpline) -> Vec<KnotContinuity> {
             let acc_a = spline.acceleration_on_segment(left, 1.0);
             let acc_b = spline.acceleration_on_segment(right, 0.0);
             let (angular_acceleration_jump, linear_acceleration_jump) = match (acc_a, acc_b) {
-                (Some(x), Some(y)) => (
-                    Some(relative(&x.angular, &y.angular)),
-                    x.linear.zip(y.linear).map(|(p, q)| relative(&p, &q)),
-                ),
+                (Some(x), Some(y)) => {
+                    (Some(relative(&x.angular, &y.angular)), x.linear.zip(y.linear).map(|(p, q)| relative(&p, &q)))
+                }
                 _ => (None, None),
             };
             KnotContinuity {

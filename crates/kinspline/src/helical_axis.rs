@@ -61,26 +61,12 @@ impl HelicalAxis {
         let s = v.norm();
         if s == 0.0 {
             let dn = d.norm();
-            let direction = if dn > 0.0 {
-                Unit::new_unchecked(d / dn)
-            } else {
-                Vector3::x_axis()
-            };
-            return HelicalAxis {
-                angle: 0.0,
-                direction,
-                translation: dn,
-                location: Vector3::zeros(),
-            };
+            let direction = if dn > 0.0 { Unit::new_unchecked(d / dn) } else { Vector3::x_axis() };
+            return HelicalAxis { angle: 0.0, direction, translation: dn, location: Vector3::zeros() };
         }
         let n = Unit::new_unchecked(v / s);
         let angle = 2.0 * s.atan2(q.w);
-        let mut axis = HelicalAxis {
-            angle,
-            direction: n,
-            translation: n.dot(&d),
-            location: Vector3::zeros(),
-        };
+        let mut axis = HelicalAxis { angle, direction: n, translation: n.dot(&d), location: Vector3::zeros() };
         axis.location = axis.point_nearest_origin(&d);
         axis
     }
@@ -123,8 +109,7 @@ impl HelicalAxis {
     pub fn to_isometry(&self) -> Isometry3<f64> {
         let q = self.rotation();
         let r: Matrix3<f64> = q.to_rotation_matrix().into_inner();
-        let d = (Matrix3::identity() - r) * self.location
-            + self.direction.into_inner() * self.translation;
+        let d = (Matrix3::identity() - r) * self.location + self.direction.into_inner() * self.translation;
         Isometry3::from_parts(Translation3::from(d), q)
     }
 }
@@ -172,14 +157,9 @@ pub fn helical_series(motions: &[Isometry3<f64>], times: &[f64], min_angle: f64)
     let mut motions = motions.to_vec();
     let mut rotations: Vec<UnitQuaternion<f64>> = motions.iter().map(|m| m.rotation).collect();
     crate::slerp::make_hemisphere_continuous(&mut rotations);
-    if let Some(first) = rotations
-        .iter()
-        .find(|q| 2.0 * q.imag().norm() > AXIS_DIRECTION_MIN_ANGLE)
-    {
+    if let Some(first) = rotations.iter().find(|q| 2.0 * q.imag().norm() > AXIS_DIRECTION_MIN_ANGLE) {
         if first.w < 0.0 {
-            rotations
-                .iter_mut()
-                .for_each(|q| *q = UnitQuaternion::new_unchecked(-q.into_inner()));
+            rotations.iter_mut().for_each(|q| *q = UnitQuaternion::new_unchecked(-q.into_inner()));
         }
     }
     for (m, q) in motions.iter_mut().zip(rotations) {
@@ -187,10 +167,8 @@ pub fn helical_series(motions: &[Isometry3<f64>], times: &[f64], min_angle: f64)
     }
     let motions = &motions[..];
     let mut axes: Vec<HelicalAxis> = motions.iter().map(HelicalAxis::of_motion).collect();
-    let defined: Vec<bool> = motions
-        .iter()
-        .map(|m| 2.0 * m.rotation.imag().norm() > AXIS_DIRECTION_MIN_ANGLE)
-        .collect();
+    let defined: Vec<bool> =
+        motions.iter().map(|m| 2.0 * m.rotation.imag().norm() > AXIS_DIRECTION_MIN_ANGLE).collect();
     // (1) Sign continuity, starting from the first key with a defined axis.
     if let Some(first) = defined.iter().position(|&d| d) {
         let mut prev = axes[first].direction;
@@ -218,12 +196,7 @@ pub fn helical_series(motions: &[Isometry3<f64>], times: &[f64], min_angle: f64)
                 let j = nearest(&defined, i).unwrap_or(first);
                 let n = axes[j].direction;
                 let d = motions[i].translation.vector;
-                axes[i] = HelicalAxis {
-                    angle: 0.0,
-                    direction: n,
-                    translation: n.dot(&d),
-                    location: Vector3::zeros(),
-                };
+                axes[i] = HelicalAxis { angle: 0.0, direction: n, translation: n.dot(&d), location: Vector3::zeros() };
             }
         }
     }
@@ -246,18 +219,9 @@ pub fn helical_series(motions: &[Isometry3<f64>], times: &[f64], min_angle: f64)
                 axis.location = interpolate_location(&axes, &good_idx, times, i);
             }
             let r = axis.rotation().to_rotation_matrix().into_inner();
-            let explained = (Matrix3::identity() - r) * axis.location
-                + axis.direction.into_inner() * axis.translation;
-            let residual = if good[i] {
-                Vector3::zeros()
-            } else {
-                motions[i].translation.vector - explained
-            };
-            KeyAxis {
-                axis,
-                well_conditioned: good[i],
-                residual,
-            }
+            let explained = (Matrix3::identity() - r) * axis.location + axis.direction.into_inner() * axis.translation;
+            let residual = if good[i] { Vector3::zeros() } else { motions[i].translation.vector - explained };
+            KeyAxis { axis, well_conditioned: good[i], residual }
         })
         .collect()
 }
@@ -274,17 +238,9 @@ fn nearest(flags: &[bool], i: usize) -> Option<usize> {
     })
 }
 
-fn interpolate_location(
-    axes: &[HelicalAxis],
-    good: &[usize],
-    times: &[f64],
-    i: usize,
-) -> Vector3<f64> {
+fn interpolate_location(axes: &[HelicalAxis], good: &[usize], times: &[f64], i: usize) -> Vector3<f64> {
     let after = good.partition_point(|&g| g < i);
-    match (
-        after.checked_sub(1).map(|k| good[k]),
-        good.get(after).copied(),
-    ) {
+    match (after.checked_sub(1).map(|k| good[k]), good.get(after).copied()) {
         (Some(a), Some(b)) => {
             let w = (times[i] - times[a]) / (times[b] - times[a]);
             axes[a].location * (1.0 - w) + axes[b].location * w
@@ -300,10 +256,7 @@ mod tests {
     use super::*;
 
     fn iso(r: [f64; 3], p: [f64; 3]) -> Isometry3<f64> {
-        Isometry3::from_parts(
-            Translation3::new(p[0], p[1], p[2]),
-            UnitQuaternion::from_scaled_axis(Vector3::from(r)),
-        )
+        Isometry3::from_parts(Translation3::new(p[0], p[1], p[2]), UnitQuaternion::from_scaled_axis(Vector3::from(r)))
     }
 
     #[test]
@@ -328,14 +281,9 @@ mod tests {
         ] {
             let m = iso(r, p);
             let back = HelicalAxis::of_motion(&m).to_isometry();
-            assert!(
-                (back.translation.vector - m.translation.vector).norm() < 1e-12,
-                "{r:?}"
-            );
+            assert!((back.translation.vector - m.translation.vector).norm() < 1e-12, "{r:?}");
             assert!((back.rotation.coords - m.rotation.coords).norm() < 1e-15);
-            let moved = HelicalAxis::of_motion(&m)
-                .with_location_nearest(&Vector3::new(5.0, 5.0, 5.0))
-                .to_isometry();
+            let moved = HelicalAxis::of_motion(&m).with_location_nearest(&Vector3::new(5.0, 5.0, 5.0)).to_isometry();
             assert!((moved.translation.vector - m.translation.vector).norm() < 1e-12);
         }
     }
@@ -357,18 +305,11 @@ mod tests {
         for k in &s {
             assert!(k.axis.direction.dot(&n0) > 0.999);
         }
-        assert!(
-            s[0].axis.angle * s[4].axis.angle < 0.0,
-            "φ changes sign through the reference"
-        );
+        assert!(s[0].axis.angle * s[4].axis.angle < 0.0, "φ changes sign through the reference");
         assert!((s[0].axis.translation + 1.0 * n0.x.signum()).abs() < 1e-12);
         // Q_L1 is the point nearest the origin of the first axis; the others nearest to it.
         for k in &s {
-            assert!(
-                (k.axis.location - Vector3::new(0.0, 10.0, 0.0)).norm() < 1e-9,
-                "{:?}",
-                k.axis.location
-            );
+            assert!((k.axis.location - Vector3::new(0.0, 10.0, 0.0)).norm() < 1e-9, "{:?}", k.axis.location);
         }
         assert!(!s[2].well_conditioned);
         // Every key is reproduced exactly, the ill-conditioned one through its residual.

@@ -62,8 +62,7 @@ impl<const D: usize> VectorCurve<D> {
             .collect();
         let v = match order {
             Order::CatmullRom => {
-                let mut v =
-                    catmull_rom_velocities(&chords, h, closed, &stationary, SVector::zeros());
+                let mut v = catmull_rom_velocities(&chords, h, closed, &stationary, SVector::zeros());
                 if !closed && ends == EndCondition::Natural && n >= 2 {
                     // Zero second derivative: v₀ = 3d₀/2 − v₁/2 (and mirrored).
                     if !stationary[0] {
@@ -88,18 +87,13 @@ impl<const D: usize> VectorCurve<D> {
         let (m0, m1) = self.m[i];
         let u2 = u * u;
         let u3 = u2 * u;
-        let value = x0 * (2.0 * u3 - 3.0 * u2 + 1.0)
-            + m0 * (u3 - 2.0 * u2 + u)
-            + x1 * (3.0 * u2 - 2.0 * u3)
-            + m1 * (u3 - u2);
+        let value =
+            x0 * (2.0 * u3 - 3.0 * u2 + 1.0) + m0 * (u3 - 2.0 * u2 + u) + x1 * (3.0 * u2 - 2.0 * u3) + m1 * (u3 - u2);
         let d1 = x0 * (6.0 * u2 - 6.0 * u)
             + m0 * (3.0 * u2 - 4.0 * u + 1.0)
             + x1 * (6.0 * u - 6.0 * u2)
             + m1 * (3.0 * u2 - 2.0 * u);
-        let d2 = x0 * (12.0 * u - 6.0)
-            + m0 * (6.0 * u - 4.0)
-            + x1 * (6.0 - 12.0 * u)
-            + m1 * (6.0 * u - 2.0);
+        let d2 = x0 * (12.0 * u - 6.0) + m0 * (6.0 * u - 4.0) + x1 * (6.0 - 12.0 * u) + m1 * (6.0 * u - 2.0);
         (value, d1, d2)
     }
 }
@@ -148,10 +142,7 @@ pub(crate) fn c2_rows<B, V>(
 ) -> Vec<Row<B, V>>
 where
     B: banded::Block<V>,
-    V: Copy
-        + std::ops::Add<Output = V>
-        + std::ops::Sub<Output = V>
-        + std::ops::Mul<f64, Output = V>,
+    V: Copy + std::ops::Add<Output = V> + std::ops::Sub<Output = V> + std::ops::Mul<f64, Output = V>,
 {
     let n = rho.len();
     let zero_b = B::zero();
@@ -160,15 +151,12 @@ where
     // Not-a-knot couples the first (last) three knots; it needs three segments and falls back to
     // natural at an end where one of the first (last) two segments is stationary.
     let not_a_knot = ends == EndCondition::NotAKnot && n >= 3;
-    let start =
-        if ends == EndCondition::NotAKnot && !(not_a_knot && !stationary[0] && !stationary[1]) {
-            EndCondition::Natural
-        } else {
-            ends
-        };
-    let finish = if ends == EndCondition::NotAKnot
-        && !(not_a_knot && !stationary[n - 1] && !stationary[n - 2])
-    {
+    let start = if ends == EndCondition::NotAKnot && !(not_a_knot && !stationary[0] && !stationary[1]) {
+        EndCondition::Natural
+    } else {
+        ends
+    };
+    let finish = if ends == EndCondition::NotAKnot && !(not_a_knot && !stationary[n - 1] && !stationary[n - 2]) {
         EndCondition::Natural
     } else {
         ends
@@ -182,13 +170,9 @@ where
             extra: zero_b,
             rhs: rho[0] * (6.0 / (h[0] * h[0])) + nl_start[0],
         },
-        EndCondition::Reflect => Row {
-            lower: zero_b,
-            diag: B::identity(),
-            upper: zero_b,
-            extra: zero_b,
-            rhs: rho[0] * (1.0 / h[0]),
-        },
+        EndCondition::Reflect => {
+            Row { lower: zero_b, diag: B::identity(), upper: zero_b, extra: zero_b, rhs: rho[0] * (1.0 / h[0]) }
+        }
         EndCondition::NotAKnot => {
             let (a2, b2) = (h[0] * h[0], h[1] * h[1]);
             Row {
@@ -207,8 +191,7 @@ where
             diag: B::identity().scale(4.0 / hl + 4.0 / hr),
             upper: jinv[k].scale(2.0 / hr),
             extra: zero_b,
-            rhs: rho[k - 1] * (6.0 / (hl * hl)) + rho[k] * (6.0 / (hr * hr)) - nl_end[k - 1]
-                + nl_start[k],
+            rhs: rho[k - 1] * (6.0 / (hl * hl)) + rho[k] * (6.0 / (hr * hr)) - nl_end[k - 1] + nl_start[k],
         });
     }
     // Row N.
@@ -221,13 +204,9 @@ where
             extra: zero_b,
             rhs: rho[l] * (6.0 / (h[l] * h[l])) - nl_end[l],
         },
-        EndCondition::Reflect => Row {
-            lower: zero_b,
-            diag: B::identity(),
-            upper: zero_b,
-            extra: zero_b,
-            rhs: rho[l] * (1.0 / h[l]),
-        },
+        EndCondition::Reflect => {
+            Row { lower: zero_b, diag: B::identity(), upper: zero_b, extra: zero_b, rhs: rho[l] * (1.0 / h[l]) }
+        }
         EndCondition::NotAKnot => {
             let (a, b) = (l - 1, l);
             let (a2, b2) = (h[a] * h[a], h[b] * h[b]);
@@ -244,13 +223,7 @@ where
     for (i, &still) in stationary.iter().enumerate() {
         if still {
             for k in [i, i + 1] {
-                rows[k] = Row {
-                    lower: zero_b,
-                    diag: B::identity(),
-                    upper: zero_b,
-                    extra: zero_b,
-                    rhs: zero_v,
-                };
+                rows[k] = Row { lower: zero_b, diag: B::identity(), upper: zero_b, extra: zero_b, rhs: zero_v };
             }
         }
     }
@@ -262,12 +235,7 @@ mod tests {
     use super::*;
     use nalgebra::Vector1;
 
-    fn curve(
-        order: Order,
-        ends: EndCondition,
-        t: &[f64],
-        f: impl Fn(f64) -> f64,
-    ) -> VectorCurve<1> {
+    fn curve(order: Order, ends: EndCondition, t: &[f64], f: impl Fn(f64) -> f64) -> VectorCurve<1> {
         let x = t.iter().map(|&s| Vector1::new(f(s))).collect();
         let h: Vec<f64> = t.windows(2).map(|w| w[1] - w[0]).collect();
         VectorCurve::new(x, &h, order, ends, false, true).unwrap()

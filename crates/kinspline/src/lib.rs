@@ -111,13 +111,12 @@ pub use bezier::sclerp;
 pub use error::Error;
 pub use helical_axis::{helical_series, HamReference, HelicalAxis, KeyAxis, AXIS_MIN_ANGLE};
 pub use options::{
-    Closure, OutOfRange, RotationMode, SplineOptions, Synchronisation, TranslationMode,
-    DEFAULT_TIME_WEIGHT,
+    Closure, OutOfRange, RotationMode, SplineOptions, Synchronisation, TranslationMode, DEFAULT_TIME_WEIGHT,
 };
 pub use rotation_c2::{C2_ITERATION_TOLERANCE, C2_MAX_ITERATIONS};
 pub use spline::{
-    Acceleration, KinematicSpline, Sample, CLOSING_TOLERANCE, HALF_TURN_TOLERANCE,
-    STATIONARY_ANGLE, UNIT_NORM_TOLERANCE,
+    Acceleration, KinematicSpline, Sample, CLOSING_TOLERANCE, HALF_TURN_TOLERANCE, STATIONARY_ANGLE,
+    UNIT_NORM_TOLERANCE,
 };
 pub use tangents::EndCondition;
 
@@ -130,23 +129,14 @@ pub fn helical_axes(
     min_angle: f64,
 ) -> Result<Vec<KeyAxis>, Error> {
     if times.len() != poses.len() {
-        return Err(Error::LengthMismatch {
-            times: times.len(),
-            poses: poses.len(),
-        });
+        return Err(Error::LengthMismatch { times: times.len(), poses: poses.len() });
     }
     let r = match reference {
         HamReference::FirstKey => *poses.first().ok_or(Error::TooFewKeys { found: 0 })?,
-        HamReference::Key(k) => *poses.get(*k).ok_or(Error::ReferenceOutOfRange {
-            index: *k,
-            keys: poses.len(),
-        })?,
+        HamReference::Key(k) => *poses.get(*k).ok_or(Error::ReferenceOutOfRange { index: *k, keys: poses.len() })?,
         HamReference::Identity => nalgebra::Isometry3::identity(),
         HamReference::Pose(p) => *p,
     };
-    let motions: Vec<_> = poses
-        .iter()
-        .map(|p| spline::relative_motion(p, &r))
-        .collect();
+    let motions: Vec<_> = poses.iter().map(|p| spline::relative_motion(p, &r)).collect();
     Ok(helical_series(&motions, times, min_angle))
 }

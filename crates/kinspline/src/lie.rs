@@ -103,8 +103,7 @@ fn coef_c(t: f64) -> f64 {
     const C_SERIES_BELOW: f64 = 0.1;
     if t < C_SERIES_BELOW {
         let t2 = t * t;
-        1.0 / 12.0
-            + t2 * (1.0 / 720.0 + t2 * (1.0 / 30240.0 + t2 * (1.0 / 1209600.0 + t2 / 47900160.0)))
+        1.0 / 12.0 + t2 * (1.0 / 720.0 + t2 * (1.0 / 30240.0 + t2 * (1.0 / 1209600.0 + t2 / 47900160.0)))
     } else {
         let h = 0.5 * t;
         (1.0 - h * h.cos() / h.sin()) / (t * t)
@@ -146,10 +145,7 @@ pub fn left_jacobian_derivative(phi: &Vector3<f64>, delta: &Vector3<f64>) -> Mat
     let pd = phi.dot(delta);
     let kp = skew(phi);
     let kd = skew(delta);
-    kp * (coef_da(t) * pd)
-        + kd * coef_a(t)
-        + kp * kp * (coef_db(t) * pd)
-        + (kd * kp + kp * kd) * coef_b(t)
+    kp * (coef_da(t) * pd) + kd * coef_a(t) + kp * kp * (coef_db(t) * pd) + (kd * kp + kp * kd) * coef_b(t)
 }
 
 /// Directional derivative of the right Jacobian, `d/dε J_r(φ + ε δ) = −dJ_l(−φ)[δ]`.
@@ -168,10 +164,7 @@ pub fn se3_log(x: &Isometry3<f64>) -> Vector6<f64> {
 pub fn se3_exp(xi: &Vector6<f64>) -> Isometry3<f64> {
     let phi = xi.fixed_rows::<3>(0).into_owned();
     let rho = xi.fixed_rows::<3>(3).into_owned();
-    Isometry3::from_parts(
-        Translation3::from(left_jacobian(&phi) * rho),
-        from_rotvec(&phi),
-    )
+    Isometry3::from_parts(Translation3::from(left_jacobian(&phi) * rho), from_rotvec(&phi))
 }
 
 /// Rotation of `v` by the inverse of `q`.
@@ -214,11 +207,7 @@ mod tests {
 
     #[test]
     fn jacobian_derivative_matches_finite_difference() {
-        for phi in [
-            Vector3::new(0.01, 0.02, -0.01),
-            Vector3::new(0.3, -1.0, 2.0),
-            Vector3::new(0.2, 0.3, 0.1),
-        ] {
+        for phi in [Vector3::new(0.01, 0.02, -0.01), Vector3::new(0.3, -1.0, 2.0), Vector3::new(0.2, 0.3, 0.1)] {
             let delta = Vector3::new(0.7, -0.2, 0.4);
             let e = left_jacobian_derivative(&phi, &delta) - fd_jl(phi, delta);
             assert!(e.norm() < 1e-8, "{phi:?} {e}");

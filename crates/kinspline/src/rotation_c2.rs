@@ -78,23 +78,11 @@ pub(crate) fn build(
     stationary: &[bool],
 ) -> Result<Vec<CubicSegment>, Error> {
     let n = h.len();
-    let rho: Vec<Vector3<f64>> = (0..n)
-        .map(|i| rotvec(&(q[i].inverse() * q[i + 1])))
-        .collect();
-    let a: Vec<Matrix3<f64>> = rho
-        .iter()
-        .map(|r| right_jacobian_inverse(&(-r * 0.5)))
-        .collect();
-    let b: Vec<Matrix3<f64>> = rho
-        .iter()
-        .map(|r| right_jacobian_inverse(&(r * 0.5)))
-        .collect();
-    let p: Vec<Matrix3<f64>> = (0..n)
-        .map(|i| right_jacobian(&(rho[i] * 0.5)) * a[i])
-        .collect();
-    let pq: Vec<Matrix3<f64>> = (0..n)
-        .map(|i| right_jacobian(&(-rho[i] * 0.5)) * b[i])
-        .collect();
+    let rho: Vec<Vector3<f64>> = (0..n).map(|i| rotvec(&(q[i].inverse() * q[i + 1]))).collect();
+    let a: Vec<Matrix3<f64>> = rho.iter().map(|r| right_jacobian_inverse(&(-r * 0.5))).collect();
+    let b: Vec<Matrix3<f64>> = rho.iter().map(|r| right_jacobian_inverse(&(r * 0.5))).collect();
+    let p: Vec<Matrix3<f64>> = (0..n).map(|i| right_jacobian(&(rho[i] * 0.5)) * a[i]).collect();
+    let pq: Vec<Matrix3<f64>> = (0..n).map(|i| right_jacobian(&(-rho[i] * 0.5)) * b[i]).collect();
     let mut nl_end = vec![Vector3::zeros(); n];
     let mut nl_start = vec![Vector3::zeros(); n];
     let mut omega = vec![Vector3::zeros(); n + 1];
@@ -102,9 +90,7 @@ pub(crate) fn build(
     for _ in 0..C2_MAX_ITERATIONS {
         let rows = c2_rows(&rho, h, &p, &pq, &nl_end, &nl_start, ends, stationary);
         let next = banded::solve(rows).ok_or(Error::SingularSystem)?;
-        let change = (0..=n)
-            .map(|k| (next[k] - omega[k]).norm() * h[k.min(n - 1)])
-            .fold(0.0, f64::max);
+        let change = (0..=n).map(|k| (next[k] - omega[k]).norm() * h[k.min(n - 1)]).fold(0.0, f64::max);
         omega = next;
         if !change.is_finite() {
             break;

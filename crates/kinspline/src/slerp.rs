@@ -115,10 +115,7 @@ pub fn make_hemisphere_continuous(qs: &mut [UnitQuaternion<f64>]) -> usize {
 }
 
 /// `q` with the sign that puts it in the hemisphere of `reference`.
-pub(crate) fn same_hemisphere(
-    q: &UnitQuaternion<f64>,
-    reference: &UnitQuaternion<f64>,
-) -> UnitQuaternion<f64> {
+pub(crate) fn same_hemisphere(q: &UnitQuaternion<f64>, reference: &UnitQuaternion<f64>) -> UnitQuaternion<f64> {
     if q.coords.dot(&reference.coords) < 0.0 {
         UnitQuaternion::new_unchecked(-q.into_inner())
     } else {
@@ -143,12 +140,7 @@ mod tests {
 
     #[test]
     fn rotvec_round_trip_including_long_way() {
-        for r in [
-            [0.0, 0.0, 0.0],
-            [1e-12, 0.0, 0.0],
-            [0.3, -0.2, 0.1],
-            [0.0, 4.0, 0.0],
-        ] {
+        for r in [[0.0, 0.0, 0.0], [1e-12, 0.0, 0.0], [0.3, -0.2, 0.1], [0.0, 4.0, 0.0]] {
             let v = Vector3::from(r);
             assert!((rotvec(&from_rotvec(&v)) - v).norm() < 1e-14, "{r:?}");
         }

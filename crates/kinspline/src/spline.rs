@@ -8,16 +8,10 @@ use crate::bezier::{self, Jet};
 use crate::helical_axis::{helical_series, HamReference, AXIS_DIRECTION_MIN_ANGLE};
 use crate::hermite::{Order, VectorCurve, STATIONARY_RELATIVE_DISTANCE};
 use crate::lie::{se3_exp, se3_log};
-use crate::options::{
-    Closure, OutOfRange, RotationMode, SplineOptions, Synchronisation, TranslationMode,
-};
+use crate::options::{Closure, OutOfRange, RotationMode, SplineOptions, Synchronisation, TranslationMode};
 use crate::rotation_c2::{self, CubicSegment};
-use crate::slerp::{
-    angle_between, from_rotvec, make_hemisphere_continuous, rotvec, same_hemisphere,
-};
-use crate::tangents::{
-    catmull_rom_velocities, natural_end_controls, shoemake_controls, EndCondition,
-};
+use crate::slerp::{angle_between, from_rotvec, make_hemisphere_continuous, rotvec, same_hemisphere};
+use crate::tangents::{catmull_rom_velocities, natural_end_controls, shoemake_controls, EndCondition};
 use crate::Error;
 
 /// Input quaternions must have a norm within this of 1: nalgebra's `UnitQuaternion` is unit by
@@ -110,32 +104,20 @@ pub struct KinematicSpline {
 
 fn check_keys(times: &[f64], poses: &[Isometry3<f64>]) -> Result<(), Error> {
     if times.len() != poses.len() {
-        return Err(Error::LengthMismatch {
-            times: times.len(),
-            poses: poses.len(),
-        });
+        return Err(Error::LengthMismatch { times: times.len(), poses: poses.len() });
     }
     if times.len() < 2 {
         return Err(Error::TooFewKeys { found: times.len() });
     }
     for (i, (t, p)) in times.iter().zip(poses).enumerate() {
         if !t.is_finite() {
-            return Err(Error::NonFinite {
-                index: i,
-                what: "parameter",
-            });
+            return Err(Error::NonFinite { index: i, what: "parameter" });
         }
         if !p.rotation.coords.iter().all(|c| c.is_finite()) {
-            return Err(Error::NonFinite {
-                index: i,
-                what: "rotation",
-            });
+            return Err(Error::NonFinite { index: i, what: "rotation" });
         }
         if !p.translation.vector.iter().all(|c| c.is_finite()) {
-            return Err(Error::NonFinite {
-                index: i,
-                what: "translation",
-            });
+            return Err(Error::NonFinite { index: i, what: "translation" });
         }
         let norm = p.rotation.coords.norm();
         if norm == 0.0 {
@@ -145,11 +127,7 @@ fn check_keys(times: &[f64], poses: &[Isometry3<f64>]) -> Result<(), Error> {
             return Err(Error::NotUnitQuaternion { index: i, norm });
         }
         if i > 0 && *t <= times[i - 1] {
-            return Err(Error::NotIncreasing {
-                index: i,
-                previous: times[i - 1],
-                value: *t,
-            });
+            return Err(Error::NotIncreasing { index: i, previous: times[i - 1], value: *t });
         }
     }
     Ok(())
@@ -160,11 +138,7 @@ impl KinematicSpline {
     ///
     /// The quaternions are first made hemisphere-continuous
     /// ([`crate::slerp::make_hemisphere_continuous`]), so no result depends on their signs.
-    pub fn new(
-        times: &[f64],
-        poses: &[Isometry3<f64>],
-        options: &SplineOptions,
-    ) -> Result<Self, Error> {
+    pub fn new(times: &[f64], poses: &[Isometry3<f64>], options: &SplineOptions) -> Result<Self, Error> {
         check_keys(times, poses)?;
         let mut knots = times.to_vec();
         let mut keys = poses.to_vec();
@@ -185,9 +159,7 @@ impl KinematicSpline {
                     let (a, b) = (keys[0], keys[keys.len() - 1]);
                     let dist = (a.translation.vector - b.translation.vector).norm();
                     let scale = a.translation.vector.norm().max(1.0);
-                    if angle_between(&a.rotation, &b.rotation) > CLOSING_TOLERANCE
-                        || dist > CLOSING_TOLERANCE * scale
-                    {
+                    if angle_between(&a.rotation, &b.rotation) > CLOSING_TOLERANCE || dist > CLOSING_TOLERANCE * scale {
                         return Err(Error::NotClosing);
                     }
                     if keys.len() < 3 {
@@ -207,53 +179,30 @@ impl KinematicSpline {
             let angle = angle_between(&quats[i], &quats[i + 1]);
             if angle > std::f64::consts::PI - HALF_TURN_TOLERANCE {
                 let wrap = |j: usize| if period.is_some() && j == n { 0 } else { j };
-                return Err(Error::HalfTurn {
-                    first: wrap(i),
-                    second: wrap(i + 1),
-                    angle_deg: angle.to_degrees(),
-                });
+                return Err(Error::HalfTurn { first: wrap(i), second: wrap(i + 1), angle_deg: angle.to_degrees() });
             }
         }
         let dt: Vec<f64> = knots.windows(2).map(|w| w[1] - w[0]).collect();
         let uniform = vec![1.0; n];
-        let spacing: &[f64] = if options.rotation == RotationMode::Shoemake {
-            &uniform
-        } else {
-            &dt
-        };
-        let still_rotation: Vec<bool> = (0..n)
-            .map(|i| angle_between(&quats[i], &quats[i + 1]) < STATIONARY_ANGLE)
-            .collect();
+        let spacing: &[f64] = if options.rotation == RotationMode::Shoemake { &uniform } else { &dt };
+        let still_rotation: Vec<bool> =
+            (0..n).map(|i| angle_between(&quats[i], &quats[i + 1]) < STATIONARY_ANGLE).collect();
         if options.ends == EndCondition::NotAKnot && options.rotation != RotationMode::C2 {
-            return Err(Error::Unsupported(
-                "not-a-knot ends need the C² rotation mode",
-            ));
+            return Err(Error::Unsupported("not-a-knot ends need the C² rotation mode"));
         }
         if closed && options.rotation == RotationMode::C2 {
-            return Err(Error::Unsupported(
-                "closed curves with the C² rotation mode",
-            ));
+            return Err(Error::Unsupported("closed curves with the C² rotation mode"));
         }
         let two_keys = n == 1;
-        let ends = if two_keys {
-            EndCondition::Reflect
-        } else {
-            options.ends
-        };
+        let ends = if two_keys { EndCondition::Reflect } else { options.ends };
 
         let rotation = match (options.translation, options.rotation) {
             (TranslationMode::Screw, RotationMode::C2) => {
-                return Err(Error::Unsupported(
-                    "the screw mode with the C² rotation mode",
-                ))
+                return Err(Error::Unsupported("the screw mode with the C² rotation mode"))
             }
-            (TranslationMode::Screw, _) => RotationCurve::Screw(screw_controls(
-                &keys,
-                spacing,
-                ends,
-                closed,
-                &still_rotation,
-            )),
+            (TranslationMode::Screw, _) => {
+                RotationCurve::Screw(screw_controls(&keys, spacing, ends, closed, &still_rotation))
+            }
             (_, RotationMode::Shoemake) => {
                 let mut c = shoemake_controls(&quats, closed, &still_rotation)?;
                 if ends == EndCondition::Natural && !closed {
@@ -268,9 +217,7 @@ impl KinematicSpline {
                 }
                 RotationCurve::Bezier(c)
             }
-            (_, RotationMode::C2) => {
-                RotationCurve::Cubic(rotation_c2::build(&quats, &dt, ends, &still_rotation)?)
-            }
+            (_, RotationMode::C2) => RotationCurve::Cubic(rotation_c2::build(&quats, &dt, ends, &still_rotation)?),
         };
 
         let mut spline = KinematicSpline {
@@ -290,84 +237,46 @@ impl KinematicSpline {
         // Re-timing by rotational arc length (Eq. 6 or cumulative).
         let mut knot_spacing = spacing.to_vec();
         if options.synchronisation != Synchronisation::Off {
-            let tables: Vec<ArcTable> = (0..n)
-                .map(|i| ArcTable::new(|s| spline.rotation_jet(i, s).1.norm()))
-                .collect();
+            let tables: Vec<ArcTable> = (0..n).map(|i| ArcTable::new(|s| spline.rotation_jet(i, s).1.norm())).collect();
             let coefficients: Vec<(f64, f64)> = match options.synchronisation {
                 Synchronisation::ArcFraction => tables
                     .iter()
-                    .map(|t| {
-                        if t.total() < MIN_SEGMENT_ARC {
-                            (0.0, 0.0)
-                        } else {
-                            (0.0, t.total())
-                        }
-                    })
+                    .map(|t| if t.total() < MIN_SEGMENT_ARC { (0.0, 0.0) } else { (0.0, t.total()) })
                     .collect(),
                 Synchronisation::CumulativeArc { time_weight } => {
                     if !(time_weight.is_finite() && time_weight > 0.0) {
-                        return Err(Error::Unsupported(
-                            "the cumulative-arc time weight must be positive and finite",
-                        ));
+                        return Err(Error::Unsupported("the cumulative-arc time weight must be positive and finite"));
                     }
                     let arc: f64 = tables.iter().map(ArcTable::total).sum();
                     let span: f64 = dt.iter().sum();
-                    let lambda = if arc > MIN_SEGMENT_ARC {
-                        time_weight * arc / span
-                    } else {
-                        1.0
-                    };
-                    let c: Vec<(f64, f64)> = tables
-                        .iter()
-                        .zip(&dt)
-                        .map(|(t, d)| (lambda * d, t.total() + lambda * d))
-                        .collect();
+                    let lambda = if arc > MIN_SEGMENT_ARC { time_weight * arc / span } else { 1.0 };
+                    let c: Vec<(f64, f64)> =
+                        tables.iter().zip(&dt).map(|(t, d)| (lambda * d, t.total() + lambda * d)).collect();
                     knot_spacing = c.iter().map(|&(_, den)| den).collect();
                     c
                 }
                 Synchronisation::Off => unreachable!(),
             };
-            spline.retiming = Some(Retiming {
-                tables,
-                coefficients,
-            });
+            spline.retiming = Some(Retiming { tables, coefficients });
         }
-        let order = if options.rotation == RotationMode::C2 {
-            Order::Cubic
-        } else {
-            Order::CatmullRom
-        };
+        let order = if options.rotation == RotationMode::C2 { Order::Cubic } else { Order::CatmullRom };
 
         spline.translation = match options.translation {
             TranslationMode::Direct => {
                 let x = spline.keys.iter().map(|k| k.translation.vector).collect();
-                TranslationCurve::Direct(VectorCurve::new(
-                    x,
-                    &knot_spacing,
-                    order,
-                    ends,
-                    closed,
-                    true,
-                )?)
+                TranslationCurve::Direct(VectorCurve::new(x, &knot_spacing, order, ends, closed, true)?)
             }
             TranslationMode::Helical => {
                 let reference = match options.reference {
                     HamReference::FirstKey => spline.keys[0],
                     HamReference::Key(k) => {
                         let count = times.len();
-                        *poses.get(k).ok_or(Error::ReferenceOutOfRange {
-                            index: k,
-                            keys: count,
-                        })?
+                        *poses.get(k).ok_or(Error::ReferenceOutOfRange { index: k, keys: count })?
                     }
                     HamReference::Identity => Isometry3::identity(),
                     HamReference::Pose(p) => p,
                 };
-                let motions: Vec<Isometry3<f64>> = spline
-                    .keys
-                    .iter()
-                    .map(|k| relative_motion(k, &reference))
-                    .collect();
+                let motions: Vec<Isometry3<f64>> = spline.keys.iter().map(|k| relative_motion(k, &reference)).collect();
                 let mut series = helical_series(&motions, &spline.knots, options.axis_min_angle);
                 if closed {
                     // The closing key is the first key: give it the first key's parameters so the
@@ -382,10 +291,7 @@ impl KinematicSpline {
                         SVector::<f64, 7>::from([l.x, l.y, l.z, k.axis.translation, r.x, r.y, r.z])
                     })
                     .collect();
-                let directions = series
-                    .iter()
-                    .map(|k| k.axis.direction.into_inner())
-                    .collect();
+                let directions = series.iter().map(|k| k.axis.direction.into_inner()).collect();
                 TranslationCurve::Helical {
                     curve: VectorCurve::new(x, &knot_spacing, order, ends, closed, false)?,
                     directions,
@@ -437,17 +343,11 @@ impl KinematicSpline {
         let t = match self.period {
             Some(p) if !(start..=end).contains(&t) => start + (t - start).rem_euclid(p),
             _ => match self.options.outside {
-                OutOfRange::Error if t < start || t > end => {
-                    return Err(Error::OutOfRange { t, start, end })
-                }
+                OutOfRange::Error if t < start || t > end => return Err(Error::OutOfRange { t, start, end }),
                 _ => t.clamp(start, end),
             },
         };
-        let i = self
-            .knots
-            .partition_point(|&k| k <= t)
-            .saturating_sub(1)
-            .min(self.segments() - 1);
+        let i = self.knots.partition_point(|&k| k <= t).saturating_sub(1).min(self.segments() - 1);
         Ok((i, self.segment_parameter(i, t)))
     }
 
@@ -501,11 +401,9 @@ impl KinematicSpline {
         let (u, _) = self.retime(i, s);
         let d = match &self.translation {
             TranslationCurve::Direct(curve) => curve.eval(i, u).0,
-            TranslationCurve::Helical {
-                curve,
-                directions,
-                reference,
-            } => helical_translation(&q, curve.eval(i, u).0, None, directions, i, s, reference).0,
+            TranslationCurve::Helical { curve, directions, reference } => {
+                helical_translation(&q, curve.eval(i, u).0, None, directions, i, s, reference).0
+            }
             TranslationCurve::Screw => unreachable!(),
         };
         Isometry3::from_parts(Translation3::from(d), q)
@@ -529,22 +427,10 @@ impl KinematicSpline {
                         let (x, xu, _) = curve.eval(i, u);
                         (x, xu * du)
                     }
-                    TranslationCurve::Helical {
-                        curve,
-                        directions,
-                        reference,
-                    } => {
+                    TranslationCurve::Helical { curve, directions, reference } => {
                         let (y, yu, _) = curve.eval(i, u);
                         let w_space = q * w;
-                        helical_translation(
-                            &q,
-                            y,
-                            Some((yu * du, w_space)),
-                            directions,
-                            i,
-                            s,
-                            reference,
-                        )
+                        helical_translation(&q, y, Some((yu * du, w_space)), directions, i, s, reference)
                     }
                     TranslationCurve::Screw => unreachable!(),
                 };
@@ -600,10 +486,7 @@ impl KinematicSpline {
             (TranslationCurve::Direct(curve), None) => Some(curve.eval(i, s).2 / (dt * dt)),
             _ => None,
         };
-        Some(Acceleration {
-            angular: j.q * j.wd / (dt * dt),
-            linear,
-        })
+        Some(Acceleration { angular: j.q * j.wd / (dt * dt), linear })
     }
 
     /// Poses at many parameters. Sorted queries are walked segment by segment (no search per
@@ -674,11 +557,7 @@ fn helical_translation(
     let v = q_rel.imag();
     let vn = v.norm();
     let hint = directions[i] * (1.0 - s) + directions[i + 1] * s;
-    let hint = if hint.norm() > 0.0 {
-        hint
-    } else {
-        directions[i]
-    };
+    let hint = if hint.norm() > 0.0 { hint } else { directions[i] };
     let defined = 2.0 * vn > AXIS_DIRECTION_MIN_ANGLE;
     let (n, sign) = if defined {
         let n = v / vn;
@@ -721,12 +600,7 @@ fn time_aware_controls(
 ) -> Vec<[UnitQuaternion<f64>; 4]> {
     let n = dt.len();
     let chords: Vec<Vector3<f64>> = (0..n)
-        .map(|i| {
-            rotvec(&same_hemisphere(
-                &(q[i + 1] * q[i].inverse()),
-                &UnitQuaternion::identity(),
-            )) / dt[i]
-        })
+        .map(|i| rotvec(&same_hemisphere(&(q[i + 1] * q[i].inverse()), &UnitQuaternion::identity())) / dt[i])
         .collect();
     let v = catmull_rom_velocities(&chords, dt, closed, still, Vector3::zeros());
     (0..n)
@@ -748,14 +622,11 @@ fn screw_controls(
     still_rotation: &[bool],
 ) -> Vec<[Isometry3<f64>; 4]> {
     let n = h.len();
-    let chords: Vec<Vector6<f64>> = (0..n)
-        .map(|i| se3_log(&(keys[i + 1] * keys[i].inverse())) / h[i])
-        .collect();
+    let chords: Vec<Vector6<f64>> = (0..n).map(|i| se3_log(&(keys[i + 1] * keys[i].inverse())) / h[i]).collect();
     let still: Vec<bool> = (0..n)
         .map(|i| {
             let (a, b) = (keys[i].translation.vector, keys[i + 1].translation.vector);
-            still_rotation[i]
-                && (b - a).norm() <= STATIONARY_RELATIVE_DISTANCE * a.norm().max(b.norm()).max(1.0)
+            still_rotation[i] && (b - a).norm() <= STATIONARY_RELATIVE_DISTANCE * a.norm().max(b.norm()).max(1.0)
         })
         .collect();
     let v = catmull_rom_velocities(&chords, h, closed, &still, Vector6::zeros());
@@ -785,9 +656,7 @@ impl KinematicSpline {
         /// Grid points within this fraction of a step past the end still count (rounding).
         const GRID_SLACK: f64 = 1e-6;
         let count = ((end - start) / step + GRID_SLACK).floor() as usize;
-        (0..=count)
-            .map(|k| (start + k as f64 * step).min(end))
-            .collect()
+        (0..=count).map(|k| (start + k as f64 * step).min(end)).collect()
     }
 }
 
@@ -802,10 +671,7 @@ mod tests {
             .iter()
             .map(|&t: &f64| {
                 let r = Vector3::new(0.9 * (1.3 * t).sin(), 0.4 * (0.7 * t + 0.3).cos(), 0.25 * t);
-                Isometry3::from_parts(
-                    Translation3::new(30.0 * t, t * t, 0.0),
-                    UnitQuaternion::from_scaled_axis(r),
-                )
+                Isometry3::from_parts(Translation3::new(30.0 * t, t * t, 0.0), UnitQuaternion::from_scaled_axis(r))
             })
             .collect();
         (times, poses)
@@ -817,20 +683,9 @@ mod tests {
     #[test]
     fn eq6_matches_fine_integration() {
         let (times, poses) = keys();
-        for rotation in [
-            RotationMode::Shoemake,
-            RotationMode::TimeAware,
-            RotationMode::C2,
-        ] {
-            let s = KinematicSpline::new(
-                &times,
-                &poses,
-                &SplineOptions {
-                    rotation,
-                    ..SplineOptions::paper()
-                },
-            )
-            .unwrap();
+        for rotation in [RotationMode::Shoemake, RotationMode::TimeAware, RotationMode::C2] {
+            let s =
+                KinematicSpline::new(&times, &poses, &SplineOptions { rotation, ..SplineOptions::paper() }).unwrap();
             let r = s.retiming.as_ref().unwrap();
             for i in 0..s.segments() {
                 let speed = |x: f64| s.rotation_jet(i, x).1.norm();
@@ -839,8 +694,7 @@ mod tests {
                 let mut cumulative = vec![0.0; panels + 1];
                 for k in 0..panels {
                     let a = k as f64 * h;
-                    cumulative[k + 1] = cumulative[k]
-                        + h / 6.0 * (speed(a) + 4.0 * speed(a + 0.5 * h) + speed(a + h));
+                    cumulative[k + 1] = cumulative[k] + h / 6.0 * (speed(a) + 4.0 * speed(a + 0.5 * h) + speed(a + h));
                 }
                 let total = cumulative[panels];
                 assert!((r.tables[i].total() - total).abs() < 1e-11 * total.max(1.0));
@@ -850,15 +704,10 @@ mod tests {
                     let e = (u - cumulative[k] / total).abs();
                     worst = worst.max(e);
                 }
-                assert!(
-                    worst < ARC_FRACTION_ACCURACY,
-                    "{rotation:?} segment {i}: {worst}"
-                );
+                assert!(worst < ARC_FRACTION_ACCURACY, "{rotation:?} segment {i}: {worst}");
                 // The paper's discrete form: sample at a constant increment, sum the angles.
                 let m = 2000;
-                let q: Vec<_> = (0..=m)
-                    .map(|k| s.pose_on_segment(i, k as f64 / m as f64).rotation)
-                    .collect();
+                let q: Vec<_> = (0..=m).map(|k| s.pose_on_segment(i, k as f64 / m as f64).rotation).collect();
                 let mut sum = 0.0;
                 for k in 1..=m {
                     sum += angle_between(&q[k - 1], &q[k]);

@@ -41,13 +41,7 @@ pub enum EndCondition {
 /// a stationary one: the velocity at both its ends is set to zero, so the curve rests there.
 /// Natural ends are not handled here (they are a property of the control points, see
 /// [`natural_end_controls`]); for them the reflected velocity is returned at the ends.
-pub(crate) fn catmull_rom_velocities<T>(
-    chords: &[T],
-    h: &[f64],
-    closed: bool,
-    stationary: &[bool],
-    zero: T,
-) -> Vec<T>
+pub(crate) fn catmull_rom_velocities<T>(chords: &[T], h: &[f64], closed: bool, stationary: &[bool], zero: T) -> Vec<T>
 where
     T: Copy + Add<Output = T> + Mul<f64, Output = T>,
 {
@@ -123,8 +117,7 @@ pub(crate) fn shoemake_controls(
         };
         let (ai, bi) = match (prev, next) {
             (Some(p), Some(nx)) => {
-                let full =
-                    bisect(&double(&p, &q[i]), &nx).ok_or(Error::DegenerateTangent { index: i })?;
+                let full = bisect(&double(&p, &q[i]), &nx).ok_or(Error::DegenerateTangent { index: i })?;
                 let back = double(&full, &q[i]);
                 (slerp(&q[i], &full, third), slerp(&q[i], &back, third))
             }
@@ -155,13 +148,7 @@ mod tests {
     #[test]
     fn uniform_catmull_rom_is_central_difference() {
         let chords = [Vector3::new(1.0, 0.0, 0.0), Vector3::new(3.0, 0.0, 0.0)];
-        let v = catmull_rom_velocities(
-            &chords,
-            &[1.0, 1.0],
-            false,
-            &[false, false],
-            Vector3::zeros(),
-        );
+        let v = catmull_rom_velocities(&chords, &[1.0, 1.0], false, &[false, false], Vector3::zeros());
         assert_eq!(v[1], Vector3::new(2.0, 0.0, 0.0));
         assert_eq!(v[0], chords[0]);
         assert_eq!(v[2], chords[1]);
@@ -179,8 +166,7 @@ mod tests {
     #[test]
     fn stationary_segment_has_zero_end_velocities() {
         let chords = [1.0f64, 0.0, 2.0];
-        let v =
-            catmull_rom_velocities(&chords, &[1.0, 1.0, 1.0], false, &[false, true, false], 0.0);
+        let v = catmull_rom_velocities(&chords, &[1.0, 1.0, 1.0], false, &[false, true, false], 0.0);
         assert_eq!((v[1], v[2]), (0.0, 0.0));
     }
 }

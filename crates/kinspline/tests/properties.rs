@@ -36,10 +36,7 @@ fn key_sets() -> impl Strategy<Value = (Vec<f64>, Vec<Isometry3<f64>>)> {
 }
 
 fn probes(times: &[f64]) -> Vec<f64> {
-    times
-        .windows(2)
-        .flat_map(|w| (1..6).map(move |j| w[0] + (w[1] - w[0]) * j as f64 / 6.0))
-        .collect()
+    times.windows(2).flat_map(|w| (1..6).map(move |j| w[0] + (w[1] - w[0]) * j as f64 / 6.0)).collect()
 }
 
 proptest! {

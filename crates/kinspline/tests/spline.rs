@@ -6,8 +6,8 @@ use common::*;
 use kinspline::continuity::report;
 use kinspline::slerp::{angle_between, rotvec};
 use kinspline::{
-    Closure, EndCondition, Error, KinematicSpline, OutOfRange, RotationMode, SplineOptions,
-    Synchronisation, TranslationMode,
+    Closure, EndCondition, Error, KinematicSpline, OutOfRange, RotationMode, SplineOptions, Synchronisation,
+    TranslationMode,
 };
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 
@@ -37,9 +37,7 @@ fn passes_through_every_key_in_every_mode() {
         }
     }
     let period = 2.0 * std::f64::consts::PI;
-    let ct: Vec<f64> = (0..7)
-        .map(|i| i as f64 * period / 7.0 + 0.05 * (i as f64).sin())
-        .collect();
+    let ct: Vec<f64> = (0..7).map(|i| i as f64 * period / 7.0 + 0.05 * (i as f64).sin()).collect();
     let ck: Vec<_> = ct.iter().map(|&t| cyclic(t)).collect();
     for (name, o) in closed_modes(period) {
         let s = build(&ct, &ck, &o);
@@ -70,12 +68,9 @@ fn quaternions_stay_unit() {
 
 /// Largest relative jump of angular and linear velocity over the knots.
 fn worst_c1(s: &KinematicSpline) -> (f64, f64) {
-    report(s).iter().fold((0.0, 0.0), |(a, b), k| {
-        (
-            f64::max(a, k.angular_velocity_jump),
-            f64::max(b, k.linear_velocity_jump),
-        )
-    })
+    report(s)
+        .iter()
+        .fold((0.0, 0.0), |(a, b), k| (f64::max(a, k.angular_velocity_jump), f64::max(b, k.linear_velocity_jump)))
 }
 
 #[test]
@@ -85,11 +80,7 @@ fn c1_at_every_knot_where_the_construction_is_c1() {
     for (name, o) in open_modes() {
         let s = build(&times, &keys, &o);
         for k in report(&s) {
-            assert!(
-                k.rotation_jump < 1e-12 && k.position_jump < 1e-12,
-                "{name}: C0 at knot {}",
-                k.index
-            );
+            assert!(k.rotation_jump < 1e-12 && k.position_jump < 1e-12, "{name}: C0 at knot {}", k.index);
         }
         if c1_in_time(&o) {
             let (w, v) = worst_c1(&s);
@@ -97,17 +88,12 @@ fn c1_at_every_knot_where_the_construction_is_c1() {
         }
     }
     let period = 2.0 * std::f64::consts::PI;
-    let ct: Vec<f64> = (0..7)
-        .map(|i| i as f64 * period / 7.0 + 0.05 * (i as f64).sin())
-        .collect();
+    let ct: Vec<f64> = (0..7).map(|i| i as f64 * period / 7.0 + 0.05 * (i as f64).sin()).collect();
     let ck: Vec<_> = ct.iter().map(|&t| cyclic(t)).collect();
     for (name, o) in closed_modes(period) {
         let s = build(&ct, &ck, &o);
         let r = report(&s);
-        assert!(
-            r.iter().any(|k| k.index == 0),
-            "{name}: the closing knot is checked"
-        );
+        assert!(r.iter().any(|k| k.index == 0), "{name}: the closing knot is checked");
         if c1_in_time(&o) {
             let (w, v) = worst_c1(&s);
             assert!(w < 1e-6 && v < 1e-6, "{name}: jumps {w} {v}");
@@ -132,10 +118,7 @@ fn shoemake_is_c1_only_with_even_spacing() {
     let s = build(&uneven, &keys(&uneven), &o);
     let (w, v) = worst_c1(&s);
     // Interval ratios up to 3.5 in `uneven_times` give velocity jumps of the same order.
-    assert!(
-        w > 0.3 && v > 0.3,
-        "uneven spacing should break C1 in time: {w} {v}"
-    );
+    assert!(w > 0.3 && v > 0.3, "uneven spacing should break C1 in time: {w} {v}");
 }
 
 /// Eq. 6 re-times each segment by its own arc length, so even with even spacing the
@@ -145,22 +128,13 @@ fn shoemake_is_c1_only_with_even_spacing() {
 fn eq6_breaks_c1_where_arc_lengths_differ_and_cumulative_arc_fixes_it() {
     let even: Vec<f64> = (0..8).map(|i| i as f64 * 0.4).collect();
     let k = keys(&even);
-    let eq6 = build(
-        &even,
-        &k,
-        &SplineOptions {
-            rotation: RotationMode::TimeAware,
-            ..SplineOptions::paper()
-        },
-    );
+    let eq6 = build(&even, &k, &SplineOptions { rotation: RotationMode::TimeAware, ..SplineOptions::paper() });
     let (w, v) = worst_c1(&eq6);
     assert!(w < 1e-6, "rotation stays C1: {w}");
     assert!(v > 0.05, "Eq. 6 translation jump measured: {v}");
     let cum = SplineOptions {
         rotation: RotationMode::TimeAware,
-        synchronisation: Synchronisation::CumulativeArc {
-            time_weight: kinspline::DEFAULT_TIME_WEIGHT,
-        },
+        synchronisation: Synchronisation::CumulativeArc { time_weight: kinspline::DEFAULT_TIME_WEIGHT },
         ..SplineOptions::paper()
     };
     let (w, v) = worst_c1(&build(&even, &k, &cum));
@@ -171,19 +145,8 @@ fn eq6_breaks_c1_where_arc_lengths_differ_and_cumulative_arc_fixes_it() {
 fn c2_modes_are_c2() {
     let times = uneven_times();
     let keys = keys(&times);
-    for ends in [
-        EndCondition::Natural,
-        EndCondition::NotAKnot,
-        EndCondition::Reflect,
-    ] {
-        let s = build(
-            &times,
-            &keys,
-            &SplineOptions {
-                ends,
-                ..SplineOptions::c2()
-            },
-        );
+    for ends in [EndCondition::Natural, EndCondition::NotAKnot, EndCondition::Reflect] {
+        let s = build(&times, &keys, &SplineOptions { ends, ..SplineOptions::c2() });
         for k in report(&s) {
             let a = k.angular_acceleration_jump.expect("C2 has accelerations");
             let l = k.linear_acceleration_jump.expect("direct C2 translation");
@@ -191,14 +154,7 @@ fn c2_modes_are_c2() {
         }
     }
     // Natural ends: zero angular acceleration at both ends.
-    let s = build(
-        &times,
-        &keys,
-        &SplineOptions {
-            ends: EndCondition::Natural,
-            ..SplineOptions::c2()
-        },
-    );
+    let s = build(&times, &keys, &SplineOptions { ends: EndCondition::Natural, ..SplineOptions::c2() });
     for t in [times[0], times[times.len() - 1]] {
         assert!(s.acceleration(t).unwrap().unwrap().angular.norm() < 1e-9);
     }
@@ -212,8 +168,7 @@ fn analytic_derivatives_match_central_differences() {
     let period = 2.0 * std::f64::consts::PI;
     modes.extend(closed_modes(period));
     for (name, o) in modes {
-        let (t, k): (Vec<f64>, Vec<Isometry3<f64>>) = if matches!(o.closure, Closure::Closed { .. })
-        {
+        let (t, k): (Vec<f64>, Vec<Isometry3<f64>>) = if matches!(o.closure, Closure::Closed { .. }) {
             let ct: Vec<f64> = (0..7).map(|i| i as f64 * period / 7.0).collect();
             let ck = ct.iter().map(|&t| cyclic(t)).collect();
             (ct, ck)
@@ -242,25 +197,18 @@ fn analytic_derivatives_match_central_differences() {
                 x.linear_velocity,
                 v_fd
             );
-            assert!(
-                (x.body_angular_velocity - x.pose.rotation.inverse() * x.angular_velocity).norm()
-                    < 1e-12
-            );
+            assert!((x.body_angular_velocity - x.pose.rotation.inverse() * x.angular_velocity).norm() < 1e-12);
             if let Some(acc) = s.acceleration(t).unwrap() {
                 let wa = s.sample(t - h).unwrap().angular_velocity;
                 let wb = s.sample(t + h).unwrap().angular_velocity;
                 assert!(
-                    (acc.angular - (wb - wa) / (2.0 * h)).norm()
-                        < 1e-5 * acc.angular.norm().max(1.0),
+                    (acc.angular - (wb - wa) / (2.0 * h)).norm() < 1e-5 * acc.angular.norm().max(1.0),
                     "{name} α at {t}"
                 );
                 if let Some(l) = acc.linear {
                     let va = s.sample(t - h).unwrap().linear_velocity;
                     let vb = s.sample(t + h).unwrap().linear_velocity;
-                    assert!(
-                        (l - (vb - va) / (2.0 * h)).norm() < 1e-5 * l.norm().max(1.0),
-                        "{name} a at {t}"
-                    );
+                    assert!((l - (vb - va) / (2.0 * h)).norm() < 1e-5 * l.norm().max(1.0), "{name} a at {t}");
                 }
             }
         }
@@ -291,10 +239,7 @@ fn reversing_the_keys_reverses_the_curve() {
         }
         checked += 1;
     }
-    assert!(
-        checked >= 8,
-        "time-aware, C2 (all three ends) and screw modes checked: {checked}"
-    );
+    assert!(checked >= 8, "time-aware, C2 (all three ends) and screw modes checked: {checked}");
 }
 
 /// The paper's Q_L rule takes Q_L1 at the first key: reversed keys give another curve.
@@ -306,14 +251,8 @@ fn the_paper_preset_is_direction_dependent() {
     let rk: Vec<Isometry3<f64>> = keys.iter().rev().copied().collect();
     let f = build(&times, &keys, &SplineOptions::paper());
     let b = build(&rt, &rk, &SplineOptions::paper());
-    let worst = probes(&f)
-        .iter()
-        .map(|&t| pose_error(&f.pose(t).unwrap(), &b.pose(-t).unwrap()).1)
-        .fold(0.0, f64::max);
-    assert!(
-        worst > 1e-3,
-        "paper preset forward vs backward differ by {worst}"
-    );
+    let worst = probes(&f).iter().map(|&t| pose_error(&f.pose(t).unwrap(), &b.pose(-t).unwrap()).1).fold(0.0, f64::max);
+    assert!(worst > 1e-3, "paper preset forward vs backward differ by {worst}");
 }
 
 #[test]
@@ -338,19 +277,13 @@ fn negating_input_quaternions_changes_nothing() {
             let (x, y) = (a.sample(t).unwrap(), b.sample(t).unwrap());
             let (r, d) = pose_error(&x.pose, &y.pose);
             assert!(r < 1e-12 && d < 1e-9, "{name} at {t}: {r} {d}");
-            assert!(
-                (x.angular_velocity - y.angular_velocity).norm() < 1e-9,
-                "{name}"
-            );
+            assert!((x.angular_velocity - y.angular_velocity).norm() < 1e-9, "{name}");
         }
     }
 }
 
 fn frame_change() -> Isometry3<f64> {
-    Isometry3::from_parts(
-        Translation3::new(250.0, -40.0, 13.0),
-        UnitQuaternion::from_euler_angles(0.4, -1.1, 2.0),
-    )
+    Isometry3::from_parts(Translation3::new(250.0, -40.0, 13.0), UnitQuaternion::from_euler_angles(0.4, -1.1, 2.0))
 }
 
 #[test]
@@ -382,10 +315,8 @@ fn helical_translation_depends_on_the_origin() {
     let moved: Vec<_> = keys.iter().map(|k| g * k).collect();
     let a = build(&times, &keys, &SplineOptions::paper());
     let b = build(&times, &moved, &SplineOptions::paper());
-    let worst = probes(&a)
-        .iter()
-        .map(|&t| pose_error(&(g * a.pose(t).unwrap()), &b.pose(t).unwrap()).1)
-        .fold(0.0, f64::max);
+    let worst =
+        probes(&a).iter().map(|&t| pose_error(&(g * a.pose(t).unwrap()), &b.pose(t).unwrap()).1).fold(0.0, f64::max);
     // Rotations are invariant; the translation difference is measured and stays bounded.
     assert!(worst > 1e-9, "measured {worst}");
     for t in probes(&a) {
@@ -395,20 +326,12 @@ fn helical_translation_depends_on_the_origin() {
 
 #[test]
 fn screw_mode_is_invariant_to_the_body_frame() {
-    let h = Isometry3::from_parts(
-        Translation3::new(-7.0, 3.0, 55.0),
-        UnitQuaternion::from_euler_angles(-0.3, 0.8, 0.1),
-    );
+    let h =
+        Isometry3::from_parts(Translation3::new(-7.0, 3.0, 55.0), UnitQuaternion::from_euler_angles(-0.3, 0.8, 0.1));
     let times = uneven_times();
     let keys = keys(&times);
     let moved: Vec<_> = keys.iter().map(|k| k * h).collect();
-    for o in [
-        SplineOptions::screw(),
-        SplineOptions {
-            ends: EndCondition::Natural,
-            ..SplineOptions::screw()
-        },
-    ] {
+    for o in [SplineOptions::screw(), SplineOptions { ends: EndCondition::Natural, ..SplineOptions::screw() }] {
         let a = build(&times, &keys, &o);
         let b = build(&times, &moved, &o);
         for t in probes(&a) {
@@ -420,19 +343,14 @@ fn screw_mode_is_invariant_to_the_body_frame() {
     let o = SplineOptions::c2();
     let a = build(&times, &keys, &o);
     let b = build(&times, &moved, &o);
-    let worst = probes(&a)
-        .iter()
-        .map(|&t| pose_error(&(a.pose(t).unwrap() * h), &b.pose(t).unwrap()).1)
-        .fold(0.0, f64::max);
+    let worst =
+        probes(&a).iter().map(|&t| pose_error(&(a.pose(t).unwrap() * h), &b.pose(t).unwrap()).1).fold(0.0, f64::max);
     assert!(worst > 1e-6, "direct C2 depends on the body frame: {worst}");
 }
 
 #[test]
 fn two_keys_give_a_constant_rate_screw_motion() {
-    let a = Isometry3::from_parts(
-        Translation3::new(1.0, 2.0, 3.0),
-        UnitQuaternion::from_euler_angles(0.1, 0.2, 0.3),
-    );
+    let a = Isometry3::from_parts(Translation3::new(1.0, 2.0, 3.0), UnitQuaternion::from_euler_angles(0.1, 0.2, 0.3));
     let screw = Isometry3::from_parts(
         Translation3::new(5.0, -2.0, 1.0),
         UnitQuaternion::from_scaled_axis(Vector3::new(0.3, 0.9, -0.2)),
@@ -455,8 +373,7 @@ fn two_keys_give_a_constant_rate_screw_motion() {
             continue; // needs more than two keys
         }
         if matches!(o.translation, TranslationMode::Screw)
-            || o.translation == TranslationMode::Helical
-                && o.reference == kinspline::HamReference::FirstKey
+            || o.translation == TranslationMode::Helical && o.reference == kinspline::HamReference::FirstKey
         {
             for j in 0..=10 {
                 let t = 0.2 * j as f64;
@@ -490,86 +407,37 @@ fn bad_input_gets_typed_errors_naming_the_key() {
     let times = uneven_times();
     let keys = keys(&times);
     let o = SplineOptions::default();
-    assert_eq!(
-        KinematicSpline::new(&times[..1], &keys[..1], &o).unwrap_err(),
-        Error::TooFewKeys { found: 1 }
-    );
-    assert!(matches!(
-        KinematicSpline::new(&times, &keys[..3], &o),
-        Err(Error::LengthMismatch { .. })
-    ));
+    assert_eq!(KinematicSpline::new(&times[..1], &keys[..1], &o).unwrap_err(), Error::TooFewKeys { found: 1 });
+    assert!(matches!(KinematicSpline::new(&times, &keys[..3], &o), Err(Error::LengthMismatch { .. })));
     let mut t2 = times.clone();
     t2[4] = t2[3];
-    assert!(matches!(
-        KinematicSpline::new(&t2, &keys, &o),
-        Err(Error::NotIncreasing { index: 4, .. })
-    ));
+    assert!(matches!(KinematicSpline::new(&t2, &keys, &o), Err(Error::NotIncreasing { index: 4, .. })));
     t2[4] = f64::NAN;
-    assert!(matches!(
-        KinematicSpline::new(&t2, &keys, &o),
-        Err(Error::NonFinite {
-            index: 4,
-            what: "parameter"
-        })
-    ));
+    assert!(matches!(KinematicSpline::new(&t2, &keys, &o), Err(Error::NonFinite { index: 4, what: "parameter" })));
     let mut k2 = keys.clone();
     k2[2].translation.vector.y = f64::INFINITY;
-    assert!(matches!(
-        KinematicSpline::new(&times, &k2, &o),
-        Err(Error::NonFinite {
-            index: 2,
-            what: "translation"
-        })
-    ));
+    assert!(matches!(KinematicSpline::new(&times, &k2, &o), Err(Error::NonFinite { index: 2, what: "translation" })));
     let mut k3 = keys.clone();
     k3[5].rotation = UnitQuaternion::new_unchecked(nalgebra::Quaternion::new(0.0, 0.0, 0.0, 0.0));
-    assert_eq!(
-        KinematicSpline::new(&times, &k3, &o).unwrap_err(),
-        Error::ZeroQuaternion { index: 5 }
-    );
+    assert_eq!(KinematicSpline::new(&times, &k3, &o).unwrap_err(), Error::ZeroQuaternion { index: 5 });
     k3[5].rotation = UnitQuaternion::new_unchecked(nalgebra::Quaternion::new(0.5, 0.0, 0.0, 0.0));
-    assert!(matches!(
-        KinematicSpline::new(&times, &k3, &o),
-        Err(Error::NotUnitQuaternion { index: 5, .. })
-    ));
+    assert!(matches!(KinematicSpline::new(&times, &k3, &o), Err(Error::NotUnitQuaternion { index: 5, .. })));
     // 180° between keys 2 and 3.
     let mut k4 = keys.clone();
-    k4[3].rotation =
-        k4[2].rotation * UnitQuaternion::from_scaled_axis(Vector3::x() * std::f64::consts::PI);
-    assert!(matches!(
-        KinematicSpline::new(&times, &k4, &o),
-        Err(Error::HalfTurn {
-            first: 2,
-            second: 3,
-            ..
-        })
-    ));
+    k4[3].rotation = k4[2].rotation * UnitQuaternion::from_scaled_axis(Vector3::x() * std::f64::consts::PI);
+    assert!(matches!(KinematicSpline::new(&times, &k4, &o), Err(Error::HalfTurn { first: 2, second: 3, .. })));
     // Out of range: an error by default, clamped on request.
     let s = KinematicSpline::new(&times, &keys, &o).unwrap();
     assert!(matches!(s.pose(-0.1), Err(Error::OutOfRange { .. })));
-    assert!(matches!(
-        s.poses(&[0.1, f64::NAN]),
-        Err(Error::NanQuery { index: 1 })
-    ));
-    let c = KinematicSpline::new(
-        &times,
-        &keys,
-        &SplineOptions {
-            outside: OutOfRange::Clamp,
-            ..o
-        },
-    )
-    .unwrap();
+    assert!(matches!(s.poses(&[0.1, f64::NAN]), Err(Error::NanQuery { index: 1 })));
+    let c = KinematicSpline::new(&times, &keys, &SplineOptions { outside: OutOfRange::Clamp, ..o }).unwrap();
     assert_eq!(c.pose(-5.0).unwrap(), c.pose(0.0).unwrap());
     // Option combinations that do not exist.
     assert!(matches!(
         KinematicSpline::new(
             &times,
             &keys,
-            &SplineOptions {
-                ends: EndCondition::NotAKnot,
-                ..SplineOptions::time_aware()
-            }
+            &SplineOptions { ends: EndCondition::NotAKnot, ..SplineOptions::time_aware() }
         ),
         Err(Error::Unsupported(_))
     ));
@@ -577,10 +445,7 @@ fn bad_input_gets_typed_errors_naming_the_key() {
         KinematicSpline::new(
             &times,
             &keys,
-            &SplineOptions {
-                closure: Closure::Closed { period: Some(1.0) },
-                ..SplineOptions::time_aware()
-            }
+            &SplineOptions { closure: Closure::Closed { period: Some(1.0) }, ..SplineOptions::time_aware() }
         ),
         Err(Error::InvalidPeriod { .. })
     ));
@@ -588,10 +453,7 @@ fn bad_input_gets_typed_errors_naming_the_key() {
         KinematicSpline::new(
             &times,
             &keys,
-            &SplineOptions {
-                closure: Closure::Closed { period: None },
-                ..SplineOptions::time_aware()
-            }
+            &SplineOptions { closure: Closure::Closed { period: None }, ..SplineOptions::time_aware() }
         )
         .unwrap_err(),
         Error::NotClosing
@@ -606,21 +468,10 @@ fn closed_curve_without_period_uses_the_repeated_last_key() {
     let with_period = build(
         &ct[..7],
         &ck[..7],
-        &SplineOptions {
-            closure: Closure::Closed {
-                period: Some(period),
-            },
-            ..SplineOptions::time_aware()
-        },
+        &SplineOptions { closure: Closure::Closed { period: Some(period) }, ..SplineOptions::time_aware() },
     );
-    let repeated = build(
-        &ct,
-        &ck,
-        &SplineOptions {
-            closure: Closure::Closed { period: None },
-            ..SplineOptions::time_aware()
-        },
-    );
+    let repeated =
+        build(&ct, &ck, &SplineOptions { closure: Closure::Closed { period: None }, ..SplineOptions::time_aware() });
     for t in probes(&with_period) {
         let (r, d) = pose_error(&with_period.pose(t).unwrap(), &repeated.pose(t).unwrap());
         assert!(r < 1e-9 && d < 1e-9);
@@ -658,11 +509,7 @@ fn the_accuracy_on_a_smooth_motion_is_what_a_cubic_gives() {
         }
         // The helical translation measured from the global origin (identity reference) carries
         // the axis location 30 units away through the interpolation and is the least accurate.
-        let max_d = if o.reference == kinspline::HamReference::Identity {
-            0.2
-        } else {
-            0.1
-        };
+        let max_d = if o.reference == kinspline::HamReference::Identity { 0.2 } else { 0.1 };
         assert!(worst.0 < 2e-3 && worst.1 < max_d, "{name}: {worst:?}");
     }
 }
@@ -672,12 +519,8 @@ fn a_179_9_degree_step_goes_the_short_way() {
     let times = [0.0, 1.0, 2.0];
     let step = UnitQuaternion::from_scaled_axis(Vector3::x() * 179.9f64.to_radians());
     let q0 = UnitQuaternion::from_euler_angles(0.2, 0.1, -0.3);
-    let keys = [
-        q0,
-        q0 * step,
-        q0 * step * UnitQuaternion::from_scaled_axis(Vector3::x() * 0.2),
-    ]
-    .map(|q| Isometry3::from_parts(Translation3::identity(), q));
+    let keys = [q0, q0 * step, q0 * step * UnitQuaternion::from_scaled_axis(Vector3::x() * 0.2)]
+        .map(|q| Isometry3::from_parts(Translation3::identity(), q));
     for (name, o) in open_modes() {
         let Ok(s) = KinematicSpline::new(&times, &keys, &o) else {
             continue;
@@ -687,9 +530,7 @@ fn a_179_9_degree_step_goes_the_short_way() {
         let mid = s.pose(0.5).unwrap();
         let r = rotvec(&(q0.inverse() * mid.rotation));
         assert!(
-            r.x > 0.0
-                && (angle_between(&mid.rotation, &keys[0].rotation) - 89.95f64.to_radians()).abs()
-                    < 0.5,
+            r.x > 0.0 && (angle_between(&mid.rotation, &keys[0].rotation) - 89.95f64.to_radians()).abs() < 0.5,
             "{name}: {r}"
         );
     }

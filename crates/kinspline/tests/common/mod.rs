@@ -2,19 +2,15 @@
 #![allow(dead_code)]
 
 use kinspline::{
-    Closure, EndCondition, HamReference, KinematicSpline, RotationMode, SplineOptions,
-    Synchronisation, TranslationMode, DEFAULT_TIME_WEIGHT,
+    Closure, EndCondition, HamReference, KinematicSpline, RotationMode, SplineOptions, Synchronisation,
+    TranslationMode, DEFAULT_TIME_WEIGHT,
 };
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 
 /// A smooth six-degree-of-freedom motion (a wrist-like flexion with a drifting axis) at time `t`.
 pub fn motion(t: f64) -> Isometry3<f64> {
     let r = Vector3::new(0.9 * (1.3 * t).sin(), 0.4 * (0.7 * t + 0.3).cos(), 0.25 * t);
-    let d = Vector3::new(
-        30.0 * (0.8 * t).sin(),
-        12.0 * t - 3.0 * t * t,
-        5.0 * (1.7 * t).cos(),
-    );
+    let d = Vector3::new(30.0 * (0.8 * t).sin(), 12.0 * t - 3.0 * t * t, 5.0 * (1.7 * t).cos());
     Isometry3::from_parts(Translation3::from(d), UnitQuaternion::from_scaled_axis(r))
 }
 
@@ -30,18 +26,10 @@ pub fn keys(times: &[f64]) -> Vec<Isometry3<f64>> {
 /// Every open-curve configuration, with a name.
 pub fn open_modes() -> Vec<(&'static str, SplineOptions)> {
     let ta = SplineOptions::time_aware();
-    let cum = Synchronisation::CumulativeArc {
-        time_weight: DEFAULT_TIME_WEIGHT,
-    };
+    let cum = Synchronisation::CumulativeArc { time_weight: DEFAULT_TIME_WEIGHT };
     vec![
         ("paper", SplineOptions::paper()),
-        (
-            "paper-natural",
-            SplineOptions {
-                ends: EndCondition::Natural,
-                ..SplineOptions::paper()
-            },
-        ),
+        ("paper-natural", SplineOptions { ends: EndCondition::Natural, ..SplineOptions::paper() }),
         (
             "shoemake-direct",
             SplineOptions {
@@ -51,20 +39,8 @@ pub fn open_modes() -> Vec<(&'static str, SplineOptions)> {
             },
         ),
         ("time-aware", ta),
-        (
-            "time-aware-natural",
-            SplineOptions {
-                ends: EndCondition::Natural,
-                ..ta
-            },
-        ),
-        (
-            "time-aware-helical",
-            SplineOptions {
-                translation: TranslationMode::Helical,
-                ..ta
-            },
-        ),
+        ("time-aware-natural", SplineOptions { ends: EndCondition::Natural, ..ta }),
+        ("time-aware-helical", SplineOptions { translation: TranslationMode::Helical, ..ta }),
         (
             "time-aware-helical-eq6",
             SplineOptions {
@@ -75,88 +51,32 @@ pub fn open_modes() -> Vec<(&'static str, SplineOptions)> {
         ),
         (
             "time-aware-helical-cumulative",
-            SplineOptions {
-                translation: TranslationMode::Helical,
-                synchronisation: cum,
-                ..ta
-            },
+            SplineOptions { translation: TranslationMode::Helical, synchronisation: cum, ..ta },
         ),
-        (
-            "time-aware-direct-cumulative",
-            SplineOptions {
-                synchronisation: cum,
-                ..ta
-            },
-        ),
+        ("time-aware-direct-cumulative", SplineOptions { synchronisation: cum, ..ta }),
         (
             "helical-identity-reference",
-            SplineOptions {
-                translation: TranslationMode::Helical,
-                reference: HamReference::Identity,
-                ..ta
-            },
+            SplineOptions { translation: TranslationMode::Helical, reference: HamReference::Identity, ..ta },
         ),
         (
             "helical-key-reference",
-            SplineOptions {
-                translation: TranslationMode::Helical,
-                reference: HamReference::Key(3),
-                ..ta
-            },
+            SplineOptions { translation: TranslationMode::Helical, reference: HamReference::Key(3), ..ta },
         ),
         ("c2-not-a-knot", SplineOptions::c2()),
-        (
-            "c2-natural",
-            SplineOptions {
-                ends: EndCondition::Natural,
-                ..SplineOptions::c2()
-            },
-        ),
-        (
-            "c2-reflect",
-            SplineOptions {
-                ends: EndCondition::Reflect,
-                ..SplineOptions::c2()
-            },
-        ),
-        (
-            "c2-helical",
-            SplineOptions {
-                translation: TranslationMode::Helical,
-                ..SplineOptions::c2()
-            },
-        ),
+        ("c2-natural", SplineOptions { ends: EndCondition::Natural, ..SplineOptions::c2() }),
+        ("c2-reflect", SplineOptions { ends: EndCondition::Reflect, ..SplineOptions::c2() }),
+        ("c2-helical", SplineOptions { translation: TranslationMode::Helical, ..SplineOptions::c2() }),
         ("screw", SplineOptions::screw()),
-        (
-            "screw-natural",
-            SplineOptions {
-                ends: EndCondition::Natural,
-                ..SplineOptions::screw()
-            },
-        ),
-        (
-            "screw-uniform",
-            SplineOptions {
-                rotation: RotationMode::Shoemake,
-                ..SplineOptions::screw()
-            },
-        ),
+        ("screw-natural", SplineOptions { ends: EndCondition::Natural, ..SplineOptions::screw() }),
+        ("screw-uniform", SplineOptions { rotation: RotationMode::Shoemake, ..SplineOptions::screw() }),
     ]
 }
 
 /// Closed configurations (the period closes the loop).
 pub fn closed_modes(period: f64) -> Vec<(&'static str, SplineOptions)> {
-    let closure = Closure::Closed {
-        period: Some(period),
-    };
+    let closure = Closure::Closed { period: Some(period) };
     vec![
-        (
-            "closed-time-aware",
-            SplineOptions {
-                closure,
-                ..SplineOptions::time_aware()
-            },
-        ),
+        ("closed-time-aware", SplineOptions { closure, ..SplineOptions::time_aware() }),
         (
             "closed-shoemake-direct",
             SplineOptions {
@@ -166,20 +86,10 @@ pub fn closed_modes(period: f64) -> Vec<(&'static str, SplineOptions)> {
                 ..SplineOptions::paper()
             },
         ),
-        (
-            "closed-screw",
-            SplineOptions {
-                closure,
-                ..SplineOptions::screw()
-            },
-        ),
+        ("closed-screw", SplineOptions { closure, ..SplineOptions::screw() }),
         (
             "closed-helical",
-            SplineOptions {
-                closure,
-                translation: TranslationMode::Helical,
-                ..SplineOptions::time_aware()
-            },
+            SplineOptions { closure, translation: TranslationMode::Helical, ..SplineOptions::time_aware() },
         ),
     ]
 }
@@ -195,10 +105,7 @@ pub fn build(times: &[f64], keys: &[Isometry3<f64>], o: &SplineOptions) -> Kinem
 
 /// Rotation angle between two poses and the distance of their origins.
 pub fn pose_error(a: &Isometry3<f64>, b: &Isometry3<f64>) -> (f64, f64) {
-    (
-        kinspline::slerp::angle_between(&a.rotation, &b.rotation),
-        (a.translation.vector - b.translation.vector).norm(),
-    )
+    (kinspline::slerp::angle_between(&a.rotation, &b.rotation), (a.translation.vector - b.translation.vector).norm())
 }
 
 /// A cyclic motion: a closed loop with period `2π/ω`.
