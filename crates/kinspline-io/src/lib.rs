@@ -5,7 +5,9 @@
 
 #![warn(missing_docs)]
 
+pub mod bvh;
 pub mod c3d;
+pub mod markers;
 pub mod output;
 pub mod table;
 

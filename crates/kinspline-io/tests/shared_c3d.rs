@@ -56,3 +56,21 @@ fn vicon_with_empty_parameters_and_analog_data() {
     let complete = (0..c.frames).filter(|&f| idx.iter().all(|&p| c.point(f, p).is_some())).count();
     assert!(((complete as f64 / c.frames as f64) - 0.971).abs() < 0.002, "{complete}");
 }
+
+#[test]
+fn cmu_bvh_root_through_gimbal_lock() {
+    let Some(dir) = shared_data_dir() else { return };
+    let p = dir.join("cmu-bvh11/131_01.bvh");
+    let b = kinspline_io::bvh::read_bvh(&std::fs::read(&p).unwrap(), "131_01.bvh").unwrap();
+    assert_eq!((b.frames.len(), b.joints.len()), (994, 31));
+    assert_eq!(b.joints.iter().map(|j| j.channels.len()).sum::<usize>(), 96);
+    let root = b.joint_poses("Hips").unwrap();
+    // README: near frame 439 the Euler channels jump by up to 31° per frame while the rotation
+    // changes by less than 3°; the poses must not jump.
+    let steps: Vec<f64> =
+        root.windows(2).map(|w| kinspline::slerp::angle_between(&w[0].rotation, &w[1].rotation).to_degrees()).collect();
+    let worst = steps.iter().cloned().fold(0.0, f64::max);
+    assert!(worst < 3.0, "largest per-frame rotation {worst}°");
+    let euler_jump = b.frames.windows(2).map(|w| (w[1][3] - w[0][3]).abs()).fold(0.0, f64::max);
+    assert!(euler_jump > 20.0, "the file does contain the Euler jump ({euler_jump}°)");
+}

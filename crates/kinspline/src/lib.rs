@@ -53,6 +53,7 @@
 //! | [`arc_length`] | arc-length re-timing of the translation | Eq. 6 |
 //! | [`lie`] | SO(3)/SE(3) exponential Jacobians | Barfoot (2017) §7.1 |
 //! | [`continuity`] | C⁰/C¹/C² jumps at every knot | the paper's "C¹-continuity was verified" |
+//! | [`registration`] | marker cluster → pose (least squares, SVD, reflection guard) | Söderkvist & Wedin (1993) |
 //!
 //! ## Direction dependence and invariance
 //!
@@ -102,6 +103,7 @@ pub mod helical_axis;
 mod hermite;
 pub mod lie;
 mod options;
+pub mod registration;
 mod rotation_c2;
 pub mod slerp;
 mod spline;

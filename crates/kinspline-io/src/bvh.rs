@@ -1,0 +1,269 @@
+//! BVH (Biovision hierarchy) motion files: each joint's channels in its own order, Euler angles
+//! in degrees converted to quaternions per frame (so gimbal lock in the Euler channels does not
+//! reach the poses), mixed line endings.
+//!
+//! A joint's local rotation is the product of its rotation channels in the order they are
+//! listed (`Zrotation Yrotation Xrotation` gives `R = Rz(z) Ry(y) Rx(x)`), the BVH convention.
+
+use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
+
+/// A BVH reading error.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("{file}{}: {message}", line.map(|l| format!(":{l}")).unwrap_or_default())]
+pub struct BvhError {
+    /// File name.
+    pub file: String,
+    /// Line (1-based), when it applies.
+    pub line: Option<usize>,
+    /// What is wrong.
+    pub message: String,
+}
+
+/// One joint of the hierarchy.
+#[derive(Clone, Debug)]
+pub struct Joint {
+    /// Name.
+    pub name: String,
+    /// Offset from the parent.
+    pub offset: Vector3<f64>,
+    /// Channel names in order.
+    pub channels: Vec<String>,
+    /// Index of this joint's first channel in a motion row.
+    pub first_channel: usize,
+}
+
+/// A parsed BVH file.
+#[derive(Clone, Debug)]
+pub struct Bvh {
+    /// Joints in file order (the root first).
+    pub joints: Vec<Joint>,
+    /// Frame time (s).
+    pub frame_time: f64,
+    /// Motion rows.
+    pub frames: Vec<Vec<f64>>,
+}
+
+impl Bvh {
+    /// Per frame: the joint's local pose. Translation: the position channels if it has them
+    /// (the root), else its offset; rotation: its rotation channels.
+    pub fn joint_poses(&self, name: &str) -> Option<Vec<Isometry3<f64>>> {
+        let j = self.joints.iter().find(|j| j.name == name)?;
+        Some(
+            self.frames
+                .iter()
+                .map(|row| {
+                    let mut q = UnitQuaternion::identity();
+                    let mut d = j.offset;
+                    let mut has_position = false;
+                    for (k, c) in j.channels.iter().enumerate() {
+                        let v = row[j.first_channel + k];
+                        let axis = match c.as_str() {
+                            "Xrotation" => Some(Vector3::x_axis()),
+                            "Yrotation" => Some(Vector3::y_axis()),
+                            "Zrotation" => Some(Vector3::z_axis()),
+                            _ => None,
+                        };
+                        if let Some(a) = axis {
+                            q *= UnitQuaternion::from_axis_angle(&a, v.to_radians());
+                        } else {
+                            if !has_position {
+                                d = Vector3::zeros();
+                                has_position = true;
+                            }
+                            match c.as_str() {
+                                "Xposition" => d.x = v,
+                                "Yposition" => d.y = v,
+                                _ => d.z = v,
+                            }
+                        }
+                    }
+                    Isometry3::from_parts(Translation3::from(d), q)
+                })
+                .collect(),
+        )
+    }
+}
+
+const CHANNEL_NAMES: [&str; 6] = ["Xposition", "Yposition", "Zposition", "Xrotation", "Yrotation", "Zrotation"];
+
+/// Parses a BVH file.
+pub fn read_bvh(bytes: &[u8], file: &str) -> Result<Bvh, BvhError> {
+    let err = |line: usize, message: String| BvhError { file: file.to_string(), line: Some(line), message };
+    let text = std::str::from_utf8(bytes).map_err(|e| BvhError {
+        file: file.into(),
+        line: None,
+        message: format!("not UTF-8 text: {e}"),
+    })?;
+    // Tokens with their line numbers; '\r' counts as whitespace, so CRLF and LF mix freely.
+    let mut toks: Vec<(usize, &str)> = Vec::new();
+    for (i, l) in text.split('\n').enumerate() {
+        toks.extend(l.split_whitespace().map(|t| (i + 1, t)));
+    }
+    let mut k = 0;
+    let mut next = |what: &str| -> Result<(usize, &str), BvhError> {
+        let t = toks.get(k).copied().ok_or_else(|| BvhError {
+            file: file.into(),
+            line: None,
+            message: format!("unexpected end of file: expected {what}"),
+        })?;
+        k += 1;
+        Ok(t)
+    };
+    let (l, t) = next("HIERARCHY")?;
+    if t != "HIERARCHY" {
+        return Err(err(l, format!("expected HIERARCHY, found '{t}'")));
+    }
+    let mut joints: Vec<Joint> = Vec::new();
+    let mut depth = 0usize;
+    let mut channels_total = 0usize;
+    let num = |l: usize, s: &str| -> Result<f64, BvhError> {
+        s.parse().map_err(|_| err(l, format!("'{s}' is not a number")))
+    };
+    loop {
+        let (l, t) = next("MOTION")?;
+        match t {
+            "ROOT" | "JOINT" => {
+                let (_, name) = next("a joint name")?;
+                let (l2, brace) = next("{")?;
+                if brace != "{" {
+                    return Err(err(l2, format!("expected '{{' after {t} {name}")));
+                }
+                depth += 1;
+                let (l3, o) = next("OFFSET")?;
+                if o != "OFFSET" {
+                    return Err(err(l3, format!("expected OFFSET in {name}")));
+                }
+                let mut off = Vector3::zeros();
+                for c in 0..3 {
+                    let (lx, x) = next("an offset")?;
+                    off[c] = num(lx, x)?;
+                }
+                let (l4, ch) = next("CHANNELS")?;
+                if ch != "CHANNELS" {
+                    return Err(err(l4, format!("expected CHANNELS in {name}")));
+                }
+                let (l5, n) = next("a channel count")?;
+                let n: usize = n.parse().map_err(|_| err(l5, format!("channel count '{n}' is not a whole number")))?;
+                if n == 0 || n > 6 {
+                    return Err(err(l5, format!("joint {name}: channel count {n} must be 1 to 6")));
+                }
+                let mut chans = Vec::new();
+                for _ in 0..n {
+                    let (lc, c) = next("a channel name")?;
+                    if !CHANNEL_NAMES.contains(&c) {
+                        return Err(err(
+                            lc,
+                            format!("joint {name}: '{c}' is not a channel name (channel count {n} wrong?)"),
+                        ));
+                    }
+                    chans.push(c.to_string());
+                }
+                joints.push(Joint {
+                    name: name.to_string(),
+                    offset: off,
+                    channels: chans,
+                    first_channel: channels_total,
+                });
+                channels_total += n;
+            }
+            "End" => {
+                let _site = next("Site")?;
+                let (l2, brace) = next("{")?;
+                if brace != "{" {
+                    return Err(err(l2, "expected '{' after End Site".into()));
+                }
+                let _ = next("OFFSET")?;
+                for _ in 0..3 {
+                    let _ = next("an offset")?;
+                }
+                let (l3, close) = next("}")?;
+                if close != "}" {
+                    return Err(err(l3, "expected '}' closing End Site".into()));
+                }
+            }
+            "}" => {
+                depth = depth.checked_sub(1).ok_or_else(|| err(l, "unbalanced '}'".into()))?;
+            }
+            "MOTION" => break,
+            other => return Err(err(l, format!("unexpected '{other}' in the hierarchy"))),
+        }
+    }
+    if depth != 0 || joints.is_empty() {
+        return Err(BvhError {
+            file: file.into(),
+            line: None,
+            message: "the hierarchy is empty or its braces do not balance".into(),
+        });
+    }
+    let (l, f) = next("Frames:")?;
+    if f != "Frames:" {
+        return Err(err(l, format!("expected 'Frames:', found '{f}'")));
+    }
+    let (l, n) = next("a frame count")?;
+    let nframes: usize = n.parse().map_err(|_| err(l, format!("frame count '{n}' is not a whole number")))?;
+    let (l, a) = next("Frame Time:")?;
+    let (_, b) = next("Frame Time:")?;
+    if a != "Frame" || b != "Time:" {
+        return Err(err(l, "expected 'Frame Time:'".into()));
+    }
+    let (l, dt) = next("a frame time")?;
+    let frame_time = num(l, dt)?;
+    if !(frame_time.is_finite() && frame_time > 0.0) {
+        return Err(err(l, format!("frame time {frame_time} must be positive")));
+    }
+    let values: Vec<(usize, &str)> = toks[k..].to_vec();
+    if values.len() != nframes * channels_total {
+        return Err(BvhError {
+            file: file.into(),
+            line: values.last().map(|v| v.0),
+            message: format!(
+                "{nframes} frames of {channels_total} channels need {} values, the file has {}",
+                nframes * channels_total,
+                values.len()
+            ),
+        });
+    }
+    let mut frames = Vec::with_capacity(nframes);
+    for row in values.chunks(channels_total.max(1)) {
+        frames.push(row.iter().map(|&(l, s)| num(l, s)).collect::<Result<Vec<f64>, _>>()?);
+    }
+    Ok(Bvh { joints, frame_time, frames })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const SMALL: &str = "HIERARCHY\r\nROOT Hips\r\n{\n\tOFFSET 0 0 0\r\n\tCHANNELS 6 Xposition Yposition Zposition Zrotation Yrotation Xrotation\n\tJOINT Arm\n\t{\n\t\tOFFSET 1 2 3\n\t\tCHANNELS 3 Zrotation Xrotation Yrotation\n\t\tEnd Site\n\t\t{\n\t\t\tOFFSET 0 1 0\n\t\t}\n\t}\n}\nMOTION\nFrames: 2\nFrame Time: .0083333\n1 2 3 90 0 0 0 0 90\n1 2 3 0 90 0 0 0 0\n";
+
+    #[test]
+    fn parses_channels_in_each_joints_order() {
+        let b = read_bvh(SMALL.as_bytes(), "s.bvh").unwrap();
+        assert_eq!(b.frames.len(), 2);
+        assert!((b.frame_time - 0.0083333).abs() < 1e-12);
+        let root = b.joint_poses("Hips").unwrap();
+        assert_eq!(root[0].translation.vector, Vector3::new(1.0, 2.0, 3.0));
+        assert!(
+            (root[0]
+                .rotation
+                .angle_to(&UnitQuaternion::from_axis_angle(&Vector3::z_axis(), std::f64::consts::FRAC_PI_2)))
+                < 1e-12
+        );
+        let arm = b.joint_poses("Arm").unwrap();
+        assert_eq!(arm[0].translation.vector, Vector3::new(1.0, 2.0, 3.0));
+        assert!(
+            (arm[0]
+                .rotation
+                .angle_to(&UnitQuaternion::from_axis_angle(&Vector3::y_axis(), std::f64::consts::FRAC_PI_2)))
+                < 1e-12
+        );
+    }
+
+    #[test]
+    fn bad_channel_count_and_short_motion() {
+        let e = read_bvh(SMALL.replace("CHANNELS 3", "CHANNELS 4").as_bytes(), "s.bvh").unwrap_err();
+        assert!(e.message.contains("not a channel name"), "{e}");
+        let e = read_bvh(SMALL.replace("Frames: 2", "Frames: 3").as_bytes(), "s.bvh").unwrap_err();
+        assert!(e.message.contains("3 frames of 9 channels need 27 values, the file has 18"), "{e}");
+    }
+}

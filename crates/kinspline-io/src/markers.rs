@@ -1,0 +1,295 @@
+//! Marker trajectories (from C3D or TRC) and their conversion to rigid-body poses.
+
+use kinspline::registration::register;
+use nalgebra::{Isometry3, Vector3};
+
+use crate::c3d::{read_c3d, C3d};
+
+/// Marker trajectories: per frame, per marker, a position or `None` (missing).
+#[derive(Clone, Debug)]
+pub struct MarkerTrial {
+    /// Marker labels.
+    pub labels: Vec<String>,
+    /// Frame rate (Hz).
+    pub rate: f64,
+    /// Length unit as the file states it (e.g. `mm`, `m`).
+    pub units: String,
+    /// Time of each frame (s).
+    pub times: Vec<f64>,
+    /// `positions[frame][marker]`.
+    pub positions: Vec<Vec<Option<Vector3<f64>>>>,
+}
+
+impl MarkerTrial {
+    /// From a C3D file's points (times `(frame − first)/rate`, or at `rate` when given).
+    pub fn from_c3d(c: &C3d, rate: Option<f64>) -> Self {
+        let rate = rate.unwrap_or(c.rate);
+        let positions = (0..c.frames).map(|f| (0..c.point_count()).map(|p| c.point(f, p)).collect()).collect();
+        MarkerTrial {
+            labels: c.labels.clone(),
+            rate,
+            units: c.units.clone(),
+            times: (0..c.frames).map(|f| f as f64 / rate).collect(),
+            positions,
+        }
+    }
+
+    /// Index of a label.
+    pub fn index_of(&self, label: &str) -> Option<usize> {
+        self.labels.iter().position(|l| l == label)
+    }
+}
+
+/// A reading error of a marker file (`file[:line]: message`).
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("{file}{}: {message}", line.map(|l| format!(":{l}")).unwrap_or_default())]
+pub struct MarkerError {
+    /// File name.
+    pub file: String,
+    /// Line (1-based), when it applies.
+    pub line: Option<usize>,
+    /// What is wrong.
+    pub message: String,
+}
+
+/// Reads a C3D (by content: byte 2 is 0x50) or a TRC file.
+pub fn read_markers(bytes: &[u8], file: &str, rate: Option<f64>) -> Result<MarkerTrial, MarkerError> {
+    let is_c3d = bytes.len() >= 2 && bytes[1] == 0x50 && !bytes.starts_with(b"PathFileType");
+    if is_c3d || file.to_ascii_lowercase().ends_with(".c3d") {
+        let c = read_c3d(bytes, file).map_err(|e| MarkerError { file: e.file, line: None, message: e.message })?;
+        return Ok(MarkerTrial::from_c3d(&c, rate));
+    }
+    let mut t = read_trc(bytes, file)?;
+    if let Some(r) = rate {
+        t.rate = r;
+    }
+    Ok(t)
+}
+
+/// Reads an OpenSim TRC file: two header lines of metadata (`DataRate … NumFrames NumMarkers
+/// Units …`), a line of marker names, a line of `X1 Y1 Z1 …`, then tab-separated rows
+/// `Frame# Time x y z …`. Empty or `NaN` fields are missing samples.
+pub fn read_trc(bytes: &[u8], file: &str) -> Result<MarkerTrial, MarkerError> {
+    let err = |line: Option<usize>, message: String| MarkerError { file: file.to_string(), line, message };
+    let text = std::str::from_utf8(bytes).map_err(|e| err(None, format!("not UTF-8 text: {e}")))?;
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    let lines: Vec<&str> = text.lines().map(|l| l.trim_end_matches('\r')).collect();
+    if lines.len() < 5 || !lines[0].starts_with("PathFileType") {
+        return Err(err(Some(1), "not a TRC file (expected 'PathFileType' and four header lines)".into()));
+    }
+    let keys: Vec<&str> = lines[1].split('\t').map(str::trim).collect();
+    let vals: Vec<&str> = lines[2].split('\t').map(str::trim).collect();
+    let field = |name: &str| -> Result<&str, MarkerError> {
+        let i = keys
+            .iter()
+            .position(|k| *k == name)
+            .ok_or_else(|| err(Some(2), format!("missing header field '{name}'")))?;
+        vals.get(i).copied().ok_or_else(|| err(Some(3), format!("no value for header field '{name}'")))
+    };
+    let rate: f64 = field("DataRate")?.parse().map_err(|_| err(Some(3), "DataRate is not a number".into()))?;
+    let nframes: usize =
+        field("NumFrames")?.parse().map_err(|_| err(Some(3), "NumFrames is not a whole number".into()))?;
+    let nmarkers: usize =
+        field("NumMarkers")?.parse().map_err(|_| err(Some(3), "NumMarkers is not a whole number".into()))?;
+    let units = field("Units")?.to_string();
+    if !(rate.is_finite() && rate > 0.0) {
+        return Err(err(Some(3), format!("DataRate {rate} must be positive")));
+    }
+    let names: Vec<String> =
+        lines[3].split('\t').skip(2).map(str::trim).filter(|s| !s.is_empty()).map(String::from).collect();
+    if names.len() != nmarkers {
+        return Err(err(
+            Some(4),
+            format!("the header says NumMarkers {nmarkers} but line 4 names {} markers", names.len()),
+        ));
+    }
+    let mut times = Vec::new();
+    let mut positions = Vec::new();
+    for (k, line) in lines.iter().enumerate().skip(5) {
+        if line.trim().is_empty() {
+            continue;
+        }
+        let no = k + 1;
+        let cells: Vec<&str> = line.split('\t').collect();
+        if cells.len() > 2 + 3 * nmarkers || cells.len() < 2 {
+            return Err(err(
+                Some(no),
+                format!("row has {} fields; {} markers need {}", cells.len(), nmarkers, 2 + 3 * nmarkers),
+            ));
+        }
+        let t: f64 = cells[1]
+            .trim()
+            .parse()
+            .map_err(|_| err(Some(no), format!("time '{}' is not a number", cells[1].trim())))?;
+        let mut row = Vec::with_capacity(nmarkers);
+        for m in 0..nmarkers {
+            let mut v = [f64::NAN; 3];
+            for (c, slot) in v.iter_mut().enumerate() {
+                let s = cells.get(2 + 3 * m + c).map(|s| s.trim()).unwrap_or("");
+                if !s.is_empty() {
+                    *slot = s.parse().map_err(|_| {
+                        err(Some(no), format!("marker {} {}: '{s}' is not a number", names[m], ["X", "Y", "Z"][c]))
+                    })?;
+                }
+            }
+            let p = Vector3::from(v);
+            let missing = p.iter().any(|x| !x.is_finite()) || p == Vector3::zeros();
+            row.push((!missing).then_some(p));
+        }
+        times.push(t);
+        positions.push(row);
+    }
+    if times.len() != nframes {
+        return Err(err(Some(3), format!("the header says NumFrames {nframes} but the file has {} rows", times.len())));
+    }
+    Ok(MarkerTrial { labels: names, rate, units, times, positions })
+}
+
+/// Writes a TRC file (used by tests and for exchanging marker data with OpenSim).
+pub fn write_trc(trial: &MarkerTrial, name: &str) -> String {
+    let n = trial.labels.len();
+    let mut s = format!("PathFileType\t4\t(X/Y/Z)\t{name}\n");
+    s.push_str("DataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\tOrigDataRate\tOrigDataStartFrame\tOrigNumFrames\n");
+    s.push_str(&format!(
+        "{r}\t{r}\t{f}\t{n}\t{u}\t{r}\t1\t{f}\n",
+        r = trial.rate,
+        f = trial.times.len(),
+        u = trial.units
+    ));
+    s.push_str("Frame#\tTime");
+    for l in &trial.labels {
+        s.push_str(&format!("\t{l}\t\t"));
+    }
+    s.push_str("\n\t");
+    for i in 1..=n {
+        s.push_str(&format!("\tX{i}\tY{i}\tZ{i}"));
+    }
+    s.push_str("\n\n");
+    for (f, (t, row)) in trial.times.iter().zip(&trial.positions).enumerate() {
+        s.push_str(&format!("{}\t{t}", f + 1));
+        for p in row {
+            match p {
+                Some(p) => s.push_str(&format!("\t{}\t{}\t{}", p.x, p.y, p.z)),
+                None => s.push_str("\t\t\t"),
+            }
+        }
+        s.push('\n');
+    }
+    s
+}
+
+/// Poses of one marker cluster.
+#[derive(Clone, Debug)]
+pub struct ClusterTrack {
+    /// Frame times of the poses.
+    pub times: Vec<f64>,
+    /// Poses: body frame parallel to the global axes at the reference frame, origin at the
+    /// cluster's centroid there; `x_global = R x_body + d`.
+    pub poses: Vec<Isometry3<f64>>,
+    /// RMS residual of each registration (file units).
+    pub rms: Vec<f64>,
+    /// Frame index of each pose.
+    pub frames: Vec<usize>,
+    /// Frames left out because a cluster marker was missing.
+    pub missing: usize,
+    /// The reference frame used.
+    pub reference_frame: usize,
+}
+
+/// Why a cluster could not be tracked.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum ClusterError {
+    /// A label is not in the file.
+    #[error("marker '{0}' is not in the file (markers: {1})")]
+    UnknownMarker(String, String),
+    /// Fewer than three markers.
+    #[error("a cluster needs at least three markers, got {0}")]
+    TooFewMarkers(usize),
+    /// No frame has all markers.
+    #[error("no frame has all of the cluster's markers")]
+    NeverComplete,
+    /// The requested reference frame lacks a marker or does not exist.
+    #[error("reference frame {0} does not have all of the cluster's markers (or does not exist)")]
+    BadReference(usize),
+    /// The markers are collinear.
+    #[error("the cluster's markers are collinear in the reference frame")]
+    Degenerate,
+}
+
+/// Tracks a cluster: per frame with all of `labels` present, the least-squares rigid transform
+/// from the reference configuration (the first complete frame, or `reference_frame`).
+pub fn track_cluster(
+    trial: &MarkerTrial,
+    labels: &[String],
+    reference_frame: Option<usize>,
+) -> Result<ClusterTrack, ClusterError> {
+    if labels.len() < 3 {
+        return Err(ClusterError::TooFewMarkers(labels.len()));
+    }
+    let idx: Vec<usize> = labels
+        .iter()
+        .map(|l| trial.index_of(l).ok_or_else(|| ClusterError::UnknownMarker(l.clone(), trial.labels.join(","))))
+        .collect::<Result<_, _>>()?;
+    let complete = |f: usize| -> Option<Vec<Vector3<f64>>> {
+        idx.iter().map(|&i| trial.positions.get(f)?.get(i).copied().flatten()).collect()
+    };
+    let reference_frame = match reference_frame {
+        Some(f) => f,
+        None => (0..trial.positions.len()).find(|&f| complete(f).is_some()).ok_or(ClusterError::NeverComplete)?,
+    };
+    let reference = complete(reference_frame).ok_or(ClusterError::BadReference(reference_frame))?;
+    let centroid = reference.iter().sum::<Vector3<f64>>() / reference.len() as f64;
+    let body: Vec<Vector3<f64>> = reference.iter().map(|p| p - centroid).collect();
+    let mut track = ClusterTrack {
+        times: Vec::new(),
+        poses: Vec::new(),
+        rms: Vec::new(),
+        frames: Vec::new(),
+        missing: 0,
+        reference_frame,
+    };
+    if kinspline::registration::register(&body, &reference).is_none() {
+        return Err(ClusterError::Degenerate);
+    }
+    for f in 0..trial.positions.len() {
+        match complete(f) {
+            Some(m) => {
+                let r = register(&body, &m).ok_or(ClusterError::Degenerate)?;
+                track.times.push(trial.times[f]);
+                track.poses.push(r.pose);
+                track.rms.push(r.rms);
+                track.frames.push(f);
+            }
+            None => track.missing += 1,
+        }
+    }
+    Ok(track)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn trc_round_trip_and_header_checks() {
+        let trial = MarkerTrial {
+            labels: vec!["A".into(), "B".into()],
+            rate: 50.0,
+            units: "mm".into(),
+            times: vec![0.0, 0.02, 0.04],
+            positions: vec![
+                vec![Some(Vector3::new(1.0, 2.0, 3.0)), None],
+                vec![Some(Vector3::new(1.5, 2.0, 3.0)), Some(Vector3::new(0.1, 0.2, 0.3))],
+                vec![None, None],
+            ],
+        };
+        let s = write_trc(&trial, "x.trc");
+        let back = read_trc(s.as_bytes(), "x.trc").unwrap();
+        assert_eq!(back.labels, trial.labels);
+        assert_eq!(back.positions, trial.positions);
+        assert_eq!(back.times, trial.times);
+        let bad = s.replacen("\t3\t2\tmm", "\t4\t2\tmm", 1);
+        let e = read_trc(bad.as_bytes(), "x.trc").unwrap_err();
+        assert!(e.to_string().contains("NumFrames 4 but the file has 3 rows"), "{e}");
+    }
+}
