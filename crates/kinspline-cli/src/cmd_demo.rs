@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use kinspline::KinematicSpline;
 use kinspline_io::{write_pose_table, Output, RotationForm, WriteRow};
 use kinspline_validate::study::{compare, STUDY_MIN_ANGLE};
-use kinspline_validate::synthetic::{recording, ROTATION_NOISE, TRANSLATION_NOISE};
+use kinspline_validate::synthetic::{add_noise, jittered_times, recording, ROTATION_NOISE, TRANSLATION_NOISE};
 use kinspline_validate::{decimate, standard_configurations, Comparison, Configuration, Summary};
 
 use crate::errors::{write_error, CliError};
@@ -32,6 +32,10 @@ pub struct Args {
     /// Compare every standard configuration, not only the paper's and the default.
     #[arg(long)]
     pub all: bool,
+    /// Jitter the 30 Hz sampling instants by up to this fraction of a frame (0 to 0.45): an
+    /// irregularly sampled gold standard.
+    #[arg(long, default_value_t = 0.0)]
+    pub jitter: f64,
 }
 
 /// Seed of the demo's noise: fixed, so the table is the same on every machine.
@@ -42,11 +46,20 @@ const DURATION: f64 = 6.0;
 const DECIMATE: usize = 5;
 
 pub fn run(a: Args) -> Result<(), CliError> {
-    let (times, poses) = recording(RATE, DURATION, DEMO_SEED, ROTATION_NOISE, TRANSLATION_NOISE);
+    if !(0.0..=0.45).contains(&a.jitter) {
+        return Err(CliError::Usage(format!("--jitter {} must be between 0 and 0.45", a.jitter)));
+    }
+    let (times, poses) = if a.jitter > 0.0 {
+        let t = jittered_times(RATE, DURATION, a.jitter, DEMO_SEED + 1);
+        let p = add_noise(&t, DEMO_SEED, ROTATION_NOISE, TRANSLATION_NOISE);
+        (t, p)
+    } else {
+        recording(RATE, DURATION, DEMO_SEED, ROTATION_NOISE, TRANSLATION_NOISE)
+    };
     let d = decimate(times.len(), DECIMATE);
     let mut configs = vec![
-        Configuration { name: "paper".into(), options: kinspline::SplineOptions::paper() },
-        Configuration { name: "default".into(), options: kinspline::SplineOptions::default() },
+        Configuration::fixed("paper", kinspline::SplineOptions::paper()),
+        Configuration::fixed("default", kinspline::SplineOptions::default()),
     ];
     if a.all {
         configs.extend(standard_configurations().into_iter().filter(|c| c.name != "paper"));
@@ -146,7 +159,8 @@ fn write_outputs(
     let kp: Vec<_> = d.keys.iter().map(|&i| poses[i]).collect();
     table("keys.csv", kt.iter().copied().zip(kp.iter().copied()).collect())?;
     for c in configs {
-        let s = KinematicSpline::new(&kt, &kp, &c.options).map_err(|e| CliError::Data(e.to_string()))?;
+        let (_, options) = c.resolve(&kt, &kp).map_err(|e| CliError::Data(e.to_string()))?;
+        let s = KinematicSpline::new(&kt, &kp, &options).map_err(|e| CliError::Data(e.to_string()))?;
         let p = s.poses(times).map_err(|e| CliError::Data(e.to_string()))?;
         table(&format!("interpolated-{}.csv", c.name), times.iter().copied().zip(p).collect())?;
     }

@@ -4,15 +4,18 @@
 //!
 //! Exit codes: 0 success, 1 bad input data, 2 usage error, 3 file-system error.
 
+mod cmd_bvh;
+mod cmd_continuity;
 mod cmd_demo;
+mod cmd_fill;
 mod cmd_ham;
 mod cmd_interpolate;
+mod cmd_markers;
+mod cmd_validate;
 mod errors;
 mod spline_args;
 
 use clap::{Parser, Subcommand};
-
-use errors::CliError;
 
 const AFTER_HELP: &str = "\
 Pose tables are CSV with a header: a parameter column (`time`, or the one named by --by),
@@ -41,6 +44,16 @@ enum Command {
     Ham(cmd_ham::Args),
     /// The paper's gold-standard study on the project's own embedded 30 Hz motion.
     Demo(cmd_demo::Args),
+    /// The gold-standard study on your data: decimate, interpolate, compare (all configurations).
+    Validate(cmd_validate::Args),
+    /// C⁰/C¹/C² report at every knot.
+    Continuity(cmd_continuity::Args),
+    /// Marker clusters of a C3D or TRC trial to poses (least-squares rigid registration).
+    Markers(cmd_markers::Args),
+    /// A BVH joint's poses (root translation + rotation, or a joint's local rotation).
+    Bvh(cmd_bvh::Args),
+    /// Fill missing frames of a pose series with interpolated rigid poses.
+    Fill(cmd_fill::Args),
 }
 
 fn main() {
@@ -55,12 +68,14 @@ fn main() {
         Command::Interpolate(a) => cmd_interpolate::run(a),
         Command::Ham(a) => cmd_ham::run(a),
         Command::Demo(a) => cmd_demo::run(a),
+        Command::Validate(a) => cmd_validate::run(a),
+        Command::Continuity(a) => cmd_continuity::run(a),
+        Command::Markers(a) => cmd_markers::run(a),
+        Command::Bvh(a) => cmd_bvh::run(a),
+        Command::Fill(a) => cmd_fill::run(a),
     };
     if let Err(e) = result {
         eprintln!("kinspline: {e}");
         std::process::exit(e.exit_code());
     }
 }
-
-#[allow(dead_code)]
-fn _assert_error_is_send(_: CliError) {}

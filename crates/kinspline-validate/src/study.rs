@@ -4,34 +4,50 @@ use kinspline::slerp::angle_between;
 use kinspline::{HelicalAxis, KinematicSpline, SplineOptions, AXIS_MIN_ANGLE};
 use nalgebra::{Isometry3, Translation3, Vector3};
 
-/// A named spline configuration.
+/// A named spline configuration: fixed options, or the automatic choice made on the keys.
 #[derive(Clone, Debug)]
 pub struct Configuration {
     /// Short name (used in tables, plots and on the command line).
     pub name: String,
-    /// The options.
-    pub options: SplineOptions,
+    /// The options; `None` for the automatic choice by cross-validation on the keys
+    /// ([`kinspline::selection::choose`]).
+    pub options: Option<SplineOptions>,
 }
 
-/// The configurations compared side by side by default.
+impl Configuration {
+    /// A fixed configuration.
+    pub fn fixed(name: &str, options: SplineOptions) -> Self {
+        Configuration { name: name.into(), options: Some(options) }
+    }
+
+    /// The automatic choice.
+    pub fn auto() -> Self {
+        Configuration { name: "auto".into(), options: None }
+    }
+
+    /// The options for these keys, with the name of the choice.
+    pub fn resolve(
+        &self,
+        times: &[f64],
+        poses: &[Isometry3<f64>],
+    ) -> Result<(String, SplineOptions), kinspline::Error> {
+        match self.options {
+            Some(o) => Ok((self.name.clone(), o)),
+            None => {
+                let (n, o) = kinspline::selection::choose(times, poses)?;
+                Ok((format!("auto:{n}"), o))
+            }
+        }
+    }
+}
+
+/// The configurations compared side by side by default: every candidate of the automatic
+/// choice, and the automatic choice itself.
 pub fn standard_configurations() -> Vec<Configuration> {
-    use kinspline::{EndCondition, Synchronisation, TranslationMode};
-    let c = |name: &str, options: SplineOptions| Configuration { name: name.into(), options };
-    vec![
-        c("paper", SplineOptions::paper()),
-        c("time-aware", SplineOptions::time_aware()),
-        c(
-            "time-aware-helical",
-            SplineOptions {
-                translation: TranslationMode::Helical,
-                synchronisation: Synchronisation::CumulativeArc { time_weight: kinspline::DEFAULT_TIME_WEIGHT },
-                ..SplineOptions::time_aware()
-            },
-        ),
-        c("c2", SplineOptions::c2()),
-        c("c2-natural", SplineOptions { ends: EndCondition::Natural, ..SplineOptions::c2() }),
-        c("screw", SplineOptions::screw()),
-    ]
+    let mut v: Vec<Configuration> =
+        kinspline::selection::candidates().into_iter().map(|(n, o)| Configuration::fixed(n, o)).collect();
+    v.push(Configuration::auto());
+    v
 }
 
 /// Which poses are kept as keys and which are held out.
@@ -122,11 +138,12 @@ pub fn compare(
 ) -> Result<Comparison, kinspline::Error> {
     let kt: Vec<f64> = decimation.keys.iter().map(|&i| times[i]).collect();
     let kp: Vec<Isometry3<f64>> = decimation.keys.iter().map(|&i| poses[i]).collect();
-    let spline = KinematicSpline::new(&kt, &kp, &config.options)?;
+    let (name, options) = config.resolve(&kt, &kp)?;
+    let spline = KinematicSpline::new(&kt, &kp, &options)?;
     let qt: Vec<f64> = decimation.held_out.iter().map(|&i| times[i]).collect();
     let interpolated = spline.poses(&qt)?;
     let gold: Vec<Isometry3<f64>> = decimation.held_out.iter().map(|&i| poses[i]).collect();
-    Ok(compare_poses(&config.name, &qt, &gold, &interpolated, reference, min_angle))
+    Ok(compare_poses(&name, &qt, &gold, &interpolated, reference, min_angle))
 }
 
 fn relative(p: &Isometry3<f64>, r: &Isometry3<f64>) -> Isometry3<f64> {
@@ -178,7 +195,10 @@ pub fn compare_poses(
         if pa.direction.dot(&ga.direction) < 0.0 {
             pa = pa.flipped();
         }
-        dphi.push((pa.angle - ga.angle).to_degrees());
+        // Angles are compared modulo a full turn (φ and φ ± 360° are the same rotation).
+        let diff =
+            (pa.angle - ga.angle + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU) - std::f64::consts::PI;
+        dphi.push(diff.to_degrees());
         dt.push(pa.translation - ga.translation);
         dn.push(pa.direction.dot(&ga.direction).clamp(-1.0, 1.0).acos().to_degrees());
         dq.push((pa.with_location_nearest(&ql1).location - ga.with_location_nearest(&ql1).location).norm());

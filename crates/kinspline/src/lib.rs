@@ -53,6 +53,7 @@
 //! | [`arc_length`] | arc-length re-timing of the translation | Eq. 6 |
 //! | [`lie`] | SO(3)/SE(3) exponential Jacobians | Barfoot (2017) §7.1 |
 //! | [`continuity`] | C⁰/C¹/C² jumps at every knot | the paper's "C¹-continuity was verified" |
+//! | [`selection`] | automatic choice of configuration by leave-one-out cross-validation on the keys | — |
 //! | [`registration`] | marker cluster → pose (least squares, SVD, reflection guard) | Söderkvist & Wedin (1993) |
 //!
 //! ## Direction dependence and invariance
@@ -105,6 +106,7 @@ pub mod lie;
 mod options;
 pub mod registration;
 mod rotation_c2;
+pub mod selection;
 pub mod slerp;
 mod spline;
 mod tangents;
@@ -113,7 +115,8 @@ pub use bezier::sclerp;
 pub use error::Error;
 pub use helical_axis::{helical_series, HamReference, HelicalAxis, KeyAxis, AXIS_MIN_ANGLE};
 pub use options::{
-    Closure, OutOfRange, RotationMode, SplineOptions, Synchronisation, TranslationMode, DEFAULT_TIME_WEIGHT,
+    Closure, OutOfRange, RotationMode, SplineOptions, Synchronisation, TranslationMode, TranslationSpline,
+    DEFAULT_TIME_WEIGHT,
 };
 pub use rotation_c2::{C2_ITERATION_TOLERANCE, C2_MAX_ITERATIONS};
 pub use spline::{

@@ -30,6 +30,19 @@ pub enum TranslationMode {
     Screw,
 }
 
+/// Which curve interpolates the translation parameters (body origin, or `Q_L` and `t_ham`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum TranslationSpline {
+    /// The one matching the rotation: the C² cubic spline with [`RotationMode::C2`], Catmull–Rom
+    /// otherwise.
+    #[default]
+    Matching,
+    /// C¹ Catmull–Rom (uniform with [`RotationMode::Shoemake`], time-aware otherwise).
+    CatmullRom,
+    /// The C² cubic spline.
+    Cubic,
+}
+
 /// How the translation curve's parameter follows the rotation.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Synchronisation {
@@ -86,7 +99,11 @@ pub struct SplineOptions {
     pub rotation: RotationMode,
     /// Translation interpolation.
     pub translation: TranslationMode,
-    /// End conditions of open motions.
+    /// The curve of the translation parameters (ignored by [`TranslationMode::Screw`]).
+    pub translation_spline: TranslationSpline,
+    /// End conditions of open motions. [`EndCondition::NotAKnot`] applies to the C² parts; a C¹
+    /// part of the same spline (e.g. a time-aware rotation with a cubic translation) takes
+    /// reflected ends.
     pub ends: EndCondition,
     /// Open or closed.
     pub closure: Closure,
@@ -109,6 +126,7 @@ impl SplineOptions {
         SplineOptions {
             rotation: RotationMode::Shoemake,
             translation: TranslationMode::Helical,
+            translation_spline: TranslationSpline::Matching,
             ends: EndCondition::Reflect,
             closure: Closure::Open,
             synchronisation: Synchronisation::ArcFraction,

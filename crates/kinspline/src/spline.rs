@@ -8,7 +8,9 @@ use crate::bezier::{self, Jet};
 use crate::helical_axis::{helical_series, HamReference, AXIS_DIRECTION_MIN_ANGLE};
 use crate::hermite::{Order, VectorCurve, STATIONARY_RELATIVE_DISTANCE};
 use crate::lie::{se3_exp, se3_log};
-use crate::options::{Closure, OutOfRange, RotationMode, SplineOptions, Synchronisation, TranslationMode};
+use crate::options::{
+    Closure, OutOfRange, RotationMode, SplineOptions, Synchronisation, TranslationMode, TranslationSpline,
+};
 use crate::rotation_c2::{self, CubicSegment};
 use crate::slerp::{angle_between, from_rotvec, make_hemisphere_continuous, rotvec, same_hemisphere};
 use crate::tangents::{catmull_rom_velocities, natural_end_controls, shoemake_controls, EndCondition};
@@ -187,37 +189,50 @@ impl KinematicSpline {
         let spacing: &[f64] = if options.rotation == RotationMode::Shoemake { &uniform } else { &dt };
         let still_rotation: Vec<bool> =
             (0..n).map(|i| angle_between(&quats[i], &quats[i + 1]) < STATIONARY_ANGLE).collect();
-        if options.ends == EndCondition::NotAKnot && options.rotation != RotationMode::C2 {
-            return Err(Error::Unsupported("not-a-knot ends need the C² rotation mode"));
+        let order = match options.translation_spline {
+            TranslationSpline::Matching if options.rotation == RotationMode::C2 => Order::Cubic,
+            TranslationSpline::Matching | TranslationSpline::CatmullRom => Order::CatmullRom,
+            TranslationSpline::Cubic => Order::Cubic,
+        };
+        let has_c2_part = options.rotation == RotationMode::C2
+            || (options.translation != TranslationMode::Screw && order == Order::Cubic);
+        if options.ends == EndCondition::NotAKnot && !has_c2_part {
+            return Err(Error::Unsupported("not-a-knot ends need a C² rotation or translation"));
         }
         if closed && options.rotation == RotationMode::C2 {
             return Err(Error::Unsupported("closed curves with the C² rotation mode"));
         }
         let two_keys = n == 1;
         let ends = if two_keys { EndCondition::Reflect } else { options.ends };
+        // Not-a-knot belongs to the C² parts; C¹ parts of the same spline take reflected ends.
+        let c1_ends = if ends == EndCondition::NotAKnot { EndCondition::Reflect } else { ends };
+        let rotation_ends = if options.rotation == RotationMode::C2 { ends } else { c1_ends };
+        let translation_ends = if order == Order::Cubic { ends } else { c1_ends };
 
         let rotation = match (options.translation, options.rotation) {
             (TranslationMode::Screw, RotationMode::C2) => {
                 return Err(Error::Unsupported("the screw mode with the C² rotation mode"))
             }
             (TranslationMode::Screw, _) => {
-                RotationCurve::Screw(screw_controls(&keys, spacing, ends, closed, &still_rotation))
+                RotationCurve::Screw(screw_controls(&keys, spacing, rotation_ends, closed, &still_rotation))
             }
             (_, RotationMode::Shoemake) => {
                 let mut c = shoemake_controls(&quats, closed, &still_rotation)?;
-                if ends == EndCondition::Natural && !closed {
+                if rotation_ends == EndCondition::Natural && !closed {
                     natural_end_controls(&mut c);
                 }
                 RotationCurve::Bezier(c)
             }
             (_, RotationMode::TimeAware) => {
                 let mut c = time_aware_controls(&quats, &dt, closed, &still_rotation);
-                if ends == EndCondition::Natural && !closed {
+                if rotation_ends == EndCondition::Natural && !closed {
                     natural_end_controls(&mut c);
                 }
                 RotationCurve::Bezier(c)
             }
-            (_, RotationMode::C2) => RotationCurve::Cubic(rotation_c2::build(&quats, &dt, ends, &still_rotation)?),
+            (_, RotationMode::C2) => {
+                RotationCurve::Cubic(rotation_c2::build(&quats, &dt, rotation_ends, &still_rotation)?)
+            }
         };
 
         let mut spline = KinematicSpline {
@@ -259,12 +274,11 @@ impl KinematicSpline {
             };
             spline.retiming = Some(Retiming { tables, coefficients });
         }
-        let order = if options.rotation == RotationMode::C2 { Order::Cubic } else { Order::CatmullRom };
 
         spline.translation = match options.translation {
             TranslationMode::Direct => {
                 let x = spline.keys.iter().map(|k| k.translation.vector).collect();
-                TranslationCurve::Direct(VectorCurve::new(x, &knot_spacing, order, ends, closed, true)?)
+                TranslationCurve::Direct(VectorCurve::new(x, &knot_spacing, order, translation_ends, closed, true)?)
             }
             TranslationMode::Helical => {
                 let reference = match options.reference {
@@ -293,7 +307,7 @@ impl KinematicSpline {
                     .collect();
                 let directions = series.iter().map(|k| k.axis.direction.into_inner()).collect();
                 TranslationCurve::Helical {
-                    curve: VectorCurve::new(x, &knot_spacing, order, ends, closed, false)?,
+                    curve: VectorCurve::new(x, &knot_spacing, order, translation_ends, closed, false)?,
                     directions,
                     reference,
                 }

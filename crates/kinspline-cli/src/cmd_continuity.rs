@@ -1,0 +1,103 @@
+//! `kinspline continuity`: the C⁰/C¹/C² report at every knot.
+
+use std::io::Write;
+
+use kinspline::continuity::report;
+use kinspline::KinematicSpline;
+use kinspline_io::{read_pose_table, Input, Output, TableOptions};
+
+use crate::errors::{explain, write_error, CliError};
+use crate::spline_args::SplineArgs;
+
+const EXAMPLES: &str = "\
+For every interior knot (and a closed curve's closing knot): the jump of orientation (rad) and
+position, and the relative jumps |a − b|/max(|a|,|b|) of angular and linear velocity (and of
+angular and linear acceleration for the C² modes) between the two one-sided limits. The last
+line per body states whether C¹ holds to --tolerance.
+
+Examples:
+  kinspline continuity keys.csv
+  kinspline continuity keys.csv --preset paper          # uneven spacing: the paper's C¹ breaks, measured
+  kinspline continuity keys.csv --preset c2 -o knots.csv";
+
+/// Default relative tolerance for the C¹ verdict: far above rounding (~1e-14) and far below
+/// any real discontinuity (the paper's artifacts are of order 0.1).
+pub const C1_TOLERANCE: f64 = 1e-6;
+
+#[derive(clap::Args)]
+#[command(after_help = EXAMPLES)]
+pub struct Args {
+    /// Pose table with the keys (`-` for standard input).
+    pub keys: String,
+    /// Name of the parameter column.
+    #[arg(long, default_value = "time")]
+    pub by: String,
+    /// Relative tolerance of the C¹ verdict.
+    #[arg(long, default_value_t = C1_TOLERANCE)]
+    pub tolerance: f64,
+    /// Output file for the per-knot table (`-` for standard output).
+    #[arg(short, long, default_value = "-")]
+    pub output: String,
+    #[command(flatten)]
+    pub spline: SplineArgs,
+}
+
+pub fn run(a: Args) -> Result<(), CliError> {
+    let options = a.spline.options()?;
+    let input = Input::parse(&a.keys);
+    let file = input.display_name();
+    let table = read_pose_table(&input.read_all()?, &file, &TableOptions { parameter: a.by.clone() })?;
+    let mut out = Output::create(&a.output, &[&input])?;
+    let name = out.name().to_string();
+    let w = |out: &mut Output, s: String| out.write_all(s.as_bytes()).map_err(|e| write_error(&name, e));
+    w(&mut out, format!("body,knot,{},rotation_jump_rad,position_jump,angular_velocity_jump,linear_velocity_jump,angular_acceleration_jump,linear_acceleration_jump\n", table.parameter))?;
+    let mut verdicts = Vec::new();
+    for b in &table.bodies {
+        let s = KinematicSpline::new(&b.times, &b.poses, &options)
+            .map_err(|e| explain(&e, &file, b.name.as_deref(), &b.rows))?;
+        let r = report(&s);
+        let body = b.name.clone().unwrap_or_default();
+        let opt = |v: Option<f64>| v.map(|x| x.to_string()).unwrap_or_default();
+        for k in &r {
+            w(
+                &mut out,
+                format!(
+                    "{body},{},{},{},{},{},{},{},{}\n",
+                    k.index,
+                    k.t,
+                    k.rotation_jump,
+                    k.position_jump,
+                    k.angular_velocity_jump,
+                    k.linear_velocity_jump,
+                    opt(k.angular_acceleration_jump),
+                    opt(k.linear_acceleration_jump)
+                ),
+            )?;
+        }
+        let wmax = r.iter().map(|k| k.angular_velocity_jump).fold(0.0, f64::max);
+        let vmax = r.iter().map(|k| k.linear_velocity_jump).fold(0.0, f64::max);
+        let amax = r
+            .iter()
+            .filter_map(|k| k.angular_acceleration_jump)
+            .fold(None, |m: Option<f64>, x| Some(m.map_or(x, |m| m.max(x))));
+        let c1 = wmax <= a.tolerance && vmax <= a.tolerance;
+        let mut v = format!(
+            "{}{} knots: largest relative jump of angular velocity {wmax:.3e}, of linear velocity {vmax:.3e}: C¹ {}",
+            b.name.as_deref().map(|n| format!("{n}: ")).unwrap_or_default(),
+            r.len(),
+            if c1 { "verified" } else { "NOT satisfied" }
+        );
+        if let Some(am) = amax {
+            v.push_str(&format!(
+                "; angular acceleration {am:.3e}: C² {}",
+                if am <= a.tolerance { "verified" } else { "NOT satisfied" }
+            ));
+        }
+        verdicts.push(v);
+    }
+    out.commit()?;
+    for v in verdicts {
+        eprintln!("{v}");
+    }
+    Ok(())
+}

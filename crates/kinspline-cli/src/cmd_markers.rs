@@ -1,0 +1,101 @@
+//! `kinspline markers`: marker clusters of a C3D or TRC trial to a pose table.
+
+use std::io::Write;
+
+use kinspline_io::markers::{read_markers, track_cluster};
+use kinspline_io::table::{format_row, header_line};
+use kinspline_io::{Input, Output, RotationForm, WriteRow};
+
+use crate::errors::{write_error, CliError};
+
+const EXAMPLES: &str = "\
+Per frame, the least-squares rigid transform (Söderkvist & Wedin 1993; SVD with the reflection
+guard) of each cluster from its reference configuration — the first frame with all of its
+markers, or --reference-frame — to that frame. The body frame is parallel to the global axes at
+the reference frame with its origin at the cluster's centroid there. Frames where a cluster
+marker is missing (NaN, negative residual, or exactly 0,0,0) are left out and counted. The
+`rms` column is the registration's RMS residual and `frame` the 0-based frame index; lengths
+are in the file's units (printed on standard error). Several --cluster groups give one long
+table with a `body` column.
+
+Examples:
+  kinspline markers trial.c3d --cluster ArmR1,ArmR2,ArmR3 --name ArmR -o arm.csv
+  kinspline markers trial.c3d --cluster A1,A2,A3 --name arm --cluster F1,F2,F3 --name forearm
+  kinspline markers trial.trc --cluster M1,M2,M3,M4 --reference-frame 100 --rate 70";
+
+#[derive(clap::Args)]
+#[command(after_help = EXAMPLES)]
+pub struct Args {
+    /// A C3D or TRC file (`-` for standard input).
+    pub trial: String,
+    /// Marker labels of one cluster, comma-separated (repeat for several bodies).
+    #[arg(long, required = true, value_delimiter = ';')]
+    pub cluster: Vec<String>,
+    /// Body names, one per --cluster (default: the first marker's label without its number).
+    #[arg(long)]
+    pub name: Vec<String>,
+    /// Reference frame (0-based) instead of the first complete one.
+    #[arg(long)]
+    pub reference_frame: Option<usize>,
+    /// Frame rate (Hz) instead of the file's (e.g. 70 for Optotrak files whose C3D says 69.9926).
+    #[arg(long)]
+    pub rate: Option<f64>,
+    /// Output file (`-` for standard output).
+    #[arg(short, long, default_value = "-")]
+    pub output: String,
+}
+
+pub fn run(a: Args) -> Result<(), CliError> {
+    if let Some(r) = a.rate {
+        if !(r.is_finite() && r > 0.0) {
+            return Err(CliError::Usage(format!("--rate {r} must be positive")));
+        }
+    }
+    if !a.name.is_empty() && a.name.len() != a.cluster.len() {
+        return Err(CliError::Usage(format!(
+            "{} --name for {} --cluster: give one name per cluster",
+            a.name.len(),
+            a.cluster.len()
+        )));
+    }
+    let input = Input::parse(&a.trial);
+    let file = input.display_name();
+    let trial = read_markers(&input.read_all()?, &file, a.rate).map_err(|e| CliError::Data(e.to_string()))?;
+    let mut tracks = Vec::new();
+    for (k, c) in a.cluster.iter().enumerate() {
+        let labels: Vec<String> = c.split(',').map(|s| s.trim().to_string()).filter(|s| !s.is_empty()).collect();
+        let name = a.name.get(k).cloned().unwrap_or_else(|| {
+            labels.first().map(|l| l.trim_end_matches(|ch: char| ch.is_ascii_digit()).to_string()).unwrap_or_default()
+        });
+        let t = track_cluster(&trial, &labels, a.reference_frame)
+            .map_err(|e| CliError::Data(format!("{file}: cluster {name}: {e}")))?;
+        eprintln!(
+            "kinspline: {file}: {name}: {} poses, {} frames left out (a marker missing), reference frame {}, units {}",
+            t.poses.len(),
+            t.missing,
+            t.reference_frame,
+            if trial.units.is_empty() { "unstated" } else { &trial.units }
+        );
+        tracks.push((name, t));
+    }
+    let mut out = Output::create(&a.output, &[&input])?;
+    let oname = out.name().to_string();
+    let has_body = tracks.len() > 1 || !a.name.is_empty();
+    writeln!(out, "{},rms,frame", header_line("time", RotationForm::Quaternion, has_body, false))
+        .map_err(|e| write_error(&oname, e))?;
+    let mut line = String::new();
+    for (name, t) in &tracks {
+        for i in 0..t.poses.len() {
+            format_row(
+                &mut line,
+                RotationForm::Quaternion,
+                &WriteRow { body: has_body.then_some(name.as_str()), t: t.times[i], pose: &t.poses[i], velocity: None },
+            );
+            line.pop();
+            line.push_str(&format!(",{},{}\n", t.rms[i], t.frames[i]));
+            out.write_all(line.as_bytes()).map_err(|e| write_error(&oname, e))?;
+        }
+    }
+    out.commit()?;
+    Ok(())
+}

@@ -1,0 +1,205 @@
+//! `kinspline validate`: the paper's gold-standard study on the user's own data.
+
+use std::io::Write;
+
+use kinspline_io::output::write_atomically;
+use kinspline_io::{read_pose_table, Input, TableOptions};
+use kinspline_validate::study::compare;
+use kinspline_validate::{decimate, standard_configurations, Comparison, Configuration, Summary};
+
+use crate::errors::CliError;
+use crate::spline_args::SplineArgs;
+
+const EXAMPLES: &str = "\
+Keeps every K-th pose (and the last) of a densely sampled recording, interpolates the others
+and compares with the recording: rotation error (geodesic angle), translation error (distance
+of the body origins, in the table's units), and the paper's helical-axis differences relative
+to the first pose — φ, t_ham, axis orientation, axis location (Q_L by the paper's rule) — each
+as mean ± SD, median and max. Held-out poses whose gold φ is below --axis-min-angle are left
+out of the HAM rows and counted. Every standard configuration is compared unless --only is
+given (`custom` is the one the spline options describe). Gaps in the gold (irregular times)
+are fine: decimation is by row.
+
+Examples:
+  kinspline validate gold.csv --decimate 5
+  kinspline validate gold.csv --decimate 5 --json results.json
+  kinspline validate gold.csv --decimate 5 --only paper,custom --rotation time-aware";
+
+#[derive(clap::Args)]
+#[command(after_help = EXAMPLES)]
+pub struct Args {
+    /// Gold-standard pose table (`-` for standard input).
+    pub gold: String,
+    /// Keep every K-th pose.
+    #[arg(long, short = 'k')]
+    pub decimate: usize,
+    /// Write the results as JSON here.
+    #[arg(long)]
+    pub json: Option<String>,
+    /// Compare only these configurations (comma-separated names; `custom` = the spline options).
+    #[arg(long, value_delimiter = ',')]
+    pub only: Vec<String>,
+    /// Name of the parameter column.
+    #[arg(long, default_value = "time")]
+    pub by: String,
+    #[command(flatten)]
+    pub spline: SplineArgs,
+}
+
+pub fn run(a: Args) -> Result<(), CliError> {
+    if a.decimate < 2 {
+        return Err(CliError::Usage("--decimate must be at least 2".into()));
+    }
+    let input = Input::parse(&a.gold);
+    let file = input.display_name();
+    let table = read_pose_table(&input.read_all()?, &file, &TableOptions { parameter: a.by.clone() })?;
+    let mut configs = standard_configurations();
+    configs.push(Configuration::fixed("custom", a.spline.options()?));
+    if a.only.is_empty() {
+        configs.retain(|c| c.name != "custom");
+    } else {
+        for n in &a.only {
+            if !configs.iter().any(|c| &c.name == n) {
+                let names: Vec<&str> = configs.iter().map(|c| c.name.as_str()).collect();
+                return Err(CliError::Usage(format!("unknown configuration '{n}' (known: {})", names.join(", "))));
+            }
+        }
+        configs.retain(|c| a.only.contains(&c.name));
+    }
+    let min_angle = a.spline.axis_min_angle.to_radians();
+    let mut json = String::from("{\n  \"file\": ");
+    json.push_str(&json_string(&file));
+    json.push_str(&format!(",\n  \"decimate\": {},\n  \"bodies\": [\n", a.decimate));
+    for (bi, body) in table.bodies.iter().enumerate() {
+        let d = decimate(body.times.len(), a.decimate);
+        if d.keys.len() < 2 || d.held_out.is_empty() {
+            return Err(CliError::Data(format!(
+                "{file}: {} poses are too few to keep every {}th and hold out the rest",
+                body.times.len(),
+                a.decimate
+            )));
+        }
+        let results: Vec<Comparison> = configs
+            .iter()
+            .filter_map(|c| match compare(c, &body.times, &body.poses, &d, &body.poses[0], min_angle) {
+                Ok(r) => Some(r),
+                Err(e) => {
+                    eprintln!(
+                        "kinspline: {}: configuration {} failed: {e}",
+                        body.name.as_deref().unwrap_or(&file),
+                        c.name
+                    );
+                    None
+                }
+            })
+            .collect();
+        let title = body.name.as_deref().map(|n| format!("body {n}: ")).unwrap_or_default();
+        println!(
+            "{title}{} poses, keys every {}th ({} keys), {} held out",
+            body.times.len(),
+            a.decimate,
+            d.keys.len(),
+            d.held_out.len()
+        );
+        print!("{}", render(&results));
+        println!();
+        json.push_str(&format!(
+            "    {{\"body\": {}, \"poses\": {}, \"keys\": {}, \"held_out\": {}, \"configurations\": [\n",
+            body.name.as_deref().map(json_string).unwrap_or("null".into()),
+            body.times.len(),
+            d.keys.len(),
+            d.held_out.len()
+        ));
+        for (k, r) in results.iter().enumerate() {
+            json.push_str(&format!("      {}{}\n", comparison_json(r), if k + 1 < results.len() { "," } else { "" }));
+        }
+        json.push_str(&format!("    ]}}{}\n", if bi + 1 < table.bodies.len() { "," } else { "" }));
+    }
+    json.push_str("  ]\n}\n");
+    if let Some(path) = &a.json {
+        if path == "-" {
+            std::io::stdout().write_all(json.as_bytes()).map_err(|e| CliError::Io(format!("<stdout>: {e}")))?;
+        } else {
+            write_atomically(std::path::Path::new(path), &[&input], json.as_bytes())?;
+        }
+    }
+    Ok(())
+}
+
+fn json_string(s: &str) -> String {
+    let mut o = String::from("\"");
+    for c in s.chars() {
+        match c {
+            '"' => o.push_str("\\\""),
+            '\\' => o.push_str("\\\\"),
+            c if (c as u32) < 0x20 => o.push_str(&format!("\\u{:04x}", c as u32)),
+            c => o.push(c),
+        }
+    }
+    o.push('"');
+    o
+}
+
+fn num(v: f64) -> String {
+    if v.is_finite() {
+        format!("{v}")
+    } else {
+        "null".into()
+    }
+}
+
+fn summary_json(s: &Summary) -> String {
+    format!(
+        "{{\"n\": {}, \"mean\": {}, \"sd\": {}, \"median\": {}, \"max\": {}}}",
+        s.n,
+        num(s.mean),
+        num(s.sd),
+        num(s.median),
+        num(s.max)
+    )
+}
+
+fn comparison_json(c: &Comparison) -> String {
+    format!(
+        "{{\"name\": {}, \"rotation_deg\": {}, \"translation\": {}, \"phi_deg\": {}, \"t_ham\": {}, \"axis_orientation_deg\": {}, \"axis_location\": {}, \"ham_skipped\": {}}}",
+        json_string(&c.name),
+        summary_json(&c.rotation_deg),
+        summary_json(&c.translation),
+        summary_json(&c.phi_deg),
+        summary_json(&c.t_ham),
+        summary_json(&c.axis_orientation_deg),
+        summary_json(&c.axis_location),
+        c.ham_skipped
+    )
+}
+
+/// One line per configuration: mean ± SD (median, max) of each measure.
+pub fn render(results: &[Comparison]) -> String {
+    let f = |s: &Summary| format!("{:.4} ± {:.4} ({:.4}, {:.4})", s.mean, s.sd, s.median, s.max);
+    let mut out = String::new();
+    out.push_str(&format!(
+        "{:<22} {:>40} {:>40} {:>40} {:>40} {:>40} {:>40} {:>8}\n",
+        "configuration",
+        "rotation° mean±SD (median, max)",
+        "translation",
+        "Δφ°",
+        "Δt_ham",
+        "axis orientation°",
+        "axis location",
+        "skipped"
+    ));
+    for c in results {
+        out.push_str(&format!(
+            "{:<22} {:>40} {:>40} {:>40} {:>40} {:>40} {:>40} {:>8}\n",
+            c.name,
+            f(&c.rotation_deg),
+            f(&c.translation),
+            f(&c.phi_deg),
+            f(&c.t_ham),
+            f(&c.axis_orientation_deg),
+            f(&c.axis_location),
+            c.ham_skipped
+        ));
+    }
+    out
+}
