@@ -43,7 +43,7 @@ pub struct Args {
 }
 
 pub fn run(a: Args) -> Result<(), CliError> {
-    let options = a.spline.options()?;
+    a.spline.options()?;
     let input = Input::parse(&a.keys);
     let file = input.display_name();
     let table = read_pose_table(&input.read_all()?, &file, &TableOptions { parameter: a.by.clone() })?;
@@ -53,8 +53,9 @@ pub fn run(a: Args) -> Result<(), CliError> {
     w(&mut out, format!("body,knot,{},rotation_jump_rad,position_jump,angular_velocity_jump,linear_velocity_jump,angular_acceleration_jump,linear_acceleration_jump\n", table.parameter))?;
     let mut verdicts = Vec::new();
     for b in &table.bodies {
-        let s = KinematicSpline::new(&b.times, &b.poses, &options)
-            .map_err(|e| explain(&e, &file, b.name.as_deref(), &b.rows))?;
+        let fail = |e: kinspline::Error| explain(&e, &file, b.name.as_deref(), &b.rows);
+        let (options, _) = a.spline.resolve(&b.times, &b.poses).map_err(fail)?;
+        let s = KinematicSpline::new(&b.times, &b.poses, &options).map_err(fail)?;
         let r = report(&s);
         let body = b.name.clone().unwrap_or_default();
         let opt = |v: Option<f64>| v.map(|x| x.to_string()).unwrap_or_default();

@@ -59,10 +59,10 @@ pub fn run(a: Args) -> Result<(), CliError> {
     let d = decimate(times.len(), DECIMATE);
     let mut configs = vec![
         Configuration::fixed("paper", kinspline::SplineOptions::paper()),
-        Configuration::fixed("default", kinspline::SplineOptions::default()),
+        Configuration { name: "default".into(), ..Configuration::auto() },
     ];
     if a.all {
-        configs.extend(standard_configurations().into_iter().filter(|c| c.name != "paper"));
+        configs.extend(standard_configurations().into_iter().filter(|c| c.name != "paper" && c.name != "auto"));
     }
     let results: Vec<Comparison> = configs
         .iter()
@@ -112,7 +112,7 @@ pub fn render_table(results: &[Comparison]) -> String {
         ("HAM rows skipped", |c| c.ham_skipped.to_string()),
     ];
     let width = 24;
-    let col = 20;
+    let col = results.iter().map(|c| c.name.chars().count()).max().unwrap_or(0).max(18) + 2;
     let mut s = format!("{:<width$}", "");
     for c in results {
         s.push_str(&format!("{:>col$}", c.name));

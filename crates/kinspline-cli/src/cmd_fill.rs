@@ -66,7 +66,7 @@ fn common_step(times: &[f64]) -> f64 {
 }
 
 pub fn run(a: Args) -> Result<(), CliError> {
-    let options = a.spline.options()?;
+    a.spline.options()?;
     let input = Input::parse(&a.poses);
     let file = input.display_name();
     let table = read_pose_table(&input.read_all()?, &file, &TableOptions { parameter: a.by.clone() })?;
@@ -82,8 +82,9 @@ pub fn run(a: Args) -> Result<(), CliError> {
             None => common_step(&b.times),
         };
         let max_gap = a.max_gap.unwrap_or(DEFAULT_MAX_GAP_FRAMES * step);
-        let spline = KinematicSpline::new(&b.times, &b.poses, &options)
-            .map_err(|e| explain(&e, &file, b.name.as_deref(), &b.rows))?;
+        let fail = |e: kinspline::Error| explain(&e, &file, b.name.as_deref(), &b.rows);
+        let (options, _) = a.spline.resolve(&b.times, &b.poses).map_err(fail)?;
+        let spline = KinematicSpline::new(&b.times, &b.poses, &options).map_err(fail)?;
         let body = b.name.as_deref();
         let (mut filled, mut refused) = (0usize, 0usize);
         for i in 0..b.times.len() {

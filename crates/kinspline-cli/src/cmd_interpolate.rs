@@ -73,7 +73,7 @@ const CHUNK: usize = 1 << 16;
 const PROGRESS_MIN_ROWS: usize = 200_000;
 
 pub fn run(a: Args) -> Result<(), CliError> {
-    let options = a.spline.options()?;
+    a.spline.options()?;
     let keys_in = Input::parse(&a.keys);
     let file = keys_in.display_name();
     let table = read_pose_table(&keys_in.read_all()?, &file, &TableOptions { parameter: a.by.clone() })?;
@@ -119,8 +119,15 @@ pub fn run(a: Args) -> Result<(), CliError> {
     // Build every spline first: a bad body fails before anything is written.
     let mut splines = Vec::with_capacity(table.bodies.len());
     for b in &table.bodies {
-        let s = KinematicSpline::new(&b.times, &b.poses, &options)
-            .map_err(|e| explain(&e, &file, b.name.as_deref(), &b.rows))?;
+        let fail = |e: kinspline::Error| explain(&e, &file, b.name.as_deref(), &b.rows);
+        let (options, choice) = a.spline.resolve(&b.times, &b.poses).map_err(fail)?;
+        if let Some(c) = choice {
+            eprintln!(
+                "kinspline: {file}{}: configuration chosen by cross-validation: {c}",
+                b.name.as_deref().map(|n| format!(" body {n}")).unwrap_or_default()
+            );
+        }
+        let s = KinematicSpline::new(&b.times, &b.poses, &options).map_err(fail)?;
         splines.push(s);
     }
     let queries: Vec<Vec<(f64, usize)>> = splines

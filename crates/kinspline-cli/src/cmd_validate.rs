@@ -54,7 +54,12 @@ pub fn run(a: Args) -> Result<(), CliError> {
     let file = input.display_name();
     let table = read_pose_table(&input.read_all()?, &file, &TableOptions { parameter: a.by.clone() })?;
     let mut configs = standard_configurations();
-    configs.push(Configuration::fixed("custom", a.spline.options()?));
+    let custom = match a.spline.preset {
+        crate::spline_args::Preset::Default | crate::spline_args::Preset::Auto => Configuration::auto(),
+        _ => Configuration::fixed("custom", a.spline.options()?),
+    };
+    a.spline.options()?;
+    configs.push(Configuration { name: "custom".into(), ..custom });
     if a.only.is_empty() {
         configs.retain(|c| c.name != "custom");
     } else {

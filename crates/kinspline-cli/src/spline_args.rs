@@ -9,8 +9,10 @@ use crate::errors::CliError;
 
 #[derive(Clone, Copy, Debug, ValueEnum)]
 pub enum Preset {
-    /// The validated default (C² rotation and translation, not-a-knot ends).
+    /// The validated default: rotation (time-aware C¹ or C²) and translation (Catmull–Rom or cubic) chosen per body by cross-validation on the keys.
     Default,
+    /// The automatic choice (same as default).
+    Auto,
     /// The paper exactly: Shoemake tangents, reflected ends, helical translation, Eq. 6.
     Paper,
     /// Time-aware C¹: non-uniform Catmull–Rom tangents, body origin by Catmull–Rom.
@@ -114,15 +116,50 @@ pub fn parse_reference(s: &str) -> Result<HamReference, String> {
 }
 
 impl SplineArgs {
-    /// The library options.
+    /// The library options for these keys: the preset (the automatic choice for `default`),
+    /// then the individual flags. Returns the options and a name for the automatic choice.
+    pub fn resolve(
+        &self,
+        times: &[f64],
+        poses: &[nalgebra::Isometry3<f64>],
+    ) -> Result<(SplineOptions, Option<String>), kinspline::Error> {
+        match self.preset {
+            Preset::Default | Preset::Auto => {
+                let (name, base) = kinspline::selection::choose(times, poses)?;
+                Ok((self.apply(base), Some(name)))
+            }
+            _ => Ok((self.apply(self.base()), None)),
+        }
+    }
+
+    /// The options without keys (the automatic choice becomes the best fixed configuration,
+    /// [`SplineOptions::default`]); validates the flags.
     pub fn options(&self) -> Result<SplineOptions, CliError> {
-        let mut o = match self.preset {
-            Preset::Default => SplineOptions::default(),
+        if !(self.axis_min_angle.is_finite() && self.axis_min_angle >= 0.0) {
+            return Err(CliError::Usage(format!(
+                "--axis-min-angle {} must be a non-negative number of degrees",
+                self.axis_min_angle
+            )));
+        }
+        if let Some(p) = self.period {
+            if !(p.is_finite() && p > 0.0) {
+                return Err(CliError::Usage(format!("--period {p} must be a positive number")));
+            }
+        }
+        Ok(self.apply(self.base()))
+    }
+
+    fn base(&self) -> SplineOptions {
+        match self.preset {
+            Preset::Default | Preset::Auto => SplineOptions::default(),
             Preset::Paper => SplineOptions::paper(),
             Preset::TimeAware => SplineOptions::time_aware(),
             Preset::C2 => SplineOptions::c2(),
             Preset::Screw => SplineOptions::screw(),
-        };
+        }
+    }
+
+    fn apply(&self, mut o: SplineOptions) -> SplineOptions {
         if let Some(r) = self.rotation {
             o.rotation = match r {
                 Rotation::Shoemake => RotationMode::Shoemake,
@@ -131,7 +168,11 @@ impl SplineArgs {
             };
             // Not-a-knot belongs to C²; a C¹ rotation asked for on top of a C² preset gets the
             // reflected ends unless ends are given too.
-            if o.rotation != RotationMode::C2 && o.ends == EndCondition::NotAKnot && self.ends.is_none() {
+            if o.rotation != RotationMode::C2
+                && o.ends == EndCondition::NotAKnot
+                && self.ends.is_none()
+                && o.translation_spline != kinspline::TranslationSpline::Cubic
+            {
                 o.ends = EndCondition::Reflect;
             }
         }
@@ -162,16 +203,10 @@ impl SplineArgs {
         if let Some(r) = self.reference {
             o.reference = r;
         }
-        if !(self.axis_min_angle.is_finite() && self.axis_min_angle >= 0.0) {
-            return Err(CliError::Usage(format!(
-                "--axis-min-angle {} must be a non-negative number of degrees",
-                self.axis_min_angle
-            )));
-        }
         o.axis_min_angle = self.axis_min_angle.to_radians();
         if self.clamp {
             o.outside = OutOfRange::Clamp;
         }
-        Ok(o)
+        o
     }
 }

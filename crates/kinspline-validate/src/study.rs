@@ -35,7 +35,7 @@ impl Configuration {
             Some(o) => Ok((self.name.clone(), o)),
             None => {
                 let (n, o) = kinspline::selection::choose(times, poses)?;
-                Ok((format!("auto:{n}"), o))
+                Ok((if self.name == "auto" { format!("auto:{n}") } else { format!("{} ({n})", self.name) }, o))
             }
         }
     }

@@ -170,10 +170,11 @@ impl SplineOptions {
 }
 
 impl Default for SplineOptions {
-    /// The default configuration: [`SplineOptions::c2`] (C² rotation and translation,
-    /// not-a-knot ends), direction-independent and invariant to the global frame. It is the
-    /// most accurate configuration in the validation study on real recordings
-    /// (`docs/validation.md`).
+    /// The best *fixed* configuration: [`SplineOptions::c2`] (C² rotation and translation,
+    /// not-a-knot ends), direction-independent and invariant to the global frame. The overall
+    /// default, which the validation study on real recordings (`docs/validation.md`) found the
+    /// most accurate, chooses per data set by cross-validation on the keys:
+    /// [`crate::KinematicSpline::auto`] (the command line's `--preset default`).
     fn default() -> Self {
         Self::c2()
     }
