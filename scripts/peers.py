@@ -75,13 +75,18 @@ def main():
     ap.add_argument("gold")
     ap.add_argument("--decimate", "-k", type=int, required=True)
     ap.add_argument("--json")
+    ap.add_argument("--markdown", action="store_true", help="print Markdown table rows")
     a = ap.parse_args()
     results = []
     for name, body in read(a.gold).items():
         n, nk, nh, out = run(body, a.decimate)
-        print(f"{'body ' + name + ': ' if name else ''}{n} poses, {nk} keys, {nh} held out")
+        if not a.markdown:
+            print(f"{'body ' + name + ': ' if name else ''}{n} poses, {nk} keys, {nh} held out")
         for method, (rot, tra) in out.items():
-            print(f"  {method:<40} rotation {rot.mean():.4f} ± {rot.std(ddof=1):.4f}°   translation {tra.mean():.6g} ± {tra.std(ddof=1):.6g}")
+            if a.markdown:
+                print(f"| {method} | {rot.mean():.4f} ± {rot.std(ddof=1):.4f} | {tra.mean():.4g} ± {tra.std(ddof=1):.4g} | | | | | |")
+            else:
+                print(f"  {method:<40} rotation {rot.mean():.4f} ± {rot.std(ddof=1):.4f}°   translation {tra.mean():.6g} ± {tra.std(ddof=1):.6g}")
             results.append({"body": name, "method": method, "rotation_deg_mean": rot.mean(), "rotation_deg_sd": rot.std(ddof=1),
                             "translation_mean": tra.mean(), "translation_sd": tra.std(ddof=1)})
     if a.json:

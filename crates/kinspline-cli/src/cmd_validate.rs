@@ -42,6 +42,9 @@ pub struct Args {
     /// Name of the parameter column.
     #[arg(long, default_value = "time")]
     pub by: String,
+    /// Print the tables as Markdown (mean ± SD per measure) instead of text.
+    #[arg(long)]
+    pub markdown: bool,
     #[command(flatten)]
     pub spline: SplineArgs,
 }
@@ -106,7 +109,7 @@ pub fn run(a: Args) -> Result<(), CliError> {
             d.keys.len(),
             d.held_out.len()
         );
-        print!("{}", render(&results));
+        print!("{}", if a.markdown { render_markdown(&results) } else { render(&results) });
         println!();
         json.push_str(&format!(
             "    {{\"body\": {}, \"poses\": {}, \"keys\": {}, \"held_out\": {}, \"configurations\": [\n",
@@ -207,4 +210,36 @@ pub fn render(results: &[Comparison]) -> String {
         ));
     }
     out
+}
+
+/// A Markdown table: mean ± SD of each measure per configuration.
+pub fn render_markdown(results: &[Comparison]) -> String {
+    let f = |s: &Summary| format!("{:.4} ± {:.4}", s.mean, s.sd);
+    let g = |s: &Summary| format!("{} ± {}", significant(s.mean), significant(s.sd));
+    let mut out = String::from(
+        "| configuration | rotation (°) | translation | Δφ (°) | Δt_ham | axis orientation (°) | axis location | HAM rows skipped |\n|---|---|---|---|---|---|---|---|\n",
+    );
+    for c in results {
+        out.push_str(&format!(
+            "| {} | {} | {} | {} | {} | {} | {} | {} |\n",
+            c.name,
+            f(&c.rotation_deg),
+            g(&c.translation),
+            f(&c.phi_deg),
+            g(&c.t_ham),
+            f(&c.axis_orientation_deg),
+            g(&c.axis_location),
+            c.ham_skipped
+        ));
+    }
+    out
+}
+
+/// Four significant digits (as `%.4g` for the magnitudes of length errors).
+fn significant(v: f64) -> String {
+    if !v.is_finite() || v == 0.0 {
+        return format!("{v}");
+    }
+    let decimals = (3 - v.abs().log10().floor() as i32).clamp(0, 12) as usize;
+    format!("{v:.decimals$}")
 }

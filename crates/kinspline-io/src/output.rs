@@ -97,7 +97,12 @@ pub struct Output {
 
 enum Target {
     Stdout(BufWriter<io::Stdout>),
-    File { writer: BufWriter<tempfile::NamedTempFile>, dest: PathBuf },
+    /// A device or pipe (e.g. `/dev/null`, a FIFO): written in place, it cannot be renamed over.
+    Special(BufWriter<File>),
+    File {
+        writer: BufWriter<tempfile::NamedTempFile>,
+        dest: PathBuf,
+    },
 }
 
 impl Output {
@@ -111,6 +116,15 @@ impl Output {
         let name = dest.display().to_string();
         if dest.is_dir() {
             return Err(OutputError::IsDirectory { path: name });
+        }
+        if let Ok(meta) = std::fs::metadata(&dest) {
+            if !meta.file_type().is_file() {
+                let f = std::fs::OpenOptions::new()
+                    .write(true)
+                    .open(&dest)
+                    .map_err(|e| OutputError::Write { path: name.clone(), source: e })?;
+                return Ok(Output { target: Target::Special(BufWriter::new(f)), name });
+            }
         }
         for input in inputs {
             if let Input::File(p) = input {
@@ -142,6 +156,7 @@ impl Output {
         let err = |e: io::Error| OutputError::Write { path: name.clone(), source: e };
         match self.target {
             Target::Stdout(mut w) => w.flush().map_err(err),
+            Target::Special(mut w) => w.flush().map_err(err),
             Target::File { writer, dest } => {
                 let tmp = writer.into_inner().map_err(|e| err(e.into_error()))?;
                 tmp.as_file().sync_all().map_err(err)?;
@@ -156,12 +171,14 @@ impl Write for Output {
     fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
         match &mut self.target {
             Target::Stdout(w) => w.write(buf),
+            Target::Special(w) => w.write(buf),
             Target::File { writer, .. } => writer.write(buf),
         }
     }
     fn flush(&mut self) -> io::Result<()> {
         match &mut self.target {
             Target::Stdout(w) => w.flush(),
+            Target::Special(w) => w.flush(),
             Target::File { writer, .. } => writer.flush(),
         }
     }
@@ -192,6 +209,15 @@ mod tests {
         o.write_all(b"done").unwrap();
         o.commit().unwrap();
         assert_eq!(std::fs::read(&dest).unwrap(), b"done");
+    }
+
+    #[test]
+    fn devices_are_written_in_place_not_replaced() {
+        let mut o = Output::create("/dev/null", &[]).unwrap();
+        o.write_all(b"discarded").unwrap();
+        o.commit().unwrap();
+        let meta = std::fs::metadata("/dev/null").unwrap();
+        assert!(!meta.file_type().is_file(), "/dev/null is still a device");
     }
 
     #[test]
