@@ -122,13 +122,13 @@ pub fn read_trc(bytes: &[u8], file: &str) -> Result<MarkerTrial, MarkerError> {
             .parse()
             .map_err(|_| err(Some(no), format!("time '{}' is not a number", cells[1].trim())))?;
         let mut row = Vec::with_capacity(nmarkers);
-        for m in 0..nmarkers {
+        for (m, marker) in names.iter().enumerate() {
             let mut v = [f64::NAN; 3];
             for (c, slot) in v.iter_mut().enumerate() {
                 let s = cells.get(2 + 3 * m + c).map(|s| s.trim()).unwrap_or("");
                 if !s.is_empty() {
                     *slot = s.parse().map_err(|_| {
-                        err(Some(no), format!("marker {} {}: '{s}' is not a number", names[m], ["X", "Y", "Z"][c]))
+                        err(Some(no), format!("marker {marker} {}: '{s}' is not a number", ["X", "Y", "Z"][c]))
                     })?;
                 }
             }

@@ -41,7 +41,7 @@ pub fn register(reference: &[Vector3<f64>], measured: &[Vector3<f64>]) -> Option
     let sv = spread.symmetric_eigenvalues();
     let mut s = [sv[0], sv[1], sv[2]];
     s.sort_by(|x, y| y.total_cmp(x));
-    if !(s[0] > 0.0) || s[1].max(0.0).sqrt() < MIN_CLUSTER_SPREAD * s[0].sqrt() {
+    if s[0].is_nan() || s[0] <= 0.0 || s[1].max(0.0).sqrt() < MIN_CLUSTER_SPREAD * s[0].sqrt() {
         return None;
     }
     let svd = h.svd(true, true);

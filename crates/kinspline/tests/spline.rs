@@ -535,3 +535,26 @@ fn a_179_9_degree_step_goes_the_short_way() {
         );
     }
 }
+
+/// The default (automatic choice) is direction-independent and invariant to the global frame,
+/// as every candidate it picks from is and its left-out keys are symmetric.
+#[test]
+fn the_default_is_direction_independent_and_frame_invariant() {
+    let times: Vec<f64> = (0..40).map(|i| i as f64 * 0.08 + 0.01 * ((i * 7) % 5) as f64).collect();
+    let keys = keys(&times);
+    let (f, name) = KinematicSpline::auto(&times, &keys).unwrap();
+    let rt: Vec<f64> = times.iter().rev().map(|t| -t).collect();
+    let rk: Vec<Isometry3<f64>> = keys.iter().rev().copied().collect();
+    let (b, name_b) = KinematicSpline::auto(&rt, &rk).unwrap();
+    assert_eq!(name, name_b);
+    let g = frame_change();
+    let moved: Vec<_> = keys.iter().map(|k| g * k).collect();
+    let (m, name_m) = KinematicSpline::auto(&times, &moved).unwrap();
+    assert_eq!(name, name_m);
+    for t in probes(&f) {
+        let (r, d) = pose_error(&f.pose(t).unwrap(), &b.pose(-t).unwrap());
+        assert!(r < 1e-9 && d < 1e-9, "reversal at {t}: {r} {d}");
+        let (r, d) = pose_error(&(g * f.pose(t).unwrap()), &m.pose(t).unwrap());
+        assert!(r < 1e-9 && d < 1e-8, "frame at {t}: {r} {d}");
+    }
+}

@@ -1,0 +1,150 @@
+//! The study commands on files the tests write: markers (C3D and TRC), bvh, fill, validate,
+//! continuity.
+
+use assert_cmd::Command;
+use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
+use predicates::prelude::*;
+
+fn kinspline() -> Command {
+    Command::cargo_bin("kinspline").unwrap()
+}
+
+fn motion(t: f64) -> Isometry3<f64> {
+    Isometry3::from_parts(
+        Translation3::new(200.0 * t, 30.0 * (2.0 * t).sin(), 500.0),
+        UnitQuaternion::from_euler_angles(0.5 * t, 0.3 * (3.0 * t).sin(), -0.7 * t),
+    )
+}
+
+fn c3d_trial(dir: &std::path::Path, gap: std::ops::Range<usize>) -> std::path::PathBuf {
+    let cluster = [Vector3::new(0.0, 0.0, 0.0), Vector3::new(60.0, 0.0, 0.0), Vector3::new(0.0, 40.0, 10.0)];
+    let frames: Vec<Vec<Option<[f32; 3]>>> = (0..100)
+        .map(|f| {
+            cluster
+                .iter()
+                .enumerate()
+                .map(|(m, c)| {
+                    if m == 1 && gap.contains(&f) {
+                        return None;
+                    }
+                    let p = motion(f as f64 / 100.0) * Point3::from(*c);
+                    Some([p.x as f32, p.y as f32, p.z as f32])
+                })
+                .collect()
+        })
+        .collect();
+    let bytes = kinspline_io::c3d::write_c3d(&["A1", "A2", "A3"], 100.0, "mm", &frames);
+    let p = dir.join("trial.c3d");
+    std::fs::write(&p, bytes).unwrap();
+    p
+}
+
+fn stdout(args: &[&str]) -> String {
+    String::from_utf8(kinspline().args(args).assert().success().get_output().stdout.clone()).unwrap()
+}
+
+#[test]
+fn markers_then_fill_then_validate_and_continuity() {
+    let d = tempfile::tempdir().unwrap();
+    let c3d = c3d_trial(d.path(), 40..44);
+    let poses = d.path().join("poses.csv");
+    kinspline()
+        .args(["markers", c3d.to_str().unwrap(), "--cluster", "A1,A2,A3", "-o", poses.to_str().unwrap()])
+        .assert()
+        .success()
+        .stderr(predicate::str::contains("96 poses, 4 frames left out").and(predicate::str::contains("units mm")));
+    let text = std::fs::read_to_string(&poses).unwrap();
+    assert!(text.starts_with("time,qw,qx,qy,qz,x,y,z,rms,frame\n"));
+    assert_eq!(text.lines().count(), 97);
+    // Fill the 4-frame gap: 100 rows, 4 flagged.
+    let out = stdout(&["fill", poses.to_str().unwrap()]);
+    assert_eq!(out.lines().count(), 101);
+    assert_eq!(out.lines().filter(|l| l.ends_with(",1")).count(), 4);
+    // Filled poses are close to the true motion (relative to the first frame's pose).
+    let line = out
+        .lines()
+        .skip(1)
+        .find(|l| l.ends_with(",1") && (l.split(',').next().unwrap().parse::<f64>().unwrap() - 0.41).abs() < 1e-9)
+        .expect("frame 41 filled");
+    let v: Vec<f64> = line.split(',').map(|s| s.parse().unwrap()).collect();
+    let c0 = (motion(0.0) * Point3::new(20.0, 40.0 / 3.0, 10.0 / 3.0)).coords;
+    let expected = motion(0.41) * motion(0.0).inverse() * Point3::from(c0);
+    assert!((Vector3::new(v[5], v[6], v[7]) - expected.coords).norm() < 0.05, "{line}");
+    // A limit shorter than the gap refuses it.
+    kinspline()
+        .args(["fill", poses.to_str().unwrap(), "--max-gap", "0.02"])
+        .assert()
+        .success()
+        .stderr(predicate::str::contains("exceeds --max-gap"));
+    // Validate on the poses, all configurations, JSON written.
+    let json = d.path().join("v.json");
+    let out = stdout(&["validate", poses.to_str().unwrap(), "--decimate", "4", "--json", json.to_str().unwrap()]);
+    for name in ["paper", "time-aware", "c2", "screw", "auto:"] {
+        assert!(out.contains(name), "{name} in\n{out}");
+    }
+    let j = std::fs::read_to_string(&json).unwrap();
+    assert!(j.contains("\"rotation_deg\"") && j.contains("\"axis_location\""));
+    // Continuity verdicts.
+    kinspline()
+        .args(["continuity", poses.to_str().unwrap(), "-o", "-"])
+        .assert()
+        .success()
+        .stderr(predicate::str::contains("C¹ verified"));
+}
+
+#[test]
+fn markers_from_trc_with_several_clusters() {
+    let d = tempfile::tempdir().unwrap();
+    let mk = |i: usize| Vector3::new(i as f64 * 10.0, (i * i) as f64, 3.0 * i as f64);
+    let trial = kinspline_io::markers::MarkerTrial {
+        labels: (1..=6).map(|i| format!("M{i}")).collect(),
+        rate: 50.0,
+        units: "mm".into(),
+        times: (0..20).map(|f| f as f64 / 50.0).collect(),
+        positions: (0..20)
+            .map(|f| (1..=6).map(|i| Some((motion(f as f64 / 50.0) * Point3::from(mk(i))).coords)).collect())
+            .collect(),
+    };
+    let p = d.path().join("t.trc");
+    std::fs::write(&p, kinspline_io::markers::write_trc(&trial, "t.trc")).unwrap();
+    let out = stdout(&[
+        "markers",
+        p.to_str().unwrap(),
+        "--cluster",
+        "M1,M2,M3",
+        "--name",
+        "a",
+        "--cluster",
+        "M4,M5,M6",
+        "--name",
+        "b",
+    ]);
+    assert!(out.starts_with("body,time,"));
+    assert_eq!(out.lines().filter(|l| l.starts_with("a,")).count(), 20);
+    assert_eq!(out.lines().filter(|l| l.starts_with("b,")).count(), 20);
+    kinspline()
+        .args(["markers", p.to_str().unwrap(), "--cluster", "M1,M2,X9"])
+        .assert()
+        .code(1)
+        .stderr(predicate::str::contains("marker 'X9' is not in the file"));
+}
+
+#[test]
+fn bvh_root_and_joint() {
+    let d = tempfile::tempdir().unwrap();
+    let p = d.path().join("s.bvh");
+    std::fs::write(&p, "HIERARCHY\nROOT Hips\n{\n OFFSET 0 0 0\n CHANNELS 6 Xposition Yposition Zposition Zrotation Yrotation Xrotation\n JOINT Knee\n {\n  OFFSET 0 -4 0\n  CHANNELS 3 Zrotation Xrotation Yrotation\n  End Site\n  {\n   OFFSET 0 -4 0\n  }\n }\n}\nMOTION\nFrames: 3\nFrame Time: .01\n0 1 0 0 0 0 0 10 0\n1 1 0 5 0 0 0 20 0\n2 1 0 10 0 0 0 30 0\n").unwrap();
+    let root = stdout(&["bvh", p.to_str().unwrap()]);
+    assert_eq!(root.lines().count(), 4);
+    assert!(root.lines().nth(2).unwrap().starts_with("0.01,"));
+    let knee = stdout(&["bvh", p.to_str().unwrap(), "--joint", "Knee"]);
+    let v: Vec<f64> = knee.lines().nth(3).unwrap().split(',').map(|s| s.parse().unwrap()).collect();
+    // 30° about x: qw = cos 15°, qx = sin 15°; translation = the offset.
+    assert!((v[1] - 15f64.to_radians().cos()).abs() < 1e-12 && (v[2] - 15f64.to_radians().sin()).abs() < 1e-12);
+    assert_eq!(&v[5..8], &[0.0, -4.0, 0.0]);
+    kinspline()
+        .args(["bvh", p.to_str().unwrap(), "--joint", "Elbow"])
+        .assert()
+        .code(1)
+        .stderr(predicate::str::contains("no joint 'Elbow'"));
+}
