@@ -45,6 +45,13 @@ pub struct Args {
     /// Print the tables as Markdown (mean ± SD per measure) instead of text.
     #[arg(long)]
     pub markdown: bool,
+    /// Draw the validation plots into this directory: errors[-BODY].svg/.png (error against
+    /// time, held-out frames marked) and ham[-BODY].svg/.png (the four HAM differences).
+    #[arg(long)]
+    pub plot: Option<std::path::PathBuf>,
+    /// Length unit for the plots' labels (the table's own unit).
+    #[arg(long, default_value = "length units")]
+    pub unit: String,
     #[command(flatten)]
     pub spline: SplineArgs,
 }
@@ -110,6 +117,31 @@ pub fn run(a: Args) -> Result<(), CliError> {
             d.held_out.len()
         );
         print!("{}", if a.markdown { render_markdown(&results) } else { render(&results) });
+        if let Some(dir) = &a.plot {
+            std::fs::create_dir_all(dir)
+                .map_err(|e| CliError::Io(format!("{}: cannot create directory: {e}", dir.display())))?;
+            let suffix = body.name.as_deref().map(|n| format!("-{n}")).unwrap_or_default();
+            let what = body.name.as_deref().map(|n| format!("{file}, body {n}")).unwrap_or_else(|| file.clone());
+            let errors = kinspline_plot::validation::ErrorFigure {
+                title: format!("Held-out errors, keys every {}th — {what}", a.decimate),
+                unit: a.unit.clone(),
+                results: results.clone(),
+            };
+            let bars = kinspline_plot::validation::HamBarsFigure {
+                title: format!("Helical-axis differences, keys every {}th — {what}", a.decimate),
+                unit: a.unit.clone(),
+                results: results.clone(),
+            };
+            for ext in ["svg", "png"] {
+                crate::cmd_plot::write_figure(
+                    &errors,
+                    &dir.join(format!("errors{suffix}.{ext}")),
+                    (1200, 800),
+                    &[&input],
+                )?;
+                crate::cmd_plot::write_figure(&bars, &dir.join(format!("ham{suffix}.{ext}")), (1200, 800), &[&input])?;
+            }
+        }
         println!();
         json.push_str(&format!(
             "    {{\"body\": {}, \"poses\": {}, \"keys\": {}, \"held_out\": {}, \"configurations\": [\n",

@@ -11,6 +11,7 @@ mod cmd_fill;
 mod cmd_ham;
 mod cmd_interpolate;
 mod cmd_markers;
+mod cmd_plot;
 mod cmd_validate;
 mod errors;
 mod spline_args;
@@ -54,6 +55,8 @@ enum Command {
     Bvh(cmd_bvh::Args),
     /// Fill missing frames of a pose series with interpolated rigid poses.
     Fill(cmd_fill::Args),
+    /// Figures (SVG or PNG): helical-axis curves, Fig. 2-style paths, angular velocities.
+    Plot(cmd_plot::Args),
 }
 
 fn main() {
@@ -73,6 +76,7 @@ fn main() {
         Command::Markers(a) => cmd_markers::run(a),
         Command::Bvh(a) => cmd_bvh::run(a),
         Command::Fill(a) => cmd_fill::run(a),
+        Command::Plot(a) => cmd_plot::run(a),
     };
     if let Err(e) = result {
         eprintln!("kinspline: {e}");

@@ -159,6 +159,14 @@ impl Output {
             Target::Special(mut w) => w.flush().map_err(err),
             Target::File { writer, dest } => {
                 let tmp = writer.into_inner().map_err(|e| err(e.into_error()))?;
+                // The temporary file is private (0600); give the output the permissions of the
+                // file it replaces, or the usual rw-r--r-- for a new one.
+                #[cfg(unix)]
+                {
+                    use std::os::unix::fs::PermissionsExt;
+                    let mode = std::fs::metadata(&dest).map(|m| m.permissions().mode()).unwrap_or(0o644);
+                    tmp.as_file().set_permissions(std::fs::Permissions::from_mode(mode)).map_err(err)?;
+                }
                 tmp.as_file().sync_all().map_err(err)?;
                 tmp.persist(&dest).map_err(|e| err(e.error))?;
                 Ok(())
@@ -209,6 +217,11 @@ mod tests {
         o.write_all(b"done").unwrap();
         o.commit().unwrap();
         assert_eq!(std::fs::read(&dest).unwrap(), b"done");
+        #[cfg(unix)]
+        {
+            use std::os::unix::fs::PermissionsExt;
+            assert_eq!(std::fs::metadata(&dest).unwrap().permissions().mode() & 0o777, 0o644);
+        }
     }
 
     #[test]
