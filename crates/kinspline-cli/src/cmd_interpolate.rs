@@ -62,6 +62,9 @@ pub struct Args {
     /// Leave out queries outside a body's range instead of failing (multi-body tables).
     #[arg(long)]
     pub skip_outside: bool,
+    /// With a multi-body table, write the bodies that work when others fail (exit code 1 still).
+    #[arg(long)]
+    pub keep_going: bool,
     #[command(flatten)]
     pub spline: SplineArgs,
 }
@@ -116,23 +119,47 @@ pub fn run(a: Args) -> Result<(), CliError> {
         Form::Matrix => RotationForm::Matrix,
         Form::Homogeneous => RotationForm::Homogeneous,
     };
-    // Build every spline first: a bad body fails before anything is written.
+    // Build every spline first: a bad body fails before anything is written, and every bad
+    // body is reported, not only the first.
     let mut splines = Vec::with_capacity(table.bodies.len());
+    let mut failures = Vec::new();
     for b in &table.bodies {
         let fail = |e: kinspline::Error| explain(&e, &file, b.name.as_deref(), &b.rows);
-        let (options, choice) = a.spline.resolve(&b.times, &b.poses).map_err(fail)?;
-        if let Some(c) = choice {
-            eprintln!(
-                "kinspline: {file}{}: configuration chosen by cross-validation: {c}",
-                b.name.as_deref().map(|n| format!(" body {n}")).unwrap_or_default()
-            );
+        let built = a.spline.resolve(&b.times, &b.poses).and_then(|(options, choice)| {
+            if let Some(c) = choice.filter(|_| std::io::stderr().is_terminal()) {
+                eprintln!(
+                    "kinspline: {file}{}: configuration chosen by cross-validation: {c}",
+                    b.name.as_deref().map(|n| format!(" body {n}")).unwrap_or_default()
+                );
+            }
+            KinematicSpline::new(&b.times, &b.poses, &options)
+        });
+        match built {
+            Ok(s) => splines.push(Some(s)),
+            Err(e) => {
+                failures.push(fail(e).to_string());
+                splines.push(None);
+            }
         }
-        let s = KinematicSpline::new(&b.times, &b.poses, &options).map_err(fail)?;
-        splines.push(s);
     }
-    let queries: Vec<Vec<(f64, usize)>> = splines
+    if failures.len() == 1 && splines.len() == 1 {
+        return Err(CliError::Data(failures.remove(0)));
+    }
+    if !failures.is_empty() {
+        let ok = splines.iter().filter(|s| s.is_some()).count();
+        let summary = format!("{} of {} bodies failed:\n  {}", failures.len(), splines.len(), failures.join("\n  "));
+        if !a.keep_going || ok == 0 {
+            let hint =
+                if ok > 0 { format!("\n(the other {ok} are fine: --keep-going writes them)") } else { String::new() };
+            return Err(CliError::Data(format!("{summary}{hint}")));
+        }
+        eprintln!("kinspline: {summary}\n(--keep-going: writing the other {ok})");
+    }
+    let bodies: Vec<(&kinspline_io::BodyTrack, KinematicSpline)> =
+        table.bodies.iter().zip(splines).filter_map(|(b, s)| s.map(|s| (b, s))).collect();
+    let queries: Vec<Vec<(f64, usize)>> = bodies
         .iter()
-        .map(|s| match &at {
+        .map(|(_, s)| match &at {
             Some(q) => {
                 let (lo, hi) = s.range();
                 q.iter().copied().filter(|(t, _)| !a.skip_outside || (lo..=hi).contains(t)).collect()
@@ -152,7 +179,7 @@ pub fn run(a: Args) -> Result<(), CliError> {
     writeln!(out, "{}", header_line(&table.parameter, form, table.has_body, a.velocities))
         .map_err(|e| write_error(&name, e))?;
     let mut line = String::with_capacity(256);
-    for ((body, spline), q) in table.bodies.iter().zip(&splines).zip(&queries) {
+    for ((body, spline), q) in bodies.iter().zip(&queries) {
         for chunk in q.chunks(CHUNK) {
             let ts: Vec<f64> = chunk.iter().map(|c| c.0).collect();
             let result = if a.velocities {
@@ -176,6 +203,12 @@ pub fn run(a: Args) -> Result<(), CliError> {
         b.finish_and_clear();
     }
     out.commit()?;
+    if !failures.is_empty() {
+        return Err(CliError::Data(format!(
+            "{} of the bodies failed (listed above); the others were written",
+            failures.len()
+        )));
+    }
     Ok(())
 }
 

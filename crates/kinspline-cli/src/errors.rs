@@ -13,6 +13,8 @@ pub enum CliError {
     Usage(String),
     /// A file could not be read or written (exit code 3).
     Io(String),
+    /// Standard output was closed by its reader (e.g. `| head`): stop quietly, exit code 0.
+    BrokenPipe,
 }
 
 impl CliError {
@@ -22,6 +24,7 @@ impl CliError {
             CliError::Data(_) => 1,
             CliError::Usage(_) => 2,
             CliError::Io(_) => 3,
+            CliError::BrokenPipe => 0,
         }
     }
 }
@@ -30,6 +33,7 @@ impl fmt::Display for CliError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             CliError::Data(m) | CliError::Usage(m) | CliError::Io(m) => f.write_str(m),
+            CliError::BrokenPipe => f.write_str("standard output closed"),
         }
     }
 }
@@ -43,6 +47,11 @@ impl From<ReadError> for CliError {
 impl From<OutputError> for CliError {
     fn from(e: OutputError) -> Self {
         match e {
+            OutputError::Write { ref path, ref source }
+                if path == "<stdout>" && source.kind() == std::io::ErrorKind::BrokenPipe =>
+            {
+                CliError::BrokenPipe
+            }
             OutputError::WouldOverwriteInput { .. } => CliError::Usage(e.to_string()),
             _ => CliError::Io(e.to_string()),
         }
@@ -51,6 +60,9 @@ impl From<OutputError> for CliError {
 
 /// A write error on an open output.
 pub fn write_error(name: &str, e: std::io::Error) -> CliError {
+    if e.kind() == std::io::ErrorKind::BrokenPipe && name == "<stdout>" {
+        return CliError::BrokenPipe;
+    }
     CliError::Io(format!("{name}: cannot write: {e}"))
 }
 
@@ -66,7 +78,7 @@ pub fn explain(e: &kinspline::Error, file: &str, body: Option<&str>, rows: &[usi
             row(*first),
             row(*second)
         ),
-        E::NotIncreasing { index, .. } | E::NonFinite { index, .. } | E::ZeroQuaternion { index } | E::NotUnitQuaternion { index, .. } | E::DegenerateTangent { index } => {
+        E::NotIncreasing { index, .. } | E::NonFinite { index, .. } | E::TooLarge { index } | E::ZeroQuaternion { index } | E::NotUnitQuaternion { index, .. } | E::DegenerateTangent { index } => {
             format!("{file}:{}: {e}{whose}", row(*index))
         }
         E::ReferenceOutOfRange { .. } | E::Unsupported(_) | E::InvalidPeriod { .. } => return CliError::Usage(format!("{e}")),

@@ -16,6 +16,8 @@ mod cmd_validate;
 mod errors;
 mod spline_args;
 
+use errors::CliError;
+
 use clap::{Parser, Subcommand};
 
 const AFTER_HELP: &str = "\
@@ -78,8 +80,11 @@ fn main() {
         Command::Fill(a) => cmd_fill::run(a),
         Command::Plot(a) => cmd_plot::run(a),
     };
-    if let Err(e) = result {
-        eprintln!("kinspline: {e}");
-        std::process::exit(e.exit_code());
+    match result {
+        Ok(()) | Err(CliError::BrokenPipe) => {}
+        Err(e) => {
+            eprintln!("kinspline: {e}");
+            std::process::exit(e.exit_code());
+        }
     }
 }

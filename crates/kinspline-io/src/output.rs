@@ -7,6 +7,27 @@ use std::fs::File;
 use std::io::{self, BufWriter, Read, Write};
 use std::path::{Path, PathBuf};
 
+/// The OS error without the temporary file's path that `tempfile` adds to its messages (the
+/// user named the destination, not the temporary file).
+fn plain(e: io::Error) -> io::Error {
+    if let Some(code) = e.raw_os_error() {
+        return io::Error::from_raw_os_error(code);
+    }
+    let mut source = e.get_ref().and_then(|inner| std::error::Error::source(inner));
+    while let Some(s) = source {
+        if let Some(code) = s.downcast_ref::<io::Error>().and_then(io::Error::raw_os_error) {
+            return io::Error::from_raw_os_error(code);
+        }
+        source = s.source();
+    }
+    // tempfile formats its wrapped errors as "<os error> at path <temporary file>".
+    let text = e.to_string();
+    match text.find(" at path ") {
+        Some(i) => io::Error::new(e.kind(), text[..i].to_string()),
+        None => e,
+    }
+}
+
 /// Where data comes from.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum Input {
@@ -141,7 +162,7 @@ impl Output {
             .prefix(".kinspline-")
             .suffix(".partial")
             .tempfile_in(&dir)
-            .map_err(|e| OutputError::Write { path: name.clone(), source: e })?;
+            .map_err(|e| OutputError::Write { path: name.clone(), source: plain(e) })?;
         Ok(Output { target: Target::File { writer: BufWriter::new(tmp), dest }, name })
     }
 
@@ -153,7 +174,7 @@ impl Output {
     /// Flushes and, for a file, renames the temporary file over the destination.
     pub fn commit(self) -> Result<(), OutputError> {
         let name = self.name;
-        let err = |e: io::Error| OutputError::Write { path: name.clone(), source: e };
+        let err = |e: io::Error| OutputError::Write { path: name.clone(), source: plain(e) };
         match self.target {
             Target::Stdout(mut w) => w.flush().map_err(err),
             Target::Special(mut w) => w.flush().map_err(err),
@@ -180,7 +201,7 @@ impl Write for Output {
         match &mut self.target {
             Target::Stdout(w) => w.write(buf),
             Target::Special(w) => w.write(buf),
-            Target::File { writer, .. } => writer.write(buf),
+            Target::File { writer, .. } => writer.write(buf).map_err(plain),
         }
     }
     fn flush(&mut self) -> io::Result<()> {

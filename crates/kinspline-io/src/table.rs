@@ -271,16 +271,21 @@ pub fn read_pose_table(bytes: &[u8], file: &str, opts: &TableOptions) -> Result<
             if !v.is_finite() {
                 return Err(ReadError { message: format!("'{s}' is not a finite number"), ..cell });
             }
+            if v.abs() > kinspline::MAX_MAGNITUDE {
+                return Err(ReadError {
+                    message: format!(
+                        "'{s}' is too large (limit {:e}: its square must be finite)",
+                        kinspline::MAX_MAGNITUDE
+                    ),
+                    ..cell
+                });
+            }
             Ok(v)
         };
         let t = num(cols.parameter)?;
         let r: Vec<f64> = cols.rotation.iter().map(|&c| num(c)).collect::<Result<_, _>>()?;
         let first_rot = (cols.rotation[0] + 1, header[cols.rotation[0]].clone());
         let rot_err = |m: String| err_at(Some(row), Some(first_rot.clone()), m);
-        // Squares of the inputs must be finite for norms and determinants.
-        if r.iter().any(|v| v.abs() > 1e150) {
-            return Err(rot_err("rotation value too large".into()));
-        }
         let (rotation, translation) = match cols.form {
             RotationForm::Quaternion => {
                 let q = Quaternion::new(r[0], r[1], r[2], r[3]);

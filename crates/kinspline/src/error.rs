@@ -26,6 +26,12 @@ pub enum Error {
         /// Which value (`"parameter"`, `"rotation"`, `"translation"`).
         what: &'static str,
     },
+    /// A value exceeds [`crate::MAX_MAGNITUDE`] (its square would overflow).
+    #[error("key {index}: a value exceeds {:e} in magnitude", crate::MAX_MAGNITUDE)]
+    TooLarge {
+        /// Key index.
+        index: usize,
+    },
     /// Parameter values must increase strictly.
     #[error("key {index}: parameter {value} does not increase on the previous key's {previous}")]
     NotIncreasing {

@@ -120,7 +120,7 @@ pub use options::{
 };
 pub use rotation_c2::{C2_ITERATION_TOLERANCE, C2_MAX_ITERATIONS};
 pub use spline::{
-    Acceleration, KinematicSpline, Sample, CLOSING_TOLERANCE, HALF_TURN_TOLERANCE, STATIONARY_ANGLE,
+    Acceleration, KinematicSpline, Sample, CLOSING_TOLERANCE, HALF_TURN_TOLERANCE, MAX_MAGNITUDE, STATIONARY_ANGLE,
     UNIT_NORM_TOLERANCE,
 };
 pub use tangents::EndCondition;

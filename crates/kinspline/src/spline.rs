@@ -36,6 +36,11 @@ pub const STATIONARY_ANGLE: f64 = 1e-13;
 /// rounding so that a cycle written to CSV with ~12 significant digits still closes.
 pub const CLOSING_TOLERANCE: f64 = 1e-9;
 
+/// Largest accepted magnitude of any input value (parameter, quaternion component,
+/// translation): squares and products of two such values stay finite (1e300 < f64::MAX ≈
+/// 1.8e308), so norms, determinants and spline coefficients cannot overflow.
+pub const MAX_MAGNITUDE: f64 = 1e150;
+
 /// A pose of the interpolated motion with its first derivatives, in units per unit of the
 /// parameter.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -120,6 +125,11 @@ fn check_keys(times: &[f64], poses: &[Isometry3<f64>]) -> Result<(), Error> {
         }
         if !p.translation.vector.iter().all(|c| c.is_finite()) {
             return Err(Error::NonFinite { index: i, what: "translation" });
+        }
+        let largest =
+            p.rotation.coords.iter().chain(p.translation.vector.iter()).chain([t]).fold(0.0f64, |m, v| m.max(v.abs()));
+        if largest > MAX_MAGNITUDE {
+            return Err(Error::TooLarge { index: i });
         }
         let norm = p.rotation.coords.norm();
         if norm == 0.0 {
