@@ -6,6 +6,7 @@ use clap::{ArgGroup, ValueEnum};
 use kinspline::KinematicSpline;
 use kinspline_io::table::{format_row, header_line};
 use kinspline_io::{read_column, read_pose_table, Input, Output, RotationForm, TableOptions, WriteRow};
+use rayon::prelude::*;
 
 use crate::errors::{explain, write_error, CliError};
 use crate::spline_args::SplineArgs;
@@ -69,8 +70,11 @@ pub struct Args {
     pub spline: SplineArgs,
 }
 
-/// Evaluation chunk: bounds memory whatever the output size.
+/// Evaluation chunk: bounds memory whatever the output size (≈ 10 MB of text at a time).
 const CHUNK: usize = 1 << 16;
+
+/// Rows per parallel work item inside a chunk.
+const PAR_ROWS: usize = 4096;
 
 /// Outputs with more rows than this get a progress bar on a terminal.
 const PROGRESS_MIN_ROWS: usize = 200_000;
@@ -178,21 +182,34 @@ pub fn run(a: Args) -> Result<(), CliError> {
     let name = out.name().to_string();
     writeln!(out, "{}", header_line(&table.parameter, form, table.has_body, a.velocities))
         .map_err(|e| write_error(&name, e))?;
-    let mut line = String::with_capacity(256);
     for ((body, spline), q) in bodies.iter().zip(&queries) {
         for chunk in q.chunks(CHUNK) {
-            let ts: Vec<f64> = chunk.iter().map(|c| c.0).collect();
-            let result = if a.velocities {
-                spline.samples(&ts).map(|v| {
-                    v.into_iter().map(|s| (s.pose, Some((s.angular_velocity, s.linear_velocity)))).collect::<Vec<_>>()
+            // Evaluate and format sub-chunks on all threads, write them in order.
+            let texts: Vec<Result<String, kinspline::Error>> = chunk
+                .par_chunks(PAR_ROWS)
+                .map(|sub| {
+                    let ts: Vec<f64> = sub.iter().map(|c| c.0).collect();
+                    let mut text = String::with_capacity(sub.len() * 160);
+                    let mut line = String::with_capacity(256);
+                    let mut push = |t: f64, pose: &nalgebra::Isometry3<f64>, velocity| {
+                        format_row(&mut line, form, &WriteRow { body: body.name.as_deref(), t, pose, velocity });
+                        text.push_str(&line);
+                    };
+                    if a.velocities {
+                        for (s, &(t, _)) in spline.samples(&ts)?.iter().zip(sub) {
+                            push(t, &s.pose, Some((s.angular_velocity, s.linear_velocity)));
+                        }
+                    } else {
+                        for (p, &(t, _)) in spline.poses(&ts)?.iter().zip(sub) {
+                            push(t, p, None);
+                        }
+                    }
+                    Ok(text)
                 })
-            } else {
-                spline.poses(&ts).map(|v| v.into_iter().map(|p| (p, None)).collect())
-            };
-            let rows = result.map_err(|e| query_error(&e, chunk, at_in.as_ref(), body.name.as_deref(), spline))?;
-            for ((pose, velocity), &(t, _)) in rows.iter().zip(chunk) {
-                format_row(&mut line, form, &WriteRow { body: body.name.as_deref(), t, pose, velocity: *velocity });
-                out.write_all(line.as_bytes()).map_err(|e| write_error(&name, e))?;
+                .collect();
+            for text in texts {
+                let text = text.map_err(|e| query_error(&e, chunk, at_in.as_ref(), body.name.as_deref(), spline))?;
+                out.write_all(text.as_bytes()).map_err(|e| write_error(&name, e))?;
             }
             if let Some(b) = &bar {
                 b.inc(chunk.len() as u64);

@@ -173,7 +173,7 @@ fn by_a_non_time_column_and_query_file() {
     ]);
     let (h, rows) = parse(&out);
     assert_eq!(h[0], "flexion_deg");
-    assert_eq!(rows.iter().map(|r| r[0].clone()).collect::<Vec<_>>(), vec!["-30", "0", "22.5"]);
+    assert_eq!(rows.iter().map(|r| r[0].parse::<f64>().unwrap()).collect::<Vec<_>>(), vec![-30.0, 0.0, 22.5]);
 }
 
 #[test]

@@ -399,10 +399,20 @@ pub fn header_line(parameter: &str, form: RotationForm, has_body: bool, velociti
 }
 
 fn push_num(line: &mut String, v: f64) {
-    use std::fmt::Write as _;
     line.push(',');
-    // `{}` prints the shortest decimal that reads back to the same f64 (round trip).
-    let _ = write!(line, "{v}");
+    push_float(line, v);
+}
+
+/// The shortest decimal that reads back to the same f64 (round trip), by the Ryū algorithm
+/// (Adams 2018, the `ryu` crate), several times faster than `Display`.
+fn push_float(line: &mut String, v: f64) {
+    if v.is_finite() {
+        let mut b = ryu::Buffer::new();
+        line.push_str(b.format_finite(v));
+    } else {
+        use std::fmt::Write as _;
+        let _ = write!(line, "{v}");
+    }
 }
 
 /// Appends one row (without the leading comma handling of the first field) to `line`.
@@ -417,7 +427,7 @@ pub fn format_row(line: &mut String, form: RotationForm, row: &WriteRow<'_>) {
             line.push(',');
         }
     }
-    let _ = write!(line, "{}", row.t);
+    push_float(line, row.t);
     let d = row.pose.translation.vector;
     match form {
         RotationForm::Quaternion => {

@@ -74,7 +74,35 @@ fn interpolate_jet(a: &Jet, b: &Jet, s: f64, with_translation: bool) -> Jet {
     Jet { q, w, p, v }
 }
 
-/// de Casteljau evaluation of a rotation Bézier segment, value only (six slerps, Eq. 5).
+/// A rotation Bézier segment with the logarithms of its three control legs precomputed at
+/// build time: the first level of Eq. 5 slerps between fixed control points, so
+/// `p_k = c_k exp(s log(c_k⁻¹ c_{k+1}))` needs one exponential each instead of a full slerp.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct BezierSegment {
+    pub c: [UnitQuaternion<f64>; 4],
+    legs: [Vector3<f64>; 3],
+}
+
+impl BezierSegment {
+    pub fn new(c: [UnitQuaternion<f64>; 4]) -> Self {
+        let leg = |k: usize| rotvec(&(c[k].inverse() * c[k + 1]));
+        BezierSegment { c, legs: [leg(0), leg(1), leg(2)] }
+    }
+
+    /// Eq. 5 with the precomputed first level; equal to [`rotation_value`] to rounding.
+    #[inline]
+    pub fn value(&self, s: f64) -> UnitQuaternion<f64> {
+        let p1 = self.c[0] * from_rotvec(&(self.legs[0] * s));
+        let p2 = self.c[1] * from_rotvec(&(self.legs[1] * s));
+        let p3 = self.c[2] * from_rotvec(&(self.legs[2] * s));
+        let p4 = slerp(&p1, &p2, s);
+        let p5 = slerp(&p2, &p3, s);
+        slerp(&p4, &p5, s)
+    }
+}
+
+/// de Casteljau evaluation of a rotation Bézier segment, value only (six slerps, Eq. 5): the
+/// straightforward form, against which the precomputed [`BezierSegment::value`] is tested.
 pub(crate) fn rotation_value(c: &[UnitQuaternion<f64>; 4], s: f64) -> UnitQuaternion<f64> {
     let p1 = slerp(&c[0], &c[1], s);
     let p2 = slerp(&c[1], &c[2], s);
@@ -150,6 +178,18 @@ mod tests {
             let v = screw_value(&c, s);
             assert!((v.rotation.coords - j.q.coords).norm() < 1e-14);
             assert!((v.translation.vector - j.p).norm() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn precomputed_segment_matches_the_straightforward_construction() {
+        let q = controls().map(|x| x.rotation);
+        let seg = BezierSegment::new(q);
+        for k in 0..=100 {
+            let s = k as f64 / 100.0;
+            let a = seg.value(s);
+            let b = rotation_value(&q, s);
+            assert!((a.coords - b.coords).norm() < 1e-12, "s = {s}");
         }
     }
 

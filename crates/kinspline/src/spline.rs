@@ -67,7 +67,7 @@ pub struct Acceleration {
 
 #[derive(Clone, Debug)]
 enum RotationCurve {
-    Bezier(Vec<[UnitQuaternion<f64>; 4]>),
+    Bezier(Vec<bezier::BezierSegment>),
     Cubic(Vec<CubicSegment>),
     Screw(Vec<[Isometry3<f64>; 4]>),
 }
@@ -231,14 +231,14 @@ impl KinematicSpline {
                 if rotation_ends == EndCondition::Natural && !closed {
                     natural_end_controls(&mut c);
                 }
-                RotationCurve::Bezier(c)
+                RotationCurve::Bezier(c.into_iter().map(bezier::BezierSegment::new).collect())
             }
             (_, RotationMode::TimeAware) => {
                 let mut c = time_aware_controls(&quats, &dt, closed, &still_rotation);
                 if rotation_ends == EndCondition::Natural && !closed {
                     natural_end_controls(&mut c);
                 }
-                RotationCurve::Bezier(c)
+                RotationCurve::Bezier(c.into_iter().map(bezier::BezierSegment::new).collect())
             }
             (_, RotationMode::C2) => {
                 RotationCurve::Cubic(rotation_c2::build(&quats, &dt, rotation_ends, &still_rotation)?)
@@ -405,7 +405,7 @@ impl KinematicSpline {
     fn rotation_jet(&self, i: usize, s: f64) -> (UnitQuaternion<f64>, Vector3<f64>) {
         match &self.rotation {
             RotationCurve::Bezier(c) => {
-                let iso = c[i].map(|q| Isometry3::from_parts(Translation3::identity(), q));
+                let iso = c[i].c.map(|q| Isometry3::from_parts(Translation3::identity(), q));
                 let j = bezier::jet(&iso, s, false);
                 (j.q, j.w)
             }
@@ -439,7 +439,7 @@ impl KinematicSpline {
     /// The pose at segment `i`, parameter `s` (value only).
     fn pose_on_segment(&self, i: usize, s: f64) -> Isometry3<f64> {
         let q = match &self.rotation {
-            RotationCurve::Bezier(c) => bezier::rotation_value(&c[i], s),
+            RotationCurve::Bezier(c) => c[i].value(s),
             RotationCurve::Cubic(c) => c[i].value(s),
             RotationCurve::Screw(c) => return bezier::screw_value(&c[i], s),
         };
@@ -575,6 +575,15 @@ impl KinematicSpline {
     }
 }
 
+/// A query error from a chunk, with the index made absolute.
+#[cfg(feature = "parallel")]
+fn offset_query(e: Error, offset: usize) -> Error {
+    match e {
+        Error::NanQuery { index } => Error::NanQuery { index: index + offset },
+        other => other,
+    }
+}
+
 /// `T_key · T_ref⁻¹`: the motion `x' = R x + d` carrying the reference pose onto the key.
 pub(crate) fn relative_motion(key: &Isometry3<f64>, reference: &Isometry3<f64>) -> Isometry3<f64> {
     let q = key.rotation * reference.rotation.inverse();
@@ -689,7 +698,53 @@ fn screw_controls(
     c
 }
 
+/// Queries per parallel work item: large enough that the walk's per-chunk binary search and
+/// the scheduling cost are negligible, small enough to balance two or more threads.
+#[cfg(feature = "parallel")]
+const PAR_CHUNK: usize = 8192;
+
 impl KinematicSpline {
+    /// [`KinematicSpline::poses`] on all threads (rayon), chunk by chunk: the results are
+    /// identical to the sequential call, in the same order.
+    #[cfg(feature = "parallel")]
+    pub fn poses_par(&self, ts: &[f64]) -> Result<Vec<Isometry3<f64>>, Error> {
+        use rayon::prelude::*;
+        let chunks: Result<Vec<Vec<Isometry3<f64>>>, Error> = ts
+            .par_chunks(PAR_CHUNK)
+            .enumerate()
+            .map(|(k, c)| self.poses(c).map_err(|e| offset_query(e, k * PAR_CHUNK)))
+            .collect();
+        Ok(chunks?.concat())
+    }
+
+    /// [`KinematicSpline::samples`] on all threads, as [`KinematicSpline::poses_par`].
+    #[cfg(feature = "parallel")]
+    pub fn samples_par(&self, ts: &[f64]) -> Result<Vec<Sample>, Error> {
+        use rayon::prelude::*;
+        let chunks: Result<Vec<Vec<Sample>>, Error> = ts
+            .par_chunks(PAR_CHUNK)
+            .enumerate()
+            .map(|(k, c)| self.samples(c).map_err(|e| offset_query(e, k * PAR_CHUNK)))
+            .collect();
+        Ok(chunks?.concat())
+    }
+
+    /// The pose at `t` by the straightforward construction: a binary search for the segment
+    /// and the full six-slerp de Casteljau (Eq. 5) without precomputed legs. Slower; it exists
+    /// so that tests can check the fast paths against it.
+    #[doc(hidden)]
+    pub fn pose_straightforward(&self, t: f64) -> Result<Isometry3<f64>, Error> {
+        let (i, s) = self.locate(t)?;
+        match &self.rotation {
+            RotationCurve::Bezier(c) => {
+                let q = bezier::rotation_value(&c[i].c, s);
+                let fast = self.pose_on_segment(i, s);
+                Ok(Isometry3::from_parts(fast.translation, q))
+            }
+            _ => Ok(self.pose_on_segment(i, s)),
+        }
+    }
+
     /// Parameters from the first knot to the last at a constant increment `step` (the last knot
     /// included when it falls on the grid to within a millionth of a step). Empty for a
     /// non-positive or non-finite step.

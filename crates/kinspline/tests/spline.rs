@@ -558,3 +558,33 @@ fn the_default_is_direction_independent_and_frame_invariant() {
         assert!(r < 1e-9 && d < 1e-8, "frame at {t}: {r} {d}");
     }
 }
+
+/// The fast paths (precomputed first de Casteljau level, sorted walk, parallel chunks) agree
+/// with the straightforward evaluation everywhere, in every mode, sorted or not.
+#[test]
+fn fast_paths_agree_with_the_straightforward_evaluation() {
+    let times: Vec<f64> = (0..200).map(|i| i as f64 * 0.05 + 0.01 * ((i * 13) % 7) as f64).collect();
+    let keys = keys(&times);
+    let (a, b) = (times[0], times[times.len() - 1]);
+    let sorted: Vec<f64> = (0..20_000).map(|k| a + (b - a) * k as f64 / 19_999.0).collect();
+    let mut shuffled = sorted.clone();
+    // A fixed permutation (multiplicative stride, coprime with the length).
+    shuffled = (0..shuffled.len()).map(|k| shuffled[(k * 7919) % sorted.len()]).collect();
+    let mut modes = open_modes();
+    modes.push(("auto", kinspline::selection::choose(&times, &keys).unwrap().1));
+    for (name, o) in modes {
+        let s = build(&times, &keys, &o);
+        for q in [&sorted, &shuffled] {
+            let fast = s.poses(q).unwrap();
+            let par = s.poses_par(q).unwrap();
+            for ((t, f), p) in q.iter().zip(&fast).zip(&par) {
+                let slow = s.pose_straightforward(*t).unwrap();
+                let (r, d) = pose_error(f, &slow);
+                assert!(r < 1e-12 && d < 1e-12, "{name} at {t}: {r} {d}");
+                assert_eq!(f, p, "{name}: parallel result identical");
+            }
+            let samples = s.samples_par(q).unwrap();
+            assert_eq!(samples, s.samples(q).unwrap(), "{name}");
+        }
+    }
+}
