@@ -204,18 +204,16 @@ fn nearest_rotation(m: &Matrix3<f64>) -> Result<(Rotation3<f64>, bool), String> 
     Ok((Rotation3::from_matrix_unchecked(r), dev > 1e-12))
 }
 
+/// The bytes without a UTF-8 byte-order mark; `None` when nothing but white space is left.
+fn text_content(bytes: &[u8]) -> Option<&[u8]> {
+    let bytes = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes);
+    (!bytes.iter().all(|b| b.is_ascii_whitespace())).then_some(bytes)
+}
+
 /// Reads a pose table from `bytes` (`file` names it in errors).
 pub fn read_pose_table(bytes: &[u8], file: &str, opts: &TableOptions) -> Result<PoseTable, ReadError> {
-    let err_at = |row: Option<usize>, col: Option<(usize, String)>, message: String| ReadError {
-        file: file.to_string(),
-        row,
-        column: col,
-        message,
-    };
-    let bytes = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes);
-    if bytes.iter().all(|b| b.is_ascii_whitespace()) {
-        return Err(err_at(None, None, "empty file (expected a header and at least two rows)".into()));
-    }
+    let err_at = |row, column, message| ReadError { file: file.to_string(), row, column, message };
+    let bytes = text_content(bytes).ok_or_else(|| err_at(None, None, "empty file (expected a header and at least two rows)".into()))?;
     // Row numbers from byte offsets (the csv crate's own line count is off with CRLF endings).
     let newlines: Vec<usize> = bytes.iter().enumerate().filter(|(_, &b)| b == b'\n').map(|(i, _)| i).collect();
     // A record's offset may point at the `\n` ending the previous line (CRLF): skip line ends.
@@ -485,16 +483,9 @@ pub fn write_pose_table<'a, W: Write>(
 /// Reads one numeric column (by name) of a CSV file: the query parameters of
 /// `kinspline interpolate --at`. Returns the values with their rows.
 pub fn read_column(bytes: &[u8], file: &str, column: &str) -> Result<Vec<(f64, usize)>, ReadError> {
-    let err_at = |row: Option<usize>, col: Option<(usize, String)>, message: String| ReadError {
-        file: file.to_string(),
-        row,
-        column: col,
-        message,
-    };
-    let bytes = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes);
-    if bytes.iter().all(|b| b.is_ascii_whitespace()) {
-        return Err(err_at(None, None, format!("empty file (expected a header with a '{column}' column)")));
-    }
+    let err_at = |row, column, message| ReadError { file: file.to_string(), row, column, message };
+    let bytes = text_content(bytes)
+        .ok_or_else(|| err_at(None, None, format!("empty file (expected a header with a '{column}' column)")))?;
     let mut rdr = csv::ReaderBuilder::new().has_headers(true).flexible(true).from_reader(bytes);
     let header: Vec<String> = rdr
         .headers()

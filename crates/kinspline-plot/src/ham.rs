@@ -6,7 +6,7 @@ use plotters::prelude::*;
 
 use crate::data::HamPoint;
 use crate::palette::{colour_of, XYZ};
-use crate::{draw_err, padded, titled, Figure, PlotError, LABEL_SIZE};
+use crate::{draw_err, legend, padded, panel, titled, Figure, PlotError, LABEL_SIZE};
 
 /// The figure.
 pub struct HamFigure {
@@ -57,22 +57,7 @@ impl HamFigure {
         let yr = padded(
             all.iter().filter(|p| !location || p.conditioned).flat_map(|p| components.iter().map(move |c| (c.0)(p))),
         );
-        let mut chart = ChartBuilder::on(area)
-            .caption(caption, ("sans-serif", LABEL_SIZE + 1))
-            .margin(8)
-            .x_label_area_size(36)
-            .y_label_area_size(64)
-            .build_cartesian_2d(xr, yr)
-            .map_err(draw_err)?;
-        chart
-            .configure_mesh()
-            .x_desc(self.parameter.as_str())
-            .y_desc(y_label)
-            .label_style(("sans-serif", LABEL_SIZE - 2))
-            .axis_desc_style(("sans-serif", LABEL_SIZE))
-            .light_line_style(WHITE.mix(0.0))
-            .draw()
-            .map_err(draw_err)?;
+        let mut chart = panel(area, &caption, xr, yr, &self.parameter, y_label)?;
         let single = components.len() == 1;
         for &(get, colour, name) in components {
             let line_colour = if single { colour_of(&self.configuration) } else { colour };
@@ -114,14 +99,7 @@ impl HamFigure {
                 s.label("keys").legend(move |(x, y)| Circle::new((x + 9, y), 4, line_colour.filled()));
             }
         }
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .label_font(("sans-serif", LABEL_SIZE - 3))
-            .position(SeriesLabelPosition::UpperRight)
-            .draw()
-            .map_err(draw_err)?;
+        legend(&mut chart, SeriesLabelPosition::UpperRight, LABEL_SIZE - 3)?;
         Ok(())
     }
 }

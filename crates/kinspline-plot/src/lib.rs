@@ -17,6 +17,7 @@ pub mod path;
 pub mod validation;
 pub mod velocity;
 
+use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
@@ -103,6 +104,54 @@ pub fn render(figure: &impl Figure, format: Format, size: (u32, u32)) -> Result<
 pub(crate) const LABEL_SIZE: u32 = 15;
 /// Font size of figure titles.
 pub(crate) const TITLE_SIZE: u32 = 18;
+
+/// A panel's chart: f64 axes.
+pub(crate) type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+/// A panel with the figures' common layout: caption, margins, label areas, and a mesh without
+/// minor lines, labelled with the axis descriptions.
+pub(crate) fn panel<'a, DB: DrawingBackend>(
+    area: &'a DrawingArea<DB, Shift>,
+    caption: &str,
+    x: std::ops::Range<f64>,
+    y: std::ops::Range<f64>,
+    x_desc: &str,
+    y_desc: &str,
+) -> Result<Chart<'a, DB>, PlotError> {
+    let mut chart = ChartBuilder::on(area)
+        .caption(caption, ("sans-serif", LABEL_SIZE + 1))
+        .margin(8)
+        .x_label_area_size(36)
+        .y_label_area_size(70)
+        .build_cartesian_2d(x, y)
+        .map_err(draw_err)?;
+    chart
+        .configure_mesh()
+        .x_desc(x_desc)
+        .y_desc(y_desc)
+        .label_style(("sans-serif", LABEL_SIZE - 2))
+        .axis_desc_style(("sans-serif", LABEL_SIZE))
+        .light_line_style(WHITE.mix(0.0))
+        .draw()
+        .map_err(draw_err)?;
+    Ok(chart)
+}
+
+/// The legend box of a panel.
+pub(crate) fn legend<'a, DB: DrawingBackend + 'a>(
+    chart: &mut Chart<'a, DB>,
+    position: SeriesLabelPosition,
+    font: u32,
+) -> Result<(), PlotError> {
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font(("sans-serif", font))
+        .position(position)
+        .draw()
+        .map_err(draw_err)
+}
 
 /// Draws the figure title at the top and returns the area below it.
 pub(crate) fn titled<DB: DrawingBackend>(

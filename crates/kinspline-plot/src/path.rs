@@ -8,7 +8,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use crate::palette::{INTERPOLATED, XYZ};
-use crate::{draw_err, titled, Figure, PlotError, LABEL_SIZE};
+use crate::{draw_err, legend, panel, titled, Figure, PlotError, LABEL_SIZE};
 
 /// Colour of the helical-axis segments.
 const AXIS_COLOUR: RGBColor = RGBColor(148, 103, 189);
@@ -79,23 +79,15 @@ impl PathFigure {
         // Equal scales on both axes: the same span, centred, with room for the triads.
         let span = (x1 - x0).max(y1 - y0) * 0.5 + 1.5 * arm;
         let (cx, cy) = (0.5 * (x0 + x1), 0.5 * (y0 + y1));
-        let mut chart = ChartBuilder::on(area)
-            .caption(view.name, ("sans-serif", LABEL_SIZE + 1))
-            .margin(8)
-            .x_label_area_size(36)
-            .y_label_area_size(64)
-            .build_cartesian_2d((cx - span)..(cx + span), (cy - span)..(cy + span))
-            .map_err(draw_err)?;
         let u = &self.unit;
-        chart
-            .configure_mesh()
-            .x_desc(format!("{} ({u})", view.h))
-            .y_desc(format!("{} ({u})", view.v))
-            .label_style(("sans-serif", LABEL_SIZE - 2))
-            .axis_desc_style(("sans-serif", LABEL_SIZE))
-            .light_line_style(WHITE.mix(0.0))
-            .draw()
-            .map_err(draw_err)?;
+        let mut chart = panel(
+            area,
+            view.name,
+            (cx - span)..(cx + span),
+            (cy - span)..(cy + span),
+            &format!("{} ({u})", view.h),
+            &format!("{} ({u})", view.v),
+        )?;
         // Helical axes of the keys.
         let s = chart
             .draw_series(self.axes.iter().map(|(q, n)| {
@@ -134,14 +126,7 @@ impl PathFigure {
             s.label(format!("key body {} axis", ["x", "y", "z"][k]))
                 .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], colour.stroke_width(3)));
         }
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .label_font(("sans-serif", LABEL_SIZE - 3))
-            .position(SeriesLabelPosition::UpperRight)
-            .draw()
-            .map_err(draw_err)?;
+        legend(&mut chart, SeriesLabelPosition::UpperRight, LABEL_SIZE - 3)?;
         Ok(())
     }
 }

@@ -6,7 +6,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use crate::palette::colour_of;
-use crate::{draw_err, padded, titled, Figure, PlotError, LABEL_SIZE};
+use crate::{draw_err, legend, padded, panel, titled, Figure, PlotError, LABEL_SIZE};
 
 /// Error against time, one line per configuration.
 pub struct ErrorFigure {
@@ -32,24 +32,9 @@ impl Figure for ErrorFigure {
             ("rotation error at the held-out frames", "rotation error (°)", |p| p.1),
             ("translation error at the held-out frames", unit.as_str(), |p| p.2),
         ];
-        for (panel, (caption, ylab, get)) in panels.iter().zip(sets.iter()) {
+        for (area, (caption, ylab, get)) in panels.iter().zip(sets.iter()) {
             let yr = padded(self.results.iter().flat_map(|c| c.per_frame.iter().map(get)).chain([0.0]));
-            let mut chart = ChartBuilder::on(panel)
-                .caption(*caption, ("sans-serif", LABEL_SIZE + 1))
-                .margin(8)
-                .x_label_area_size(36)
-                .y_label_area_size(70)
-                .build_cartesian_2d(xr.clone(), yr)
-                .map_err(draw_err)?;
-            chart
-                .configure_mesh()
-                .x_desc("time (s)")
-                .y_desc(*ylab)
-                .label_style(("sans-serif", LABEL_SIZE - 2))
-                .axis_desc_style(("sans-serif", LABEL_SIZE))
-                .light_line_style(WHITE.mix(0.0))
-                .draw()
-                .map_err(draw_err)?;
+            let mut chart = panel(area, caption, xr.clone(), yr, "time (s)", ylab)?;
             for c in &self.results {
                 let colour = colour_of(&c.name);
                 chart
@@ -62,14 +47,7 @@ impl Figure for ErrorFigure {
                     .draw_series(c.per_frame.iter().map(|p| Circle::new((p.0, get(p)), 2, colour.filled())))
                     .map_err(draw_err)?;
             }
-            chart
-                .configure_series_labels()
-                .background_style(WHITE.mix(0.85))
-                .border_style(BLACK)
-                .label_font(("sans-serif", LABEL_SIZE - 3))
-                .position(SeriesLabelPosition::UpperRight)
-                .draw()
-                .map_err(draw_err)?;
+            legend(&mut chart, SeriesLabelPosition::UpperRight, LABEL_SIZE - 3)?;
         }
         Ok(())
     }
@@ -141,14 +119,7 @@ impl Figure for HamBarsFigure {
                     .label(c.name.as_str())
                     .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 12, y + 5)], colour.filled()));
             }
-            chart
-                .configure_series_labels()
-                .background_style(WHITE.mix(0.85))
-                .border_style(BLACK)
-                .label_font(("sans-serif", LABEL_SIZE - 4))
-                .position(SeriesLabelPosition::UpperRight)
-                .draw()
-                .map_err(draw_err)?;
+            legend(&mut chart, SeriesLabelPosition::UpperRight, LABEL_SIZE - 4)?;
         }
         Ok(())
     }

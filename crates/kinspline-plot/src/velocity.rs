@@ -6,7 +6,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use crate::palette::{colour_of, XYZ};
-use crate::{draw_err, padded, titled, Figure, PlotError, LABEL_SIZE};
+use crate::{draw_err, legend, padded, panel, titled, Figure, PlotError, LABEL_SIZE};
 
 /// The figure.
 pub struct VelocityFigure {
@@ -41,24 +41,10 @@ impl Figure for VelocityFigure {
             ),
             ("angular speed |ω|", vec![(|w| w.norm(), colour_of(&self.configuration), "|ω|")]),
         ];
-        for (panel, (caption, comps)) in panels.iter().zip(sets.iter()) {
+        for (area, (caption, comps)) in panels.iter().zip(sets.iter()) {
             let yr = padded(self.samples.iter().flat_map(|s| comps.iter().map(move |c| (c.0)(&s.1))));
-            let mut chart = ChartBuilder::on(panel)
-                .caption(*caption, ("sans-serif", LABEL_SIZE + 1))
-                .margin(8)
-                .x_label_area_size(36)
-                .y_label_area_size(64)
-                .build_cartesian_2d(xr.clone(), yr.clone())
-                .map_err(draw_err)?;
-            chart
-                .configure_mesh()
-                .x_desc(self.parameter.as_str())
-                .y_desc(format!("ω ({})", self.unit))
-                .label_style(("sans-serif", LABEL_SIZE - 2))
-                .axis_desc_style(("sans-serif", LABEL_SIZE))
-                .light_line_style(WHITE.mix(0.0))
-                .draw()
-                .map_err(draw_err)?;
+            let mut chart =
+                panel(area, caption, xr.clone(), yr.clone(), &self.parameter, &format!("ω ({})", self.unit))?;
             chart
                 .draw_series(
                     self.knots.iter().map(|&k| PathElement::new(vec![(k, yr.start), (k, yr.end)], BLACK.mix(0.25))),
@@ -73,14 +59,7 @@ impl Figure for VelocityFigure {
                     .label(name)
                     .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], colour.stroke_width(2)));
             }
-            chart
-                .configure_series_labels()
-                .background_style(WHITE.mix(0.85))
-                .border_style(BLACK)
-                .label_font(("sans-serif", LABEL_SIZE - 3))
-                .position(SeriesLabelPosition::UpperRight)
-                .draw()
-                .map_err(draw_err)?;
+            legend(&mut chart, SeriesLabelPosition::UpperRight, LABEL_SIZE - 3)?;
         }
         Ok(())
     }
