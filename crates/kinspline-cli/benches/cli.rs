@@ -36,7 +36,8 @@ fn main() {
     }
     drop(f);
     let out = dir.path().join("out.csv");
-    for preset in ["default", "c2", "time-aware", "paper"] {
+    // The paper preset is left out: its Eq. 6 tables take ~85 µs per key to build (docs/performance.md).
+    for preset in ["default", "c2", "time-aware"] {
         let args = [
             "interpolate",
             keys.to_str().unwrap(),

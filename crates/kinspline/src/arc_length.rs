@@ -20,12 +20,15 @@ use nalgebra::SVector;
 pub const ARC_TABLE_INTERVALS: usize = 8;
 
 /// Refinement threshold, relative to the segment's arc: an order of magnitude below
-/// [`ARC_FRACTION_ACCURACY`] so that the accumulated error of the table stays within it.
-pub const ARC_REFINE_TOLERANCE: f64 = 1e-11;
+/// [`ARC_FRACTION_ACCURACY`] so that the table's error stays within it, and well above the
+/// rounding noise of `|ω|` itself (~1e-12 relative on segments that rotate by milliradians,
+/// where chasing a smaller tolerance would refine without end).
+pub const ARC_REFINE_TOLERANCE: f64 = 1e-10;
 
-/// Deepest halving of an initial interval (2⁻²⁰ of it): enough to isolate a kink of `|ω|` to
-/// below the refinement tolerance.
-const MAX_REFINE_DEPTH: u32 = 20;
+/// Deepest halving of an initial interval (2⁻⁸ of it, at most 2048 pieces per segment): a kink
+/// of `|ω|` (angular velocity through zero) is then confined to 1/2048 of the segment, where its
+/// contribution to the fraction is below the tolerance for any realistic segment.
+const MAX_REFINE_DEPTH: u32 = 8;
 
 /// The accuracy promised for the arc-length fraction `A(s)/S` (checked by tests against a fine
 /// numerical integration).

@@ -547,31 +547,42 @@ impl KinematicSpline {
 
     fn map_queries<T>(&self, ts: &[f64], f: impl Fn(usize, f64) -> T) -> Result<Vec<T>, Error> {
         let mut out = Vec::with_capacity(ts.len());
+        self.walk(ts, |_, i, s| out.push(f(i, s)))?;
+        Ok(out)
+    }
+
+    /// Visits every query as (query index, segment, segment parameter). The first query inside
+    /// the range is located by binary search; each later one that does not go backwards walks
+    /// forward from the previous one's segment, so a sorted batch costs no search per query.
+    fn walk(&self, ts: &[f64], mut visit: impl FnMut(usize, usize, f64)) -> Result<(), Error> {
         let (start, end) = self.range();
-        let mut seg = 0usize;
+        let mut seg: Option<usize> = None;
         let mut last = f64::NEG_INFINITY;
         for (k, &t) in ts.iter().enumerate() {
             if t.is_nan() {
                 return Err(Error::NanQuery { index: k });
             }
             let inside = (start..=end).contains(&t);
-            if inside && t >= last {
-                // Walk forward from the previous query's segment.
-                while seg + 1 < self.segments() && self.knots[seg + 1] <= t {
-                    seg += 1;
-                }
-                last = t;
-                out.push(f(seg, self.segment_parameter(seg, t)));
-            } else {
-                let (i, s) = self.locate(t)?;
-                if inside {
-                    seg = i;
+            match seg {
+                Some(mut i) if inside && t >= last => {
+                    while i + 1 < self.segments() && self.knots[i + 1] <= t {
+                        i += 1;
+                    }
+                    seg = Some(i);
                     last = t;
+                    visit(k, i, self.segment_parameter(i, t));
                 }
-                out.push(f(i, s));
+                _ => {
+                    let (i, s) = self.locate(t)?;
+                    if inside {
+                        seg = Some(i);
+                        last = t;
+                    }
+                    visit(k, i, s);
+                }
             }
         }
-        Ok(out)
+        Ok(())
     }
 }
 
@@ -708,25 +719,32 @@ impl KinematicSpline {
     /// identical to the sequential call, in the same order.
     #[cfg(feature = "parallel")]
     pub fn poses_par(&self, ts: &[f64]) -> Result<Vec<Isometry3<f64>>, Error> {
+        let mut out = vec![Isometry3::identity(); ts.len()];
+        self.fill_par(ts, &mut out, |i, s| self.pose_on_segment(i, s))?;
+        Ok(out)
+    }
+
+    /// Fills `out[k]` with `f` at query `k`, chunk by chunk on all threads, in place.
+    #[cfg(feature = "parallel")]
+    fn fill_par<T: Send>(&self, ts: &[f64], out: &mut [T], f: impl Fn(usize, f64) -> T + Sync) -> Result<(), Error> {
         use rayon::prelude::*;
-        let chunks: Result<Vec<Vec<Isometry3<f64>>>, Error> = ts
-            .par_chunks(PAR_CHUNK)
-            .enumerate()
-            .map(|(k, c)| self.poses(c).map_err(|e| offset_query(e, k * PAR_CHUNK)))
-            .collect();
-        Ok(chunks?.concat())
+        out.par_chunks_mut(PAR_CHUNK).zip(ts.par_chunks(PAR_CHUNK)).enumerate().try_for_each(|(k, (o, q))| {
+            self.walk(q, |j, i, s| o[j] = f(i, s)).map_err(|e| offset_query(e, k * PAR_CHUNK))
+        })
     }
 
     /// [`KinematicSpline::samples`] on all threads, as [`KinematicSpline::poses_par`].
     #[cfg(feature = "parallel")]
     pub fn samples_par(&self, ts: &[f64]) -> Result<Vec<Sample>, Error> {
-        use rayon::prelude::*;
-        let chunks: Result<Vec<Vec<Sample>>, Error> = ts
-            .par_chunks(PAR_CHUNK)
-            .enumerate()
-            .map(|(k, c)| self.samples(c).map_err(|e| offset_query(e, k * PAR_CHUNK)))
-            .collect();
-        Ok(chunks?.concat())
+        let zero = Sample {
+            pose: Isometry3::identity(),
+            angular_velocity: Vector3::zeros(),
+            body_angular_velocity: Vector3::zeros(),
+            linear_velocity: Vector3::zeros(),
+        };
+        let mut out = vec![zero; ts.len()];
+        self.fill_par(ts, &mut out, |i, s| self.sample_on_segment(i, s))?;
+        Ok(out)
     }
 
     /// The pose at `t` by the straightforward construction: a binary search for the segment

@@ -1,0 +1,23 @@
+//! Times one build per configuration at N keys (a profiling aid):
+//! `cargo run --release -p kinspline --example build_profile -- 100000`.
+#[path = "../benches/common.rs"]
+mod common;
+use kinspline::{SplineOptions, Synchronisation, TranslationMode};
+fn main() {
+    let n: usize = std::env::args().nth(1).and_then(|s| s.parse().ok()).unwrap_or(100_000);
+    let (t, p) = common::keys(n);
+    let paper = SplineOptions::paper();
+    for (name, o) in [
+        ("paper", paper),
+        ("paper without Eq. 6", SplineOptions { synchronisation: Synchronisation::Off, ..paper }),
+        ("paper, direct translation", SplineOptions { translation: TranslationMode::Direct, ..paper }),
+        ("time-aware", SplineOptions::time_aware()),
+        ("c2", SplineOptions::c2()),
+    ] {
+        let start = std::time::Instant::now();
+        let s = kinspline::KinematicSpline::new(&t, &p, &o).unwrap();
+        let e = start.elapsed().as_secs_f64();
+        println!("{name}: {n} keys in {e:.3} s ({:.3} µs/key)", e * 1e6 / n as f64);
+        drop(s);
+    }
+}
