@@ -213,7 +213,8 @@ fn text_content(bytes: &[u8]) -> Option<&[u8]> {
 /// Reads a pose table from `bytes` (`file` names it in errors).
 pub fn read_pose_table(bytes: &[u8], file: &str, opts: &TableOptions) -> Result<PoseTable, ReadError> {
     let err_at = |row, column, message| ReadError { file: file.to_string(), row, column, message };
-    let bytes = text_content(bytes).ok_or_else(|| err_at(None, None, "empty file (expected a header and at least two rows)".into()))?;
+    let bytes = text_content(bytes)
+        .ok_or_else(|| err_at(None, None, "empty file (expected a header and at least two rows)".into()))?;
     // Row numbers from byte offsets (the csv crate's own line count is off with CRLF endings).
     let newlines: Vec<usize> = bytes.iter().enumerate().filter(|(_, &b)| b == b'\n').map(|(i, _)| i).collect();
     // A record's offset may point at the `\n` ending the previous line (CRLF): skip line ends.

@@ -101,7 +101,7 @@ proptest! {
         if let Ok(c) = kinspline_io::c3d::read_c3d(&b, "c.c3d") {
             let trial = kinspline_io::markers::MarkerTrial::from_c3d(&c, None);
             if trial.labels.len() >= 3 {
-                let _ = track_cluster(&trial, &trial.labels[..3].to_vec(), None);
+                let _ = track_cluster(&trial, &trial.labels[..3], None);
             }
         }
     }

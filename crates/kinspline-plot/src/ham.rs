@@ -57,7 +57,7 @@ impl HamFigure {
         let yr = padded(
             all.iter().filter(|p| !location || p.conditioned).flat_map(|p| components.iter().map(move |c| (c.0)(p))),
         );
-        let mut chart = panel(area, &caption, xr, yr, &self.parameter, y_label)?;
+        let mut chart = panel(area, caption, xr, yr, &self.parameter, y_label)?;
         let single = components.len() == 1;
         for &(get, colour, name) in components {
             let line_colour = if single { colour_of(&self.configuration) } else { colour };

@@ -44,7 +44,7 @@ fn a_key_rotation_of_exactly_pi() {
     let times = [0.0, 1.0, 2.0, 3.0];
     let keys: Vec<_> =
         (0..4).map(|i| iso(Vector3::z() * (std::f64::consts::PI * i as f64 / 3.0), Vector3::zeros())).collect();
-    assert_eq!(keys[3].rotation.w.abs() < 1e-15, true);
+    assert!(keys[3].rotation.w.abs() < 1e-15, "w = 0: exactly a half turn from the identity");
     for (name, o) in open_modes() {
         let s = KinematicSpline::new(&times, &keys, &o).unwrap_or_else(|e| panic!("{name}: {e}"));
         let p = s.pose(3.0).unwrap();
