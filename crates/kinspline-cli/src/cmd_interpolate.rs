@@ -141,17 +141,22 @@ pub fn run(a: Args) -> Result<(), CliError> {
         match built {
             Ok(s) => splines.push(Some(s)),
             Err(e) => {
-                failures.push(fail(e).to_string());
+                failures.push(fail(e));
                 splines.push(None);
             }
         }
     }
     if failures.len() == 1 && splines.len() == 1 {
-        return Err(CliError::Data(failures.remove(0)));
+        return Err(failures.remove(0));
     }
     if !failures.is_empty() {
         let ok = splines.iter().filter(|s| s.is_some()).count();
-        let summary = format!("{} of {} bodies failed:\n  {}", failures.len(), splines.len(), failures.join("\n  "));
+        let summary = format!(
+            "{} of {} bodies failed:\n  {}",
+            failures.len(),
+            splines.len(),
+            failures.iter().map(ToString::to_string).collect::<Vec<_>>().join("\n  ")
+        );
         if !a.keep_going || ok == 0 {
             let hint =
                 if ok > 0 { format!("\n(the other {ok} are fine: --keep-going writes them)") } else { String::new() };
