@@ -210,6 +210,16 @@ fn text_content(bytes: &[u8]) -> Option<&[u8]> {
     (!bytes.iter().all(|b| b.is_ascii_whitespace())).then_some(bytes)
 }
 
+/// The header's column names, trimmed.
+fn trimmed_header(rdr: &mut csv::Reader<&[u8]>) -> Result<Vec<String>, String> {
+    Ok(rdr
+        .headers()
+        .map_err(|e| format!("cannot read the header: {e}"))?
+        .iter()
+        .map(|h| h.trim().to_string())
+        .collect())
+}
+
 /// Reads a pose table from `bytes` (`file` names it in errors).
 pub fn read_pose_table(bytes: &[u8], file: &str, opts: &TableOptions) -> Result<PoseTable, ReadError> {
     let err_at = |row, column, message| ReadError { file: file.to_string(), row, column, message };
@@ -226,12 +236,7 @@ pub fn read_pose_table(bytes: &[u8], file: &str, opts: &TableOptions) -> Result<
         newlines.partition_point(|&n| n < b) + 1
     };
     let mut rdr = csv::ReaderBuilder::new().has_headers(true).flexible(false).from_reader(bytes);
-    let header: Vec<String> = rdr
-        .headers()
-        .map_err(|e| err_at(Some(1), None, format!("cannot read the header: {e}")))?
-        .iter()
-        .map(|h| h.trim().to_string())
-        .collect();
+    let header = trimmed_header(&mut rdr).map_err(|m| err_at(Some(1), None, m))?;
     let cols = find_columns(&header, opts, &|c, m| err_at(Some(1), c.map(|i| (i + 1, header[i].clone())), m))?;
     let mut table = PoseTable {
         parameter: opts.parameter.clone(),
@@ -488,12 +493,7 @@ pub fn read_column(bytes: &[u8], file: &str, column: &str) -> Result<Vec<(f64, u
     let bytes = text_content(bytes)
         .ok_or_else(|| err_at(None, None, format!("empty file (expected a header with a '{column}' column)")))?;
     let mut rdr = csv::ReaderBuilder::new().has_headers(true).flexible(true).from_reader(bytes);
-    let header: Vec<String> = rdr
-        .headers()
-        .map_err(|e| err_at(Some(1), None, format!("cannot read the header: {e}")))?
-        .iter()
-        .map(|h| h.trim().to_string())
-        .collect();
+    let header = trimmed_header(&mut rdr).map_err(|m| err_at(Some(1), None, m))?;
     let c = header.iter().position(|h| h == column).ok_or_else(|| {
         err_at(Some(1), None, format!("missing column '{column}' (columns are: {})", header.join(",")))
     })?;
