@@ -36,7 +36,7 @@ fn main() {
     }
     drop(f);
     let out = dir.path().join("out.csv");
-    // The paper preset is left out: its Eq. 6 tables take ~85 µs per key to build (docs/performance.md).
+    // The paper preset is left out: its Eq. 6 tables take ~20 µs per key to build (docs/performance.md).
     for preset in ["default", "c2", "time-aware"] {
         let args = [
             "interpolate",

@@ -12,7 +12,7 @@ fn build(c: &mut Criterion) {
     for n in [100usize, 1_000, 10_000, 100_000, 1_000_000, 10_000_000] {
         let (times, poses) = common::keys(n);
         g.throughput(Throughput::Elements(n as u64));
-        // The paper preset's Eq. 6 tables cost ~85 µs per key (docs/performance.md): measured up
+        // The paper preset's Eq. 6 tables cost ~20 µs per key (docs/performance.md): measured up
         // to 10⁴ keys only, where one build already takes about a second.
         if n <= 10_000 {
             g.bench_with_input(BenchmarkId::new("paper", n), &n, |b, _| {

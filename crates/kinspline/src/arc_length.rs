@@ -10,14 +10,15 @@
 //! nodes and replaced by its degree-4 interpolating polynomial, whose integral is `A` (so the
 //! tabulated total is five-point Gauss–Legendre quadrature). `A(s)` is then a degree-5
 //! polynomial on each interval. The intervals start as [`ARC_TABLE_INTERVALS`] equal ones and are
-//! halved where the interval's polynomial misses the quadrature of its halves (their sum, or the
-//! arc up to the midpoint) by more than [`ARC_REFINE_TOLERANCE`] of the segment's arc: where
-//! `|ω|` varies fast, or has a kink (where the angular velocity passes through zero).
+//! halved where the interval's polynomial misses the exact speed at either end of the interval
+//! by more than [`ARC_REFINE_TOLERANCE`] of the segment's arc (per unit parameter): where `|ω|`
+//! varies fast, or has a kink (where the angular velocity passes through zero). A smooth segment
+//! costs 4 × 5 + 5 speed evaluations.
 
 use nalgebra::SVector;
 
 /// Initial intervals of the arc-length table of one segment.
-pub const ARC_TABLE_INTERVALS: usize = 8;
+pub const ARC_TABLE_INTERVALS: usize = 4;
 
 /// Refinement threshold, relative to the segment's arc: an order of magnitude below
 /// [`ARC_FRACTION_ACCURACY`] so that the table's error stays within it, and well above the
@@ -78,6 +79,9 @@ impl ArcTable {
     /// Tabulates the arc length of a segment with angular speed `speed(s)` (rad per unit `s`).
     pub fn new(speed: impl Fn(f64) -> f64) -> Self {
         let k = ARC_TABLE_INTERVALS;
+        let vinv = vandermonde_inverse();
+        // Exact speeds at the interval boundaries: the check of each interval's polynomial.
+        let edges: Vec<f64> = (0..=k).map(|j| speed(j as f64 / k as f64)).collect();
         let base: Vec<(f64, f64, SVector<f64, 5>, f64)> = (0..k)
             .map(|j| {
                 let (a, b) = (j as f64 / k as f64, (j + 1) as f64 / k as f64);
@@ -86,27 +90,30 @@ impl ArcTable {
             })
             .collect();
         let estimate: f64 = base.iter().map(|x| x.3).sum();
+        // Speed error allowed: its integral over the segment stays below the tolerance of S.
         let tol = ARC_REFINE_TOLERANCE * estimate.max(f64::MIN_POSITIVE);
-        let vinv = vandermonde_inverse();
         let mut breaks = Vec::new();
         let mut data = Vec::new();
         let mut acc = 0.0;
-        // Depth-first, left to right, so intervals come out in order.
-        let mut stack: Vec<(f64, f64, SVector<f64, 5>, f64, u32)> =
-            base.into_iter().rev().map(|(a, b, f, i)| (a, b, f, i, 0)).collect();
-        while let Some((a, b, f, whole, depth)) = stack.pop() {
-            let m = 0.5 * (a + b);
-            let (fl, il) = gauss(&speed, a, m);
-            let (fr, ir) = gauss(&speed, m, b);
-            // Pointwise check: the whole interval's polynomial must reproduce the arc of its left
-            // half (Gauss quadrature alone is accurate far beyond the pointwise fit).
+        // Depth-first, left to right, so intervals come out in order. Each entry carries the
+        // exact speeds at its ends; the interval's degree-4 polynomial (fitted at the interior
+        // Gauss nodes) must reproduce them, which bounds its error inside too.
+        let mut stack: Vec<(f64, f64, SVector<f64, 5>, f64, f64, f64, u32)> = base
+            .into_iter()
+            .enumerate()
+            .rev()
+            .map(|(j, (a, b, f, i))| (a, b, f, i, edges[j], edges[j + 1], 0))
+            .collect();
+        while let Some((a, b, f, whole, sa, sb, depth)) = stack.pop() {
             let c = vinv * f;
-            let at_mid = (b - a)
-                * 0.5
-                * (c[0] + 0.5 * (c[1] / 2.0 + 0.5 * (c[2] / 3.0 + 0.5 * (c[3] / 4.0 + 0.5 * c[4] / 5.0))));
-            if depth < MAX_REFINE_DEPTH && ((whole - il - ir).abs() > tol || (at_mid - il).abs() > tol) {
-                stack.push((m, b, fr, ir, depth + 1));
-                stack.push((a, m, fl, il, depth + 1));
+            let at_end = c[0] + c[1] + c[2] + c[3] + c[4];
+            if depth < MAX_REFINE_DEPTH && ((c[0] - sa).abs() > tol || (at_end - sb).abs() > tol) {
+                let m = 0.5 * (a + b);
+                let sm = speed(m);
+                let (fl, il) = gauss(&speed, a, m);
+                let (fr, ir) = gauss(&speed, m, b);
+                stack.push((m, b, fr, ir, sm, sb, depth + 1));
+                stack.push((a, m, fl, il, sa, sm, depth + 1));
                 continue;
             }
             breaks.push(a);
