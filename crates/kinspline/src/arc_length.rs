@@ -49,6 +49,18 @@ const GAUSS5: [(f64, f64); 5] = [
     (0.953_089_922_969_332, 0.118_463_442_528_094_54),
 ];
 
+/// An interval awaiting acceptance: its ends, the speeds at its Gauss nodes and its integral,
+/// the exact speeds at its ends, and how often it was halved.
+struct Piece {
+    a: f64,
+    b: f64,
+    f: SVector<f64, 5>,
+    integral: f64,
+    sa: f64,
+    sb: f64,
+    depth: u32,
+}
+
 /// Cumulative arc length of one segment as a function of its parameter `s ∈ [0, 1]`.
 #[derive(Clone, Debug)]
 pub(crate) struct ArcTable {
@@ -98,27 +110,27 @@ impl ArcTable {
         // Depth-first, left to right, so intervals come out in order. Each entry carries the
         // exact speeds at its ends; the interval's degree-4 polynomial (fitted at the interior
         // Gauss nodes) must reproduce them, which bounds its error inside too.
-        let mut stack: Vec<(f64, f64, SVector<f64, 5>, f64, f64, f64, u32)> = base
+        let mut stack: Vec<Piece> = base
             .into_iter()
             .enumerate()
             .rev()
-            .map(|(j, (a, b, f, i))| (a, b, f, i, edges[j], edges[j + 1], 0))
+            .map(|(j, (a, b, f, integral))| Piece { a, b, f, integral, sa: edges[j], sb: edges[j + 1], depth: 0 })
             .collect();
-        while let Some((a, b, f, whole, sa, sb, depth)) = stack.pop() {
-            let c = vinv * f;
+        while let Some(p) = stack.pop() {
+            let c = vinv * p.f;
             let at_end = c[0] + c[1] + c[2] + c[3] + c[4];
-            if depth < MAX_REFINE_DEPTH && ((c[0] - sa).abs() > tol || (at_end - sb).abs() > tol) {
-                let m = 0.5 * (a + b);
+            if p.depth < MAX_REFINE_DEPTH && ((c[0] - p.sa).abs() > tol || (at_end - p.sb).abs() > tol) {
+                let m = 0.5 * (p.a + p.b);
                 let sm = speed(m);
-                let (fl, il) = gauss(&speed, a, m);
-                let (fr, ir) = gauss(&speed, m, b);
-                stack.push((m, b, fr, ir, sm, sb, depth + 1));
-                stack.push((a, m, fl, il, sa, sm, depth + 1));
+                let (fl, il) = gauss(&speed, p.a, m);
+                let (fr, ir) = gauss(&speed, m, p.b);
+                stack.push(Piece { a: m, b: p.b, f: fr, integral: ir, sa: sm, sb: p.sb, depth: p.depth + 1 });
+                stack.push(Piece { a: p.a, b: m, f: fl, integral: il, sa: p.sa, sb: sm, depth: p.depth + 1 });
                 continue;
             }
-            breaks.push(a);
+            breaks.push(p.a);
             data.push([acc, c[0], c[1], c[2], c[3], c[4]]);
-            acc += whole;
+            acc += p.integral;
         }
         breaks.push(1.0);
         ArcTable { breaks, data, total: acc }
