@@ -719,7 +719,10 @@ impl KinematicSpline {
     /// identical to the sequential call, in the same order.
     #[cfg(feature = "parallel")]
     pub fn poses_par(&self, ts: &[f64]) -> Result<Vec<Isometry3<f64>>, Error> {
-        let mut out = vec![Isometry3::identity(); ts.len()];
+        // Initialised on all threads too: a 10⁶-pose buffer is 56 MB.
+        use rayon::prelude::*;
+        let mut out = Vec::with_capacity(ts.len());
+        out.par_extend(rayon::iter::repeat_n(Isometry3::identity(), ts.len()));
         self.fill_par(ts, &mut out, |i, s| self.pose_on_segment(i, s))?;
         Ok(out)
     }
@@ -742,7 +745,9 @@ impl KinematicSpline {
             body_angular_velocity: Vector3::zeros(),
             linear_velocity: Vector3::zeros(),
         };
-        let mut out = vec![zero; ts.len()];
+        use rayon::prelude::*;
+        let mut out = Vec::with_capacity(ts.len());
+        out.par_extend(rayon::iter::repeat_n(zero, ts.len()));
         self.fill_par(ts, &mut out, |i, s| self.sample_on_segment(i, s))?;
         Ok(out)
     }
