@@ -212,13 +212,15 @@ pub fn read_bvh(bytes: &[u8], file: &str) -> Result<Bvh, BvhError> {
         return Err(err(l, format!("frame time {frame_time} must be positive")));
     }
     let values: Vec<(usize, &str)> = toks[k..].to_vec();
-    if values.len() != nframes * channels_total {
+    // Saturating: a frame count near usize::MAX must give this error, not an overflow.
+    let needed = nframes.saturating_mul(channels_total);
+    if values.len() != needed {
         return Err(BvhError {
             file: file.into(),
             line: values.last().map(|v| v.0),
             message: format!(
                 "{nframes} frames of {channels_total} channels need {} values, the file has {}",
-                nframes * channels_total,
+                needed,
                 values.len()
             ),
         });
@@ -257,6 +259,12 @@ mod tests {
                 .angle_to(&UnitQuaternion::from_axis_angle(&Vector3::y_axis(), std::f64::consts::FRAC_PI_2)))
                 < 1e-12
         );
+    }
+
+    #[test]
+    fn an_absurd_frame_count_is_an_error_not_an_overflow() {
+        let e = read_bvh(SMALL.replace("Frames: 2", "Frames: 18446744073709551615").as_bytes(), "s.bvh").unwrap_err();
+        assert!(e.message.contains("the file has 18"), "{e}");
     }
 
     #[test]

@@ -193,8 +193,8 @@ pub fn read_c3d(bytes: &[u8], file: &str) -> Result<C3d, C3dError> {
     let nblocks = bytes[pstart + 2] as usize;
     let pend = (pstart + nblocks.max(1) * 512).min(bytes.len());
     // Parameters.
-    let mut groups: HashMap<i8, String> = HashMap::new();
-    let mut raw: Vec<(i8, String, Param)> = Vec::new();
+    let mut groups: HashMap<u8, String> = HashMap::new();
+    let mut raw: Vec<(u8, String, Param)> = Vec::new();
     let mut pos = pstart + 4;
     while pos + 2 <= pend {
         let nlen = bytes[pos] as i8;
@@ -207,7 +207,8 @@ pub fn read_c3d(bytes: &[u8], file: &str) -> Result<C3d, C3dError> {
         let off_pos = pos + 2 + n;
         let offset = r.i16(off_pos, "parameter offset")?;
         if gid < 0 {
-            groups.insert(-gid, name);
+            // unsigned_abs: a group id byte of 0x80 is −128, whose negation overflows i8.
+            groups.insert(gid.unsigned_abs(), name);
         } else if gid > 0 {
             let kind = r.get(off_pos + 2, 1, "parameter type")?[0] as i8;
             if ![-1, 1, 2, 4].contains(&kind) {
@@ -220,7 +221,7 @@ pub fn read_c3d(bytes: &[u8], file: &str) -> Result<C3d, C3dError> {
             let count: usize = dims.iter().product();
             let size = count * kind.unsigned_abs() as usize;
             let data = r.get(off_pos + 4 + nd, size, &format!("data of parameter {name}"))?;
-            raw.push((gid, name, Param { kind, dims, data }));
+            raw.push((gid.unsigned_abs(), name, Param { kind, dims, data }));
         }
         if offset == 0 {
             break;
@@ -387,6 +388,16 @@ mod tests {
         assert_eq!(c.point(4, 0), Some(Vector3::new(4.0, 1.0, 2.0)));
         assert_eq!(c.point(3, 1), None);
         assert!(c.point(5, 1).is_some());
+    }
+
+    /// Regression (found by the property test `corrupt_c3d`): a group id byte of 0x80 (−128)
+    /// overflowed when negated.
+    #[test]
+    fn group_id_minus_128_is_read_not_a_panic() {
+        let frames: Vec<Vec<Option<[f32; 3]>>> = (0..3).map(|_| vec![Some([1.0, 1.0, 2.0])]).collect();
+        let mut b = write_c3d(&["A"], 100.0, "mm", &frames);
+        b[512 + 4 + 1] = 0x80; // the POINT group record's id
+        let _ = read_c3d(&b, "x");
     }
 
     #[test]

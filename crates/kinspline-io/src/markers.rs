@@ -95,6 +95,11 @@ pub fn read_trc(bytes: &[u8], file: &str) -> Result<MarkerTrial, MarkerError> {
     if !(rate.is_finite() && rate > 0.0) {
         return Err(err(Some(3), format!("DataRate {rate} must be positive")));
     }
+    // Each marker needs at least a name on line 4: a larger count is a corrupt header (and
+    // would overflow the field-count arithmetic below).
+    if nmarkers > text.len() {
+        return Err(err(Some(3), format!("NumMarkers {nmarkers} cannot fit in a file of {} bytes", text.len())));
+    }
     let names: Vec<String> =
         lines[3].split('\t').skip(2).map(str::trim).filter(|s| !s.is_empty()).map(String::from).collect();
     if names.len() != nmarkers {
@@ -288,6 +293,8 @@ mod tests {
         assert_eq!(back.labels, trial.labels);
         assert_eq!(back.positions, trial.positions);
         assert_eq!(back.times, trial.times);
+        let huge = s.replacen("\t3\t2\tmm", "\t3\t18446744073709551615\tmm", 1);
+        assert!(read_trc(huge.as_bytes(), "x.trc").unwrap_err().to_string().contains("cannot fit"));
         let bad = s.replacen("\t3\t2\tmm", "\t4\t2\tmm", 1);
         let e = read_trc(bad.as_bytes(), "x.trc").unwrap_err();
         assert!(e.to_string().contains("NumFrames 4 but the file has 3 rows"), "{e}");
