@@ -213,7 +213,7 @@ pub fn run(a: Args) -> Result<(), CliError> {
                 })
                 .collect();
             for text in texts {
-                let text = text.map_err(|e| query_error(&e, chunk, at_in.as_ref(), body.name.as_deref(), spline))?;
+                let text = text.map_err(|e| query_error(&e, chunk, at_in.as_ref(), body.name.as_deref()))?;
                 out.write_all(text.as_bytes()).map_err(|e| write_error(&name, e))?;
             }
             if let Some(b) = &bar {
@@ -247,13 +247,7 @@ fn grid(s: &KinematicSpline, a: &Args) -> Vec<f64> {
     s.uniform_parameters(step)
 }
 
-fn query_error(
-    e: &kinspline::Error,
-    chunk: &[(f64, usize)],
-    at: Option<&Input>,
-    body: Option<&str>,
-    s: &KinematicSpline,
-) -> CliError {
+fn query_error(e: &kinspline::Error, chunk: &[(f64, usize)], at: Option<&Input>, body: Option<&str>) -> CliError {
     let whose = body.map(|b| format!(" of body '{b}'")).unwrap_or_default();
     if let (kinspline::Error::OutOfRange { t, start, end }, Some(input)) = (e, at) {
         let row = chunk.iter().find(|c| c.0 == *t).map(|c| c.1).unwrap_or(0);
@@ -262,6 +256,5 @@ fn query_error(
             input.display_name()
         ));
     }
-    let _ = s;
     CliError::Data(format!("{e}{whose}"))
 }

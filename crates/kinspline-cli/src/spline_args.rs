@@ -124,12 +124,9 @@ impl SplineArgs {
         poses: &[nalgebra::Isometry3<f64>],
     ) -> Result<(SplineOptions, Option<String>), kinspline::Error> {
         match self.preset {
-            // Closed curves have C¹ modes only: the choice is then the time-aware one.
-            Preset::Default | Preset::Auto if self.closed => {
-                Ok((self.apply(SplineOptions::time_aware()), Some("time-aware (closed curve)".into())))
-            }
             Preset::Default | Preset::Auto => {
-                let (name, base) = kinspline::selection::choose(times, poses)?;
+                let closure = if self.closed { Closure::Closed { period: self.period } } else { Closure::Open };
+                let (name, base) = kinspline::selection::choose_for(times, poses, closure)?;
                 Ok((self.apply(base), Some(name)))
             }
             _ => Ok((self.apply(self.base()), None)),

@@ -1,7 +1,7 @@
 //! The numbers behind the figures, computed with the library (no drawing here).
 
 use kinspline::{HamReference, HelicalAxis, KinematicSpline};
-use nalgebra::{Isometry3, Translation3, Vector3};
+use nalgebra::{Isometry3, Vector3};
 
 /// One helical-axis sample: parameter, φ (degrees, signed), direction n, t_ham, Q_L, and
 /// whether the axis location is conditioned (|φ| ≥ threshold).
@@ -19,11 +19,6 @@ pub struct HamPoint {
     pub ql: Vector3<f64>,
     /// |φ| at or above the conditioning threshold.
     pub conditioned: bool,
-}
-
-fn relative(p: &Isometry3<f64>, r: &Isometry3<f64>) -> Isometry3<f64> {
-    let q = p.rotation * r.rotation.inverse();
-    Isometry3::from_parts(Translation3::from(p.translation.vector - q * r.translation.vector), q)
 }
 
 /// The keys' helical axes relative to the first key (the paper's rule) and those of `poses`
@@ -55,10 +50,7 @@ pub fn ham_points(
         .iter()
         .zip(poses)
         .map(|(&t, p)| {
-            let mut a = HelicalAxis::of_motion(&relative(p, &reference));
-            if a.angle > std::f64::consts::PI {
-                a.angle -= std::f64::consts::TAU;
-            }
+            let mut a = HelicalAxis::between(p, &reference);
             let nearest = key_times.partition_point(|&k| k < t).min(key_times.len() - 1);
             if a.direction.dot(&axes[nearest].axis.direction) < 0.0 {
                 a = a.flipped();

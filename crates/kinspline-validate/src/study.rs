@@ -2,7 +2,7 @@
 
 use kinspline::slerp::angle_between;
 use kinspline::{HelicalAxis, KinematicSpline, SplineOptions, AXIS_MIN_ANGLE};
-use nalgebra::{Isometry3, Translation3, Vector3};
+use nalgebra::{Isometry3, Vector3};
 
 /// A named spline configuration: fixed options, or the automatic choice made on the keys.
 #[derive(Clone, Debug)]
@@ -146,11 +146,6 @@ pub fn compare(
     Ok(compare_poses(&name, &qt, &gold, &interpolated, reference, min_angle))
 }
 
-fn relative(p: &Isometry3<f64>, r: &Isometry3<f64>) -> Isometry3<f64> {
-    let q = p.rotation * r.rotation.inverse();
-    Isometry3::from_parts(Translation3::from(p.translation.vector - q * r.translation.vector), q)
-}
-
 /// Compares interpolated poses with gold poses at the same instants.
 pub fn compare_poses(
     name: &str,
@@ -166,32 +161,20 @@ pub fn compare_poses(
     let (mut dphi, mut dt, mut dn, mut dq) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
     let mut skipped = 0;
     // Q_L1: the first well-conditioned gold axis' point nearest the origin.
-    let gold_axes: Vec<HelicalAxis> = gold.iter().map(|g| HelicalAxis::of_motion(&relative(g, reference))).collect();
-    let canonical = |a: HelicalAxis| {
-        if a.angle > std::f64::consts::PI {
-            HelicalAxis { angle: a.angle - std::f64::consts::TAU, ..a }
-        } else {
-            a
-        }
-    };
-    let ql1 = gold_axes
-        .iter()
-        .map(|a| canonical(*a))
-        .find(|a| a.angle.abs() >= min_angle)
-        .map(|a| a.location)
-        .unwrap_or_else(Vector3::zeros);
+    let gold_axes: Vec<HelicalAxis> = gold.iter().map(|g| HelicalAxis::between(g, reference)).collect();
+    let ql1 = gold_axes.iter().find(|a| a.angle.abs() >= min_angle).map(|a| a.location).unwrap_or_else(Vector3::zeros);
     for (k, (g, p)) in gold.iter().zip(interpolated).enumerate() {
         let r = angle_between(&g.rotation, &p.rotation).to_degrees();
         let d = (g.translation.vector - p.translation.vector).norm();
         rot.push(r);
         tra.push(d);
         per_frame.push((times[k], r, d));
-        let ga = canonical(gold_axes[k]);
+        let ga = gold_axes[k];
         if ga.angle.abs() < min_angle {
             skipped += 1;
             continue;
         }
-        let mut pa = canonical(HelicalAxis::of_motion(&relative(p, reference)));
+        let mut pa = HelicalAxis::between(p, reference);
         if pa.direction.dot(&ga.direction) < 0.0 {
             pa = pa.flipped();
         }

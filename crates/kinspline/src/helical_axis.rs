@@ -35,6 +35,14 @@ pub const AXIS_MIN_ANGLE: f64 = std::f64::consts::PI / 180.0;
 /// reference itself, typically) borrows the direction of its nearest key with a rotation.
 pub const AXIS_DIRECTION_MIN_ANGLE: f64 = 1e-12;
 
+/// `T_pose · T_ref⁻¹`: the motion `x' = R x + d` (global coordinates) that carries the
+/// reference pose onto `pose`, the motion whose helical axis the paper reports.
+pub fn relative_motion(pose: &Isometry3<f64>, reference: &Isometry3<f64>) -> Isometry3<f64> {
+    let q = pose.rotation * reference.rotation.inverse();
+    let d = pose.translation.vector - q * reference.translation.vector;
+    Isometry3::from_parts(Translation3::from(d), q)
+}
+
 /// The helical axis of one rigid motion.
 #[doc(alias = "HAM")]
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -78,6 +86,17 @@ impl HelicalAxis {
         let half = 0.5 * self.angle;
         let cot = half.cos() / half.sin();
         (d - n * n.dot(d)) * 0.5 + n.cross(d) * (0.5 * cot)
+    }
+
+    /// The helical axis of `pose` relative to `reference` ([`relative_motion`]), with
+    /// `φ ∈ (−π, π]` whatever the quaternions' signs: the form to compare two poses' axes in.
+    pub fn between(pose: &Isometry3<f64>, reference: &Isometry3<f64>) -> Self {
+        let a = Self::of_motion(&relative_motion(pose, reference));
+        if a.angle > std::f64::consts::PI {
+            HelicalAxis { angle: a.angle - std::f64::consts::TAU, ..a }
+        } else {
+            a
+        }
     }
 
     /// The same axis with `Q_L` moved along it to the point nearest `p` (the paper's rule for

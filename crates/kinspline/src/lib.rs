@@ -62,9 +62,10 @@
 //! [`TranslationMode::Screw`] give the same curve for reversed keys. The paper's configuration
 //! is direction-dependent through its `Q_L` rule (`Q_L1` is taken at the first key) and, with
 //! uneven spacing, through Eq. 6. Moving all keys by one rigid transform moves the curve by it
-//! in every mode except [`TranslationMode::Helical`] with [`HamReference::Identity`] (the
-//! origin's position matters there); only [`TranslationMode::Screw`] is also invariant to a change
-//! of body frame.
+//! in every mode except [`TranslationMode::Helical`]: its `Q_L1` is the axis point nearest the
+//! global origin, so the rotation follows the transform but the interpolated translation moves
+//! by a small, measured amount (test `helical_translation_depends_on_the_origin`). Only
+//! [`TranslationMode::Screw`] is also invariant to a change of body frame.
 //!
 //! ## Known breaks of C¹ (kept on purpose, measured by tests)
 //!
@@ -88,6 +89,8 @@
 //!   markers*, J Biomech 13:391–393, 1980.
 //! * H. J. Woltring et al., *Finite centroid and helical axis estimation from noisy landmark
 //!   measurements*, J Biomech 18:379–389, 1985.
+//! * I. Söderkvist, P.-Å. Wedin, *Determining the movements of the skeleton using
+//!   well-configured markers*, J Biomech 26:1473–1477, 1993.
 //! * T. D. Barfoot, *State Estimation for Robotics*, Cambridge University Press, 2017.
 //! * L. Kavan et al., *Geometric skinning with approximate dual quaternion blending*, ACM TOG
 //!   27(4), 2008 (ScLERP).
@@ -113,7 +116,7 @@ mod tangents;
 
 pub use bezier::sclerp;
 pub use error::Error;
-pub use helical_axis::{helical_series, HamReference, HelicalAxis, KeyAxis, AXIS_MIN_ANGLE};
+pub use helical_axis::{helical_series, relative_motion, HamReference, HelicalAxis, KeyAxis, AXIS_MIN_ANGLE};
 pub use options::{
     Closure, OutOfRange, RotationMode, SplineOptions, Synchronisation, TranslationMode, TranslationSpline,
     DEFAULT_TIME_WEIGHT,
@@ -142,6 +145,6 @@ pub fn helical_axes(
         HamReference::Identity => nalgebra::Isometry3::identity(),
         HamReference::Pose(p) => *p,
     };
-    let motions: Vec<_> = poses.iter().map(|p| spline::relative_motion(p, &r)).collect();
+    let motions: Vec<_> = poses.iter().map(|p| relative_motion(p, &r)).collect();
     Ok(helical_series(&motions, times, min_angle))
 }

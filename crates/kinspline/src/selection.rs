@@ -135,6 +135,19 @@ pub fn cross_validate(
 /// translation error (the parts are independent: the body origin's curve does not depend on
 /// the rotation). With fewer than four keys: [`SplineOptions::default`].
 pub fn choose(times: &[f64], poses: &[Isometry3<f64>]) -> Result<(String, SplineOptions), Error> {
+    choose_for(times, poses, crate::Closure::Open)
+}
+
+/// [`choose`] for a motion with the given closure. A closed curve can only use the C¹ modes,
+/// so its choice is [`SplineOptions::time_aware`], closed.
+pub fn choose_for(
+    times: &[f64],
+    poses: &[Isometry3<f64>],
+    closure: crate::Closure,
+) -> Result<(String, SplineOptions), Error> {
+    if closure != crate::Closure::Open {
+        return Ok(("time-aware (closed curve)".into(), SplineOptions { closure, ..SplineOptions::time_aware() }));
+    }
     if times.len() < 4 {
         return Ok(("default".into(), SplineOptions::default()));
     }
@@ -186,6 +199,19 @@ mod tests {
         let (name, o) = choose(&times, &poses).unwrap();
         // Smooth noise-free data: the cubic translation predicts best.
         assert!(name.ends_with("+cubic"), "{name}");
+        assert!(KinematicSpline::new(&times, &poses, &o).is_ok());
+    }
+
+    #[test]
+    fn closed_curves_get_a_c1_choice_that_builds() {
+        let times: Vec<f64> = (0..8).map(|i| i as f64).collect();
+        let poses: Vec<_> = times
+            .iter()
+            .map(|&t| Isometry3::new(Vector3::new(t.sin(), t.cos(), 0.0), Vector3::new(0.0, 0.0, 0.7 * t)))
+            .collect();
+        let closure = crate::Closure::Closed { period: Some(9.0) };
+        let (name, o) = choose_for(&times, &poses, closure).unwrap();
+        assert!(name.contains("closed") && o.closure == closure && o.rotation == crate::RotationMode::TimeAware);
         assert!(KinematicSpline::new(&times, &poses, &o).is_ok());
     }
 

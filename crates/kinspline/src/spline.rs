@@ -5,7 +5,7 @@ use nalgebra::{Isometry3, Matrix3, SVector, Translation3, UnitQuaternion, Vector
 
 use crate::arc_length::{ArcTable, MIN_SEGMENT_ARC};
 use crate::bezier::{self, Jet};
-use crate::helical_axis::{helical_series, HamReference, AXIS_DIRECTION_MIN_ANGLE};
+use crate::helical_axis::{helical_series, relative_motion, HamReference, AXIS_DIRECTION_MIN_ANGLE};
 use crate::hermite::{Order, VectorCurve, STATIONARY_RELATIVE_DISTANCE};
 use crate::lie::{se3_exp, se3_log};
 use crate::options::{
@@ -593,13 +593,6 @@ fn offset_query(e: Error, offset: usize) -> Error {
         Error::NanQuery { index } => Error::NanQuery { index: index + offset },
         other => other,
     }
-}
-
-/// `T_key · T_ref⁻¹`: the motion `x' = R x + d` carrying the reference pose onto the key.
-pub(crate) fn relative_motion(key: &Isometry3<f64>, reference: &Isometry3<f64>) -> Isometry3<f64> {
-    let q = key.rotation * reference.rotation.inverse();
-    let d = key.translation.vector - q * reference.translation.vector;
-    Isometry3::from_parts(Translation3::from(d), q)
 }
 
 /// The body origin from the interpolated helical parameters (the paper's reconstruction):
