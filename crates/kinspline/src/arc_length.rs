@@ -6,19 +6,19 @@
 //! sum is a Riemann sum of the exact fraction `A(s)/S` with `A(s) = ∫₀ˢ |ω(σ)| dσ`; this module
 //! computes the exact fraction, to within [`ARC_FRACTION_ACCURACY`], at any `s`.
 //!
-//! Each segment is split into intervals; on each, `|ω|` is sampled at the five Gauss–Legendre
-//! nodes and replaced by its degree-4 interpolating polynomial, whose integral is `A` (so the
-//! tabulated total is five-point Gauss–Legendre quadrature). `A(s)` is then a degree-5
-//! polynomial on each interval. The intervals start as [`ARC_TABLE_INTERVALS`] equal ones and are
-//! halved where the interval's polynomial misses the exact speed at either end of the interval
-//! by more than [`ARC_REFINE_TOLERANCE`] of the segment's arc (per unit parameter): where `|ω|`
-//! varies fast, or has a kink (where the angular velocity passes through zero). A smooth segment
-//! costs 4 × 5 + 5 speed evaluations.
+//! Each segment starts as one interval (a five-point Gauss–Legendre rule over the whole segment
+//! meets the tolerance on smooth segments; the tests compare with a 20 000-panel integration).
+//! On an interval `|ω|` is sampled at the five Gauss–Legendre nodes and replaced by its degree-4
+//! interpolating polynomial, whose integral is `A` (so the tabulated total is five-point
+//! Gauss–Legendre quadrature, exact for speeds of degree 9).
+//! `A(s)` is then a degree-5 polynomial on the interval. The interval is accepted when its
+//! polynomial reproduces the exact speed at both of its ends to within [`ARC_REFINE_TOLERANCE`]
+//! of the segment's arc (per unit parameter), and halved otherwise: where `|ω|` varies fast, or
+//! has a kink (where the angular velocity passes through zero). The caller supplies the exact end
+//! speeds of the segment (for a Bézier segment they are three times its first and last control
+//! legs, so they cost nothing), and a smooth segment costs five speed evaluations.
 
 use nalgebra::SVector;
-
-/// Initial intervals of the arc-length table of one segment.
-pub const ARC_TABLE_INTERVALS: usize = 4;
 
 /// Refinement threshold, relative to the segment's arc: an order of magnitude below
 /// [`ARC_FRACTION_ACCURACY`] so that the table's error stays within it, and well above the
@@ -26,10 +26,12 @@ pub const ARC_TABLE_INTERVALS: usize = 4;
 /// where chasing a smaller tolerance would refine without end).
 pub const ARC_REFINE_TOLERANCE: f64 = 1e-10;
 
-/// Deepest halving of an initial interval (2⁻⁸ of it, at most 2048 pieces per segment): a kink
-/// of `|ω|` (angular velocity through zero) is then confined to 1/2048 of the segment, where its
-/// contribution to the fraction is below the tolerance for any realistic segment.
-const MAX_REFINE_DEPTH: u32 = 8;
+/// Deepest halving of a segment (to 2⁻¹² of it): a kink of `|ω|` (the angular velocity passing
+/// through zero, where the rotation reverses) is then confined to 1/4096 of the segment, where
+/// the polynomial's error in the fraction, which falls with the square of the piece's width, is
+/// ~1e-10 for a speed that reverses at unit rate (the kink test), below
+/// [`ARC_FRACTION_ACCURACY`]. Only the pieces around the kink are refined, about two per level.
+const MAX_REFINE_DEPTH: u32 = 12;
 
 /// The accuracy promised for the arc-length fraction `A(s)/S` (checked by tests against a fine
 /// numerical integration).
@@ -61,15 +63,21 @@ struct Piece {
     depth: u32,
 }
 
-/// Cumulative arc length of one segment as a function of its parameter `s ∈ [0, 1]`.
-#[derive(Clone, Debug)]
-pub(crate) struct ArcTable {
-    /// Interval starts, then 1.0.
+/// Cumulative arc length of every segment of a spline as a function of the segment parameter
+/// `s ∈ [0, 1]`, stored flat (one allocation per array, not per segment: a smooth segment takes
+/// 72 bytes).
+#[derive(Clone, Debug, Default)]
+pub(crate) struct ArcTables {
+    /// Per segment, the index of its first interval; then the total count.
+    offsets: Vec<usize>,
+    /// Per interval: its start (the end is the next interval's start, or 1.0 for a segment's
+    /// last one).
     breaks: Vec<f64>,
     /// Per interval: `A` at its start and the coefficients `c₀..c₄` of `|ω|` in the local
     /// variable `x ∈ [0, 1]`.
     data: Vec<[f64; 6]>,
-    total: f64,
+    /// Per segment: the arc length `S`.
+    totals: Vec<f64>,
 }
 
 /// The inverse of the 5×5 Vandermonde matrix of the Gauss nodes: maps node values to monomial
@@ -87,66 +95,73 @@ fn gauss(speed: &impl Fn(f64) -> f64, a: f64, b: f64) -> (SVector<f64, 5>, f64) 
     (f, integral)
 }
 
-impl ArcTable {
-    /// Tabulates the arc length of a segment with angular speed `speed(s)` (rad per unit `s`).
-    pub fn new(speed: impl Fn(f64) -> f64) -> Self {
-        let k = ARC_TABLE_INTERVALS;
+impl ArcTables {
+    /// Tabulates `segments` segments, segment `i` having angular speed `speed(i, s)` (rad per unit
+    /// `s`) and exact end speeds `ends(i)`.
+    pub fn new(segments: usize, speed: impl Fn(usize, f64) -> f64, ends: impl Fn(usize) -> (f64, f64)) -> Self {
         let vinv = vandermonde_inverse();
-        // Exact speeds at the interval boundaries: the check of each interval's polynomial.
-        let edges: Vec<f64> = (0..=k).map(|j| speed(j as f64 / k as f64)).collect();
-        let base: Vec<(f64, f64, SVector<f64, 5>, f64)> = (0..k)
-            .map(|j| {
-                let (a, b) = (j as f64 / k as f64, (j + 1) as f64 / k as f64);
-                let (f, i) = gauss(&speed, a, b);
-                (a, b, f, i)
-            })
-            .collect();
-        let estimate: f64 = base.iter().map(|x| x.3).sum();
-        // Speed error allowed: its integral over the segment stays below the tolerance of S.
-        let tol = ARC_REFINE_TOLERANCE * estimate.max(f64::MIN_POSITIVE);
-        let mut breaks = Vec::new();
-        let mut data = Vec::new();
-        let mut acc = 0.0;
-        // Depth-first, left to right, so intervals come out in order. Each entry carries the
-        // exact speeds at its ends; the interval's degree-4 polynomial (fitted at the interior
-        // Gauss nodes) must reproduce them, which bounds its error inside too.
-        let mut stack: Vec<Piece> = base
-            .into_iter()
-            .enumerate()
-            .rev()
-            .map(|(j, (a, b, f, integral))| Piece { a, b, f, integral, sa: edges[j], sb: edges[j + 1], depth: 0 })
-            .collect();
-        while let Some(p) = stack.pop() {
-            let c = vinv * p.f;
-            let at_end = c[0] + c[1] + c[2] + c[3] + c[4];
-            if p.depth < MAX_REFINE_DEPTH && ((c[0] - p.sa).abs() > tol || (at_end - p.sb).abs() > tol) {
-                let m = 0.5 * (p.a + p.b);
-                let sm = speed(m);
-                let (fl, il) = gauss(&speed, p.a, m);
-                let (fr, ir) = gauss(&speed, m, p.b);
-                stack.push(Piece { a: m, b: p.b, f: fr, integral: ir, sa: sm, sb: p.sb, depth: p.depth + 1 });
-                stack.push(Piece { a: p.a, b: m, f: fl, integral: il, sa: p.sa, sb: sm, depth: p.depth + 1 });
-                continue;
+        let mut t = ArcTables {
+            offsets: Vec::with_capacity(segments + 1),
+            breaks: Vec::with_capacity(segments),
+            data: Vec::with_capacity(segments),
+            totals: Vec::with_capacity(segments),
+        };
+        let mut stack: Vec<Piece> = Vec::new();
+        for i in 0..segments {
+            t.offsets.push(t.data.len());
+            let speed = |s: f64| speed(i, s);
+            let (first, last) = ends(i);
+            // The whole segment is the first interval (module doc); it carries the exact speeds
+            // at its ends, which its degree-4 polynomial (fitted at the interior Gauss nodes)
+            // must reproduce. Pieces are refined depth-first, left to right, so intervals come
+            // out in order.
+            let (f, estimate) = gauss(&speed, 0.0, 1.0);
+            stack.push(Piece { a: 0.0, b: 1.0, f, integral: estimate, sa: first, sb: last, depth: 0 });
+            // Speed error allowed: its integral over the segment stays below the tolerance of S.
+            let tol = ARC_REFINE_TOLERANCE * f64::max(estimate, f64::MIN_POSITIVE);
+            let mut acc = 0.0;
+            while let Some(p) = stack.pop() {
+                let c = vinv * p.f;
+                let at_end = c[0] + c[1] + c[2] + c[3] + c[4];
+                if p.depth < MAX_REFINE_DEPTH && ((c[0] - p.sa).abs() > tol || (at_end - p.sb).abs() > tol) {
+                    let m = 0.5 * (p.a + p.b);
+                    let sm = speed(m);
+                    let (fl, il) = gauss(&speed, p.a, m);
+                    let (fr, ir) = gauss(&speed, m, p.b);
+                    stack.push(Piece { a: m, b: p.b, f: fr, integral: ir, sa: sm, sb: p.sb, depth: p.depth + 1 });
+                    stack.push(Piece { a: p.a, b: m, f: fl, integral: il, sa: p.sa, sb: sm, depth: p.depth + 1 });
+                    continue;
+                }
+                t.breaks.push(p.a);
+                t.data.push([acc, c[0], c[1], c[2], c[3], c[4]]);
+                acc += p.integral;
             }
-            breaks.push(p.a);
-            data.push([acc, c[0], c[1], c[2], c[3], c[4]]);
-            acc += p.integral;
+            t.totals.push(acc);
         }
-        breaks.push(1.0);
-        ArcTable { breaks, data, total: acc }
+        t.offsets.push(t.data.len());
+        t.offsets.shrink_to_fit();
+        t.breaks.shrink_to_fit();
+        t.data.shrink_to_fit();
+        t
     }
 
-    /// The whole segment's arc length `S`.
-    pub fn total(&self) -> f64 {
-        self.total
+    /// The arc lengths `S` of the segments.
+    pub fn totals(&self) -> &[f64] {
+        &self.totals
     }
 
-    /// `A(s)` and `dA/ds`.
+    /// `A(s)` and `dA/ds` on segment `i`.
     #[inline]
-    pub fn at(&self, s: f64) -> (f64, f64) {
+    pub fn at(&self, i: usize, s: f64) -> (f64, f64) {
         let s = s.clamp(0.0, 1.0);
-        let j = self.breaks.partition_point(|&b| b <= s).saturating_sub(1).min(self.data.len() - 1);
-        let (a, b) = (self.breaks[j], self.breaks[j + 1]);
+        let (first, end) = (self.offsets[i], self.offsets[i + 1]);
+        let j = if end - first == 1 {
+            first
+        } else {
+            first + self.breaks[first..end].partition_point(|&b| b <= s).saturating_sub(1)
+        };
+        let a = self.breaks[j];
+        let b = if j + 1 < end { self.breaks[j + 1] } else { 1.0 };
         let h = b - a;
         let x = (s - a) / h;
         let [a0, c0, c1, c2, c3, c4] = self.data[j];
@@ -154,5 +169,37 @@ impl ArcTable {
         let speed = c0 + x * (c1 + x * (c2 + x * (c3 + x * c4)));
         let integral = x * (c0 + x * (c1 / 2.0 + x * (c2 / 3.0 + x * (c3 / 4.0 + x * c4 / 5.0))));
         (a0 + h * integral, speed)
+    }
+
+    /// The number of intervals of segment `i` (1 unless refined).
+    #[cfg(test)]
+    pub fn intervals(&self, i: usize) -> usize {
+        self.offsets[i + 1] - self.offsets[i]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_quartic_speed_takes_one_interval_and_curvier_ones_are_refined() {
+        // A quartic speed is reproduced exactly by one interval: integral 1 + 0.15 + 0.04.
+        let quartic = |s: f64| 1.0 + 0.3 * s + 0.2 * s.powi(4);
+        // A fast-varying smooth speed, 1 + 0.3 sin(2s): integral 1 + 0.15 (1 − cos 2).
+        let wavy = |s: f64| 1.0 + 0.3 * (2.0 * s).sin();
+        // A kink (the angular velocity passing through zero): |s − 0.3|, integral 0.29.
+        let kink = |s: f64| (s - 0.3f64).abs();
+        let speed = |i: usize, s: f64| [quartic, wavy, kink][i](s);
+        let t = ArcTables::new(3, speed, |i| (speed(i, 0.0), speed(i, 1.0)));
+        assert_eq!(t.intervals(0), 1);
+        assert!(t.intervals(1) > 1 && t.intervals(2) > 1, "{} {}", t.intervals(1), t.intervals(2));
+        assert!((t.totals()[0] - 1.19).abs() < 1e-14);
+        assert!((t.totals()[1] - (1.0 + 0.15 * (1.0 - 2f64.cos()))).abs() < 1e-12);
+        assert!((t.totals()[2] - 0.29).abs() < ARC_FRACTION_ACCURACY * 0.29, "{}", t.totals()[2]);
+        // Along the kinked segment: A(s) = 0.3 s − s²/2 below 0.3.
+        let (a, da) = t.at(2, 0.2);
+        assert!((a - (0.06 - 0.02)).abs() < 1e-9 && (da - 0.1).abs() < 1e-6, "{a} {da}");
+        assert!((t.at(2, 1.0).0 - t.totals()[2]).abs() < 1e-15);
     }
 }

@@ -89,6 +89,13 @@ impl BezierSegment {
         BezierSegment { c, legs: [leg(0), leg(1), leg(2)] }
     }
 
+    /// The angular speeds (per unit `s`) at `s = 0` and `s = 1`: three times the first and the
+    /// last control leg, as for a Euclidean cubic Bézier curve (the level-2 and level-3 slerps
+    /// contribute nothing at the ends; tested against the exact jet).
+    pub fn end_speeds(&self) -> (f64, f64) {
+        (3.0 * self.legs[0].norm(), 3.0 * self.legs[2].norm())
+    }
+
     /// Eq. 5 with the precomputed first level; equal to [`rotation_value`] to rounding.
     #[inline]
     pub fn value(&self, s: f64) -> UnitQuaternion<f64> {
@@ -199,6 +206,15 @@ mod tests {
         let q = c.map(|x| x.rotation);
         let j = jet(&c, 0.4, false);
         assert!((j.q.coords - rotation_value(&q, 0.4).coords).norm() < 1e-15);
+    }
+
+    #[test]
+    fn end_speeds_are_the_exact_jet_speeds() {
+        let c = controls();
+        let seg = BezierSegment::new(c.map(|x| x.rotation));
+        let (a, b) = seg.end_speeds();
+        assert!((jet(&c, 0.0, false).w.norm() - a).abs() < 1e-13);
+        assert!((jet(&c, 1.0, false).w.norm() - b).abs() < 1e-13);
     }
 
     #[test]

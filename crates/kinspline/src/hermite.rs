@@ -33,8 +33,12 @@ pub(crate) enum Order {
 #[derive(Clone, Debug)]
 pub(crate) struct VectorCurve<const D: usize> {
     x: Vec<SVector<f64, D>>,
-    /// Per segment: (m0, m1), tangents in units per unit segment parameter.
-    m: Vec<(SVector<f64, D>, SVector<f64, D>)>,
+    /// Per key: the velocity (units per unit knot spacing).
+    v: Vec<SVector<f64, D>>,
+    /// Per segment: the knot spacing, which turns the velocities into the Hermite tangents
+    /// `m = v h` (units per unit segment parameter). Stored per key rather than as tangent pairs
+    /// per segment: half the memory.
+    h: Vec<f64>,
 }
 
 /// Value, first and second derivative in the segment parameter.
@@ -76,15 +80,14 @@ impl<const D: usize> VectorCurve<D> {
             }
             Order::Cubic => cubic_velocities(&chords, h, ends, closed, &stationary)?,
         };
-        let m = (0..n).map(|i| (v[i] * h[i], v[i + 1] * h[i])).collect();
-        Ok(VectorCurve { x, m })
+        Ok(VectorCurve { x, v, h: h.to_vec() })
     }
 
     /// Value and derivatives of segment `i` at `u`.
     #[inline]
     pub fn eval(&self, i: usize, u: f64) -> Hermite3<D> {
         let (x0, x1) = (self.x[i], self.x[i + 1]);
-        let (m0, m1) = self.m[i];
+        let (m0, m1) = (self.v[i] * self.h[i], self.v[i + 1] * self.h[i]);
         let u2 = u * u;
         let u3 = u2 * u;
         let value =

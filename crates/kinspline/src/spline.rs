@@ -3,7 +3,7 @@
 
 use nalgebra::{Isometry3, Matrix3, SVector, Translation3, UnitQuaternion, Vector3, Vector6};
 
-use crate::arc_length::{ArcTable, MIN_SEGMENT_ARC};
+use crate::arc_length::{ArcTables, MIN_SEGMENT_ARC};
 use crate::bezier::{self, Jet};
 use crate::helical_axis::{helical_series, relative_motion, HamReference, AXIS_DIRECTION_MIN_ANGLE};
 use crate::hermite::{Order, VectorCurve, STATIONARY_RELATIVE_DISTANCE};
@@ -86,12 +86,15 @@ enum TranslationCurve {
     Screw,
 }
 
-/// Per-segment re-timing of the translation curve, `u(s) = (A(s) + c s)/den`.
+/// Per-segment re-timing of the translation curve, `u(s) = (A(s) + c s)/den` with `A` the
+/// rotational arc length of segment `i` so far, `S` its total and `Δ` its knot spacing:
+/// Eq. 6 is `c = 0, den = S` (or the plain parameter when `S < MIN_SEGMENT_ARC`), the cumulative
+/// arc `c = λΔ, den = S + λΔ`.
 #[derive(Clone, Debug)]
 struct Retiming {
-    tables: Vec<ArcTable>,
-    /// `(c, den)` per segment; `den == 0` means "plain parameter" (Eq. 6 fallback).
-    coefficients: Vec<(f64, f64)>,
+    tables: ArcTables,
+    /// `λ` (0 for Eq. 6).
+    lambda: f64,
 }
 
 /// A smooth interpolated rigid-body motion through keys at strictly increasing parameters.
@@ -262,27 +265,23 @@ impl KinematicSpline {
         // Re-timing by rotational arc length (Eq. 6 or cumulative).
         let mut knot_spacing = spacing.to_vec();
         if options.synchronisation != Synchronisation::Off {
-            let tables: Vec<ArcTable> = (0..n).map(|i| ArcTable::new(|s| spline.rotation_jet(i, s).1.norm())).collect();
-            let coefficients: Vec<(f64, f64)> = match options.synchronisation {
-                Synchronisation::ArcFraction => tables
-                    .iter()
-                    .map(|t| if t.total() < MIN_SEGMENT_ARC { (0.0, 0.0) } else { (0.0, t.total()) })
-                    .collect(),
+            let tables =
+                ArcTables::new(n, |i, s| spline.rotation_jet(i, s).1.norm(), |i| spline.rotation_end_speeds(i));
+            let lambda = match options.synchronisation {
+                Synchronisation::ArcFraction => 0.0,
                 Synchronisation::CumulativeArc { time_weight } => {
                     if !(time_weight.is_finite() && time_weight > 0.0) {
                         return Err(Error::Unsupported("the cumulative-arc time weight must be positive and finite"));
                     }
-                    let arc: f64 = tables.iter().map(ArcTable::total).sum();
+                    let arc: f64 = tables.totals().iter().sum();
                     let span: f64 = dt.iter().sum();
                     let lambda = if arc > MIN_SEGMENT_ARC { time_weight * arc / span } else { 1.0 };
-                    let c: Vec<(f64, f64)> =
-                        tables.iter().zip(&dt).map(|(t, d)| (lambda * d, t.total() + lambda * d)).collect();
-                    knot_spacing = c.iter().map(|&(_, den)| den).collect();
-                    c
+                    knot_spacing = tables.totals().iter().zip(&dt).map(|(t, d)| t + lambda * d).collect();
+                    lambda
                 }
                 Synchronisation::Off => unreachable!(),
             };
-            spline.retiming = Some(Retiming { tables, coefficients });
+            spline.retiming = Some(Retiming { tables, lambda });
         }
 
         spline.translation = match options.translation {
@@ -420,17 +419,28 @@ impl KinematicSpline {
         }
     }
 
+    /// The exact angular speeds (per unit `s`) at the two ends of segment `i`: for a Bézier
+    /// segment three times its first and last control legs (the end derivative of Eq. 5).
+    fn rotation_end_speeds(&self, i: usize) -> (f64, f64) {
+        match &self.rotation {
+            RotationCurve::Bezier(c) => c[i].end_speeds(),
+            _ => (self.rotation_jet(i, 0.0).1.norm(), self.rotation_jet(i, 1.0).1.norm()),
+        }
+    }
+
     /// `u(s)` and `du/ds` of the translation curve on segment `i`.
     #[inline]
     fn retime(&self, i: usize, s: f64) -> (f64, f64) {
         match &self.retiming {
             None => (s, 1.0),
             Some(r) => {
-                let (c, den) = r.coefficients[i];
-                if den == 0.0 {
+                let total = r.tables.totals()[i];
+                let c = r.lambda * (self.knots[i + 1] - self.knots[i]);
+                let den = total + c;
+                if r.lambda == 0.0 && total < MIN_SEGMENT_ARC {
                     return (s, 1.0);
                 }
-                let (a, da) = r.tables[i].at(s);
+                let (a, da) = r.tables.at(i, s);
                 ((a + c * s) / den, (da + c) / den)
             }
         }
@@ -813,7 +823,7 @@ mod tests {
                     cumulative[k + 1] = cumulative[k] + h / 6.0 * (speed(a) + 4.0 * speed(a + 0.5 * h) + speed(a + h));
                 }
                 let total = cumulative[panels];
-                assert!((r.tables[i].total() - total).abs() < 1e-11 * total.max(1.0));
+                assert!((r.tables.totals()[i] - total).abs() < 1e-11 * total.max(1.0));
                 let mut worst: f64 = 0.0;
                 for k in (0..=panels).step_by(100) {
                     let (u, _) = s.retime(i, k as f64 * h);
