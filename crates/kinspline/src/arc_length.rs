@@ -151,7 +151,7 @@ impl ArcTables {
     }
 
     /// `A(s)` and `dA/ds` on segment `i`.
-    #[inline]
+    #[inline(always)]
     pub fn at(&self, i: usize, s: f64) -> (f64, f64) {
         let s = s.clamp(0.0, 1.0);
         let (first, end) = (self.offsets[i], self.offsets[i + 1]);

@@ -20,6 +20,7 @@
 
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 
+use crate::kernels::{exp_lanes, slerp_lanes, Quats, Vecs};
 use crate::lie::{
     left_jacobian, left_jacobian_derivative, left_jacobian_inverse, right_jacobian, right_jacobian_inverse, rotate_inv,
 };
@@ -96,15 +97,22 @@ impl BezierSegment {
         (3.0 * self.legs[0].norm(), 3.0 * self.legs[2].norm())
     }
 
-    /// Eq. 5 with the precomputed first level; equal to [`rotation_value`] to rounding.
+    /// Eq. 5 with the precomputed first level and the fast exponential and logarithm of
+    /// [`crate::kernels`]; equal to [`rotation_value`] to rounding.
     #[inline]
     pub fn value(&self, s: f64) -> UnitQuaternion<f64> {
-        let p1 = self.c[0] * from_rotvec(&(self.legs[0] * s));
-        let p2 = self.c[1] * from_rotvec(&(self.legs[1] * s));
-        let p3 = self.c[2] * from_rotvec(&(self.legs[2] * s));
-        let p4 = slerp(&p1, &p2, s);
-        let p5 = slerp(&p2, &p3, s);
-        slerp(&p4, &p5, s)
+        self.value_lanes(&[s]).lane(0)
+    }
+
+    /// [`BezierSegment::value`] at `L` parameters at once, lane by lane (the same bits).
+    #[inline(always)]
+    pub fn value_lanes<const L: usize>(&self, s: &[f64; L]) -> Quats<L> {
+        let p1 = Quats::splat(&self.c[0]).mul(&exp_lanes(&Vecs::scaled(&self.legs[0], s)));
+        let p2 = Quats::splat(&self.c[1]).mul(&exp_lanes(&Vecs::scaled(&self.legs[1], s)));
+        let p3 = Quats::splat(&self.c[2]).mul(&exp_lanes(&Vecs::scaled(&self.legs[2], s)));
+        let p4 = slerp_lanes(&p1, &p2, s);
+        let p5 = slerp_lanes(&p2, &p3, s);
+        slerp_lanes(&p4, &p5, s)
     }
 }
 

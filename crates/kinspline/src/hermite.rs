@@ -83,6 +83,16 @@ impl<const D: usize> VectorCurve<D> {
         Ok(VectorCurve { x, v, h: h.to_vec() })
     }
 
+    /// Value of segment `i` at `u` (the same arithmetic as the value of [`VectorCurve::eval`]).
+    #[inline(always)]
+    pub fn value(&self, i: usize, u: f64) -> SVector<f64, D> {
+        let (x0, x1) = (self.x[i], self.x[i + 1]);
+        let (m0, m1) = (self.v[i] * self.h[i], self.v[i + 1] * self.h[i]);
+        let u2 = u * u;
+        let u3 = u2 * u;
+        x0 * (2.0 * u3 - 3.0 * u2 + 1.0) + m0 * (u3 - 2.0 * u2 + u) + x1 * (3.0 * u2 - 2.0 * u3) + m1 * (u3 - u2)
+    }
+
     /// Value and derivatives of segment `i` at `u`.
     #[inline]
     pub fn eval(&self, i: usize, u: f64) -> Hermite3<D> {

@@ -105,6 +105,7 @@ pub mod continuity;
 mod error;
 pub mod helical_axis;
 mod hermite;
+pub mod kernels;
 pub mod lie;
 mod options;
 pub mod registration;

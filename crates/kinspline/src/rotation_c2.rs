@@ -45,8 +45,17 @@ pub(crate) struct RotationJet2 {
 }
 
 impl CubicSegment {
-    #[inline]
+    /// The orientation at `s`, `q_mid exp(r(s))`, through the fast exponential of
+    /// [`crate::kernels`].
+    #[inline(always)]
     pub fn value(&self, s: f64) -> UnitQuaternion<f64> {
+        let r = self.c[0] + (self.c[1] + (self.c[2] + self.c[3] * s) * s) * s;
+        self.q_mid * crate::kernels::exp(&r)
+    }
+
+    /// [`CubicSegment::value`] with the C library's sine and cosine: the reference the tests
+    /// hold the fast path to.
+    pub fn value_reference(&self, s: f64) -> UnitQuaternion<f64> {
         let r = self.c[0] + (self.c[1] + (self.c[2] + self.c[3] * s) * s) * s;
         self.q_mid * from_rotvec(&r)
     }

@@ -429,7 +429,7 @@ impl KinematicSpline {
     }
 
     /// `u(s)` and `du/ds` of the translation curve on segment `i`.
-    #[inline]
+    #[inline(always)]
     fn retime(&self, i: usize, s: f64) -> (f64, f64) {
         match &self.retiming {
             None => (s, 1.0),
@@ -447,21 +447,101 @@ impl KinematicSpline {
     }
 
     /// The pose at segment `i`, parameter `s` (value only).
+    #[inline(always)]
     fn pose_on_segment(&self, i: usize, s: f64) -> Isometry3<f64> {
         let q = match &self.rotation {
             RotationCurve::Bezier(c) => c[i].value(s),
             RotationCurve::Cubic(c) => c[i].value(s),
             RotationCurve::Screw(c) => return bezier::screw_value(&c[i], s),
         };
+        Isometry3::from_parts(Translation3::from(self.translation_on_segment(i, s, &q)), q)
+    }
+
+    /// The body origin at segment `i`, parameter `s`, given the orientation `q` there (the
+    /// helical translation is reconstructed with it).
+    #[inline(always)]
+    fn translation_on_segment(&self, i: usize, s: f64, q: &UnitQuaternion<f64>) -> Vector3<f64> {
         let (u, _) = self.retime(i, s);
-        let d = match &self.translation {
-            TranslationCurve::Direct(curve) => curve.eval(i, u).0,
+        match &self.translation {
+            TranslationCurve::Direct(curve) => curve.value(i, u),
             TranslationCurve::Helical { curve, directions, reference } => {
-                helical_translation(&q, curve.eval(i, u).0, None, directions, i, s, reference).0
+                helical_translation(q, curve.value(i, u), None, directions, i, s, reference).0
             }
             TranslationCurve::Screw => unreachable!(),
-        };
-        Isometry3::from_parts(Translation3::from(d), q)
+        }
+    }
+
+    /// The poses at `L` parameters of segment `i` into `out`: the Bézier rotation evaluated
+    /// lane by lane ([`bezier::BezierSegment::value_lanes`]), the same bits as `L` calls of
+    /// `pose_on_segment`.
+    #[inline(always)]
+    fn poses_on_segment<const L: usize>(&self, i: usize, s: &[f64; L], out: &mut [Isometry3<f64>]) {
+        match &self.rotation {
+            RotationCurve::Bezier(c) => {
+                let q = c[i].value_lanes(s);
+                for (l, o) in out.iter_mut().enumerate().take(L) {
+                    let ql = q.lane(l);
+                    *o = Isometry3::from_parts(Translation3::from(self.translation_on_segment(i, s[l], &ql)), ql);
+                }
+            }
+            _ => {
+                for (o, &sl) in out.iter_mut().zip(s) {
+                    *o = self.pose_on_segment(i, sl);
+                }
+            }
+        }
+    }
+
+    /// Poses at the queries `ts` into `out` (same length), walked in order and evaluated
+    /// [`POSE_LANES`] at a time where consecutive queries share a segment. On x86-64 processors
+    /// with AVX2 the same code runs compiled for AVX2 (four lanes per vector instead of two);
+    /// the results are the same bits, since neither build contracts multiplications and
+    /// additions into fused ones.
+    fn fill_poses(&self, ts: &[f64], out: &mut [Isometry3<f64>]) -> Result<(), Error> {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the processor supports AVX2, checked on the line above.
+            return unsafe { self.fill_poses_avx2(ts, out) };
+        }
+        self.fill_poses_portable(ts, out)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    unsafe fn fill_poses_avx2(&self, ts: &[f64], out: &mut [Isometry3<f64>]) -> Result<(), Error> {
+        self.fill_poses_portable(ts, out)
+    }
+
+    #[inline(always)]
+    fn fill_poses_portable(&self, ts: &[f64], out: &mut [Isometry3<f64>]) -> Result<(), Error> {
+        let mut cursor = Cursor { seg: None, last: f64::NEG_INFINITY };
+        let mut first = 0;
+        let mut s = [0.0; POSE_LANES];
+        let mut pending = 0;
+        let mut seg = 0;
+        for (k, &t) in ts.iter().enumerate() {
+            let (i, sk) = self.step(&mut cursor, k, t)?;
+            if pending > 0 && i != seg {
+                for l in 0..pending {
+                    out[first + l] = self.pose_on_segment(seg, s[l]);
+                }
+                pending = 0;
+            }
+            if pending == 0 {
+                first = k;
+                seg = i;
+            }
+            s[pending] = sk;
+            pending += 1;
+            if pending == POSE_LANES {
+                self.poses_on_segment(i, &s, &mut out[first..first + POSE_LANES]);
+                pending = 0;
+            }
+        }
+        for l in 0..pending {
+            out[first + l] = self.pose_on_segment(seg, s[l]);
+        }
+        Ok(())
     }
 
     /// The pose and its first derivatives at segment `i`, parameter `s ∈ [0, 1]`: the one-sided
@@ -547,7 +627,9 @@ impl KinematicSpline {
     /// Poses at many parameters. Sorted queries are walked segment by segment (no search per
     /// query); unsorted ones are located one by one. The error names the query's index.
     pub fn poses(&self, ts: &[f64]) -> Result<Vec<Isometry3<f64>>, Error> {
-        self.map_queries(ts, |i, s| self.pose_on_segment(i, s))
+        let mut out = vec![Isometry3::identity(); ts.len()];
+        self.fill_poses(ts, &mut out)?;
+        Ok(out)
     }
 
     /// Samples (poses with derivatives) at many parameters, as [`KinematicSpline::poses`].
@@ -564,36 +646,50 @@ impl KinematicSpline {
     /// Visits every query as (query index, segment, segment parameter). The first query inside
     /// the range is located by binary search; each later one that does not go backwards walks
     /// forward from the previous one's segment, so a sorted batch costs no search per query.
+    #[inline(always)]
     fn walk(&self, ts: &[f64], mut visit: impl FnMut(usize, usize, f64)) -> Result<(), Error> {
-        let (start, end) = self.range();
-        let mut seg: Option<usize> = None;
-        let mut last = f64::NEG_INFINITY;
+        let mut cursor = Cursor { seg: None, last: f64::NEG_INFINITY };
         for (k, &t) in ts.iter().enumerate() {
-            if t.is_nan() {
-                return Err(Error::NanQuery { index: k });
-            }
-            let inside = (start..=end).contains(&t);
-            match seg {
-                Some(mut i) if inside && t >= last => {
-                    while i + 1 < self.segments() && self.knots[i + 1] <= t {
-                        i += 1;
-                    }
-                    seg = Some(i);
-                    last = t;
-                    visit(k, i, self.segment_parameter(i, t));
-                }
-                _ => {
-                    let (i, s) = self.locate(t)?;
-                    if inside {
-                        seg = Some(i);
-                        last = t;
-                    }
-                    visit(k, i, s);
-                }
-            }
+            let (i, s) = self.step(&mut cursor, k, t)?;
+            visit(k, i, s);
         }
         Ok(())
     }
+
+    /// One step of [`KinematicSpline::walk`]: query `k` at `t`.
+    #[inline(always)]
+    fn step(&self, cursor: &mut Cursor, k: usize, t: f64) -> Result<(usize, f64), Error> {
+        if t.is_nan() {
+            return Err(Error::NanQuery { index: k });
+        }
+        let (start, end) = self.range();
+        let inside = (start..=end).contains(&t);
+        match cursor.seg {
+            Some(mut i) if inside && t >= cursor.last => {
+                while i + 1 < self.segments() && self.knots[i + 1] <= t {
+                    i += 1;
+                }
+                cursor.seg = Some(i);
+                cursor.last = t;
+                Ok((i, self.segment_parameter(i, t)))
+            }
+            _ => {
+                let (i, s) = self.locate(t)?;
+                if inside {
+                    cursor.seg = Some(i);
+                    cursor.last = t;
+                }
+                Ok((i, s))
+            }
+        }
+    }
+}
+
+/// Where a walk over sorted queries stands: the last query's segment (once one fell inside the
+/// range) and parameter.
+struct Cursor {
+    seg: Option<usize>,
+    last: f64,
 }
 
 /// A query error from a chunk, with the index made absolute.
@@ -609,6 +705,7 @@ fn offset_query(e: Error, offset: usize) -> Error {
 /// `d = R_rel d_ref + (I − R_rel) Q_L + t_ham n + e`, with `R_rel = R R_refᵀ` and `n` the axis
 /// of `R_rel`, its sign chosen to agree with the keys' directions. With `rates = (ẏ, ω)`
 /// (parameter rates of `y = [Q_L, t_ham, e]` and the space angular velocity) also returns `ḋ`.
+#[inline(always)]
 fn helical_translation(
     q: &UnitQuaternion<f64>,
     y: SVector<f64, 7>,
@@ -625,7 +722,7 @@ fn helical_translation(
     let v = q_rel.imag();
     let vn = v.norm();
     let hint = directions[i] * (1.0 - s) + directions[i + 1] * s;
-    let hint = if hint.norm() > 0.0 { hint } else { directions[i] };
+    let hint = if hint.norm_squared() > 0.0 { hint } else { directions[i] };
     let defined = 2.0 * vn > AXIS_DIRECTION_MIN_ANGLE;
     let (n, sign) = if defined {
         let n = v / vn;
@@ -637,12 +734,13 @@ fn helical_translation(
     } else {
         (hint.normalize(), 1.0)
     };
-    let r: Matrix3<f64> = q_rel.to_rotation_matrix().into_inner();
     let lever = reference.translation.vector - ql;
-    let d = r * lever + ql + n * t_ham + e;
+    let turned = q_rel * lever;
+    let d = turned + ql + n * t_ham + e;
     let Some((yd, w)) = rates else {
         return (d, Vector3::zeros());
     };
+    let r: Matrix3<f64> = q_rel.to_rotation_matrix().into_inner();
     let qld = Vector3::new(yd[0], yd[1], yd[2]);
     let ed = Vector3::new(yd[4], yd[5], yd[6]);
     // q̇_rel = ½ (0, ω) q_rel  ⇒  v̇ = ½ (w ω + ω × v);  ṅ = sign (v̇ − n̂(n̂·v̇))/|v|.
@@ -653,7 +751,7 @@ fn helical_translation(
     } else {
         Vector3::zeros()
     };
-    let dd = w.cross(&(r * lever)) + (Matrix3::identity() - r) * qld + n * yd[3] + nd * t_ham + ed;
+    let dd = w.cross(&turned) + (Matrix3::identity() - r) * qld + n * yd[3] + nd * t_ham + ed;
     (d, dd)
 }
 
@@ -712,6 +810,11 @@ fn screw_controls(
     c
 }
 
+/// Queries evaluated together, lane by lane, when they fall on one segment: four independent
+/// chains through the de Casteljau levels keep the floating-point units busy where one chain
+/// waits on its own results (measured: eight lanes are no faster).
+const POSE_LANES: usize = 8;
+
 /// Queries per parallel work item: large enough that the walk's per-chunk binary search and
 /// the scheduling cost are negligible, small enough to balance two or more threads.
 #[cfg(feature = "parallel")]
@@ -726,7 +829,10 @@ impl KinematicSpline {
         use rayon::prelude::*;
         let mut out = Vec::with_capacity(ts.len());
         out.par_extend(rayon::iter::repeat_n(Isometry3::identity(), ts.len()));
-        self.fill_par(ts, &mut out, |i, s| self.pose_on_segment(i, s))?;
+        out.par_chunks_mut(PAR_CHUNK)
+            .zip(ts.par_chunks(PAR_CHUNK))
+            .enumerate()
+            .try_for_each(|(k, (o, q))| self.fill_poses(q, o).map_err(|e| offset_query(e, k * PAR_CHUNK)))?;
         Ok(out)
     }
 
@@ -755,20 +861,19 @@ impl KinematicSpline {
         Ok(out)
     }
 
-    /// The pose at `t` by the straightforward construction: a binary search for the segment
-    /// and the full six-slerp de Casteljau (Eq. 5) without precomputed legs. Slower; it exists
-    /// so that tests can check the fast paths against it.
+    /// The pose at `t` by the straightforward construction: a binary search for the segment,
+    /// the full six-slerp de Casteljau (Eq. 5) without precomputed legs, and the C library's
+    /// trigonometric functions instead of [`crate::kernels`]. Slower; it exists so that tests
+    /// can check the fast paths against it.
     #[doc(hidden)]
     pub fn pose_straightforward(&self, t: f64) -> Result<Isometry3<f64>, Error> {
         let (i, s) = self.locate(t)?;
-        match &self.rotation {
-            RotationCurve::Bezier(c) => {
-                let q = bezier::rotation_value(&c[i].c, s);
-                let fast = self.pose_on_segment(i, s);
-                Ok(Isometry3::from_parts(fast.translation, q))
-            }
-            _ => Ok(self.pose_on_segment(i, s)),
-        }
+        let q = match &self.rotation {
+            RotationCurve::Bezier(c) => bezier::rotation_value(&c[i].c, s),
+            RotationCurve::Cubic(c) => c[i].value_reference(s),
+            RotationCurve::Screw(c) => return Ok(bezier::screw_value(&c[i], s)),
+        };
+        Ok(Isometry3::from_parts(Translation3::from(self.translation_on_segment(i, s, &q)), q))
     }
 
     /// Parameters from the first knot to the last at a constant increment `step` (the last knot
@@ -854,6 +959,27 @@ mod tests {
         assert_eq!(s.retime(0, 0.37), (0.37, 1.0));
         let p = s.pose(0.5).unwrap();
         assert!(p.translation.vector.iter().all(|c| c.is_finite()));
+    }
+
+    /// The AVX2 build of the batch evaluation and the portable one give the same bits.
+    #[test]
+    #[cfg(target_arch = "x86_64")]
+    fn vector_and_portable_batches_agree_bit_for_bit() {
+        if !std::arch::is_x86_feature_detected!("avx2") {
+            println!("skipped: this processor has no AVX2");
+            return;
+        }
+        let (times, poses) = keys();
+        let ts: Vec<f64> = (0..=1000).map(|k| 2.3 * k as f64 / 1000.0).collect();
+        for o in [SplineOptions::paper(), SplineOptions::time_aware(), SplineOptions::c2(), SplineOptions::screw()] {
+            let s = KinematicSpline::new(&times, &poses, &o).unwrap();
+            let mut a = vec![Isometry3::identity(); ts.len()];
+            let mut b = a.clone();
+            // SAFETY: AVX2 is present (checked above).
+            unsafe { s.fill_poses_avx2(&ts, &mut a).unwrap() };
+            s.fill_poses_portable(&ts, &mut b).unwrap();
+            assert_eq!(a, b, "{o:?}");
+        }
     }
 
     #[test]

@@ -572,19 +572,42 @@ fn fast_paths_agree_with_the_straightforward_evaluation() {
     shuffled = (0..shuffled.len()).map(|k| shuffled[(k * 7919) % sorted.len()]).collect();
     let mut modes = open_modes();
     modes.push(("auto", kinspline::selection::choose(&times, &keys).unwrap().1));
+    for (name, o) in modes.clone() {
+        check_fast_paths(name, &build(&times, &keys, &o), &sorted, &shuffled);
+    }
+    // Large steps (up to ~140° between keys, about a wandering axis), where the fast kernels
+    // leave their series for the half-angle reductions and the C library fallbacks.
+    let coarse: Vec<f64> = (0..12).map(|i| i as f64 + 0.2 * ((i * 5) % 3) as f64).collect();
+    let wild: Vec<Isometry3<f64>> = coarse
+        .iter()
+        .map(|&t| {
+            let r = Vector3::new(2.4 * t, 0.8 * (1.1 * t).sin(), 0.5 * (0.3 * t).cos());
+            Isometry3::from_parts(Translation3::new(10.0 * t, t * t, -t), UnitQuaternion::from_scaled_axis(r))
+        })
+        .collect();
+    let (a, b) = (coarse[0], coarse[coarse.len() - 1]);
+    let sorted: Vec<f64> = (0..5_000).map(|k| a + (b - a) * k as f64 / 4_999.0).collect();
+    let shuffled: Vec<f64> = (0..sorted.len()).map(|k| sorted[(k * 7919) % sorted.len()]).collect();
     for (name, o) in modes {
-        let s = build(&times, &keys, &o);
-        for q in [&sorted, &shuffled] {
-            let fast = s.poses(q).unwrap();
-            let par = s.poses_par(q).unwrap();
-            for ((t, f), p) in q.iter().zip(&fast).zip(&par) {
-                let slow = s.pose_straightforward(*t).unwrap();
-                let (r, d) = pose_error(f, &slow);
-                assert!(r < 1e-12 && d < 1e-12, "{name} at {t}: {r} {d}");
-                assert_eq!(f, p, "{name}: parallel result identical");
-            }
-            let samples = s.samples_par(q).unwrap();
-            assert_eq!(samples, s.samples(q).unwrap(), "{name}");
+        check_fast_paths(name, &build(&coarse, &wild, &o), &sorted, &shuffled);
+    }
+}
+
+/// Batch, parallel and single evaluations against the straightforward one (1e-12 rad and
+/// 1e-12 of the translation's scale), and parallel batches bit for bit against sequential ones.
+fn check_fast_paths(name: &str, s: &KinematicSpline, sorted: &[f64], shuffled: &[f64]) {
+    for q in [sorted, shuffled] {
+        let fast = s.poses(q).unwrap();
+        let par = s.poses_par(q).unwrap();
+        for ((t, f), p) in q.iter().zip(&fast).zip(&par) {
+            let slow = s.pose_straightforward(*t).unwrap();
+            let scale = slow.translation.vector.norm().max(1.0);
+            let (r, d) = pose_error(f, &slow);
+            assert!(r < 1e-12 && d < 1e-12 * scale, "{name} at {t}: {r} {d}");
+            assert_eq!(f, p, "{name}: parallel result identical");
+            assert_eq!(*f, s.pose(*t).unwrap(), "{name}: batch and single evaluation identical");
         }
+        let samples = s.samples_par(q).unwrap();
+        assert_eq!(samples, s.samples(q).unwrap(), "{name}");
     }
 }
