@@ -329,7 +329,9 @@ mod tests {
     fn exact_at_zero_and_across_the_domain_boundaries() {
         assert_eq!(exp(&Vector3::zeros()), UnitQuaternion::identity());
         assert_eq!(log(&UnitQuaternion::identity()), Vector3::zeros());
-        for angle in [1e-300, 1e-12, 1e-6, 0.3, 0.4027, 0.4028, 1.0, 3.0, 3.1415, 3.2, 3.28, 3.3, 4.0, 6.0] {
+        for angle in
+            [1e-300, 1e-12, 1e-6, 0.3, 0.4027, 0.4028, 1.0, 3.0, std::f64::consts::PI - 1e-9, 3.2, 3.28, 3.3, 4.0, 6.0]
+        {
             for axis in [Vector3::x(), Vector3::new(0.3, -0.5, 0.8).normalize()] {
                 let r = axis * angle;
                 let a = exp(&r);
