@@ -1,5 +1,5 @@
 //! Times one build per configuration at N keys (a profiling aid):
-//! `cargo run --release -p kinspline --example build_profile -- 100000`.
+//! `cargo run --release -p kinspline --example build_profile -- 100000 [CONFIGURATION]`.
 #[path = "../benches/common.rs"]
 mod common;
 use kinspline::{SplineOptions, Synchronisation, TranslationMode};
@@ -14,6 +14,9 @@ fn main() {
         ("time-aware", SplineOptions::time_aware()),
         ("c2", SplineOptions::c2()),
     ] {
+        if std::env::args().nth(2).is_some_and(|f| f != name) {
+            continue;
+        }
         let start = std::time::Instant::now();
         let s = kinspline::KinematicSpline::new(&t, &p, &o).unwrap();
         let e = start.elapsed().as_secs_f64();

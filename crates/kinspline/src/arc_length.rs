@@ -87,18 +87,25 @@ fn vandermonde_inverse() -> nalgebra::SMatrix<f64, 5, 5> {
     v.try_inverse().expect("distinct Gauss nodes")
 }
 
-/// Node values and Gauss integral of `speed` on `[a, b]`.
-fn gauss(speed: &impl Fn(f64) -> f64, a: f64, b: f64) -> (SVector<f64, 5>, f64) {
+/// Node values and Gauss integral on `[a, b]` of the speed, evaluated at all five nodes at once
+/// by `speeds`.
+fn gauss(speeds: &impl Fn(&[f64; 5]) -> [f64; 5], a: f64, b: f64) -> (SVector<f64, 5>, f64) {
     let h = b - a;
-    let f = SVector::<f64, 5>::from_fn(|m, _| speed(a + GAUSS5[m].0 * h));
+    let f = SVector::<f64, 5>::from(speeds(&GAUSS5.map(|(x, _)| a + x * h)));
     let integral = GAUSS5.iter().zip(f.iter()).map(|(&(_, w), fm)| w * fm).sum::<f64>() * h;
     (f, integral)
 }
 
 impl ArcTables {
     /// Tabulates `segments` segments, segment `i` having angular speed `speed(i, s)` (rad per unit
-    /// `s`) and exact end speeds `ends(i)`.
-    pub fn new(segments: usize, speed: impl Fn(usize, f64) -> f64, ends: impl Fn(usize) -> (f64, f64)) -> Self {
+    /// `s`), evaluated at five parameters at once by `speeds(i, &[s; 5])` (the Gauss nodes of an
+    /// interval, which a batch evaluation computes faster), and exact end speeds `ends(i)`.
+    pub fn new(
+        segments: usize,
+        speeds: impl Fn(usize, &[f64; 5]) -> [f64; 5],
+        speed: impl Fn(usize, f64) -> f64,
+        ends: impl Fn(usize) -> (f64, f64),
+    ) -> Self {
         let vinv = vandermonde_inverse();
         let mut t = ArcTables {
             offsets: Vec::with_capacity(segments + 1),
@@ -110,12 +117,13 @@ impl ArcTables {
         for i in 0..segments {
             t.offsets.push(t.data.len());
             let speed = |s: f64| speed(i, s);
+            let speeds = |s: &[f64; 5]| speeds(i, s);
             let (first, last) = ends(i);
             // The whole segment is the first interval (module doc); it carries the exact speeds
             // at its ends, which its degree-4 polynomial (fitted at the interior Gauss nodes)
             // must reproduce. Pieces are refined depth-first, left to right, so intervals come
             // out in order.
-            let (f, estimate) = gauss(&speed, 0.0, 1.0);
+            let (f, estimate) = gauss(&speeds, 0.0, 1.0);
             stack.push(Piece { a: 0.0, b: 1.0, f, integral: estimate, sa: first, sb: last, depth: 0 });
             // Speed error allowed: its integral over the segment stays below the tolerance of S.
             let tol = ARC_REFINE_TOLERANCE * f64::max(estimate, f64::MIN_POSITIVE);
@@ -126,8 +134,8 @@ impl ArcTables {
                 if p.depth < MAX_REFINE_DEPTH && ((c[0] - p.sa).abs() > tol || (at_end - p.sb).abs() > tol) {
                     let m = 0.5 * (p.a + p.b);
                     let sm = speed(m);
-                    let (fl, il) = gauss(&speed, p.a, m);
-                    let (fr, ir) = gauss(&speed, m, p.b);
+                    let (fl, il) = gauss(&speeds, p.a, m);
+                    let (fr, ir) = gauss(&speeds, m, p.b);
                     stack.push(Piece { a: m, b: p.b, f: fr, integral: ir, sa: sm, sb: p.sb, depth: p.depth + 1 });
                     stack.push(Piece { a: p.a, b: m, f: fl, integral: il, sa: p.sa, sb: sm, depth: p.depth + 1 });
                     continue;
@@ -191,7 +199,7 @@ mod tests {
         // A kink (the angular velocity passing through zero): |s − 0.3|, integral 0.29.
         let kink = |s: f64| (s - 0.3f64).abs();
         let speed = |i: usize, s: f64| [quartic, wavy, kink][i](s);
-        let t = ArcTables::new(3, speed, |i| (speed(i, 0.0), speed(i, 1.0)));
+        let t = ArcTables::new(3, |i, s| s.map(|s| speed(i, s)), speed, |i| (speed(i, 0.0), speed(i, 1.0)));
         assert_eq!(t.intervals(0), 1);
         assert!(t.intervals(1) > 1 && t.intervals(2) > 1, "{} {}", t.intervals(1), t.intervals(2));
         assert!((t.totals()[0] - 1.19).abs() < 1e-14);

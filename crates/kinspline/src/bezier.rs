@@ -20,7 +20,10 @@
 
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 
-use crate::kernels::{exp_lanes, slerp_lanes, Quats, Vecs};
+use crate::kernels::{
+    self, exp_lanes, log_lanes, right_jacobian_inverse_times_lanes, right_jacobian_times_lanes, rotate_inv_lanes,
+    slerp_lanes, Quats, Vecs,
+};
 use crate::lie::{
     left_jacobian, left_jacobian_derivative, left_jacobian_inverse, right_jacobian, right_jacobian_inverse, rotate_inv,
 };
@@ -75,6 +78,25 @@ fn interpolate_jet(a: &Jet, b: &Jet, s: f64, with_translation: bool) -> Jet {
     Jet { q, w, p, v }
 }
 
+/// The rotation part of [`interpolate_jet`] (the same formulas) through the fast kernels, lane
+/// by lane: orientations and body angular velocities `(q, ω)` of the two moving end points.
+#[inline(always)]
+fn interpolate_rotation_jet<const L: usize>(
+    a: &(Quats<L>, Vecs<L>),
+    b: &(Quats<L>, Vecs<L>),
+    s: &[f64; L],
+) -> (Quats<L>, Vecs<L>) {
+    let qc = a.0.inv_mul(&b.0);
+    let wc = b.1.add_scaled(&rotate_inv_lanes(&qc, &a.1), &[-1.0; L]);
+    let l = log_lanes(&qc);
+    let ld = right_jacobian_inverse_times_lanes(&l, &wc);
+    let u = l.times(s);
+    let ud = l.add_scaled(&ld, s);
+    let eu = exp_lanes(&u);
+    let w = rotate_inv_lanes(&eu, &a.1).add_scaled(&right_jacobian_times_lanes(&u, &ud), &[1.0; L]);
+    (a.0.mul(&eu), w)
+}
+
 /// A rotation Bézier segment with the logarithms of its three control legs precomputed at
 /// build time: the first level of Eq. 5 slerps between fixed control points, so
 /// `p_k = c_k exp(s log(c_k⁻¹ c_{k+1}))` needs one exponential each instead of a full slerp.
@@ -86,8 +108,31 @@ pub(crate) struct BezierSegment {
 
 impl BezierSegment {
     pub fn new(c: [UnitQuaternion<f64>; 4]) -> Self {
-        let leg = |k: usize| rotvec(&(c[k].inverse() * c[k + 1]));
+        let leg = |k: usize| kernels::log(&(c[k].inverse() * c[k + 1]));
         BezierSegment { c, legs: [leg(0), leg(1), leg(2)] }
+    }
+
+    /// The orientation and body angular velocity (per unit `s`) at `s`: the exact derivative
+    /// of Eq. 5 as in [`jet`], through the fast kernels and with the first level's velocities
+    /// known in closed form (`p_k = c_k exp(s L_k)` turns at the constant body rate `L_k`).
+    pub fn rotation_jet(&self, s: f64) -> (UnitQuaternion<f64>, Vector3<f64>) {
+        let (q, w) = self.rotation_jet_lanes(&[s]);
+        (q.lane(0), w.lane(0))
+    }
+
+    /// [`BezierSegment::rotation_jet`] at `L` parameters at once, lane by lane.
+    #[inline(always)]
+    pub fn rotation_jet_lanes<const L: usize>(&self, s: &[f64; L]) -> (Quats<L>, Vecs<L>) {
+        // p_k = c_k exp(s L_k) turns at the constant body rate L_k.
+        let p1 =
+            (Quats::splat(&self.c[0]).mul(&exp_lanes(&Vecs::scaled(&self.legs[0], s))), Vecs::splat(&self.legs[0]));
+        let p2 =
+            (Quats::splat(&self.c[1]).mul(&exp_lanes(&Vecs::scaled(&self.legs[1], s))), Vecs::splat(&self.legs[1]));
+        let p3 =
+            (Quats::splat(&self.c[2]).mul(&exp_lanes(&Vecs::scaled(&self.legs[2], s))), Vecs::splat(&self.legs[2]));
+        let p4 = interpolate_rotation_jet(&p1, &p2, s);
+        let p5 = interpolate_rotation_jet(&p2, &p3, s);
+        interpolate_rotation_jet(&p4, &p5, s)
     }
 
     /// The angular speeds (per unit `s`) at `s = 0` and `s = 1`: three times the first and the
@@ -214,6 +259,23 @@ mod tests {
         let q = c.map(|x| x.rotation);
         let j = jet(&c, 0.4, false);
         assert!((j.q.coords - rotation_value(&q, 0.4).coords).norm() < 1e-15);
+    }
+
+    #[test]
+    fn fast_rotation_jet_matches_the_reference_jet() {
+        // The test controls and a set with large legs (past the kernels' series domains).
+        let wide = [[0.0, 0.0, 0.0], [1.4, 0.3, 0.0], [2.0, 1.5, -0.7], [3.4, 0.3, -1.6]];
+        let big = wide.map(|r| iso(r, [0.0; 3]));
+        for c in [controls(), big] {
+            let seg = BezierSegment::new(c.map(|x| x.rotation));
+            for k in 0..=50 {
+                let s = k as f64 / 50.0;
+                let (q, w) = seg.rotation_jet(s);
+                let j = jet(&c, s, false);
+                assert!((q.coords - j.q.coords).norm() < 1e-14, "s = {s}");
+                assert!((w - j.w).norm() < 1e-13 * j.w.norm().max(1.0), "s = {s}: {}", (w - j.w).norm());
+            }
+        }
     }
 
     #[test]

@@ -199,9 +199,81 @@ impl<const L: usize> Vecs<L> {
     }
 
     #[inline(always)]
-    fn lane(&self, l: usize) -> Vector3<f64> {
+    pub fn lane(&self, l: usize) -> Vector3<f64> {
         Vector3::new(self.x[l], self.y[l], self.z[l])
     }
+
+    #[inline(always)]
+    pub fn splat(v: &Vector3<f64>) -> Self {
+        Vecs { x: [v.x; L], y: [v.y; L], z: [v.z; L] }
+    }
+
+    /// Lane-wise `self + b · k`.
+    #[inline(always)]
+    pub fn add_scaled(&self, b: &Self, k: &[f64; L]) -> Self {
+        let mut r = *self;
+        for l in 0..L {
+            (r.x[l], r.y[l], r.z[l]) = (r.x[l] + b.x[l] * k[l], r.y[l] + b.y[l] * k[l], r.z[l] + b.z[l] * k[l]);
+        }
+        r
+    }
+
+    /// Lane-wise `self · k`.
+    #[inline(always)]
+    pub fn times(&self, k: &[f64; L]) -> Self {
+        let mut r = *self;
+        for l in 0..L {
+            (r.x[l], r.y[l], r.z[l]) = (r.x[l] * k[l], r.y[l] * k[l], r.z[l] * k[l]);
+        }
+        r
+    }
+
+    #[inline(always)]
+    pub fn cross(&self, b: &Self) -> Self {
+        let a = self;
+        let mut r = *self;
+        for l in 0..L {
+            r.x[l] = a.y[l] * b.z[l] - a.z[l] * b.y[l];
+            r.y[l] = a.z[l] * b.x[l] - a.x[l] * b.z[l];
+            r.z[l] = a.x[l] * b.y[l] - a.y[l] * b.x[l];
+        }
+        r
+    }
+
+    #[inline(always)]
+    pub fn norm_squared(&self) -> [f64; L] {
+        let mut r = [0.0; L];
+        for l in 0..L {
+            r[l] = self.x[l] * self.x[l] + self.y[l] * self.y[l] + self.z[l] * self.z[l];
+        }
+        r
+    }
+
+    /// Lane-wise `self + b · k + c · m` (the shape of the Jacobian products).
+    #[inline(always)]
+    fn combine(&self, b: &Self, k: &[f64; L], c: &Self, m: &[f64; L]) -> Self {
+        let mut r = *self;
+        for l in 0..L {
+            r.x[l] = self.x[l] + b.x[l] * k[l] + c.x[l] * m[l];
+            r.y[l] = self.y[l] + b.y[l] * k[l] + c.y[l] * m[l];
+            r.z[l] = self.z[l] + b.z[l] * k[l] + c.z[l] * m[l];
+        }
+        r
+    }
+}
+
+/// `q⁻¹ v q`, the rotation of `v` by the inverse of each unit quaternion:
+/// `v − 2w (u × v) + 2 u × (u × v)` with `q = [w, u]`.
+#[inline(always)]
+pub(crate) fn rotate_inv_lanes<const L: usize>(q: &Quats<L>, v: &Vecs<L>) -> Vecs<L> {
+    let u = Vecs { x: q.x, y: q.y, z: q.z };
+    let uv = u.cross(v);
+    let uuv = u.cross(&uv);
+    let mut m2w = [0.0; L];
+    for l in 0..L {
+        m2w[l] = -2.0 * q.w[l];
+    }
+    v.combine(&uv, &m2w, &uuv, &[2.0; L])
 }
 
 /// The unit quaternions of rotation vectors `r = φ n`, `[cos(φ/2), n sin(φ/2)]`, lane by lane:
@@ -316,6 +388,96 @@ pub fn log(q: &UnitQuaternion<f64>) -> Vector3<f64> {
 pub fn slerp(q0: &UnitQuaternion<f64>, q1: &UnitQuaternion<f64>, t: f64) -> UnitQuaternion<f64> {
     slerp_lanes(&Quats::<1>::splat(q0), &Quats::<1>::splat(q1), &[t]).lane(0)
 }
+/// Largest `θ²` (rad²) for the polynomial Jacobian coefficients `a` and `b`: `θ ≤ 2`, where the
+/// first omitted Taylor terms (`θ²⁴/26!`, `θ²⁴/27!`) are below 1e-17 relative.
+pub const JACOBIAN_AB_MAX_ANGLE_SQ: f64 = 4.0;
+
+/// Largest `θ²` for the polynomial coefficient `c` of the inverse Jacobians: `θ ≤ 1`, where the
+/// series (radius 2π) has converged to 4e-20 after twelve terms.
+pub const JACOBIAN_C_MAX_ANGLE_SQ: f64 = 1.0;
+
+/// `a(θ) = (1 − cos θ)/θ²` in `θ²`: `(−1)ᵏ/(2k+2)!`.
+const COEF_A: [f64; 12] = [
+    0.5,
+    -0.041666666666666664,
+    0.001388888888888889,
+    -2.48015873015873e-05,
+    2.755731922398589e-07,
+    -2.08767569878681e-09,
+    1.1470745597729725e-11,
+    -4.779477332387385e-14,
+    1.5619206968586225e-16,
+    -4.110317623312165e-19,
+    8.896791392450574e-22,
+    -1.6117375710961184e-24,
+];
+
+/// `b(θ) = (θ − sin θ)/θ³` in `θ²`: `(−1)ᵏ/(2k+3)!`.
+const COEF_B: [f64; 12] = [
+    0.16666666666666666,
+    -0.008333333333333333,
+    0.0001984126984126984,
+    -2.7557319223985893e-06,
+    2.505210838544172e-08,
+    -1.6059043836821613e-10,
+    7.647163731819816e-13,
+    -2.8114572543455206e-15,
+    8.22063524662433e-18,
+    -1.9572941063391263e-20,
+    3.868170170630684e-23,
+    -6.446950284384474e-26,
+];
+
+/// `c(θ) = (1 − (θ/2) cot(θ/2))/θ²` in `θ²`: `|B₂ₙ|/(2n)!`, n = 1..=12 (Bernoulli numbers).
+const COEF_C: [f64; 12] = [
+    0.08333333333333333,
+    0.001388888888888889,
+    3.306878306878307e-05,
+    8.267195767195768e-07,
+    2.08767569878681e-08,
+    5.284190138687493e-10,
+    1.3382536530684679e-11,
+    3.3896802963225827e-13,
+    8.586062056277845e-15,
+    2.174868698558062e-16,
+    5.5090028283602295e-18,
+    1.3954464685812522e-19,
+];
+
+/// `J_r(φ) x = x − a(θ) φ×x + b(θ) φ×(φ×x)`, the right Jacobian of the rotation-vector
+/// exponential applied to `x` (see [`crate::lie`]; Barfoot 2017, §7.1.3), lane by lane, without
+/// forming the matrix; the coefficients come from their series below
+/// [`JACOBIAN_AB_MAX_ANGLE_SQ`] (no square root or trigonometric call), from [`crate::lie`]
+/// above it.
+#[inline(always)]
+pub(crate) fn right_jacobian_times_lanes<const L: usize>(phi: &Vecs<L>, x: &Vecs<L>) -> Vecs<L> {
+    let t2 = phi.norm_squared();
+    let (mut a, mut b) = ([0.0; L], [0.0; L]);
+    for l in 0..L {
+        if t2[l] <= JACOBIAN_AB_MAX_ANGLE_SQ {
+            (a[l], b[l]) = (-poly(&COEF_A, t2[l]), poly(&COEF_B, t2[l]));
+        } else {
+            let t = t2[l].sqrt();
+            (a[l], b[l]) = (-crate::lie::coef_a(t), crate::lie::coef_b(t));
+        }
+    }
+    let px = phi.cross(x);
+    x.combine(&px, &a, &phi.cross(&px), &b)
+}
+
+/// `J_r⁻¹(φ) x = x + ½ φ×x + c(θ) φ×(φ×x)`, the inverse right Jacobian applied to `x`, as
+/// [`right_jacobian_times_lanes`] (series below [`JACOBIAN_C_MAX_ANGLE_SQ`]).
+#[inline(always)]
+pub(crate) fn right_jacobian_inverse_times_lanes<const L: usize>(phi: &Vecs<L>, x: &Vecs<L>) -> Vecs<L> {
+    let t2 = phi.norm_squared();
+    let mut c = [0.0; L];
+    for l in 0..L {
+        c[l] = if t2[l] <= JACOBIAN_C_MAX_ANGLE_SQ { poly(&COEF_C, t2[l]) } else { crate::lie::coef_c(t2[l].sqrt()) };
+    }
+    let px = phi.cross(x);
+    x.combine(&px, &[0.5; L], &phi.cross(&px), &c)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -340,6 +502,22 @@ mod tests {
                 let l = log(&b);
                 assert!((l - rotvec(&b)).norm() < AGREEMENT * angle, "log at {angle}");
             }
+        }
+    }
+
+    #[test]
+    fn jacobian_products_agree_with_the_matrices() {
+        use crate::lie::{right_jacobian, right_jacobian_inverse};
+        let x = Vector3::new(0.3, -1.2, 0.7);
+        for angle in [0.0, 1e-8, 0.2, 0.999, 1.001, 1.9, 2.1, 3.0] {
+            let phi = Vector3::new(-0.4, 0.8, 0.45).normalize() * angle;
+            let lanes = |v: &Vector3<f64>| Vecs::<1>::splat(v);
+            let a = right_jacobian_times_lanes(&lanes(&phi), &lanes(&x)).lane(0);
+            let b = right_jacobian(&phi) * x;
+            assert!((a - b).norm() < 1e-15 * x.norm() * 4.0, "J_r at {angle}: {}", (a - b).norm());
+            let a = right_jacobian_inverse_times_lanes(&lanes(&phi), &lanes(&x)).lane(0);
+            let b = right_jacobian_inverse(&phi) * x;
+            assert!((a - b).norm() < 1e-15 * x.norm() * 4.0, "J_r⁻¹ at {angle}: {}", (a - b).norm());
         }
     }
 

@@ -97,7 +97,7 @@ fn series_derivative(t: f64, m: u32) -> f64 {
 
 /// `c(θ) = (1 − (θ/2) cot(θ/2))/θ²`, the `[φ]×²` coefficient of `J⁻¹`. Series from
 /// `x cot x = Σ (−1)ⁿ 2²ⁿ B₂ₙ x²ⁿ/(2n)!`.
-fn coef_c(t: f64) -> f64 {
+pub(crate) fn coef_c(t: f64) -> f64 {
     /// The series is used below 0.1 rad, where its five terms are exact to 1e-17; above, the
     /// direct formula loses at most `12 ε/θ² ≈ 3e-13` relative.
     const C_SERIES_BELOW: f64 = 0.1;

@@ -265,8 +265,12 @@ impl KinematicSpline {
         // Re-timing by rotational arc length (Eq. 6 or cumulative).
         let mut knot_spacing = spacing.to_vec();
         if options.synchronisation != Synchronisation::Off {
-            let tables =
-                ArcTables::new(n, |i, s| spline.rotation_jet(i, s).1.norm(), |i| spline.rotation_end_speeds(i));
+            let tables = ArcTables::new(
+                n,
+                |i, s| spline.rotation_speeds(i, s),
+                |i, s| spline.rotation_jet(i, s).1.norm(),
+                |i| spline.rotation_end_speeds(i),
+            );
             let lambda = match options.synchronisation {
                 Synchronisation::ArcFraction => 0.0,
                 Synchronisation::CumulativeArc { time_weight } => {
@@ -403,11 +407,7 @@ impl KinematicSpline {
     /// Orientation and body angular velocity per unit `s` on segment `i`.
     fn rotation_jet(&self, i: usize, s: f64) -> (UnitQuaternion<f64>, Vector3<f64>) {
         match &self.rotation {
-            RotationCurve::Bezier(c) => {
-                let iso = c[i].c.map(|q| Isometry3::from_parts(Translation3::identity(), q));
-                let j = bezier::jet(&iso, s, false);
-                (j.q, j.w)
-            }
+            RotationCurve::Bezier(c) => c[i].rotation_jet(s),
             RotationCurve::Cubic(c) => {
                 let j = c[i].jet(s);
                 (j.q, j.w)
@@ -416,6 +416,22 @@ impl KinematicSpline {
                 let j = bezier::jet(&c[i], s, false);
                 (j.q, j.w)
             }
+        }
+    }
+
+    /// The angular speeds (per unit `s`) at five parameters of segment `i`, the Bézier ones
+    /// evaluated together, lane by lane.
+    fn rotation_speeds(&self, i: usize, s: &[f64; 5]) -> [f64; 5] {
+        match &self.rotation {
+            RotationCurve::Bezier(c) => {
+                #[cfg(target_arch = "x86_64")]
+                if std::arch::is_x86_feature_detected!("avx2") {
+                    // SAFETY: the processor supports AVX2, checked on the line above.
+                    return unsafe { bezier_speeds_avx2(&c[i], s) };
+                }
+                bezier_speeds(&c[i], s)
+            }
+            _ => s.map(|s| self.rotation_jet(i, s).1.norm()),
         }
     }
 
@@ -683,6 +699,19 @@ impl KinematicSpline {
             }
         }
     }
+}
+
+/// Angular speeds of a Bézier segment at five parameters, lane by lane.
+#[inline(always)]
+fn bezier_speeds(c: &bezier::BezierSegment, s: &[f64; 5]) -> [f64; 5] {
+    c.rotation_jet_lanes(s).1.norm_squared().map(f64::sqrt)
+}
+
+/// [`bezier_speeds`] compiled for AVX2 (the same bits; see `fill_poses`).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn bezier_speeds_avx2(c: &bezier::BezierSegment, s: &[f64; 5]) -> [f64; 5] {
+    bezier_speeds(c, s)
 }
 
 /// Where a walk over sorted queries stands: the last query's segment (once one fell inside the

@@ -17,7 +17,8 @@ use std::ops::{Add, Mul};
 
 use nalgebra::UnitQuaternion;
 
-use crate::slerp::{bisect, double, same_hemisphere, slerp};
+use crate::kernels::slerp;
+use crate::slerp::{bisect, double, same_hemisphere};
 use crate::Error;
 
 /// How the two ends of an open curve are closed off.
