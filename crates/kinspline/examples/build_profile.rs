@@ -17,10 +17,13 @@ fn main() {
         if std::env::args().nth(2).is_some_and(|f| f != name) {
             continue;
         }
-        let start = std::time::Instant::now();
-        let s = kinspline::KinematicSpline::new(&t, &p, &o).unwrap();
-        let e = start.elapsed().as_secs_f64();
-        println!("{name}: {n} keys in {e:.3} s ({:.3} µs/key)", e * 1e6 / n as f64);
-        drop(s);
+        let mut e = f64::INFINITY;
+        for _ in 0..3 {
+            let start = std::time::Instant::now();
+            let s = kinspline::KinematicSpline::new(&t, &p, &o).unwrap();
+            e = e.min(start.elapsed().as_secs_f64());
+            drop(s);
+        }
+        println!("{name}: {n} keys in {e:.3} s ({:.3} µs/key, best of 3)", e * 1e6 / n as f64);
     }
 }

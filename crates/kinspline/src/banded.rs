@@ -92,48 +92,96 @@ pub(crate) struct Row<B, V> {
     pub rhs: V,
 }
 
-/// Solves the block-tridiagonal system (with the optional `extra` entries of the first and last
-/// rows eliminated first). Returns `None` on a singular pivot.
-pub(crate) fn solve<B, V>(mut rows: Vec<Row<B, V>>) -> Option<Vec<V>>
+/// The block elimination of a block-tridiagonal system, kept so that systems with the same
+/// matrix and new right-hand sides are solved with matrix–vector products only (the C² rotation
+/// spline's fixed-point iteration changes only the right-hand side). Stored in the rows it was
+/// made from: `diag` holds the inverse of the eliminated diagonal block, `lower` the elimination
+/// multiplier `Lₖ D'ₖ₋₁⁻¹`, `rhs` the original right-hand side.
+pub(crate) struct Factored<B, V> {
+    rows: Vec<Row<B, V>>,
+    /// The multipliers that removed the `extra` entries of the first and last rows.
+    first: Option<B>,
+    last: Option<B>,
+}
+
+impl<B, V> Factored<B, V>
 where
     B: Block<V>,
     V: Copy + Add<Output = V> + Sub<Output = V> + Mul<f64, Output = V>,
 {
-    let n = rows.len();
-    if n == 0 {
-        return Some(Vec::new());
+    /// Eliminates the matrix of `rows`, the `extra` entries of the first and last rows first.
+    /// Returns `None` on a singular pivot.
+    pub fn new(mut rows: Vec<Row<B, V>>) -> Option<Self> {
+        let n = rows.len();
+        let (mut first, mut last) = (None, None);
+        if n >= 3 && !rows[0].extra.is_zero() {
+            // Row 0 has `extra · x₂`; row 1 is `L₁x₀ + D₁x₁ + U₁x₂ = r₁`: subtract E₀U₁⁻¹·row 1.
+            let f = rows[0].extra.compose(&rows[1].upper.try_inverse()?);
+            let r1 = rows[1];
+            rows[0].diag = rows[0].diag.minus(&f.compose(&r1.lower));
+            rows[0].upper = rows[0].upper.minus(&f.compose(&r1.diag));
+            first = Some(f);
+        }
+        if n >= 3 && !rows[n - 1].extra.is_zero() {
+            // Row N has `extra · x_{N−2}`; row N−1 is `L x_{N−2} + D x_{N−1} + U x_N`.
+            let f = rows[n - 1].extra.compose(&rows[n - 2].lower.try_inverse()?);
+            let rm = rows[n - 2];
+            rows[n - 1].diag = rows[n - 1].diag.minus(&f.compose(&rm.upper));
+            rows[n - 1].lower = rows[n - 1].lower.minus(&f.compose(&rm.diag));
+            last = Some(f);
+        }
+        if n > 0 {
+            rows[0].diag = rows[0].diag.try_inverse()?;
+            rows[0].lower = B::zero();
+        }
+        for k in 1..n {
+            let m = rows[k].lower.compose(&rows[k - 1].diag);
+            let d = rows[k].diag.minus(&m.compose(&rows[k - 1].upper));
+            rows[k].diag = d.try_inverse()?;
+            rows[k].lower = m;
+        }
+        Some(Factored { rows, first, last })
     }
-    if n >= 3 && !rows[0].extra.is_zero() {
-        // Row 0 has `extra · x₂`; row 1 is `L₁x₀ + D₁x₁ + U₁x₂ = r₁`: subtract E₀U₁⁻¹·row 1.
-        let e = rows[0].extra;
-        let f = e.compose(&rows[1].upper.try_inverse()?);
-        let r1 = rows[1];
-        rows[0].diag = rows[0].diag.minus(&f.compose(&r1.lower));
-        rows[0].upper = rows[0].upper.minus(&f.compose(&r1.diag));
-        rows[0].rhs = rows[0].rhs - f.apply(&r1.rhs);
+
+    /// The right-hand sides of the rows the system was made from.
+    pub fn rhs(&self) -> impl Iterator<Item = V> + '_ {
+        self.rows.iter().map(|r| r.rhs)
     }
-    if n >= 3 && !rows[n - 1].extra.is_zero() {
-        // Row N has `extra · x_{N−2}`; row N−1 is `L x_{N−2} + D x_{N−1} + U x_N`.
-        let e = rows[n - 1].extra;
-        let f = e.compose(&rows[n - 2].lower.try_inverse()?);
-        let rm = rows[n - 2];
-        rows[n - 1].diag = rows[n - 1].diag.minus(&f.compose(&rm.upper));
-        rows[n - 1].lower = rows[n - 1].lower.minus(&f.compose(&rm.diag));
-        rows[n - 1].rhs = rows[n - 1].rhs - f.apply(&rm.rhs);
+
+    /// The solution for right-hand sides `rhs` (one per row), written into `x`.
+    pub fn solve_into(&self, rhs: &[V], x: &mut Vec<V>) {
+        let n = rhs.len();
+        x.clear();
+        x.extend_from_slice(rhs);
+        if n == 0 {
+            return;
+        }
+        if let Some(f) = &self.first {
+            x[0] = x[0] - f.apply(&rhs[1]);
+        }
+        if let Some(f) = &self.last {
+            x[n - 1] = x[n - 1] - f.apply(&rhs[n - 2]);
+        }
+        for k in 1..n {
+            x[k] = x[k] - self.rows[k].lower.apply(&x[k - 1]);
+        }
+        x[n - 1] = self.rows[n - 1].diag.apply(&x[n - 1]);
+        for k in (0..n - 1).rev() {
+            x[k] = self.rows[k].diag.apply(&(x[k] - self.rows[k].upper.apply(&x[k + 1])));
+        }
     }
-    // Forward elimination.
-    for k in 1..n {
-        let m = rows[k].lower.compose(&rows[k - 1].diag.try_inverse()?);
-        let prev = rows[k - 1];
-        rows[k].diag = rows[k].diag.minus(&m.compose(&prev.upper));
-        rows[k].rhs = rows[k].rhs - m.apply(&prev.rhs);
-    }
-    // Back substitution.
-    let mut x = vec![rows[n - 1].rhs; n];
-    x[n - 1] = rows[n - 1].diag.try_inverse()?.apply(&rows[n - 1].rhs);
-    for k in (0..n - 1).rev() {
-        x[k] = rows[k].diag.try_inverse()?.apply(&(rows[k].rhs - rows[k].upper.apply(&x[k + 1])));
-    }
+}
+
+/// Solves the block-tridiagonal system (with the optional `extra` entries of the first and last
+/// rows eliminated first). Returns `None` on a singular pivot.
+pub(crate) fn solve<B, V>(rows: Vec<Row<B, V>>) -> Option<Vec<V>>
+where
+    B: Block<V>,
+    V: Copy + Add<Output = V> + Sub<Output = V> + Mul<f64, Output = V>,
+{
+    let rhs: Vec<V> = rows.iter().map(|r| r.rhs).collect();
+    let mut x = Vec::with_capacity(rhs.len());
+    Factored::new(rows)?.solve_into(&rhs, &mut x);
     Some(x)
 }
 

@@ -134,6 +134,50 @@ fn cubic_velocities<const D: usize>(
     banded::solve(rows).ok_or(Error::SingularSystem)
 }
 
+/// The end conditions [`c2_rows`] applies at the first and the last knot: not-a-knot couples the
+/// first (last) three knots; it needs three segments and falls back to natural at an end where
+/// one of the first (last) two segments is stationary.
+fn effective_ends(ends: EndCondition, stationary: &[bool]) -> (EndCondition, EndCondition) {
+    let n = stationary.len();
+    let not_a_knot = ends == EndCondition::NotAKnot && n >= 3;
+    let start = if ends == EndCondition::NotAKnot && !(not_a_knot && !stationary[0] && !stationary[1]) {
+        EndCondition::Natural
+    } else {
+        ends
+    };
+    let finish = if ends == EndCondition::NotAKnot && !(not_a_knot && !stationary[n - 1] && !stationary[n - 2]) {
+        EndCondition::Natural
+    } else {
+        ends
+    };
+    (start, finish)
+}
+
+/// The part of [`c2_rows`]' right-hand sides that comes from the velocity-dependent terms
+/// (`−Nᵉₖ₋₁ + Nˢₖ` in the rows above): the rows' right-hand sides are those of `c2_rows` with
+/// zero terms plus these.
+pub(crate) fn c2_nonlinear_rhs<V>(nl_end: &[V], nl_start: &[V], ends: EndCondition, stationary: &[bool]) -> Vec<V>
+where
+    V: Copy + std::ops::Sub<Output = V> + std::ops::Mul<f64, Output = V>,
+{
+    let n = nl_end.len();
+    let zero = nl_end[0] * 0.0;
+    let (start, finish) = effective_ends(ends, stationary);
+    let mut r = Vec::with_capacity(n + 1);
+    r.push(if start == EndCondition::Natural { nl_start[0] } else { zero });
+    for k in 1..n {
+        r.push(nl_start[k] - nl_end[k - 1]);
+    }
+    r.push(if finish == EndCondition::Natural { zero - nl_end[n - 1] } else { zero });
+    for (i, &still) in stationary.iter().enumerate() {
+        if still {
+            r[i] = zero;
+            r[i + 1] = zero;
+        }
+    }
+    r
+}
+
 /// The rows of the C² knot-velocity system, shared by the Euclidean spline (`J = M = 1`,
 /// `nonlinear = 0`) and the rotation spline of [`crate::rotation_c2`].
 ///
@@ -161,19 +205,7 @@ where
     let zero_b = B::zero();
     let zero_v = rho[0] * 0.0;
     let mut rows = Vec::with_capacity(n + 1);
-    // Not-a-knot couples the first (last) three knots; it needs three segments and falls back to
-    // natural at an end where one of the first (last) two segments is stationary.
-    let not_a_knot = ends == EndCondition::NotAKnot && n >= 3;
-    let start = if ends == EndCondition::NotAKnot && !(not_a_knot && !stationary[0] && !stationary[1]) {
-        EndCondition::Natural
-    } else {
-        ends
-    };
-    let finish = if ends == EndCondition::NotAKnot && !(not_a_knot && !stationary[n - 1] && !stationary[n - 2]) {
-        EndCondition::Natural
-    } else {
-        ends
-    };
+    let (start, finish) = effective_ends(ends, stationary);
     // Row 0.
     rows.push(match start {
         EndCondition::Natural => Row {

@@ -444,6 +444,79 @@ const COEF_C: [f64; 12] = [
     1.3954464685812522e-19,
 ];
 
+/// `a'(θ)/θ` in `θ²`: `2(j+1)(−1)^{j+1}/(2j+4)!`.
+const COEF_DA: [f64; 12] = [
+    -0.08333333333333333,
+    0.005555555555555556,
+    -0.00014880952380952382,
+    2.204585537918871e-06,
+    -2.08767569878681e-08,
+    1.376489471727567e-10,
+    -6.691268265342339e-13,
+    2.499073114973796e-15,
+    -7.398571721961897e-18,
+    1.7793582784901146e-20,
+    -3.54582265641146e-23,
+    5.951031031739514e-26,
+];
+
+/// `b'(θ)/θ` in `θ²`: `2(j+1)(−1)^{j+1}/(2j+5)!`.
+const COEF_DB: [f64; 12] = [
+    -0.016666666666666666,
+    0.0007936507936507937,
+    -1.6534391534391536e-05,
+    2.0041686708353376e-07,
+    -1.6059043836821615e-09,
+    9.17659647818378e-12,
+    -3.936040156083729e-14,
+    1.3153016394598927e-16,
+    -3.523129391410427e-19,
+    7.736340341261368e-22,
+    -1.4183290625645841e-24,
+    2.204085567310931e-27,
+];
+
+/// `a(θ) = (1 − cos θ)/θ²` from its series at `θ² = t2 ≤` [`JACOBIAN_AB_MAX_ANGLE_SQ`].
+pub(crate) fn series_a(t2: f64) -> f64 {
+    poly(&COEF_A, t2)
+}
+
+/// `b(θ) = (θ − sin θ)/θ³` from its series, as [`series_a`].
+pub(crate) fn series_b(t2: f64) -> f64 {
+    poly(&COEF_B, t2)
+}
+
+/// `a'(θ)/θ` from its series, as [`series_a`].
+pub(crate) fn series_da(t2: f64) -> f64 {
+    poly(&COEF_DA, t2)
+}
+
+/// `b'(θ)/θ` from its series, as [`series_a`].
+pub(crate) fn series_db(t2: f64) -> f64 {
+    poly(&COEF_DB, t2)
+}
+
+/// `c(θ)` from its series at `θ² = t2 ≤` [`JACOBIAN_C_MAX_ANGLE_SQ`].
+pub(crate) fn series_c(t2: f64) -> f64 {
+    poly(&COEF_C, t2)
+}
+
+/// `dJ_r(φ)[δ] δ` ([`crate::lie::right_jacobian_derivative_along`]) with the coefficients
+/// from their series below [`JACOBIAN_AB_MAX_ANGLE_SQ`] (where the twelfth terms of `a'/θ` and
+/// `b'/θ` are below 1e-17 relative), from [`crate::lie`] above.
+#[inline]
+pub(crate) fn right_jacobian_derivative_along(phi: &Vector3<f64>, delta: &Vector3<f64>) -> Vector3<f64> {
+    let t2 = phi.norm_squared();
+    if t2 > JACOBIAN_AB_MAX_ANGLE_SQ {
+        return crate::lie::right_jacobian_derivative_along(phi, delta);
+    }
+    let pd = phi.dot(delta);
+    let pxd = phi.cross(delta);
+    pxd * (-poly(&COEF_DA, t2) * pd)
+        + phi.cross(&pxd) * (poly(&COEF_DB, t2) * pd)
+        + delta.cross(&pxd) * poly(&COEF_B, t2)
+}
+
 /// `J_r(φ) x = x − a(θ) φ×x + b(θ) φ×(φ×x)`, the right Jacobian of the rotation-vector
 /// exponential applied to `x` (see [`crate::lie`]; Barfoot 2017, §7.1.3), lane by lane, without
 /// forming the matrix; the coefficients come from their series below
@@ -518,6 +591,17 @@ mod tests {
             let a = right_jacobian_inverse_times_lanes(&lanes(&phi), &lanes(&x)).lane(0);
             let b = right_jacobian_inverse(&phi) * x;
             assert!((a - b).norm() < 1e-15 * x.norm() * 4.0, "J_r⁻¹ at {angle}: {}", (a - b).norm());
+        }
+    }
+
+    #[test]
+    fn jacobian_derivative_along_agrees_with_the_reference() {
+        let d = Vector3::new(0.4, 0.7, -1.1);
+        for angle in [0.0, 1e-7, 0.3, 1.2, 1.99, 2.01, 3.0] {
+            let phi = Vector3::new(0.2, -0.9, 0.3).normalize() * angle;
+            let a = right_jacobian_derivative_along(&phi, &d);
+            let b = crate::lie::right_jacobian_derivative_along(&phi, &d);
+            assert!((a - b).norm() < 1e-15 * d.norm_squared() * 4.0, "{angle}: {}", (a - b).norm());
         }
     }
 

@@ -16,35 +16,19 @@
 
 use nalgebra::{Isometry3, Matrix3, Translation3, UnitQuaternion, Vector3, Vector6};
 
+use crate::kernels;
 use crate::slerp::{from_rotvec, rotvec};
 
-/// Below this angle (rad) the coefficients are taken from their power series. Chosen so that the
-/// direct formulas, whose relative rounding error grows like `ε/θ²` (`ε/θ⁴` for the
-/// derivative coefficients), are used only where that error is below ~1e-12, while nine series
-/// terms are exact to rounding up to `θ = 1`.
-const SERIES_BELOW: f64 = 0.5;
-
-/// `Σ_k (−1)^k x^{2k} / (2k + m)!` for `k ≥ k0`, divided by `x^{2 k0}`; nine terms.
-fn alt_series(x: f64, m: u32, k0: u32) -> f64 {
-    let x2 = x * x;
-    // term for k = k0 without the x^{2k0} factor: (−1)^k0 / (2k0 + m)!
-    let mut term = if k0 % 2 == 0 { 1.0 } else { -1.0 };
-    for j in 1..=(2 * k0 + m) {
-        term /= f64::from(j);
-    }
-    let mut sum = 0.0;
-    for k in k0..k0 + 9 {
-        sum += term;
-        let d = f64::from((2 * k + m + 1) * (2 * k + m + 2));
-        term *= -x2 / d;
-    }
-    sum
-}
+/// Below this angle (rad) the coefficients `a`, `b` and their derivatives are taken from their
+/// power series ([`crate::kernels`], twelve terms, exact to rounding up to `θ = 2`); above it,
+/// the direct formulas, whose relative rounding error grows like `ε/θ²` (`ε/θ⁴` for the
+/// derivative coefficients), lose at most a few ulps.
+const SERIES_BELOW: f64 = 2.0;
 
 /// `a(θ) = (1 − cos θ)/θ²`.
 pub(crate) fn coef_a(t: f64) -> f64 {
     if t < SERIES_BELOW {
-        alt_series(t, 2, 0)
+        kernels::series_a(t * t)
     } else {
         let s = (0.5 * t).sin();
         2.0 * s * s / (t * t)
@@ -54,17 +38,16 @@ pub(crate) fn coef_a(t: f64) -> f64 {
 /// `b(θ) = (θ − sin θ)/θ³`.
 pub(crate) fn coef_b(t: f64) -> f64 {
     if t < SERIES_BELOW {
-        alt_series(t, 3, 0)
+        kernels::series_b(t * t)
     } else {
         (t - t.sin()) / (t * t * t)
     }
 }
 
-/// `a'(θ)/θ`, the derivative coefficient of `a` (series `Σ_{k≥1} 2k (−1)^k θ^{2k−2}/(2k+2)!`).
+/// `a'(θ)/θ`, the derivative coefficient of `a`.
 fn coef_da(t: f64) -> f64 {
     if t < SERIES_BELOW {
-        // d/dθ Σ c_k θ^{2k} / θ = Σ 2k c_k θ^{2k−2}; evaluate term by term.
-        series_derivative(t, 2)
+        kernels::series_da(t * t)
     } else {
         (t * t.sin() - 2.0 * (1.0 - t.cos())) / (t * t * t * t)
     }
@@ -73,37 +56,19 @@ fn coef_da(t: f64) -> f64 {
 /// `b'(θ)/θ`.
 fn coef_db(t: f64) -> f64 {
     if t < SERIES_BELOW {
-        series_derivative(t, 3)
+        kernels::series_db(t * t)
     } else {
         let t2 = t * t;
         (1.0 - t.cos()) / (t2 * t) * (1.0 / t) - 3.0 * (t - t.sin()) / (t2 * t2 * t)
     }
 }
 
-/// `Σ_{k≥1} 2k (−1)^k θ^{2k−2}/(2k+m)!`, nine terms.
-fn series_derivative(t: f64, m: u32) -> f64 {
-    let t2 = t * t;
-    let mut fact: f64 = (1..=(m + 2)).map(f64::from).product();
-    let mut pow = 1.0;
-    let mut sum = 0.0;
-    for k in 1..=9u32 {
-        let sign = if k % 2 == 0 { 1.0 } else { -1.0 };
-        sum += sign * f64::from(2 * k) * pow / fact;
-        pow *= t2;
-        fact *= f64::from((2 * k + m + 1) * (2 * k + m + 2));
-    }
-    sum
-}
-
-/// `c(θ) = (1 − (θ/2) cot(θ/2))/θ²`, the `[φ]×²` coefficient of `J⁻¹`. Series from
-/// `x cot x = Σ (−1)ⁿ 2²ⁿ B₂ₙ x²ⁿ/(2n)!`.
+/// `c(θ) = (1 − (θ/2) cot(θ/2))/θ²`, the `[φ]×²` coefficient of `J⁻¹`, from its series in `θ²`
+/// (Bernoulli numbers; [`crate::kernels`]) below 1 rad, where twelve terms are exact to
+/// rounding; above, the direct formula loses at most `12 ε/θ² ≈ 3e-15` relative.
 pub(crate) fn coef_c(t: f64) -> f64 {
-    /// The series is used below 0.1 rad, where its five terms are exact to 1e-17; above, the
-    /// direct formula loses at most `12 ε/θ² ≈ 3e-13` relative.
-    const C_SERIES_BELOW: f64 = 0.1;
-    if t < C_SERIES_BELOW {
-        let t2 = t * t;
-        1.0 / 12.0 + t2 * (1.0 / 720.0 + t2 * (1.0 / 30240.0 + t2 * (1.0 / 1209600.0 + t2 / 47900160.0)))
+    if t * t <= kernels::JACOBIAN_C_MAX_ANGLE_SQ {
+        kernels::series_c(t * t)
     } else {
         let h = 0.5 * t;
         (1.0 - h * h.cos() / h.sin()) / (t * t)
@@ -153,6 +118,17 @@ pub fn right_jacobian_derivative(phi: &Vector3<f64>, delta: &Vector3<f64>) -> Ma
     -left_jacobian_derivative(&-phi, delta)
 }
 
+/// `dJ_r(φ)[δ] δ`, the directional derivative of the right Jacobian along `δ` applied to `δ`
+/// itself (the velocity-dependent term of an angular acceleration), without forming matrices:
+/// `−a'(θ)/θ (φ·δ) φ×δ + b'(θ)/θ (φ·δ) φ×(φ×δ) + b(θ) δ×(φ×δ)`, from
+/// [`left_jacobian_derivative`] with `[δ]× δ = 0`.
+pub fn right_jacobian_derivative_along(phi: &Vector3<f64>, delta: &Vector3<f64>) -> Vector3<f64> {
+    let t = phi.norm();
+    let pd = phi.dot(delta);
+    let pxd = phi.cross(delta);
+    pxd * (-coef_da(t) * pd) + phi.cross(&pxd) * (coef_db(t) * pd) + delta.cross(&pxd) * coef_b(t)
+}
+
 /// The SE(3) logarithm `(φ, ρ)` with `X = (exp φ, J_l(φ) ρ)`; `φ` from [`rotvec`] (no sign flip).
 pub fn se3_log(x: &Isometry3<f64>) -> Vector6<f64> {
     let phi = rotvec(&x.rotation);
@@ -189,7 +165,16 @@ mod tests {
             // The direct formulas lose ~ε·(term size / value) ≈ 1e-13 to cancellation at the switch.
             assert!((lo - hi).abs() < 1e-12 * lo.abs(), "{lo} {hi}");
         }
-        assert!((coef_c(0.1 - 1e-12) - coef_c(0.1 + 1e-12)).abs() < 1e-13);
+        assert!((coef_c(1.0 - 1e-12) - coef_c(1.0 + 1e-12)).abs() < 1e-13);
+    }
+
+    #[test]
+    fn derivative_along_matches_the_matrix_form() {
+        for phi in [Vector3::new(0.0, 0.0, 0.0), Vector3::new(0.1, -0.2, 0.05), Vector3::new(0.9, 1.3, -0.4)] {
+            let d = Vector3::new(0.4, 0.7, -1.1);
+            let want = right_jacobian_derivative(&phi, &d) * d;
+            assert!((right_jacobian_derivative_along(&phi, &d) - want).norm() < 1e-15, "{phi}");
+        }
     }
 
     #[test]

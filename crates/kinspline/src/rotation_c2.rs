@@ -13,7 +13,8 @@
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 
 use crate::banded;
-use crate::hermite::c2_rows;
+use crate::hermite::{c2_nonlinear_rhs, c2_rows};
+use crate::kernels;
 use crate::lie::{right_jacobian, right_jacobian_derivative, right_jacobian_inverse};
 use crate::slerp::{from_rotvec, rotvec};
 use crate::tangents::EndCondition;
@@ -96,19 +97,28 @@ pub(crate) fn build(
     let mut nl_start = vec![Vector3::zeros(); n];
     let mut omega = vec![Vector3::zeros(); n + 1];
     let mut converged = false;
+    // The matrix does not change between iterations, only the right-hand side: eliminate once.
+    let system = banded::Factored::new(c2_rows(&rho, h, &p, &pq, &nl_end, &nl_start, ends, stationary))
+        .ok_or(Error::SingularSystem)?;
+    drop((p, pq));
+    let mut rhs: Vec<Vector3<f64>> = system.rhs().collect();
+    let mut next = Vec::with_capacity(n + 1);
     for _ in 0..C2_MAX_ITERATIONS {
-        let rows = c2_rows(&rho, h, &p, &pq, &nl_end, &nl_start, ends, stationary);
-        let next = banded::solve(rows).ok_or(Error::SingularSystem)?;
+        system.solve_into(&rhs, &mut next);
         let change = (0..=n).map(|k| (next[k] - omega[k]).norm() * h[k.min(n - 1)]).fold(0.0, f64::max);
-        omega = next;
+        std::mem::swap(&mut omega, &mut next);
         if !change.is_finite() {
             break;
         }
         // The velocity-dependent terms dJ_r(r)[ṙ] ṙ at both ends of every segment.
         for i in 0..n {
             let (half, m0, m1) = (rho[i] * 0.5, a[i] * omega[i], b[i] * omega[i + 1]);
-            nl_start[i] = right_jacobian_derivative(&-half, &m0) * m0;
-            nl_end[i] = right_jacobian_derivative(&half, &m1) * m1;
+            nl_start[i] = kernels::right_jacobian_derivative_along(&-half, &m0);
+            nl_end[i] = kernels::right_jacobian_derivative_along(&half, &m1);
+        }
+        let extra = c2_nonlinear_rhs(&nl_end, &nl_start, ends, stationary);
+        for ((r, b0), d) in rhs.iter_mut().zip(system.rhs()).zip(extra) {
+            *r = b0 + d;
         }
         if change < C2_ITERATION_TOLERANCE {
             converged = true;
