@@ -36,8 +36,7 @@ fn main() {
     }
     drop(f);
     let out = dir.path().join("out.csv");
-    // The paper preset is left out: its Eq. 6 tables take ~20 µs per key to build (docs/performance.md).
-    for preset in ["default", "c2", "time-aware"] {
+    for preset in ["default", "c2", "time-aware", "paper"] {
         let args = [
             "interpolate",
             keys.to_str().unwrap(),

@@ -4,7 +4,7 @@ use std::io::{IsTerminal, Write};
 
 use clap::{ArgGroup, ValueEnum};
 use kinspline::KinematicSpline;
-use kinspline_io::table::{format_row, header_line};
+use kinspline_io::table::{append_row, header_line};
 use kinspline_io::{read_column, read_pose_table, Input, Output, RotationForm, TableOptions, WriteRow};
 use rayon::prelude::*;
 
@@ -195,10 +195,8 @@ pub fn run(a: Args) -> Result<(), CliError> {
                 .map(|sub| {
                     let ts: Vec<f64> = sub.iter().map(|c| c.0).collect();
                     let mut text = String::with_capacity(sub.len() * 160);
-                    let mut line = String::with_capacity(256);
                     let mut push = |t: f64, pose: &nalgebra::Isometry3<f64>, velocity| {
-                        format_row(&mut line, form, &WriteRow { body: body.name.as_deref(), t, pose, velocity });
-                        text.push_str(&line);
+                        append_row(&mut text, form, &WriteRow { body: body.name.as_deref(), t, pose, velocity });
                     };
                     if a.velocities {
                         for (s, &(t, _)) in spline.samples(&ts)?.iter().zip(sub) {

@@ -220,150 +220,49 @@ fn trimmed_header(rdr: &mut csv::Reader<&[u8]>) -> Result<Vec<String>, String> {
         .collect())
 }
 
+/// Rows below which a table is parsed on one thread: splitting costs more than it saves.
+const PARALLEL_MIN_BYTES: usize = 1 << 20;
+
 /// Reads a pose table from `bytes` (`file` names it in errors).
+///
+/// Large tables without quoted fields are split at line ends and parsed on all threads; the
+/// pieces are joined in order, and if any piece fails the table is read again on one thread so
+/// that the error reported is the first in the file, exactly as a sequential read gives it.
 pub fn read_pose_table(bytes: &[u8], file: &str, opts: &TableOptions) -> Result<PoseTable, ReadError> {
     let err_at = |row, column, message| ReadError { file: file.to_string(), row, column, message };
     let bytes = text_content(bytes)
         .ok_or_else(|| err_at(None, None, "empty file (expected a header and at least two rows)".into()))?;
-    // Row numbers from byte offsets (the csv crate's own line count is off with CRLF endings).
-    let newlines: Vec<usize> = bytes.iter().enumerate().filter(|(_, &b)| b == b'\n').map(|(i, _)| i).collect();
-    // A record's offset may point at the `\n` ending the previous line (CRLF): skip line ends.
-    let line_of = |byte: u64| {
-        let mut b = byte as usize;
-        while b < bytes.len() && (bytes[b] == b'\n' || bytes[b] == b'\r') {
-            b += 1;
-        }
-        newlines.partition_point(|&n| n < b) + 1
-    };
     let mut rdr = csv::ReaderBuilder::new().has_headers(true).flexible(false).from_reader(bytes);
     let header = trimmed_header(&mut rdr).map_err(|m| err_at(Some(1), None, m))?;
     let cols = find_columns(&header, opts, &|c, m| err_at(Some(1), c.map(|i| (i + 1, header[i].clone())), m))?;
-    let mut table = PoseTable {
+    let start = usize::try_from(rdr.position().byte()).unwrap_or(bytes.len()).min(bytes.len());
+    let ctx = Context { bytes, file, header: &header, cols: &cols, parameter: &opts.parameter };
+    let threads = rayon::current_num_threads();
+    let body = &bytes[start..];
+    let pieces = if threads > 1 && body.len() >= PARALLEL_MIN_BYTES && !body.contains(&b'"') {
+        split_at_lines(bytes, start, threads)
+    } else {
+        vec![start..bytes.len()]
+    };
+    let parsed = if pieces.len() > 1 {
+        use rayon::prelude::*;
+        let parts: Vec<Result<Piece, ReadError>> = pieces.par_iter().map(|r| ctx.parse(r.clone())).collect();
+        parts.into_iter().collect::<Result<Vec<Piece>, ReadError>>().ok().and_then(join_pieces)
+    } else {
+        None
+    };
+    let piece = match parsed {
+        Some(p) => p,
+        None => ctx.parse(start..bytes.len())?,
+    };
+    let table = PoseTable {
         parameter: opts.parameter.clone(),
         form: cols.form,
         has_body: cols.body.is_some(),
-        bodies: Vec::new(),
-        normalised: 0,
-        orthonormalised: 0,
+        bodies: piece.bodies,
+        normalised: piece.normalised,
+        orthonormalised: piece.orthonormalised,
     };
-    let mut record = csv::StringRecord::new();
-    loop {
-        match rdr.read_record(&mut record) {
-            Ok(false) => break,
-            Ok(true) => {}
-            Err(e) => {
-                let row = e.position().map(|p| line_of(p.byte()));
-                let message = match e.kind() {
-                    csv::ErrorKind::UnequalLengths { expected_len, len, .. } => {
-                        format!("row has {len} fields but the header has {expected_len}")
-                    }
-                    csv::ErrorKind::Utf8 { .. } => "not valid UTF-8 text".into(),
-                    _ => format!("{e}"),
-                };
-                return Err(err_at(row, None, message));
-            }
-        }
-        let row = record.position().map(|p| line_of(p.byte())).unwrap_or(0);
-        let num = |c: usize| -> Result<f64, ReadError> {
-            let cell = err_at(Some(row), Some((c + 1, header[c].clone())), String::new());
-            let s = record.get(c).unwrap_or("").trim();
-            if s.is_empty() {
-                return Err(ReadError { message: "missing value".into(), ..cell });
-            }
-            let v: f64 =
-                s.parse().map_err(|_| ReadError { message: format!("'{s}' is not a number"), ..cell.clone() })?;
-            if !v.is_finite() {
-                return Err(ReadError { message: format!("'{s}' is not a finite number"), ..cell });
-            }
-            if v.abs() > kinspline::MAX_MAGNITUDE {
-                return Err(ReadError {
-                    message: format!(
-                        "'{s}' is too large (limit {:e}: its square must be finite)",
-                        kinspline::MAX_MAGNITUDE
-                    ),
-                    ..cell
-                });
-            }
-            Ok(v)
-        };
-        let t = num(cols.parameter)?;
-        let r: Vec<f64> = cols.rotation.iter().map(|&c| num(c)).collect::<Result<_, _>>()?;
-        let first_rot = (cols.rotation[0] + 1, header[cols.rotation[0]].clone());
-        let rot_err = |m: String| err_at(Some(row), Some(first_rot.clone()), m);
-        let (rotation, translation) = match cols.form {
-            RotationForm::Quaternion => {
-                let q = Quaternion::new(r[0], r[1], r[2], r[3]);
-                let n = q.norm();
-                if n == 0.0 {
-                    return Err(rot_err("zero quaternion".into()));
-                }
-                if (n - 1.0).abs() > QUATERNION_NORM_TOLERANCE {
-                    return Err(rot_err(format!(
-                        "quaternion norm {n:.6} is not 1 (tolerance {QUATERNION_NORM_TOLERANCE:e})"
-                    )));
-                }
-                if (n - 1.0).abs() > 1e-12 {
-                    table.normalised += 1;
-                }
-                (UnitQuaternion::new_normalize(q), None)
-            }
-            RotationForm::Matrix | RotationForm::Homogeneous => {
-                let stride = if cols.form == RotationForm::Matrix { 3 } else { 4 };
-                let m = Matrix3::from_fn(|i, j| r[i * stride + j]);
-                let (rot, fixed) = nearest_rotation(&m).map_err(rot_err)?;
-                if fixed {
-                    table.orthonormalised += 1;
-                }
-                let d = if stride == 4 {
-                    let last = [r[12], r[13], r[14], r[15]];
-                    if (last[0].abs() + last[1].abs() + last[2].abs() + (last[3] - 1.0).abs())
-                        > HOMOGENEOUS_ROW_TOLERANCE
-                    {
-                        return Err(err_at(
-                            Some(row),
-                            Some((cols.rotation[12] + 1, header[cols.rotation[12]].clone())),
-                            "the last row of a homogeneous matrix must be 0,0,0,1".into(),
-                        ));
-                    }
-                    Some(Vector3::new(r[3], r[7], r[11]))
-                } else {
-                    None
-                };
-                (UnitQuaternion::from_rotation_matrix(&rot), d)
-            }
-        };
-        let d = match translation {
-            Some(d) => d,
-            None => Vector3::new(num(cols.translation[0])?, num(cols.translation[1])?, num(cols.translation[2])?),
-        };
-        let name = cols.body.map(|c| record.get(c).unwrap_or("").trim().to_string());
-        let idx = match table.bodies.iter().position(|b| b.name == name) {
-            Some(i) => i,
-            None => {
-                table.bodies.push(BodyTrack { name: name.clone(), ..Default::default() });
-                table.bodies.len() - 1
-            }
-        };
-        let body = &mut table.bodies[idx];
-        if let Some(&prev) = body.times.last() {
-            if t <= prev {
-                let what = if t == prev { "repeats" } else { "is smaller than" };
-                let whose = name.as_deref().map(|n| format!(" of body '{n}'")).unwrap_or_default();
-                return Err(err_at(
-                    Some(row),
-                    Some((cols.parameter + 1, header[cols.parameter].clone())),
-                    format!(
-                        "{} {t} {what} the previous row's {prev}{whose} (row {}): values must increase",
-                        table.parameter,
-                        body.rows.last().unwrap()
-                    ),
-                ));
-            }
-        }
-        body.times.push(t);
-        body.poses.push(Isometry3::from_parts(Translation3::from(d), rotation));
-        body.rows.push(row);
-    }
     if table.bodies.is_empty() {
         return Err(err_at(None, None, "header only: no data rows (at least two keys are needed)".into()));
     }
@@ -374,6 +273,209 @@ pub fn read_pose_table(bytes: &[u8], file: &str, opts: &TableOptions) -> Result<
         }
     }
     Ok(table)
+}
+
+/// `threads` ranges covering `bytes[start..]`, each ending just after a line end.
+fn split_at_lines(bytes: &[u8], start: usize, threads: usize) -> Vec<std::ops::Range<usize>> {
+    let mut cuts = vec![start];
+    let step = (bytes.len() - start) / threads;
+    for k in 1..threads {
+        let guess = (start + k * step).max(*cuts.last().unwrap());
+        match bytes[guess..].iter().position(|&b| b == b'\n') {
+            Some(p) if guess + p + 1 < bytes.len() => cuts.push(guess + p + 1),
+            _ => break,
+        }
+    }
+    cuts.push(bytes.len());
+    cuts.windows(2).filter(|w| w[1] > w[0]).map(|w| w[0]..w[1]).collect()
+}
+
+/// Joins the pieces of a table parsed in parallel, in order: `None` when a body's parameter
+/// does not increase across a boundary (the sequential read then reports it).
+fn join_pieces(pieces: Vec<Piece>) -> Option<Piece> {
+    let mut all = Piece::default();
+    for p in pieces {
+        all.normalised += p.normalised;
+        all.orthonormalised += p.orthonormalised;
+        for b in p.bodies {
+            match all.bodies.iter_mut().find(|a| a.name == b.name) {
+                Some(a) => {
+                    if b.times.first() <= a.times.last() {
+                        return None;
+                    }
+                    a.times.extend(b.times);
+                    a.poses.extend(b.poses);
+                    a.rows.extend(b.rows);
+                }
+                None => all.bodies.push(b),
+            }
+        }
+    }
+    Some(all)
+}
+
+/// Rows of a table read from one range of it.
+#[derive(Default)]
+struct Piece {
+    bodies: Vec<BodyTrack>,
+    normalised: usize,
+    orthonormalised: usize,
+}
+
+/// What every piece of a table needs: the whole text (for row numbers), the header and the
+/// columns found in it.
+struct Context<'a> {
+    bytes: &'a [u8],
+    file: &'a str,
+    header: &'a [String],
+    cols: &'a Columns,
+    parameter: &'a str,
+}
+
+impl Context<'_> {
+    fn err_at(&self, row: Option<usize>, column: Option<usize>, message: String) -> ReadError {
+        ReadError { file: self.file.to_string(), row, column: column.map(|c| (c + 1, self.header[c].clone())), message }
+    }
+
+    /// Parses the records in `range` (which starts at a record).
+    fn parse(&self, range: std::ops::Range<usize>) -> Result<Piece, ReadError> {
+        let (bytes, header, cols) = (self.bytes, self.header, self.cols);
+        // Row numbers from byte offsets (the csv crate's own line count is off with CRLF
+        // endings), counted incrementally: records come in order.
+        let mut counted = (0usize, 1usize); // (bytes scanned, line number there)
+        let mut line_of = |byte: usize| {
+            // A record's offset may point at the `\n` ending the previous line (CRLF): skip
+            // line ends.
+            let mut b = byte;
+            while b < bytes.len() && (bytes[b] == b'\n' || bytes[b] == b'\r') {
+                b += 1;
+            }
+            let (from, line) = counted;
+            let line = line + bytes[from..b].iter().filter(|&&c| c == b'\n').count();
+            counted = (b, line);
+            line
+        };
+        let mut rdr = csv::ReaderBuilder::new().has_headers(false).flexible(true).from_reader(&bytes[range.clone()]);
+        let mut piece = Piece::default();
+        let mut record = csv::StringRecord::new();
+        let mut r = [0.0; 16];
+        loop {
+            match rdr.read_record(&mut record) {
+                Ok(false) => break,
+                Ok(true) => {}
+                Err(e) => {
+                    let row = e.position().map(|p| line_of(range.start + p.byte() as usize));
+                    let message = match e.kind() {
+                        csv::ErrorKind::Utf8 { .. } => "not valid UTF-8 text".into(),
+                        _ => format!("{e}"),
+                    };
+                    return Err(self.err_at(row, None, message));
+                }
+            }
+            let row = record.position().map(|p| line_of(range.start + p.byte() as usize)).unwrap_or(0);
+            if record.len() != header.len() {
+                let message = format!("row has {} fields but the header has {}", record.len(), header.len());
+                return Err(self.err_at(Some(row), None, message));
+            }
+            let num = |c: usize| -> Result<f64, ReadError> {
+                let s = record.get(c).unwrap_or("").trim();
+                let fail = |message: String| self.err_at(Some(row), Some(c), message);
+                if s.is_empty() {
+                    return Err(fail("missing value".into()));
+                }
+                let v: f64 = s.parse().map_err(|_| fail(format!("'{s}' is not a number")))?;
+                if !v.is_finite() {
+                    return Err(fail(format!("'{s}' is not a finite number")));
+                }
+                if v.abs() > kinspline::MAX_MAGNITUDE {
+                    return Err(fail(format!(
+                        "'{s}' is too large (limit {:e}: its square must be finite)",
+                        kinspline::MAX_MAGNITUDE
+                    )));
+                }
+                Ok(v)
+            };
+            let t = num(cols.parameter)?;
+            for (k, &c) in cols.rotation.iter().enumerate() {
+                r[k] = num(c)?;
+            }
+            let rot_err = |m: String| self.err_at(Some(row), Some(cols.rotation[0]), m);
+            let (rotation, translation) = match cols.form {
+                RotationForm::Quaternion => {
+                    let q = Quaternion::new(r[0], r[1], r[2], r[3]);
+                    let n = q.norm();
+                    if n == 0.0 {
+                        return Err(rot_err("zero quaternion".into()));
+                    }
+                    if (n - 1.0).abs() > QUATERNION_NORM_TOLERANCE {
+                        return Err(rot_err(format!(
+                            "quaternion norm {n:.6} is not 1 (tolerance {QUATERNION_NORM_TOLERANCE:e})"
+                        )));
+                    }
+                    if (n - 1.0).abs() > 1e-12 {
+                        piece.normalised += 1;
+                    }
+                    (UnitQuaternion::new_normalize(q), None)
+                }
+                RotationForm::Matrix | RotationForm::Homogeneous => {
+                    let stride = if cols.form == RotationForm::Matrix { 3 } else { 4 };
+                    let m = Matrix3::from_fn(|i, j| r[i * stride + j]);
+                    let (rot, fixed) = nearest_rotation(&m).map_err(rot_err)?;
+                    if fixed {
+                        piece.orthonormalised += 1;
+                    }
+                    let d = if stride == 4 {
+                        let last = [r[12], r[13], r[14], r[15]];
+                        if (last[0].abs() + last[1].abs() + last[2].abs() + (last[3] - 1.0).abs())
+                            > HOMOGENEOUS_ROW_TOLERANCE
+                        {
+                            return Err(self.err_at(
+                                Some(row),
+                                Some(cols.rotation[12]),
+                                "the last row of a homogeneous matrix must be 0,0,0,1".into(),
+                            ));
+                        }
+                        Some(Vector3::new(r[3], r[7], r[11]))
+                    } else {
+                        None
+                    };
+                    (UnitQuaternion::from_rotation_matrix(&rot), d)
+                }
+            };
+            let d = match translation {
+                Some(d) => d,
+                None => Vector3::new(num(cols.translation[0])?, num(cols.translation[1])?, num(cols.translation[2])?),
+            };
+            let name = cols.body.map(|c| record.get(c).unwrap_or("").trim());
+            let idx = match piece.bodies.iter().position(|b| b.name.as_deref() == name) {
+                Some(i) => i,
+                None => {
+                    piece.bodies.push(BodyTrack { name: name.map(str::to_string), ..Default::default() });
+                    piece.bodies.len() - 1
+                }
+            };
+            let body = &mut piece.bodies[idx];
+            if let Some(&prev) = body.times.last() {
+                if t <= prev {
+                    let what = if t == prev { "repeats" } else { "is smaller than" };
+                    let whose = name.map(|n| format!(" of body '{n}'")).unwrap_or_default();
+                    return Err(self.err_at(
+                        Some(row),
+                        Some(cols.parameter),
+                        format!(
+                            "{} {t} {what} the previous row's {prev}{whose} (row {}): values must increase",
+                            self.parameter,
+                            body.rows.last().unwrap()
+                        ),
+                    ));
+                }
+            }
+            body.times.push(t);
+            body.poses.push(Isometry3::from_parts(Translation3::from(d), rotation));
+            body.rows.push(row);
+        }
+        Ok(piece)
+    }
 }
 
 /// One output row.
@@ -407,11 +509,13 @@ fn push_num(line: &mut String, v: f64) {
     push_float(line, v);
 }
 
-/// The shortest decimal that reads back to the same f64 (round trip), by the Ryū algorithm
-/// (Adams 2018, the `ryu` crate), several times faster than `Display`.
+/// The shortest decimal that reads back to the same f64 (round trip), by the Żmij algorithm
+/// (Zverovich 2025, after Schubfach; the `zmij` crate), several times faster than `Display` and
+/// about twice as fast as Ryū.
+#[inline]
 fn push_float(line: &mut String, v: f64) {
     if v.is_finite() {
-        let mut b = ryu::Buffer::new();
+        let mut b = zmij::Buffer::new();
         line.push_str(b.format_finite(v));
     } else {
         use std::fmt::Write as _;
@@ -419,10 +523,15 @@ fn push_float(line: &mut String, v: f64) {
     }
 }
 
-/// Appends one row (without the leading comma handling of the first field) to `line`.
+/// One row, with its line end, in `line` (cleared first).
 pub fn format_row(line: &mut String, form: RotationForm, row: &WriteRow<'_>) {
-    use std::fmt::Write as _;
     line.clear();
+    append_row(line, form, row);
+}
+
+/// Appends one row, with its line end, to `line`.
+pub fn append_row(line: &mut String, form: RotationForm, row: &WriteRow<'_>) {
+    use std::fmt::Write as _;
     if let Some(b) = row.body {
         if b.contains([',', '"', '\n', '\r']) {
             let _ = write!(line, "\"{}\",", b.replace('"', "\"\""));
@@ -526,6 +635,43 @@ mod tests {
 
     fn read(s: &str) -> Result<PoseTable, ReadError> {
         read_pose_table(s.as_bytes(), "t.csv", &TableOptions::default())
+    }
+
+    /// A table large enough to be split (two bodies interleaved, CRLF line ends).
+    fn large_table(rows: usize) -> String {
+        let mut s = String::from("time,body,qw,qx,qy,qz,x,y,z\r\n");
+        for i in 0..rows {
+            let (h, body) = (0.001 * (i / 2) as f64, if i % 2 == 0 { "a" } else { "b" });
+            let (c, sn) = (h.cos(), h.sin());
+            s.push_str(&format!("{},{body},{c},{sn},0,0,{},{},{}\r\n", i / 2, 10.0 * h, -h, 1e3 * h));
+        }
+        s
+    }
+
+    #[test]
+    fn parallel_reading_equals_the_sequential_reading() {
+        let text = large_table(40_000);
+        assert!(text.len() > 2 * PARALLEL_MIN_BYTES);
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(3).build().unwrap();
+        let parallel = pool.install(|| read(&text)).unwrap();
+        let one = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
+        let sequential = one.install(|| read(&text)).unwrap();
+        assert_eq!(parallel.bodies.len(), 2);
+        for (p, q) in parallel.bodies.iter().zip(&sequential.bodies) {
+            assert_eq!((&p.name, &p.times, &p.poses, &p.rows), (&q.name, &q.times, &q.poses, &q.rows));
+        }
+        assert_eq!(parallel.bodies[1].rows[19_999], 40_001);
+        // An error in the last third is reported as the sequential reading reports it.
+        let bad = text.replacen("\n15000,a,", "\n15000,a,x", 1);
+        let e = pool.install(|| read(&bad)).err().expect("a bad number");
+        assert_eq!(e, one.install(|| read(&bad)).err().expect("a bad number"));
+        assert_eq!((e.row, e.column.as_ref().map(|c| c.0)), (Some(30_002), Some(3)), "{e}");
+        // A body whose parameter goes back across a piece boundary: 'c' at 5 in the first row,
+        // at 1 in the last.
+        let back = text.replacen("\r\n", "\r\n5,c,1,0,0,0,0,0,0\r\n", 1) + "1,c,1,0,0,0,0,0,0\r\n";
+        let e = pool.install(|| read(&back)).err().expect("a parameter going back");
+        assert_eq!(e, one.install(|| read(&back)).err().expect("a parameter going back"));
+        assert_eq!(e.row, Some(40_003), "{e}");
     }
 
     #[test]
