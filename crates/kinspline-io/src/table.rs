@@ -220,7 +220,8 @@ fn trimmed_header(rdr: &mut csv::Reader<&[u8]>) -> Result<Vec<String>, String> {
         .collect())
 }
 
-/// Rows below which a table is parsed on one thread: splitting costs more than it saves.
+/// Tables smaller than this (bytes) are parsed on one thread: splitting costs more than it
+/// saves.
 const PARALLEL_MIN_BYTES: usize = 1 << 20;
 
 /// Reads a pose table from `bytes` (`file` names it in errors).
@@ -242,7 +243,7 @@ pub fn read_pose_table(bytes: &[u8], file: &str, opts: &TableOptions) -> Result<
     let pieces = if threads > 1 && body.len() >= PARALLEL_MIN_BYTES && !body.contains(&b'"') {
         split_at_lines(bytes, start, threads)
     } else {
-        vec![start..bytes.len()]
+        Vec::new()
     };
     let parsed = if pieces.len() > 1 {
         use rayon::prelude::*;
