@@ -638,6 +638,14 @@ mod tests {
         read_pose_table(s.as_bytes(), "t.csv", &TableOptions::default())
     }
 
+    /// The error of a reading expected to fail (without printing a large table if it did not).
+    fn failure(r: Result<PoseTable, ReadError>) -> ReadError {
+        match r {
+            Err(e) => e,
+            Ok(_) => panic!("the table was read without an error"),
+        }
+    }
+
     /// A table large enough to be split (two bodies interleaved, CRLF line ends).
     fn large_table(rows: usize) -> String {
         let mut s = String::from("time,body,qw,qx,qy,qz,x,y,z\r\n");
@@ -664,14 +672,14 @@ mod tests {
         assert_eq!(parallel.bodies[1].rows[19_999], 40_001);
         // An error in the last third is reported as the sequential reading reports it.
         let bad = text.replacen("\n15000,a,", "\n15000,a,x", 1);
-        let e = pool.install(|| read(&bad)).err().expect("a bad number");
-        assert_eq!(e, one.install(|| read(&bad)).err().expect("a bad number"));
+        let e = failure(pool.install(|| read(&bad)));
+        assert_eq!(e, failure(one.install(|| read(&bad))));
         assert_eq!((e.row, e.column.as_ref().map(|c| c.0)), (Some(30_002), Some(3)), "{e}");
         // A body whose parameter goes back across a piece boundary: 'c' at 5 in the first row,
         // at 1 in the last.
         let back = text.replacen("\r\n", "\r\n5,c,1,0,0,0,0,0,0\r\n", 1) + "1,c,1,0,0,0,0,0,0\r\n";
-        let e = pool.install(|| read(&back)).err().expect("a parameter going back");
-        assert_eq!(e, one.install(|| read(&back)).err().expect("a parameter going back"));
+        let e = failure(pool.install(|| read(&back)));
+        assert_eq!(e, failure(one.install(|| read(&back))));
         assert_eq!(e.row, Some(40_003), "{e}");
     }
 
