@@ -76,6 +76,10 @@ const CHUNK: usize = 1 << 16;
 /// Rows per parallel work item inside a chunk.
 const PAR_ROWS: usize = 4096;
 
+/// Formatted chunks waiting for the writer thread: two keep it busy while the next is made,
+/// and bound the memory held (a chunk is ~10 MB of text).
+const WRITE_QUEUE: usize = 2;
+
 /// Outputs with more rows than this get a progress bar on a terminal.
 const PROGRESS_MIN_ROWS: usize = 200_000;
 
@@ -187,38 +191,43 @@ pub fn run(a: Args) -> Result<(), CliError> {
     let name = out.name().to_string();
     writeln!(out, "{}", header_line(&table.parameter, form, table.has_body, a.velocities))
         .map_err(|e| write_error(&name, e))?;
-    for ((body, spline), q) in bodies.iter().zip(&queries) {
-        for chunk in q.chunks(CHUNK) {
-            // Evaluate and format sub-chunks on all threads, write them in order.
-            let texts: Vec<Result<String, kinspline::Error>> = chunk
-                .par_chunks(PAR_ROWS)
-                .map(|sub| {
-                    let ts: Vec<f64> = sub.iter().map(|c| c.0).collect();
-                    let mut text = String::with_capacity(sub.len() * 160);
-                    let mut push = |t: f64, pose: &nalgebra::Isometry3<f64>, velocity| {
-                        append_row(&mut text, form, &WriteRow { body: body.name.as_deref(), t, pose, velocity });
-                    };
-                    if a.velocities {
-                        for (s, &(t, _)) in spline.samples(&ts)?.iter().zip(sub) {
-                            push(t, &s.pose, Some((s.angular_velocity, s.linear_velocity)));
-                        }
-                    } else {
-                        for (p, &(t, _)) in spline.poses(&ts)?.iter().zip(sub) {
-                            push(t, p, None);
-                        }
-                    }
-                    Ok(text)
-                })
-                .collect();
-            for text in texts {
-                let text = text.map_err(|e| query_error(&e, chunk, at_in.as_ref(), body.name.as_deref()))?;
-                out.write_all(text.as_bytes()).map_err(|e| write_error(&name, e))?;
+    // Chunks are evaluated and formatted on all threads while a writer thread writes the
+    // previous ones, in order.
+    let out = std::thread::scope(|scope| -> Result<Output, CliError> {
+        let (tx, rx) = std::sync::mpsc::sync_channel::<Vec<Vec<u8>>>(WRITE_QUEUE);
+        let writer = scope.spawn(move || -> std::io::Result<Output> {
+            for texts in rx {
+                for text in texts {
+                    out.write_all(&text)?;
+                }
             }
-            if let Some(b) = &bar {
-                b.inc(chunk.len() as u64);
+            Ok(out)
+        });
+        let mut failed = None;
+        'bodies: for ((body, spline), q) in bodies.iter().zip(&queries) {
+            for chunk in q.chunks(CHUNK) {
+                let texts = match format_chunk(spline, chunk, body.name.as_deref(), form, a.velocities) {
+                    Ok(t) => t,
+                    Err(e) => {
+                        failed = Some(query_error(&e, chunk, at_in.as_ref(), body.name.as_deref()));
+                        break 'bodies;
+                    }
+                };
+                if tx.send(texts).is_err() {
+                    break 'bodies; // The writer stopped on an error, reported below.
+                }
+                if let Some(b) = &bar {
+                    b.inc(chunk.len() as u64);
+                }
             }
         }
-    }
+        drop(tx);
+        let written = writer.join().expect("the writer thread does not panic");
+        if let Some(e) = failed {
+            return Err(e);
+        }
+        written.map_err(|e| write_error(&name, e))
+    })?;
     if let Some(b) = bar {
         b.finish_and_clear();
     }
@@ -230,6 +239,36 @@ pub fn run(a: Args) -> Result<(), CliError> {
         )));
     }
     Ok(())
+}
+
+/// The rows of `chunk` evaluated and formatted on all threads, as texts in order.
+fn format_chunk(
+    spline: &KinematicSpline,
+    chunk: &[(f64, usize)],
+    body: Option<&str>,
+    form: RotationForm,
+    velocities: bool,
+) -> Result<Vec<Vec<u8>>, kinspline::Error> {
+    chunk
+        .par_chunks(PAR_ROWS)
+        .map(|sub| {
+            let ts: Vec<f64> = sub.iter().map(|c| c.0).collect();
+            let mut text = Vec::with_capacity(sub.len() * 160);
+            let mut push = |t: f64, pose: &nalgebra::Isometry3<f64>, velocity| {
+                append_row(&mut text, form, &WriteRow { body, t, pose, velocity });
+            };
+            if velocities {
+                for (s, &(t, _)) in spline.samples(&ts)?.iter().zip(sub) {
+                    push(t, &s.pose, Some((s.angular_velocity, s.linear_velocity)));
+                }
+            } else {
+                for (p, &(t, _)) in spline.poses(&ts)?.iter().zip(sub) {
+                    push(t, p, None);
+                }
+            }
+            Ok(text)
+        })
+        .collect()
 }
 
 /// The query grid of `--rate`, `--step` or `--per-segment`.

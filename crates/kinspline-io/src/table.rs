@@ -505,43 +505,66 @@ pub fn header_line(parameter: &str, form: RotationForm, has_body: bool, velociti
     cols.join(",")
 }
 
-fn push_num(line: &mut String, v: f64) {
-    line.push(',');
-    push_float(line, v);
+fn push_num(out: &mut Vec<u8>, v: f64) {
+    out.push(b',');
+    push_float(out, v);
 }
 
 /// The shortest decimal that reads back to the same f64 (round trip), by the Żmij algorithm
 /// (Zverovich 2025, after Schubfach; the `zmij` crate), several times faster than `Display` and
 /// about twice as fast as Ryū.
 #[inline]
-fn push_float(line: &mut String, v: f64) {
+fn push_float(out: &mut Vec<u8>, v: f64) {
     if v.is_finite() {
         let mut b = zmij::Buffer::new();
-        line.push_str(b.format_finite(v));
+        push_short(out, b.format_finite(v).as_bytes());
     } else {
-        use std::fmt::Write as _;
-        let _ = write!(line, "{v}");
+        use std::io::Write as _;
+        let _ = write!(out, "{v}");
     }
+}
+
+/// Appends `s` (a formatted number: at most 24 bytes) with fixed-size 8-byte copies, which
+/// compile to single moves, instead of a library call per number (measured: the call was a
+/// tenth of the command's time).
+#[inline]
+fn push_short(out: &mut Vec<u8>, s: &[u8]) {
+    let (n, at) = (s.len(), out.len());
+    if !(8..=24).contains(&n) {
+        out.extend_from_slice(s);
+        return;
+    }
+    out.extend_from_slice(&[0; 24]);
+    let mut copy = |from: usize| out[at + from..at + from + 8].copy_from_slice(&s[from..from + 8]);
+    copy(0);
+    if n > 16 {
+        copy(8);
+    }
+    copy(n - 8);
+    out.truncate(at + n);
 }
 
 /// One row, with its line end, in `line` (cleared first).
 pub fn format_row(line: &mut String, form: RotationForm, row: &WriteRow<'_>) {
-    line.clear();
-    append_row(line, form, row);
+    let mut bytes = std::mem::take(line).into_bytes();
+    bytes.clear();
+    append_row(&mut bytes, form, row);
+    *line = String::from_utf8(bytes).expect("a row is text: numbers and the body's name");
 }
 
-/// Appends one row, with its line end, to `line`.
-pub fn append_row(line: &mut String, form: RotationForm, row: &WriteRow<'_>) {
-    use std::fmt::Write as _;
+/// Appends one row, with its line end, to `out` (UTF-8 text).
+pub fn append_row(out: &mut Vec<u8>, form: RotationForm, row: &WriteRow<'_>) {
+    use std::io::Write as _;
     if let Some(b) = row.body {
         if b.contains([',', '"', '\n', '\r']) {
-            let _ = write!(line, "\"{}\",", b.replace('"', "\"\""));
+            let _ = write!(out, "\"{}\",", b.replace('"', "\"\""));
         } else {
-            line.push_str(b);
-            line.push(',');
+            out.extend_from_slice(b.as_bytes());
+            out.push(b',');
         }
     }
-    push_float(line, row.t);
+    push_float(out, row.t);
+    let line = out;
     let d = row.pose.translation.vector;
     match form {
         RotationForm::Quaternion => {
@@ -575,7 +598,7 @@ pub fn append_row(line: &mut String, form: RotationForm, row: &WriteRow<'_>) {
             push_num(line, x);
         }
     }
-    line.push('\n');
+    line.push(b'\n');
 }
 
 /// Writes a header and rows.
@@ -681,6 +704,16 @@ mod tests {
         let e = failure(pool.install(|| read(&back)));
         assert_eq!(e, failure(one.install(|| read(&back))));
         assert_eq!(e.row, Some(40_003), "{e}");
+    }
+
+    #[test]
+    fn short_copies_write_every_length() {
+        for n in 0..=30 {
+            let s: Vec<u8> = (0..n).map(|k| b'a' + (k % 26) as u8).collect();
+            let mut out = b"x,".to_vec();
+            push_short(&mut out, &s);
+            assert_eq!(&out[2..], &s[..], "length {n}");
+        }
     }
 
     #[test]
