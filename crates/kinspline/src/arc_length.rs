@@ -100,13 +100,39 @@ impl ArcTables {
     /// Tabulates `segments` segments, segment `i` having angular speed `speed(i, s)` (rad per unit
     /// `s`), evaluated at five parameters at once by `speeds(i, &[s; 5])` (the Gauss nodes of an
     /// interval, which a batch evaluation computes faster), and exact end speeds `ends(i)`.
+    /// Blocks of segments are tabulated on all threads (each segment's table is its own).
     pub fn new(
         segments: usize,
-        speeds: impl Fn(usize, &[f64; 5]) -> [f64; 5],
-        speed: impl Fn(usize, f64) -> f64,
-        ends: impl Fn(usize) -> (f64, f64),
+        speeds: impl Fn(usize, &[f64; 5]) -> [f64; 5] + Sync + Send,
+        speed: impl Fn(usize, f64) -> f64 + Sync + Send,
+        ends: impl Fn(usize) -> (f64, f64) + Sync + Send,
+    ) -> Self {
+        /// Segments per block.
+        const BLOCK: usize = 4096;
+        let blocks = crate::map_blocks(segments.div_ceil(BLOCK), 2, |k| {
+            Self::tabulate(k * BLOCK..segments.min((k + 1) * BLOCK), &speeds, &speed, &ends)
+        });
+        let mut t = ArcTables::default();
+        for b in blocks {
+            let base = t.data.len();
+            t.offsets.extend(b.offsets[..b.offsets.len() - 1].iter().map(|o| o + base));
+            t.breaks.extend(b.breaks);
+            t.data.extend(b.data);
+            t.totals.extend(b.totals);
+        }
+        t.offsets.push(t.data.len());
+        t
+    }
+
+    /// The tables of the segments in `range` (offsets relative to this block).
+    fn tabulate(
+        range: std::ops::Range<usize>,
+        speeds: &impl Fn(usize, &[f64; 5]) -> [f64; 5],
+        speed: &impl Fn(usize, f64) -> f64,
+        ends: &impl Fn(usize) -> (f64, f64),
     ) -> Self {
         let vinv = vandermonde_inverse();
+        let segments = range.len();
         let mut t = ArcTables {
             offsets: Vec::with_capacity(segments + 1),
             breaks: Vec::with_capacity(segments),
@@ -114,7 +140,7 @@ impl ArcTables {
             totals: Vec::with_capacity(segments),
         };
         let mut stack: Vec<Piece> = Vec::new();
-        for i in 0..segments {
+        for i in range {
             t.offsets.push(t.data.len());
             let speed = |s: f64| speed(i, s);
             let speeds = |s: &[f64; 5]| speeds(i, s);
@@ -147,9 +173,6 @@ impl ArcTables {
             t.totals.push(acc);
         }
         t.offsets.push(t.data.len());
-        t.offsets.shrink_to_fit();
-        t.breaks.shrink_to_fit();
-        t.data.shrink_to_fit();
         t
     }
 

@@ -185,7 +185,7 @@ pub fn helical_series(motions: &[Isometry3<f64>], times: &[f64], min_angle: f64)
         m.rotation = q;
     }
     let motions = &motions[..];
-    let mut axes: Vec<HelicalAxis> = motions.iter().map(HelicalAxis::of_motion).collect();
+    let mut axes: Vec<HelicalAxis> = crate::map_indices(motions.len(), |i| HelicalAxis::of_motion(&motions[i]));
     let defined: Vec<bool> =
         motions.iter().map(|m| 2.0 * m.rotation.imag().norm() > AXIS_DIRECTION_MIN_ANGLE).collect();
     // (1) Sign continuity, starting from the first key with a defined axis.
@@ -231,18 +231,16 @@ pub fn helical_series(motions: &[Isometry3<f64>], times: &[f64], min_angle: f64)
     }
     // (3) Ill-conditioned keys: Q_L from the neighbours, residual keeps the pose exact.
     let good_idx: Vec<usize> = (0..axes.len()).filter(|&i| good[i]).collect();
-    (0..axes.len())
-        .map(|i| {
-            let mut axis = axes[i];
-            if !good[i] {
-                axis.location = interpolate_location(&axes, &good_idx, times, i);
-            }
-            let r = axis.rotation().to_rotation_matrix().into_inner();
-            let explained = (Matrix3::identity() - r) * axis.location + axis.direction.into_inner() * axis.translation;
-            let residual = if good[i] { Vector3::zeros() } else { motions[i].translation.vector - explained };
-            KeyAxis { axis, well_conditioned: good[i], residual }
-        })
-        .collect()
+    crate::map_indices(axes.len(), |i| {
+        let mut axis = axes[i];
+        if good[i] {
+            return KeyAxis { axis, well_conditioned: true, residual: Vector3::zeros() };
+        }
+        axis.location = interpolate_location(&axes, &good_idx, times, i);
+        let r = axis.rotation().to_rotation_matrix().into_inner();
+        let explained = (Matrix3::identity() - r) * axis.location + axis.direction.into_inner() * axis.translation;
+        KeyAxis { axis, well_conditioned: false, residual: motions[i].translation.vector - explained }
+    })
 }
 
 fn nearest(flags: &[bool], i: usize) -> Option<usize> {

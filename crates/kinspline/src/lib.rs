@@ -149,3 +149,30 @@ pub fn helical_axes(
     let motions: Vec<_> = poses.iter().map(|p| relative_motion(p, &r)).collect();
     Ok(helical_series(&motions, times, min_angle))
 }
+
+/// Below this many items, per-item build work runs on the calling thread: spreading it costs
+/// more than it saves.
+#[cfg(feature = "parallel")]
+const PARALLEL_BUILD_MIN: usize = 4096;
+
+/// `(0..n).map(f).collect()`, on all threads (rayon) when the `parallel` feature is on and `n`
+/// is large. `f` is pure, so the result is the same either way.
+pub(crate) fn map_indices<T: Send>(n: usize, f: impl Fn(usize) -> T + Sync + Send) -> Vec<T> {
+    #[cfg(feature = "parallel")]
+    return map_blocks(n, PARALLEL_BUILD_MIN, f);
+    #[cfg(not(feature = "parallel"))]
+    (0..n).map(f).collect()
+}
+
+/// [`map_indices`] for items that are themselves blocks of work: on all threads from `min`
+/// items up.
+pub(crate) fn map_blocks<T: Send>(n: usize, min: usize, f: impl Fn(usize) -> T + Sync + Send) -> Vec<T> {
+    #[cfg(feature = "parallel")]
+    if n >= min {
+        use rayon::prelude::*;
+        return (0..n).into_par_iter().map(f).collect();
+    }
+    #[cfg(not(feature = "parallel"))]
+    let _ = min;
+    (0..n).map(f).collect()
+}

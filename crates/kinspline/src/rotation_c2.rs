@@ -16,6 +16,7 @@ use crate::banded;
 use crate::hermite::{c2_nonlinear_rhs, c2_rows};
 use crate::kernels;
 use crate::lie::{right_jacobian, right_jacobian_derivative, right_jacobian_inverse};
+use crate::map_indices;
 use crate::slerp::{from_rotvec, rotvec};
 use crate::tangents::EndCondition;
 use crate::Error;
@@ -88,11 +89,11 @@ pub(crate) fn build(
     stationary: &[bool],
 ) -> Result<Vec<CubicSegment>, Error> {
     let n = h.len();
-    let rho: Vec<Vector3<f64>> = (0..n).map(|i| rotvec(&(q[i].inverse() * q[i + 1]))).collect();
-    let a: Vec<Matrix3<f64>> = rho.iter().map(|r| right_jacobian_inverse(&(-r * 0.5))).collect();
-    let b: Vec<Matrix3<f64>> = rho.iter().map(|r| right_jacobian_inverse(&(r * 0.5))).collect();
-    let p: Vec<Matrix3<f64>> = (0..n).map(|i| right_jacobian(&(rho[i] * 0.5)) * a[i]).collect();
-    let pq: Vec<Matrix3<f64>> = (0..n).map(|i| right_jacobian(&(-rho[i] * 0.5)) * b[i]).collect();
+    let rho: Vec<Vector3<f64>> = map_indices(n, |i| rotvec(&(q[i].inverse() * q[i + 1])));
+    let a: Vec<Matrix3<f64>> = map_indices(n, |i| right_jacobian_inverse(&(-rho[i] * 0.5)));
+    let b: Vec<Matrix3<f64>> = map_indices(n, |i| right_jacobian_inverse(&(rho[i] * 0.5)));
+    let p: Vec<Matrix3<f64>> = map_indices(n, |i| right_jacobian(&(rho[i] * 0.5)) * a[i]);
+    let pq: Vec<Matrix3<f64>> = map_indices(n, |i| right_jacobian(&(-rho[i] * 0.5)) * b[i]);
     let mut nl_end = vec![Vector3::zeros(); n];
     let mut nl_start = vec![Vector3::zeros(); n];
     let mut omega = vec![Vector3::zeros(); n + 1];
@@ -110,34 +111,37 @@ pub(crate) fn build(
         if !change.is_finite() {
             break;
         }
+        if change < C2_ITERATION_TOLERANCE {
+            converged = true;
+            break;
+        }
         // The velocity-dependent terms dJ_r(r)[ṙ] ṙ at both ends of every segment.
-        for i in 0..n {
+        let terms = map_indices(n, |i| {
             let (half, m0, m1) = (rho[i] * 0.5, a[i] * omega[i], b[i] * omega[i + 1]);
-            nl_start[i] = kernels::right_jacobian_derivative_along(&-half, &m0);
-            nl_end[i] = kernels::right_jacobian_derivative_along(&half, &m1);
+            (
+                kernels::right_jacobian_derivative_along(&-half, &m0),
+                kernels::right_jacobian_derivative_along(&half, &m1),
+            )
+        });
+        for (i, (start, end)) in terms.into_iter().enumerate() {
+            (nl_start[i], nl_end[i]) = (start, end);
         }
         let extra = c2_nonlinear_rhs(&nl_end, &nl_start, ends, stationary);
         for ((r, b0), d) in rhs.iter_mut().zip(system.rhs()).zip(extra) {
             *r = b0 + d;
         }
-        if change < C2_ITERATION_TOLERANCE {
-            converged = true;
-            break;
-        }
     }
     if !converged {
         return Err(Error::C2NotConverged);
     }
-    Ok((0..n)
-        .map(|i| {
-            // Hermite cubic in s: r(0) = −ρ/2, r(1) = ρ/2, r'(0) = Δ Aᵢ ωᵢ, r'(1) = Δ Bᵢ ωᵢ₊₁.
-            let m0 = a[i] * omega[i] * h[i];
-            let m1 = b[i] * omega[i + 1] * h[i];
-            let r = rho[i];
-            CubicSegment {
-                q_mid: q[i] * from_rotvec(&(r * 0.5)),
-                c: [-r * 0.5, m0, r * 3.0 - m0 * 2.0 - m1, m0 + m1 - r * 2.0],
-            }
-        })
-        .collect())
+    Ok(map_indices(n, |i| {
+        // Hermite cubic in s: r(0) = −ρ/2, r(1) = ρ/2, r'(0) = Δ Aᵢ ωᵢ, r'(1) = Δ Bᵢ ωᵢ₊₁.
+        let m0 = a[i] * omega[i] * h[i];
+        let m1 = b[i] * omega[i + 1] * h[i];
+        let r = rho[i];
+        CubicSegment {
+            q_mid: q[i] * from_rotvec(&(r * 0.5)),
+            c: [-r * 0.5, m0, r * 3.0 - m0 * 2.0 - m1, m0 + m1 - r * 2.0],
+        }
+    }))
 }

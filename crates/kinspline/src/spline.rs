@@ -190,8 +190,8 @@ impl KinematicSpline {
             k.rotation = *q;
         }
         let n = knots.len() - 1;
-        for i in 0..n {
-            let angle = angle_between(&quats[i], &quats[i + 1]);
+        let angles = crate::map_indices(n, |i| angle_between(&quats[i], &quats[i + 1]));
+        for (i, &angle) in angles.iter().enumerate() {
             if angle > std::f64::consts::PI - HALF_TURN_TOLERANCE {
                 let wrap = |j: usize| if period.is_some() && j == n { 0 } else { j };
                 return Err(Error::HalfTurn { first: wrap(i), second: wrap(i + 1), angle_deg: angle.to_degrees() });
@@ -200,8 +200,8 @@ impl KinematicSpline {
         let dt: Vec<f64> = knots.windows(2).map(|w| w[1] - w[0]).collect();
         let uniform = vec![1.0; n];
         let spacing: &[f64] = if options.rotation == RotationMode::Shoemake { &uniform } else { &dt };
-        let still_rotation: Vec<bool> =
-            (0..n).map(|i| angle_between(&quats[i], &quats[i + 1]) < STATIONARY_ANGLE).collect();
+        let still_rotation: Vec<bool> = angles.iter().map(|&a| a < STATIONARY_ANGLE).collect();
+        drop(angles);
         let order = match options.translation_spline {
             TranslationSpline::Matching if options.rotation == RotationMode::C2 => Order::Cubic,
             TranslationSpline::Matching | TranslationSpline::CatmullRom => Order::CatmullRom,
@@ -234,14 +234,14 @@ impl KinematicSpline {
                 if rotation_ends == EndCondition::Natural && !closed {
                     natural_end_controls(&mut c);
                 }
-                RotationCurve::Bezier(c.into_iter().map(bezier::BezierSegment::new).collect())
+                RotationCurve::Bezier(crate::map_indices(c.len(), |i| bezier::BezierSegment::new(c[i])))
             }
             (_, RotationMode::TimeAware) => {
                 let mut c = time_aware_controls(&quats, &dt, closed, &still_rotation);
                 if rotation_ends == EndCondition::Natural && !closed {
                     natural_end_controls(&mut c);
                 }
-                RotationCurve::Bezier(c.into_iter().map(bezier::BezierSegment::new).collect())
+                RotationCurve::Bezier(crate::map_indices(c.len(), |i| bezier::BezierSegment::new(c[i])))
             }
             (_, RotationMode::C2) => {
                 RotationCurve::Cubic(rotation_c2::build(&quats, &dt, rotation_ends, &still_rotation)?)
@@ -303,7 +303,7 @@ impl KinematicSpline {
                     HamReference::Identity => Isometry3::identity(),
                     HamReference::Pose(p) => p,
                 };
-                let motions: Vec<Isometry3<f64>> = spline.keys.iter().map(|k| relative_motion(k, &reference)).collect();
+                let motions = crate::map_indices(spline.keys.len(), |i| relative_motion(&spline.keys[i], &reference));
                 let mut series = helical_series(&motions, &spline.knots, options.axis_min_angle);
                 if closed {
                     // The closing key is the first key: give it the first key's parameters so the
