@@ -31,6 +31,16 @@ pub fn configurations(times: &[f64], poses: &[Isometry3<f64>]) -> Vec<(String, S
     ]
 }
 
+/// The fixed configurations measured (the presets).
+pub fn fixed_configurations() -> Vec<(&'static str, SplineOptions)> {
+    vec![
+        ("paper", SplineOptions::paper()),
+        ("time-aware", SplineOptions::time_aware()),
+        ("c2", SplineOptions::c2()),
+        ("screw", SplineOptions::screw()),
+    ]
+}
+
 /// `count` query parameters spread over the range: sorted, or in a fixed pseudo-random order.
 pub fn queries(times: &[f64], count: usize, sorted: bool) -> Vec<f64> {
     let (a, b) = (times[0], times[times.len() - 1]);
