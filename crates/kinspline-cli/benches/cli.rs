@@ -35,36 +35,60 @@ fn main() {
         .unwrap();
     }
     drop(f);
-    let out = dir.path().join("out.csv");
-    for preset in ["default", "c2", "time-aware", "paper"] {
-        let args = [
-            "interpolate",
-            keys.to_str().unwrap(),
-            "--per-segment",
-            "5",
-            "--preset",
-            preset,
-            "-o",
-            out.to_str().unwrap(),
-        ];
-        let timed = std::path::Path::new("/usr/bin/time").exists();
-        let start = Instant::now();
-        let o = if timed {
-            Command::new("/usr/bin/time").arg("-f").arg("%M").arg(bin).args(args).output().unwrap()
-        } else {
-            Command::new(bin).args(args).output().unwrap()
-        };
-        let secs = start.elapsed().as_secs_f64();
-        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-        let rows = std::fs::read_to_string(&out).unwrap().lines().count() - 1;
-        let rss = if timed {
-            String::from_utf8_lossy(&o.stderr).lines().last().unwrap_or("").trim().to_string()
-        } else {
-            "n/a".into()
-        };
-        println!(
-            "preset {preset:<10} {ROWS} keys -> {rows} rows in {secs:.2} s: {:.2} M output rows/s, peak RSS {rss} kB",
-            rows as f64 / secs / 1e6
-        );
+    // Output on the disk (the temporary directory) and, where the machine has it, in memory
+    // (/dev/shm, tmpfs): the first includes the disk's own write speed, which the last line
+    // measures by copying the same output with an fsync.
+    let mut targets = vec![("disk", dir.path().join("out.csv"))];
+    let shm = std::path::Path::new("/dev/shm");
+    if shm.is_dir() {
+        targets.push(("memory (tmpfs)", shm.join(format!("kinspline-bench-{}.csv", std::process::id()))));
+    }
+    for (place, out) in &targets {
+        for preset in ["default", "c2", "time-aware", "paper"] {
+            let args = [
+                "interpolate",
+                keys.to_str().unwrap(),
+                "--per-segment",
+                "5",
+                "--preset",
+                preset,
+                "-o",
+                out.to_str().unwrap(),
+            ];
+            let timed = std::path::Path::new("/usr/bin/time").exists();
+            let start = Instant::now();
+            let o = if timed {
+                Command::new("/usr/bin/time").arg("-f").arg("%M").arg(bin).args(args).output().unwrap()
+            } else {
+                Command::new(bin).args(args).output().unwrap()
+            };
+            let secs = start.elapsed().as_secs_f64();
+            assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+            let rows = std::fs::read_to_string(out).unwrap().lines().count() - 1;
+            let rss = if timed {
+                String::from_utf8_lossy(&o.stderr).lines().last().unwrap_or("").trim().to_string()
+            } else {
+                "n/a".into()
+            };
+            println!(
+                "output on {place:<14} preset {preset:<10} {ROWS} keys -> {rows} rows in {secs:.2} s: {:.2} M output rows/s, peak RSS {rss} kB",
+                rows as f64 / secs / 1e6
+            );
+        }
+    }
+    // The disk's floor: the same bytes copied to a new file on it and synced.
+    let (_, out) = &targets[0];
+    let copy = dir.path().join("copy.csv");
+    let start = Instant::now();
+    std::fs::copy(out, &copy).unwrap();
+    std::fs::File::open(&copy).unwrap().sync_all().unwrap();
+    let bytes = std::fs::metadata(&copy).unwrap().len();
+    println!(
+        "disk floor: copying the {:.0} MB output and syncing it takes {:.2} s",
+        bytes as f64 / 1e6,
+        start.elapsed().as_secs_f64()
+    );
+    if let Some((_, shm_out)) = targets.get(1) {
+        let _ = std::fs::remove_file(shm_out);
     }
 }

@@ -29,6 +29,15 @@ fn evaluation(c: &mut Criterion) {
             });
         }
         let q = common::queries(&times, QUERIES, true);
+        let mut buffer = vec![nalgebra::Isometry3::identity(); QUERIES];
+        g.bench_with_input(
+            BenchmarkId::new(format!("{name} sorted 1 thread, into a reused buffer"), QUERIES),
+            &q,
+            |b, q| {
+                b.iter(|| one.install(|| s.poses_into(q, &mut buffer).unwrap()));
+                black_box(&buffer);
+            },
+        );
         g.bench_with_input(
             BenchmarkId::new(format!("{name} sorted, with velocities, 1 thread"), QUERIES),
             &q,

@@ -117,4 +117,12 @@ pub enum Error {
         /// Query index.
         index: usize,
     },
+    /// An output buffer does not have one place per query.
+    #[error("{queries} queries but room for {outputs} results")]
+    OutputLength {
+        /// Queries given.
+        queries: usize,
+        /// Places in the output.
+        outputs: usize,
+    },
 }

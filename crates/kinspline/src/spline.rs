@@ -508,38 +508,40 @@ impl KinematicSpline {
         }
     }
 
-    /// Poses at the queries `ts` into `out` (same length), walked in order and evaluated
-    /// [`POSE_LANES`] at a time where consecutive queries share a segment. On x86-64 processors
+    /// Poses at the queries `ts`, walked in order, given to `emit(query index, pose)` in order,
+    /// and evaluated [`POSE_LANES`] at a time where consecutive queries share a segment. On x86-64 processors
     /// with AVX2 the same code runs compiled for AVX2 (four lanes per vector instead of two);
     /// the results are the same bits, since neither build contracts multiplications and
     /// additions into fused ones.
-    fn fill_poses(&self, ts: &[f64], out: &mut [Isometry3<f64>]) -> Result<(), Error> {
+    fn emit_poses(&self, ts: &[f64], emit: impl FnMut(usize, Isometry3<f64>)) -> Result<(), Error> {
         #[cfg(target_arch = "x86_64")]
         if std::arch::is_x86_feature_detected!("avx2") {
             // SAFETY: the processor supports AVX2, checked on the line above.
-            return unsafe { self.fill_poses_avx2(ts, out) };
+            return unsafe { self.emit_poses_avx2(ts, emit) };
         }
-        self.fill_poses_portable(ts, out)
+        self.emit_poses_portable(ts, emit)
     }
 
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2")]
-    unsafe fn fill_poses_avx2(&self, ts: &[f64], out: &mut [Isometry3<f64>]) -> Result<(), Error> {
-        self.fill_poses_portable(ts, out)
+    unsafe fn emit_poses_avx2(&self, ts: &[f64], emit: impl FnMut(usize, Isometry3<f64>)) -> Result<(), Error> {
+        self.emit_poses_portable(ts, emit)
     }
 
+    /// The walk of [`KinematicSpline::emit_poses`]: every query's pose, in order, to `emit`.
     #[inline(always)]
-    fn fill_poses_portable(&self, ts: &[f64], out: &mut [Isometry3<f64>]) -> Result<(), Error> {
+    fn emit_poses_portable(&self, ts: &[f64], mut emit: impl FnMut(usize, Isometry3<f64>)) -> Result<(), Error> {
         let mut cursor = Cursor { seg: None, last: f64::NEG_INFINITY };
         let mut first = 0;
         let mut s = [0.0; POSE_LANES];
+        let mut lanes = [Isometry3::identity(); POSE_LANES];
         let mut pending = 0;
         let mut seg = 0;
         for (k, &t) in ts.iter().enumerate() {
             let (i, sk) = self.step(&mut cursor, k, t)?;
             if pending > 0 && i != seg {
-                for l in 0..pending {
-                    out[first + l] = self.pose_on_segment(seg, s[l]);
+                for (l, &sl) in s.iter().enumerate().take(pending) {
+                    emit(first + l, self.pose_on_segment(seg, sl));
                 }
                 pending = 0;
             }
@@ -550,12 +552,15 @@ impl KinematicSpline {
             s[pending] = sk;
             pending += 1;
             if pending == POSE_LANES {
-                self.poses_on_segment(i, &s, &mut out[first..first + POSE_LANES]);
+                self.poses_on_segment(i, &s, &mut lanes);
+                for (l, p) in lanes.iter().enumerate() {
+                    emit(first + l, *p);
+                }
                 pending = 0;
             }
         }
-        for l in 0..pending {
-            out[first + l] = self.pose_on_segment(seg, s[l]);
+        for (l, &sl) in s.iter().enumerate().take(pending) {
+            emit(first + l, self.pose_on_segment(seg, sl));
         }
         Ok(())
     }
@@ -643,9 +648,30 @@ impl KinematicSpline {
     /// Poses at many parameters. Sorted queries are walked segment by segment (no search per
     /// query); unsorted ones are located one by one. The error names the query's index.
     pub fn poses(&self, ts: &[f64]) -> Result<Vec<Isometry3<f64>>, Error> {
-        let mut out = vec![Isometry3::identity(); ts.len()];
-        self.fill_poses(ts, &mut out)?;
+        let mut out = Vec::with_capacity(ts.len());
+        self.emit_poses(ts, |_, p| out.push(p))?;
         Ok(out)
+    }
+
+    /// [`KinematicSpline::poses`] written into `out` (one place per query), so that a caller
+    /// evaluating batch after batch reuses one buffer instead of allocating each time.
+    ///
+    /// ```
+    /// use kinspline::{KinematicSpline, SplineOptions};
+    /// use nalgebra::{Isometry3, Vector3};
+    /// let times = [0.0, 1.0, 2.0];
+    /// let poses = times.map(|t| Isometry3::new(Vector3::new(t, 0.0, 0.0), Vector3::new(0.0, 0.0, 0.4 * t)));
+    /// let spline = KinematicSpline::new(&times, &poses, &SplineOptions::default())?;
+    /// let mut out = vec![Isometry3::identity(); 3];
+    /// spline.poses_into(&[0.5, 1.0, 1.5], &mut out)?;
+    /// assert_eq!(out[1], spline.pose(1.0)?);
+    /// # Ok::<(), kinspline::Error>(())
+    /// ```
+    pub fn poses_into(&self, ts: &[f64], out: &mut [Isometry3<f64>]) -> Result<(), Error> {
+        if ts.len() != out.len() {
+            return Err(Error::OutputLength { queries: ts.len(), outputs: out.len() });
+        }
+        self.emit_poses(ts, |k, p| out[k] = p)
     }
 
     /// Samples (poses with derivatives) at many parameters, as [`KinematicSpline::poses`].
@@ -707,7 +733,7 @@ fn bezier_speeds(c: &bezier::BezierSegment, s: &[f64; 5]) -> [f64; 5] {
     c.rotation_jet_lanes(s).1.norm_squared().map(f64::sqrt)
 }
 
-/// [`bezier_speeds`] compiled for AVX2 (the same bits; see `fill_poses`).
+/// [`bezier_speeds`] compiled for AVX2 (the same bits; see `emit_poses`).
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 unsafe fn bezier_speeds_avx2(c: &bezier::BezierSegment, s: &[f64; 5]) -> [f64; 5] {
@@ -858,10 +884,9 @@ impl KinematicSpline {
         use rayon::prelude::*;
         let mut out = Vec::with_capacity(ts.len());
         out.par_extend(rayon::iter::repeat_n(Isometry3::identity(), ts.len()));
-        out.par_chunks_mut(PAR_CHUNK)
-            .zip(ts.par_chunks(PAR_CHUNK))
-            .enumerate()
-            .try_for_each(|(k, (o, q))| self.fill_poses(q, o).map_err(|e| offset_query(e, k * PAR_CHUNK)))?;
+        out.par_chunks_mut(PAR_CHUNK).zip(ts.par_chunks(PAR_CHUNK)).enumerate().try_for_each(|(k, (o, q))| {
+            self.emit_poses(q, |j, p| o[j] = p).map_err(|e| offset_query(e, k * PAR_CHUNK))
+        })?;
         Ok(out)
     }
 
@@ -1005,8 +1030,8 @@ mod tests {
             let mut a = vec![Isometry3::identity(); ts.len()];
             let mut b = a.clone();
             // SAFETY: AVX2 is present (checked above).
-            unsafe { s.fill_poses_avx2(&ts, &mut a).unwrap() };
-            s.fill_poses_portable(&ts, &mut b).unwrap();
+            unsafe { s.emit_poses_avx2(&ts, |k, p| a[k] = p).unwrap() };
+            s.emit_poses_portable(&ts, |k, p| b[k] = p).unwrap();
             assert_eq!(a, b, "{o:?}");
         }
     }

@@ -430,6 +430,8 @@ fn bad_input_gets_typed_errors_naming_the_key() {
     let s = KinematicSpline::new(&times, &keys, &o).unwrap();
     assert!(matches!(s.pose(-0.1), Err(Error::OutOfRange { .. })));
     assert!(matches!(s.poses(&[0.1, f64::NAN]), Err(Error::NanQuery { index: 1 })));
+    let mut short = vec![Isometry3::identity(); 1];
+    assert!(matches!(s.poses_into(&[0.1, 0.2], &mut short), Err(Error::OutputLength { queries: 2, outputs: 1 })));
     let c = KinematicSpline::new(&times, &keys, &SplineOptions { outside: OutOfRange::Clamp, ..o }).unwrap();
     assert_eq!(c.pose(-5.0).unwrap(), c.pose(0.0).unwrap());
     // Option combinations that do not exist.
@@ -607,6 +609,9 @@ fn check_fast_paths(name: &str, s: &KinematicSpline, sorted: &[f64], shuffled: &
             assert_eq!(f, p, "{name}: parallel result identical");
             assert_eq!(*f, s.pose(*t).unwrap(), "{name}: batch and single evaluation identical");
         }
+        let mut into = vec![Isometry3::identity(); q.len()];
+        s.poses_into(q, &mut into).unwrap();
+        assert_eq!(into, fast, "{name}: poses_into identical");
         let samples = s.samples_par(q).unwrap();
         assert_eq!(samples, s.samples(q).unwrap(), "{name}");
     }
