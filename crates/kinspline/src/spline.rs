@@ -880,13 +880,31 @@ impl KinematicSpline {
     /// identical to the sequential call, in the same order.
     #[cfg(feature = "parallel")]
     pub fn poses_par(&self, ts: &[f64]) -> Result<Vec<Isometry3<f64>>, Error> {
-        // Initialised on all threads too: a 10⁶-pose buffer is 56 MB.
         use rayon::prelude::*;
-        let mut out = Vec::with_capacity(ts.len());
-        out.par_extend(rayon::iter::repeat_n(Isometry3::identity(), ts.len()));
-        out.par_chunks_mut(PAR_CHUNK).zip(ts.par_chunks(PAR_CHUNK)).enumerate().try_for_each(|(k, (o, q))| {
-            self.emit_poses(q, |j, p| o[j] = p).map_err(|e| offset_query(e, k * PAR_CHUNK))
-        })?;
+        // Written once, in place, on all threads: no initialising pass over the 56 MB that
+        // 10⁶ poses take.
+        let mut out: Vec<Isometry3<f64>> = Vec::with_capacity(ts.len());
+        let written: usize = out.spare_capacity_mut()[..ts.len()]
+            .par_chunks_mut(PAR_CHUNK)
+            .zip(ts.par_chunks(PAR_CHUNK))
+            .enumerate()
+            .map(|(k, (o, q))| {
+                let mut count = 0;
+                self.emit_poses(q, |j, p| {
+                    // In order, once each (what makes the count below a proof of initialisation).
+                    assert_eq!(j, count, "poses are emitted in query order");
+                    o[j].write(p);
+                    count += 1;
+                })
+                .map_err(|e| offset_query(e, k * PAR_CHUNK))?;
+                Ok(count)
+            })
+            .sum::<Result<usize, Error>>()?;
+        // Each walk gave the queries of its chunk their poses in order, so all are written.
+        assert_eq!(written, ts.len(), "every query evaluated once");
+        // SAFETY: the first `ts.len()` elements were initialised above (counted), and
+        // `Isometry3` has no drop glue.
+        unsafe { out.set_len(ts.len()) };
         Ok(out)
     }
 
