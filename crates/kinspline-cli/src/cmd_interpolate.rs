@@ -127,25 +127,31 @@ pub fn run(a: Args) -> Result<(), CliError> {
         Form::Matrix => RotationForm::Matrix,
         Form::Homogeneous => RotationForm::Homogeneous,
     };
-    // Build every spline first: a bad body fails before anything is written, and every bad
-    // body is reported, not only the first.
+    // Build every spline first, on all threads: a bad body fails before anything is written,
+    // and every bad body is reported, not only the first (messages in the table's order).
+    let built: Vec<Result<(KinematicSpline, Option<String>), kinspline::Error>> = table
+        .bodies
+        .par_iter()
+        .map(|b| {
+            let (options, choice) = a.spline.resolve(&b.times, &b.poses)?;
+            Ok((KinematicSpline::new(&b.times, &b.poses, &options)?, choice))
+        })
+        .collect();
     let mut splines = Vec::with_capacity(table.bodies.len());
     let mut failures = Vec::new();
-    for b in &table.bodies {
-        let fail = |e: kinspline::Error| explain(&e, &file, b.name.as_deref(), &b.rows);
-        let built = a.spline.resolve(&b.times, &b.poses).and_then(|(options, choice)| {
-            if let Some(c) = choice.filter(|_| std::io::stderr().is_terminal()) {
-                eprintln!(
-                    "kinspline: {file}{}: configuration chosen by cross-validation: {c}",
-                    b.name.as_deref().map(|n| format!(" body {n}")).unwrap_or_default()
-                );
+    for (b, result) in table.bodies.iter().zip(built) {
+        match result {
+            Ok((s, choice)) => {
+                if let Some(c) = choice.filter(|_| std::io::stderr().is_terminal()) {
+                    eprintln!(
+                        "kinspline: {file}{}: configuration chosen by cross-validation: {c}",
+                        b.name.as_deref().map(|n| format!(" body {n}")).unwrap_or_default()
+                    );
+                }
+                splines.push(Some(s));
             }
-            KinematicSpline::new(&b.times, &b.poses, &options)
-        });
-        match built {
-            Ok(s) => splines.push(Some(s)),
             Err(e) => {
-                failures.push(fail(e));
+                failures.push(explain(&e, &file, b.name.as_deref(), &b.rows));
                 splines.push(None);
             }
         }
