@@ -15,9 +15,22 @@
 //!   converges fast; the whole factor `φ/|v|` then comes out as a product of well-conditioned
 //!   terms, with no cancellation at small angles and no 0/0 at zero.
 //!
+//! * Jacobians: the coefficients `a`, `b`, `c` of [`crate::lie`] and the derivatives of `a`, `b`
+//!   are even too: series in `θ²`, applied to a vector as cross products (no 3×3 matrix).
+//!
 //! Outside the polynomials' domains (half-angles beyond [`EXP_MAX_HALF_ANGLE_SQ`], quaternions
 //! with `w < 0`, i.e. rotations by more than π, which the spline's hemisphere-continuous keys
-//! rarely produce) the kernels fall back to the libm forms.
+//! rarely produce; Jacobian angles beyond [`JACOBIAN_AB_MAX_ANGLE_SQ`] or
+//! [`JACOBIAN_C_MAX_ANGLE_SQ`]) the kernels fall back to the libm forms.
+//!
+//! The kernels are written for `L` lanes at once ([`Quats`], [`Vecs`]: one array per
+//! component), each lane with exactly the arithmetic of the one-lane case, so that a batch of
+//! queries gives the bits of single evaluations while the processor overlaps, and the compiler
+//! vectorises, the lanes' independent dependency chains.
+//!
+//! Sources: the Taylor series of `sin`, `cos` and `x cot x` (Bernoulli numbers) and of `arcsin`
+//! and `arctan`: Abramowitz & Stegun, *Handbook of Mathematical Functions*, §4.3 and §4.4;
+//! Estrin's scheme: Knuth, *The Art of Computer Programming* vol. 2, §4.6.4.
 
 // Lane loops index several arrays by the lane; that is the shape the vectoriser wants.
 #![allow(clippy::needless_range_loop)]
