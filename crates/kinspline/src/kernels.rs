@@ -23,7 +23,7 @@
 //! rarely produce; Jacobian angles beyond [`JACOBIAN_AB_MAX_ANGLE_SQ`] or
 //! [`JACOBIAN_C_MAX_ANGLE_SQ`]) the kernels fall back to the libm forms.
 //!
-//! The kernels are written for `L` lanes at once ([`Quats`], [`Vecs`]: one array per
+//! The kernels are written for `L` lanes at once (`Quats`, `Vecs`: one array per
 //! component), each lane with exactly the arithmetic of the one-lane case, so that a batch of
 //! queries gives the bits of single evaluations while the processor overlaps, and the compiler
 //! vectorises, the lanes' independent dependency chains.
