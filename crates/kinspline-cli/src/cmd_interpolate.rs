@@ -176,14 +176,14 @@ pub fn run(a: Args) -> Result<(), CliError> {
     }
     let bodies: Vec<(&kinspline_io::BodyTrack, KinematicSpline)> =
         table.bodies.iter().zip(splines).filter_map(|(b, s)| s.map(|s| (b, s))).collect();
-    let queries: Vec<Vec<(f64, usize)>> = bodies
+    let queries: Vec<Vec<f64>> = bodies
         .iter()
         .map(|(_, s)| match &at {
             Some(q) => {
                 let (lo, hi) = s.range();
-                q.iter().copied().filter(|(t, _)| !a.skip_outside || (lo..=hi).contains(t)).collect()
+                q.iter().map(|&(t, _)| t).filter(|t| !a.skip_outside || (lo..=hi).contains(t)).collect()
             }
-            None => grid(s, &a).into_iter().map(|t| (t, 0)).collect(),
+            None => grid(s, &a),
         })
         .collect();
     let total: usize = queries.iter().map(Vec::len).sum();
@@ -215,7 +215,7 @@ pub fn run(a: Args) -> Result<(), CliError> {
                 let texts = match format_chunk(spline, chunk, body.name.as_deref(), form, a.velocities) {
                     Ok(t) => t,
                     Err(e) => {
-                        failed = Some(query_error(&e, chunk, at_in.as_ref(), body.name.as_deref()));
+                        failed = Some(query_error(&e, at.as_deref(), at_in.as_ref(), body.name.as_deref()));
                         break 'bodies;
                     }
                 };
@@ -250,25 +250,24 @@ pub fn run(a: Args) -> Result<(), CliError> {
 /// The rows of `chunk` evaluated and formatted on all threads, as texts in order.
 fn format_chunk(
     spline: &KinematicSpline,
-    chunk: &[(f64, usize)],
+    chunk: &[f64],
     body: Option<&str>,
     form: RotationForm,
     velocities: bool,
 ) -> Result<Vec<Vec<u8>>, kinspline::Error> {
     chunk
         .par_chunks(PAR_ROWS)
-        .map(|sub| {
-            let ts: Vec<f64> = sub.iter().map(|c| c.0).collect();
-            let mut text = Vec::with_capacity(sub.len() * 160);
+        .map(|ts| {
+            let mut text = Vec::with_capacity(ts.len() * 160);
             let mut push = |t: f64, pose: &nalgebra::Isometry3<f64>, velocity| {
                 append_row(&mut text, form, &WriteRow { body, t, pose, velocity });
             };
             if velocities {
-                for (s, &(t, _)) in spline.samples(&ts)?.iter().zip(sub) {
+                for (s, &t) in spline.samples(ts)?.iter().zip(ts) {
                     push(t, &s.pose, Some((s.angular_velocity, s.linear_velocity)));
                 }
             } else {
-                for (p, &(t, _)) in spline.poses(&ts)?.iter().zip(sub) {
+                for (p, &t) in spline.poses(ts)?.iter().zip(ts) {
                     push(t, p, None);
                 }
             }
@@ -290,10 +289,17 @@ fn grid(s: &KinematicSpline, a: &Args) -> Vec<f64> {
     s.uniform_parameters(step)
 }
 
-fn query_error(e: &kinspline::Error, chunk: &[(f64, usize)], at: Option<&Input>, body: Option<&str>) -> CliError {
+/// A query error in terms of the `--at` file (`at`: its values and rows): the first row with
+/// the value out of range (values are evaluated in order, so it is the one that failed).
+fn query_error(
+    e: &kinspline::Error,
+    at: Option<&[(f64, usize)]>,
+    input: Option<&Input>,
+    body: Option<&str>,
+) -> CliError {
     let whose = body.map(|b| format!(" of body '{b}'")).unwrap_or_default();
-    if let (kinspline::Error::OutOfRange { t, start, end }, Some(input)) = (e, at) {
-        let row = chunk.iter().find(|c| c.0 == *t).map(|c| c.1).unwrap_or(0);
+    if let (kinspline::Error::OutOfRange { t, start, end }, Some(input), Some(at)) = (e, input, at) {
+        let row = at.iter().find(|c| c.0 == *t).map(|c| c.1).unwrap_or(0);
         return CliError::Data(format!(
             "{}:{row}: query {t} is outside the range [{start}, {end}]{whose} (use --clamp or --skip-outside)",
             input.display_name()
