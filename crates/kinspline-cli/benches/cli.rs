@@ -43,6 +43,7 @@ fn main() {
     if shm.is_dir() {
         targets.push(("memory (tmpfs)", shm.join(format!("kinspline-bench-{}.csv", std::process::id()))));
     }
+    let disk_output = targets[0].1.clone();
     for (place, out) in &targets {
         for preset in ["default", "c2", "time-aware", "paper"] {
             let args = [
@@ -56,6 +57,9 @@ fn main() {
                 out.to_str().unwrap(),
             ];
             let timed = std::path::Path::new("/usr/bin/time").exists();
+            // Earlier runs' output still being written back would take CPU from this one: flush
+            // it first (outside the timing).
+            let _ = Command::new("sync").status();
             let start = Instant::now();
             let o = if timed {
                 Command::new("/usr/bin/time").arg("-f").arg("%M").arg(bin).args(args).output().unwrap()
@@ -77,10 +81,10 @@ fn main() {
         }
     }
     // The disk's floor: the same bytes copied to a new file on it and synced.
-    let (_, out) = &targets[0];
+    let _ = Command::new("sync").status();
     let copy = dir.path().join("copy.csv");
     let start = Instant::now();
-    std::fs::copy(out, &copy).unwrap();
+    std::fs::copy(&disk_output, &copy).unwrap();
     std::fs::File::open(&copy).unwrap().sync_all().unwrap();
     let bytes = std::fs::metadata(&copy).unwrap().len();
     println!(
