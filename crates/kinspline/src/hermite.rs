@@ -153,29 +153,43 @@ fn effective_ends(ends: EndCondition, stationary: &[bool]) -> (EndCondition, End
     (start, finish)
 }
 
-/// The part of [`c2_rows`]' right-hand sides that comes from the velocity-dependent terms
-/// (`−Nᵉₖ₋₁ + Nˢₖ` in the rows above): the rows' right-hand sides are those of `c2_rows` with
-/// zero terms plus these.
-pub(crate) fn c2_nonlinear_rhs<V>(nl_end: &[V], nl_start: &[V], ends: EndCondition, stationary: &[bool]) -> Vec<V>
-where
-    V: Copy + std::ops::Sub<Output = V> + std::ops::Mul<f64, Output = V>,
+/// The right-hand sides of [`c2_rows`] for new velocity-dependent terms, written into `rhs`:
+/// `base` (the right-hand sides with zero terms) plus the terms' part (`−Nᵉₖ₋₁ + Nˢₖ` in the
+/// rows below; none in reflected, not-a-knot or stationary rows).
+pub(crate) fn c2_nonlinear_rhs<V>(
+    rhs: &mut [V],
+    base: impl Iterator<Item = V>,
+    nl_end: &[V],
+    nl_start: &[V],
+    ends: EndCondition,
+    stationary: &[bool],
+) where
+    V: Copy + std::ops::Add<Output = V> + std::ops::Sub<Output = V> + std::ops::Mul<f64, Output = V>,
 {
     let n = nl_end.len();
     let zero = nl_end[0] * 0.0;
     let (start, finish) = effective_ends(ends, stationary);
-    let mut r = Vec::with_capacity(n + 1);
-    r.push(if start == EndCondition::Natural { nl_start[0] } else { zero });
-    for k in 1..n {
-        r.push(nl_start[k] - nl_end[k - 1]);
+    for (k, (r, b)) in rhs.iter_mut().zip(base).enumerate() {
+        let still = (k > 0 && stationary[k - 1]) || (k < n && stationary[k]);
+        let term = if still {
+            zero
+        } else if k == 0 {
+            if start == EndCondition::Natural {
+                nl_start[0]
+            } else {
+                zero
+            }
+        } else if k == n {
+            if finish == EndCondition::Natural {
+                zero - nl_end[n - 1]
+            } else {
+                zero
+            }
+        } else {
+            nl_start[k] - nl_end[k - 1]
+        };
+        *r = b + term;
     }
-    r.push(if finish == EndCondition::Natural { zero - nl_end[n - 1] } else { zero });
-    for (i, &still) in stationary.iter().enumerate() {
-        if still {
-            r[i] = zero;
-            r[i + 1] = zero;
-        }
-    }
-    r
 }
 
 /// The rows of the C² knot-velocity system, shared by the Euclidean spline (`J = M = 1`,

@@ -176,3 +176,17 @@ pub(crate) fn map_blocks<T: Send>(n: usize, min: usize, f: impl Fn(usize) -> T +
     let _ = min;
     (0..n).map(f).collect()
 }
+
+/// Writes `(a[i], b[i]) = f(i)` for every `i`, in place, on all threads when the `parallel`
+/// feature is on and the slices are long (as [`map_indices`], without allocating).
+pub(crate) fn fill_pairs<A: Send, B: Send>(a: &mut [A], b: &mut [B], f: impl Fn(usize) -> (A, B) + Sync + Send) {
+    #[cfg(feature = "parallel")]
+    if a.len() >= PARALLEL_BUILD_MIN {
+        use rayon::prelude::*;
+        a.par_iter_mut().zip(b.par_iter_mut()).enumerate().for_each(|(i, (x, y))| (*x, *y) = f(i));
+        return;
+    }
+    for (i, (x, y)) in a.iter_mut().zip(b.iter_mut()).enumerate() {
+        (*x, *y) = f(i);
+    }
+}

@@ -16,10 +16,10 @@ use crate::banded;
 use crate::hermite::{c2_nonlinear_rhs, c2_rows};
 use crate::kernels;
 use crate::lie::{right_jacobian, right_jacobian_derivative, right_jacobian_inverse};
-use crate::map_indices;
 use crate::slerp::{from_rotvec, rotvec};
 use crate::tangents::EndCondition;
 use crate::Error;
+use crate::{fill_pairs, map_indices};
 
 /// The fixed-point iteration stops when no knot velocity changes by more than this many radians
 /// per segment (`|Δω| Δt`): far below any measurable rotation, and reached in a handful of
@@ -116,20 +116,14 @@ pub(crate) fn build(
             break;
         }
         // The velocity-dependent terms dJ_r(r)[ṙ] ṙ at both ends of every segment.
-        let terms = map_indices(n, |i| {
+        fill_pairs(&mut nl_start, &mut nl_end, |i| {
             let (half, m0, m1) = (rho[i] * 0.5, a[i] * omega[i], b[i] * omega[i + 1]);
             (
                 kernels::right_jacobian_derivative_along(&-half, &m0),
                 kernels::right_jacobian_derivative_along(&half, &m1),
             )
         });
-        for (i, (start, end)) in terms.into_iter().enumerate() {
-            (nl_start[i], nl_end[i]) = (start, end);
-        }
-        let extra = c2_nonlinear_rhs(&nl_end, &nl_start, ends, stationary);
-        for ((r, b0), d) in rhs.iter_mut().zip(system.rhs()).zip(extra) {
-            *r = b0 + d;
-        }
+        c2_nonlinear_rhs(&mut rhs, system.rhs(), &nl_end, &nl_start, ends, stationary);
     }
     if !converged {
         return Err(Error::C2NotConverged);

@@ -198,7 +198,7 @@ impl KinematicSpline {
             }
         }
         let dt: Vec<f64> = knots.windows(2).map(|w| w[1] - w[0]).collect();
-        let uniform = vec![1.0; n];
+        let uniform = if options.rotation == RotationMode::Shoemake { vec![1.0; n] } else { Vec::new() };
         let spacing: &[f64] = if options.rotation == RotationMode::Shoemake { &uniform } else { &dt };
         let still_rotation: Vec<bool> = angles.iter().map(|&a| a < STATIONARY_ANGLE).collect();
         drop(angles);
