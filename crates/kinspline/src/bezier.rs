@@ -145,6 +145,7 @@ impl BezierSegment {
     /// Eq. 5 with the precomputed first level and the fast exponential and logarithm of
     /// [`crate::kernels`]; equal to [`rotation_value`] to rounding.
     #[inline]
+    #[cfg(test)]
     pub fn value(&self, s: f64) -> UnitQuaternion<f64> {
         self.value_lanes(&[s]).lane(0)
     }

@@ -93,6 +93,24 @@ impl<const D: usize> VectorCurve<D> {
         x0 * (2.0 * u3 - 3.0 * u2 + 1.0) + m0 * (u3 - 2.0 * u2 + u) + x1 * (3.0 * u2 - 2.0 * u3) + m1 * (u3 - u2)
     }
 
+    /// Values of segment `i` at `L` parameters, coordinate by coordinate (`[coordinate][lane]`),
+    /// each lane with the arithmetic of [`VectorCurve::value`].
+    #[inline(always)]
+    pub fn value_lanes<const L: usize>(&self, i: usize, u: &[f64; L]) -> [[f64; L]; D] {
+        let (x0, x1) = (self.x[i], self.x[i + 1]);
+        let (m0, m1) = (self.v[i] * self.h[i], self.v[i + 1] * self.h[i]);
+        let mut out = [[0.0; L]; D];
+        for (l, &u) in u.iter().enumerate() {
+            let u2 = u * u;
+            let u3 = u2 * u;
+            let b = [2.0 * u3 - 3.0 * u2 + 1.0, u3 - 2.0 * u2 + u, 3.0 * u2 - 2.0 * u3, u3 - u2];
+            for d in 0..D {
+                out[d][l] = x0[d] * b[0] + m0[d] * b[1] + x1[d] * b[2] + m1[d] * b[3];
+            }
+        }
+        out
+    }
+
     /// Value and derivatives of segment `i` at `u`.
     #[inline]
     pub fn eval(&self, i: usize, u: f64) -> Hermite3<D> {

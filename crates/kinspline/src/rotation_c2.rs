@@ -47,16 +47,22 @@ pub(crate) struct RotationJet2 {
 }
 
 impl CubicSegment {
-    /// The orientation at `s`, `q_mid exp(r(s))`, through the fast exponential of
-    /// [`crate::kernels`].
+    /// The orientations `q_mid exp(r(s))` at `L` parameters at once, lane by lane, through the
+    /// fast exponential of [`crate::kernels`] (one lane is the single evaluation).
     #[inline(always)]
-    pub fn value(&self, s: f64) -> UnitQuaternion<f64> {
-        let r = self.c[0] + (self.c[1] + (self.c[2] + self.c[3] * s) * s) * s;
-        self.q_mid * crate::kernels::exp(&r)
+    pub fn value_lanes<const L: usize>(&self, s: &[f64; L]) -> kernels::Quats<L> {
+        let [c0, c1, c2, c3] = self.c;
+        let mut r = kernels::Vecs { x: [0.0; L], y: [0.0; L], z: [0.0; L] };
+        for (l, &t) in s.iter().enumerate() {
+            r.x[l] = c0.x + (c1.x + (c2.x + c3.x * t) * t) * t;
+            r.y[l] = c0.y + (c1.y + (c2.y + c3.y * t) * t) * t;
+            r.z[l] = c0.z + (c1.z + (c2.z + c3.z * t) * t) * t;
+        }
+        kernels::Quats::splat(&self.q_mid).mul(&kernels::exp_lanes(&r))
     }
 
-    /// [`CubicSegment::value`] with the C library's sine and cosine: the reference the tests
-    /// hold the fast path to.
+    /// [`CubicSegment::value_lanes`] at one parameter with the C library's sine and cosine: the
+    /// reference the tests hold the fast path to.
     pub fn value_reference(&self, s: f64) -> UnitQuaternion<f64> {
         let r = self.c[0] + (self.c[1] + (self.c[2] + self.c[3] * s) * s) * s;
         self.q_mid * from_rotvec(&r)

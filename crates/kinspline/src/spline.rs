@@ -7,6 +7,7 @@ use crate::arc_length::{ArcTables, MIN_SEGMENT_ARC};
 use crate::bezier::{self, Jet};
 use crate::helical_axis::{helical_series, relative_motion, HamReference, AXIS_DIRECTION_MIN_ANGLE};
 use crate::hermite::{Order, VectorCurve, STATIONARY_RELATIVE_DISTANCE};
+use crate::kernels::{Quats, Vecs};
 use crate::lie::{se3_exp, se3_log};
 use crate::options::{
     Closure, OutOfRange, RotationMode, SplineOptions, Synchronisation, TranslationMode, TranslationSpline,
@@ -465,12 +466,12 @@ impl KinematicSpline {
     /// The pose at segment `i`, parameter `s` (value only).
     #[inline(always)]
     fn pose_on_segment(&self, i: usize, s: f64) -> Isometry3<f64> {
-        let q = match &self.rotation {
-            RotationCurve::Bezier(c) => c[i].value(s),
-            RotationCurve::Cubic(c) => c[i].value(s),
-            RotationCurve::Screw(c) => return bezier::screw_value(&c[i], s),
-        };
-        Isometry3::from_parts(Translation3::from(self.translation_on_segment(i, s, &q)), q)
+        if let RotationCurve::Screw(c) = &self.rotation {
+            return bezier::screw_value(&c[i], s);
+        }
+        let mut out = [Isometry3::identity()];
+        self.poses_on_segment(i, &[s], &mut out);
+        out[0]
     }
 
     /// The body origin at segment `i`, parameter `s`, given the orientation `q` there (the
@@ -487,25 +488,56 @@ impl KinematicSpline {
         }
     }
 
-    /// The poses at `L` parameters of segment `i` into `out`: the Bézier rotation evaluated
-    /// lane by lane ([`bezier::BezierSegment::value_lanes`]), the same bits as `L` calls of
-    /// `pose_on_segment`.
+    /// The poses at `L` parameters of segment `i` into `out`, lane by lane: the rotation
+    /// ([`bezier::BezierSegment::value_lanes`], [`CubicSegment::value_lanes`]), the re-timing,
+    /// the translation curve and the helical reconstruction each written for `L` lanes with the
+    /// arithmetic of one, so a batch gives the bits of single evaluations.
     #[inline(always)]
     fn poses_on_segment<const L: usize>(&self, i: usize, s: &[f64; L], out: &mut [Isometry3<f64>]) {
-        match &self.rotation {
-            RotationCurve::Bezier(c) => {
-                let q = c[i].value_lanes(s);
-                for (l, o) in out.iter_mut().enumerate().take(L) {
-                    let ql = q.lane(l);
-                    *o = Isometry3::from_parts(Translation3::from(self.translation_on_segment(i, s[l], &ql)), ql);
-                }
-            }
-            _ => {
+        let q = match &self.rotation {
+            RotationCurve::Bezier(c) => c[i].value_lanes(s),
+            RotationCurve::Cubic(c) => c[i].value_lanes(s),
+            RotationCurve::Screw(c) => {
                 for (o, &sl) in out.iter_mut().zip(s) {
-                    *o = self.pose_on_segment(i, sl);
+                    *o = bezier::screw_value(&c[i], sl);
                 }
+                return;
             }
+        };
+        let u = self.retime_lanes(i, s);
+        let d: Vecs<L> = match &self.translation {
+            TranslationCurve::Direct(curve) => {
+                let [x, y, z] = curve.value_lanes(i, &u);
+                Vecs { x, y, z }
+            }
+            TranslationCurve::Helical { curve, directions, reference } => {
+                helical_translation_lanes(&q, &curve.value_lanes(i, &u), directions, i, s, reference)
+            }
+            TranslationCurve::Screw => unreachable!(),
+        };
+        for (l, o) in out.iter_mut().enumerate().take(L) {
+            *o = Isometry3::from_parts(Translation3::from(d.lane(l)), q.lane(l));
         }
+    }
+
+    /// `u(s)` of the translation curve on segment `i` at `L` parameters (the value of
+    /// [`KinematicSpline::retime`], lane by lane).
+    #[inline(always)]
+    fn retime_lanes<const L: usize>(&self, i: usize, s: &[f64; L]) -> [f64; L] {
+        let Some(r) = &self.retiming else {
+            return *s;
+        };
+        let total = r.tables.totals()[i];
+        let c = r.lambda * (self.knots[i + 1] - self.knots[i]);
+        let den = total + c;
+        if r.lambda == 0.0 && total < MIN_SEGMENT_ARC {
+            return *s;
+        }
+        let mut u = [0.0; L];
+        for (ul, &sl) in u.iter_mut().zip(s) {
+            *ul = (r.tables.at(i, sl).0 + c * sl) / den;
+        }
+        u
     }
 
     /// Poses at the queries `ts`, walked in order, given to `emit(query index, pose)` in order,
@@ -808,6 +840,47 @@ fn helical_translation(
     };
     let dd = w.cross(&turned) + (Matrix3::identity() - r) * qld + n * yd[3] + nd * t_ham + ed;
     (d, dd)
+}
+
+/// [`helical_translation`] (value only) at `L` parameters `s` of segment `i`, lane by lane:
+/// orientations `q`, interpolated `y = [Q_L, t_ham, e]` coordinate by coordinate.
+#[inline(always)]
+fn helical_translation_lanes<const L: usize>(
+    q: &Quats<L>,
+    y: &[[f64; L]; 7],
+    directions: &[Vector3<f64>],
+    i: usize,
+    s: &[f64; L],
+    reference: &Isometry3<f64>,
+) -> Vecs<L> {
+    let q_rel = q.mul(&Quats::splat(&reference.rotation.inverse()));
+    let (d0, d1) = (directions[i], directions[i + 1]);
+    let p = reference.translation.vector;
+    let mut out = Vecs { x: [0.0; L], y: [0.0; L], z: [0.0; L] };
+    for l in 0..L {
+        let v = Vector3::new(q_rel.x[l], q_rel.y[l], q_rel.z[l]);
+        let vn = (v.x * v.x + v.y * v.y + v.z * v.z).sqrt();
+        let hint = d0 * (1.0 - s[l]) + d1 * s[l];
+        let hint = if hint.norm_squared() > 0.0 { hint } else { d0 };
+        let n = if 2.0 * vn > AXIS_DIRECTION_MIN_ANGLE {
+            let n = v / vn;
+            if n.dot(&hint) < 0.0 {
+                -n
+            } else {
+                n
+            }
+        } else {
+            hint.normalize()
+        };
+        // The lever Q_L → reference origin, turned by q_rel: v' = x + 2w (u×x) + 2 u×(u×x).
+        let ql = Vector3::new(y[0][l], y[1][l], y[2][l]);
+        let lever = p - ql;
+        let ux = v.cross(&lever);
+        let turned = lever + ux * (2.0 * q_rel.w[l]) + v.cross(&ux) * 2.0;
+        let d = turned + ql + n * y[3][l] + Vector3::new(y[4][l], y[5][l], y[6][l]);
+        (out.x[l], out.y[l], out.z[l]) = (d.x, d.y, d.z);
+    }
+    out
 }
 
 /// Time-aware (non-uniform Catmull–Rom) quaternion controls, notes §1.4: `aᵢ = exp(Δᵢ ω̃ᵢ/3) qᵢ`,
