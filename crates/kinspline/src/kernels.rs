@@ -514,22 +514,6 @@ pub(crate) fn series_c(t2: f64) -> f64 {
     poly(&COEF_C, t2)
 }
 
-/// `dJ_r(φ)[δ] δ` ([`crate::lie::right_jacobian_derivative_along`]) with the coefficients
-/// from their series below [`JACOBIAN_AB_MAX_ANGLE_SQ`] (where the twelfth terms of `a'/θ` and
-/// `b'/θ` are below 1e-17 relative), from [`crate::lie`] above.
-#[inline]
-pub(crate) fn right_jacobian_derivative_along(phi: &Vector3<f64>, delta: &Vector3<f64>) -> Vector3<f64> {
-    let t2 = phi.norm_squared();
-    if t2 > JACOBIAN_AB_MAX_ANGLE_SQ {
-        return crate::lie::right_jacobian_derivative_along(phi, delta);
-    }
-    let pd = phi.dot(delta);
-    let pxd = phi.cross(delta);
-    pxd * (-poly(&COEF_DA, t2) * pd)
-        + phi.cross(&pxd) * (poly(&COEF_DB, t2) * pd)
-        + delta.cross(&pxd) * poly(&COEF_B, t2)
-}
-
 /// `J_r(φ) x = x − a(θ) φ×x + b(θ) φ×(φ×x)`, the right Jacobian of the rotation-vector
 /// exponential applied to `x` (see [`crate::lie`]; Barfoot 2017, §7.1.3), lane by lane, without
 /// forming the matrix; the coefficients come from their series below
@@ -604,17 +588,6 @@ mod tests {
             let a = right_jacobian_inverse_times_lanes(&lanes(&phi), &lanes(&x)).lane(0);
             let b = right_jacobian_inverse(&phi) * x;
             assert!((a - b).norm() < 1e-15 * x.norm() * 4.0, "J_r⁻¹ at {angle}: {}", (a - b).norm());
-        }
-    }
-
-    #[test]
-    fn jacobian_derivative_along_agrees_with_the_reference() {
-        let d = Vector3::new(0.4, 0.7, -1.1);
-        for angle in [0.0, 1e-7, 0.3, 1.2, 1.99, 2.01, 3.0] {
-            let phi = Vector3::new(0.2, -0.9, 0.3).normalize() * angle;
-            let a = right_jacobian_derivative_along(&phi, &d);
-            let b = crate::lie::right_jacobian_derivative_along(&phi, &d);
-            assert!((a - b).norm() < 1e-15 * d.norm_squared() * 4.0, "{angle}: {}", (a - b).norm());
         }
     }
 

@@ -15,7 +15,7 @@ use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 use crate::banded;
 use crate::hermite::{c2_nonlinear_rhs, c2_rows};
 use crate::kernels;
-use crate::lie::{right_jacobian, right_jacobian_derivative, right_jacobian_inverse};
+use crate::lie::{right_jacobian, right_jacobian_derivative, right_jacobian_derivative_along, right_jacobian_inverse};
 use crate::slerp::{from_rotvec, rotvec};
 use crate::tangents::EndCondition;
 use crate::Error;
@@ -124,10 +124,7 @@ pub(crate) fn build(
         // The velocity-dependent terms dJ_r(r)[ṙ] ṙ at both ends of every segment.
         fill_pairs(&mut nl_start, &mut nl_end, |i| {
             let (half, m0, m1) = (rho[i] * 0.5, a[i] * omega[i], b[i] * omega[i + 1]);
-            (
-                kernels::right_jacobian_derivative_along(&-half, &m0),
-                kernels::right_jacobian_derivative_along(&half, &m1),
-            )
+            (right_jacobian_derivative_along(&-half, &m0), right_jacobian_derivative_along(&half, &m1))
         });
         c2_nonlinear_rhs(&mut rhs, system.rhs(), &nl_end, &nl_start, ends, stationary);
     }

@@ -448,19 +448,26 @@ impl KinematicSpline {
     /// `u(s)` and `du/ds` of the translation curve on segment `i`.
     #[inline(always)]
     fn retime(&self, i: usize, s: f64) -> (f64, f64) {
-        match &self.retiming {
+        match self.retiming_of(i) {
             None => (s, 1.0),
-            Some(r) => {
-                let total = r.tables.totals()[i];
-                let c = r.lambda * (self.knots[i + 1] - self.knots[i]);
-                let den = total + c;
-                if r.lambda == 0.0 && total < MIN_SEGMENT_ARC {
-                    return (s, 1.0);
-                }
-                let (a, da) = r.tables.at(i, s);
+            Some((tables, c, den)) => {
+                let (a, da) = tables.at(i, s);
                 ((a + c * s) / den, (da + c) / den)
             }
         }
+    }
+
+    /// Segment `i`'s re-timing `u(s) = (A(s) + c s)/den` as `(tables of A, c, den)`; `None`
+    /// where `u = s` (no synchronisation, or Eq. 6 on a segment that does not rotate).
+    #[inline(always)]
+    fn retiming_of(&self, i: usize) -> Option<(&ArcTables, f64, f64)> {
+        let r = self.retiming.as_ref()?;
+        let total = r.tables.totals()[i];
+        if r.lambda == 0.0 && total < MIN_SEGMENT_ARC {
+            return None;
+        }
+        let c = r.lambda * (self.knots[i + 1] - self.knots[i]);
+        Some((&r.tables, c, total + c))
     }
 
     /// The pose at segment `i`, parameter `s` (value only).
@@ -524,20 +531,10 @@ impl KinematicSpline {
     /// [`KinematicSpline::retime`], lane by lane).
     #[inline(always)]
     fn retime_lanes<const L: usize>(&self, i: usize, s: &[f64; L]) -> [f64; L] {
-        let Some(r) = &self.retiming else {
+        let Some((tables, c, den)) = self.retiming_of(i) else {
             return *s;
         };
-        let total = r.tables.totals()[i];
-        let c = r.lambda * (self.knots[i + 1] - self.knots[i]);
-        let den = total + c;
-        if r.lambda == 0.0 && total < MIN_SEGMENT_ARC {
-            return *s;
-        }
-        let mut u = [0.0; L];
-        for (ul, &sl) in u.iter_mut().zip(s) {
-            *ul = (r.tables.at(i, sl).0 + c * sl) / den;
-        }
-        u
+        s.map(|sl| (tables.at(i, sl).0 + c * sl) / den)
     }
 
     /// Poses at the queries `ts`, walked in order, given to `emit(query index, pose)` in order,
@@ -779,6 +776,26 @@ struct Cursor {
     last: f64,
 }
 
+/// Where a parallel chunk's values go: its slice of the result's uninitialised capacity and
+/// how many of them are written.
+#[cfg(feature = "parallel")]
+struct ChunkWriter<'a, T> {
+    out: &'a mut [std::mem::MaybeUninit<T>],
+    count: usize,
+}
+
+#[cfg(feature = "parallel")]
+impl<T> ChunkWriter<'_, T> {
+    /// Writes the value of query `j` of the chunk; queries come in order, once each (what makes
+    /// the count a proof of initialisation).
+    #[inline(always)]
+    fn put(&mut self, j: usize, value: T) {
+        assert_eq!(j, self.count, "values are given in query order");
+        self.out[j].write(value);
+        self.count += 1;
+    }
+}
+
 /// A query error from a chunk, with the index made absolute.
 #[cfg(feature = "parallel")]
 fn offset_query(e: Error, offset: usize) -> Error {
@@ -938,9 +955,10 @@ fn screw_controls(
     c
 }
 
-/// Queries evaluated together, lane by lane, when they fall on one segment: four independent
+/// Queries evaluated together, lane by lane, when they fall on one segment: eight independent
 /// chains through the de Casteljau levels keep the floating-point units busy where one chain
-/// waits on its own results (measured: eight lanes are no faster).
+/// waits on its own results (measured with `examples/eval_profile.rs`: two and four lanes are
+/// slower, sixteen no faster).
 const POSE_LANES: usize = 8;
 
 /// Queries per parallel work item: large enough that the walk's per-chunk binary search and
@@ -953,56 +971,40 @@ impl KinematicSpline {
     /// identical to the sequential call, in the same order.
     #[cfg(feature = "parallel")]
     pub fn poses_par(&self, ts: &[f64]) -> Result<Vec<Isometry3<f64>>, Error> {
-        use rayon::prelude::*;
-        // Written once, in place, on all threads: no initialising pass over the 56 MB that
-        // 10⁶ poses take.
-        let mut out: Vec<Isometry3<f64>> = Vec::with_capacity(ts.len());
-        let written: usize = out.spare_capacity_mut()[..ts.len()]
-            .par_chunks_mut(PAR_CHUNK)
-            .zip(ts.par_chunks(PAR_CHUNK))
-            .enumerate()
-            .map(|(k, (o, q))| {
-                let mut count = 0;
-                self.emit_poses(q, |j, p| {
-                    // In order, once each (what makes the count below a proof of initialisation).
-                    assert_eq!(j, count, "poses are emitted in query order");
-                    o[j].write(p);
-                    count += 1;
-                })
-                .map_err(|e| offset_query(e, k * PAR_CHUNK))?;
-                Ok(count)
-            })
-            .sum::<Result<usize, Error>>()?;
-        // Each walk gave the queries of its chunk their poses in order, so all are written.
-        assert_eq!(written, ts.len(), "every query evaluated once");
-        // SAFETY: the first `ts.len()` elements were initialised above (counted), and
-        // `Isometry3` has no drop glue.
-        unsafe { out.set_len(ts.len()) };
-        Ok(out)
-    }
-
-    /// Fills `out[k]` with `f` at query `k`, chunk by chunk on all threads, in place.
-    #[cfg(feature = "parallel")]
-    fn fill_par<T: Send>(&self, ts: &[f64], out: &mut [T], f: impl Fn(usize, f64) -> T + Sync) -> Result<(), Error> {
-        use rayon::prelude::*;
-        out.par_chunks_mut(PAR_CHUNK).zip(ts.par_chunks(PAR_CHUNK)).enumerate().try_for_each(|(k, (o, q))| {
-            self.walk(q, |j, i, s| o[j] = f(i, s)).map_err(|e| offset_query(e, k * PAR_CHUNK))
-        })
+        self.collect_par(ts, |q, w| self.emit_poses(q, |j, p| w.put(j, p)))
     }
 
     /// [`KinematicSpline::samples`] on all threads, as [`KinematicSpline::poses_par`].
     #[cfg(feature = "parallel")]
     pub fn samples_par(&self, ts: &[f64]) -> Result<Vec<Sample>, Error> {
-        let zero = Sample {
-            pose: Isometry3::identity(),
-            angular_velocity: Vector3::zeros(),
-            body_angular_velocity: Vector3::zeros(),
-            linear_velocity: Vector3::zeros(),
-        };
+        self.collect_par(ts, |q, w| self.walk(q, |j, i, s| w.put(j, self.sample_on_segment(i, s))))
+    }
+
+    /// One value per query, chunk by chunk on all threads, each written once, in place, into
+    /// uninitialised capacity (no initialising pass over the 56 MB that 10⁶ poses take):
+    /// `fill(chunk, writer)` gives the writer its chunk's values in query order.
+    #[cfg(feature = "parallel")]
+    fn collect_par<T: Send>(
+        &self,
+        ts: &[f64],
+        fill: impl Fn(&[f64], &mut ChunkWriter<'_, T>) -> Result<(), Error> + Sync,
+    ) -> Result<Vec<T>, Error> {
         use rayon::prelude::*;
-        let mut out = Vec::with_capacity(ts.len());
-        out.par_extend(rayon::iter::repeat_n(zero, ts.len()));
-        self.fill_par(ts, &mut out, |i, s| self.sample_on_segment(i, s))?;
+        let mut out: Vec<T> = Vec::with_capacity(ts.len());
+        let written: usize = out.spare_capacity_mut()[..ts.len()]
+            .par_chunks_mut(PAR_CHUNK)
+            .zip(ts.par_chunks(PAR_CHUNK))
+            .enumerate()
+            .map(|(k, (o, q))| {
+                let mut w = ChunkWriter { out: o, count: 0 };
+                fill(q, &mut w).map_err(|e| offset_query(e, k * PAR_CHUNK))?;
+                Ok(w.count)
+            })
+            .sum::<Result<usize, Error>>()?;
+        // Each chunk's values came in order, once each (checked by `put`), so all are written.
+        assert_eq!(written, ts.len(), "every query evaluated once");
+        // SAFETY: the first `ts.len()` elements were initialised above (counted).
+        unsafe { out.set_len(ts.len()) };
         Ok(out)
     }
 
