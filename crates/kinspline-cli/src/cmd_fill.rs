@@ -74,7 +74,7 @@ pub fn run(a: Args) -> Result<(), CliError> {
     let oname = out.name().to_string();
     writeln!(out, "{},filled", header_line(&table.parameter, table.form, table.has_body, false))
         .map_err(|e| write_error(&oname, e))?;
-    let mut line = String::new();
+    let mut line = Vec::new();
     for b in &table.bodies {
         let step = match a.rate {
             Some(r) if r.is_finite() && r > 0.0 => 1.0 / r,
@@ -88,11 +88,11 @@ pub fn run(a: Args) -> Result<(), CliError> {
         let body = b.name.as_deref();
         let (mut filled, mut refused) = (0usize, 0usize);
         for i in 0..b.times.len() {
-            let write = |out: &mut Output, line: &mut String, t: f64, pose: &nalgebra::Isometry3<f64>, flag: u8| {
+            let write = |out: &mut Output, line: &mut Vec<u8>, t: f64, pose: &nalgebra::Isometry3<f64>, flag: u8| {
                 format_row(line, table.form, &WriteRow { body, t, pose, velocity: None });
                 line.pop();
-                line.push_str(if flag == 1 { ",1\n" } else { ",0\n" });
-                out.write_all(line.as_bytes()).map_err(|e| write_error(&oname, e))
+                line.extend_from_slice(if flag == 1 { b",1\n" } else { b",0\n" });
+                out.write_all(line).map_err(|e| write_error(&oname, e))
             };
             write(&mut out, &mut line, b.times[i], &b.poses[i], 0)?;
             if i + 1 == b.times.len() {

@@ -83,7 +83,7 @@ pub fn run(a: Args) -> Result<(), CliError> {
     let has_body = tracks.len() > 1 || !a.name.is_empty();
     writeln!(out, "{},rms,frame", header_line("time", RotationForm::Quaternion, has_body, false))
         .map_err(|e| write_error(&oname, e))?;
-    let mut line = String::new();
+    let mut line = Vec::new();
     for (name, t) in &tracks {
         for i in 0..t.poses.len() {
             format_row(
@@ -92,8 +92,8 @@ pub fn run(a: Args) -> Result<(), CliError> {
                 &WriteRow { body: has_body.then_some(name.as_str()), t: t.times[i], pose: &t.poses[i], velocity: None },
             );
             line.pop();
-            line.push_str(&format!(",{},{}\n", t.rms[i], t.frames[i]));
-            out.write_all(line.as_bytes()).map_err(|e| write_error(&oname, e))?;
+            let _ = writeln!(line, ",{},{}", t.rms[i], t.frames[i]);
+            out.write_all(&line).map_err(|e| write_error(&oname, e))?;
         }
     }
     out.commit()?;

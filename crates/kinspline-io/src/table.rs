@@ -545,11 +545,9 @@ fn push_short(out: &mut Vec<u8>, s: &[u8]) {
 }
 
 /// One row, with its line end, in `line` (cleared first).
-pub fn format_row(line: &mut String, form: RotationForm, row: &WriteRow<'_>) {
-    let mut bytes = std::mem::take(line).into_bytes();
-    bytes.clear();
-    append_row(&mut bytes, form, row);
-    *line = String::from_utf8(bytes).expect("a row is text: numbers and the body's name");
+pub fn format_row(line: &mut Vec<u8>, form: RotationForm, row: &WriteRow<'_>) {
+    line.clear();
+    append_row(line, form, row);
 }
 
 /// Appends one row, with its line end, to `out` (UTF-8 text).
@@ -611,10 +609,10 @@ pub fn write_pose_table<'a, W: Write>(
     rows: impl IntoIterator<Item = WriteRow<'a>>,
 ) -> std::io::Result<()> {
     writeln!(w, "{}", header_line(parameter, form, has_body, velocities))?;
-    let mut line = String::with_capacity(256);
+    let mut line = Vec::with_capacity(256);
     for r in rows {
         format_row(&mut line, form, &r);
-        w.write_all(line.as_bytes())?;
+        w.write_all(&line)?;
     }
     Ok(())
 }
