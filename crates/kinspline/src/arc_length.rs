@@ -63,13 +63,24 @@ struct Piece {
     depth: u32,
 }
 
+/// Segments per block of [`ArcTables`]: each block is tabulated by one thread and stored as
+/// it comes (a power of two, so that finding a segment's block is a shift).
+const BLOCK: usize = 4096;
+
 /// Cumulative arc length of every segment of a spline as a function of the segment parameter
-/// `s ∈ [0, 1]`, stored flat (one allocation per array, not per segment: a smooth segment takes
-/// 72 bytes).
+/// `s ∈ [0, 1]`, stored flat in blocks of [`BLOCK`] segments (one allocation per array and
+/// block, not per segment: a smooth segment takes 68 bytes). The blocks are kept as they were
+/// tabulated, not copied into one array.
 #[derive(Clone, Debug, Default)]
 pub(crate) struct ArcTables {
-    /// Per segment, the index of its first interval; then the total count.
-    offsets: Vec<usize>,
+    blocks: Vec<ArcBlock>,
+}
+
+/// The tables of one block of segments.
+#[derive(Clone, Debug, Default)]
+struct ArcBlock {
+    /// Per segment of the block, the index of its first interval; then the total count.
+    offsets: Vec<u32>,
     /// Per interval: its start (the end is the next interval's start, or 1.0 for a segment's
     /// last one).
     breaks: Vec<f64>,
@@ -107,24 +118,57 @@ impl ArcTables {
         speed: impl Fn(usize, f64) -> f64 + Sync + Send,
         ends: impl Fn(usize) -> (f64, f64) + Sync + Send,
     ) -> Self {
-        /// Segments per block.
-        const BLOCK: usize = 4096;
         let blocks = crate::map_blocks(segments.div_ceil(BLOCK), 2, |k| {
-            Self::tabulate(k * BLOCK..segments.min((k + 1) * BLOCK), &speeds, &speed, &ends)
+            ArcBlock::tabulate(k * BLOCK..segments.min((k + 1) * BLOCK), &speeds, &speed, &ends)
         });
-        let mut t = ArcTables::default();
-        for b in blocks {
-            let base = t.data.len();
-            t.offsets.extend(b.offsets[..b.offsets.len() - 1].iter().map(|o| o + base));
-            t.breaks.extend(b.breaks);
-            t.data.extend(b.data);
-            t.totals.extend(b.totals);
-        }
-        t.offsets.push(t.data.len());
-        t
+        ArcTables { blocks }
     }
 
-    /// The tables of the segments in `range` (offsets relative to this block).
+    /// The arc length `S` of segment `i`.
+    #[inline(always)]
+    pub fn total(&self, i: usize) -> f64 {
+        self.blocks[i / BLOCK].totals[i % BLOCK]
+    }
+
+    /// The arc lengths `S` of the segments, in order.
+    pub fn totals(&self) -> impl Iterator<Item = f64> + '_ {
+        self.blocks.iter().flat_map(|b| b.totals.iter().copied())
+    }
+
+    /// `A(s)` and `dA/ds` on segment `i`.
+    #[inline(always)]
+    pub fn at(&self, i: usize, s: f64) -> (f64, f64) {
+        let block = &self.blocks[i / BLOCK];
+        let i = i % BLOCK;
+        let s = s.clamp(0.0, 1.0);
+        let (first, end) = (block.offsets[i] as usize, block.offsets[i + 1] as usize);
+        let j = if end - first == 1 {
+            first
+        } else {
+            first + block.breaks[first..end].partition_point(|&b| b <= s).saturating_sub(1)
+        };
+        let a = block.breaks[j];
+        let b = if j + 1 < end { block.breaks[j + 1] } else { 1.0 };
+        let h = b - a;
+        let x = (s - a) / h;
+        let [a0, c0, c1, c2, c3, c4] = block.data[j];
+        // ∫₀ˣ Σ cₘ ξᵐ dξ = Σ cₘ x^{m+1}/(m+1), by Horner.
+        let speed = c0 + x * (c1 + x * (c2 + x * (c3 + x * c4)));
+        let integral = x * (c0 + x * (c1 / 2.0 + x * (c2 / 3.0 + x * (c3 / 4.0 + x * c4 / 5.0))));
+        (a0 + h * integral, speed)
+    }
+
+    /// The number of intervals of segment `i` (1 unless refined).
+    #[cfg(test)]
+    pub fn intervals(&self, i: usize) -> usize {
+        let block = &self.blocks[i / BLOCK];
+        (block.offsets[i % BLOCK + 1] - block.offsets[i % BLOCK]) as usize
+    }
+}
+
+impl ArcBlock {
+    /// The tables of the segments in `range` (at most [`BLOCK`] of them; offsets relative to
+    /// this block).
     fn tabulate(
         range: std::ops::Range<usize>,
         speeds: &impl Fn(usize, &[f64; 5]) -> [f64; 5],
@@ -133,15 +177,17 @@ impl ArcTables {
     ) -> Self {
         let vinv = vandermonde_inverse();
         let segments = range.len();
-        let mut t = ArcTables {
+        let mut t = ArcBlock {
             offsets: Vec::with_capacity(segments + 1),
             breaks: Vec::with_capacity(segments),
             data: Vec::with_capacity(segments),
             totals: Vec::with_capacity(segments),
         };
         let mut stack: Vec<Piece> = Vec::new();
+        // At most 2^MAX_REFINE_DEPTH intervals per segment, 2²⁴ per block: the count fits u32.
+        let offset = |t: &ArcBlock| u32::try_from(t.data.len()).expect("a block has fewer than 2³² intervals");
         for i in range {
-            t.offsets.push(t.data.len());
+            t.offsets.push(offset(&t));
             let speed = |s: f64| speed(i, s);
             let speeds = |s: &[f64; 5]| speeds(i, s);
             let (first, last) = ends(i);
@@ -172,40 +218,8 @@ impl ArcTables {
             }
             t.totals.push(acc);
         }
-        t.offsets.push(t.data.len());
+        t.offsets.push(offset(&t));
         t
-    }
-
-    /// The arc lengths `S` of the segments.
-    pub fn totals(&self) -> &[f64] {
-        &self.totals
-    }
-
-    /// `A(s)` and `dA/ds` on segment `i`.
-    #[inline(always)]
-    pub fn at(&self, i: usize, s: f64) -> (f64, f64) {
-        let s = s.clamp(0.0, 1.0);
-        let (first, end) = (self.offsets[i], self.offsets[i + 1]);
-        let j = if end - first == 1 {
-            first
-        } else {
-            first + self.breaks[first..end].partition_point(|&b| b <= s).saturating_sub(1)
-        };
-        let a = self.breaks[j];
-        let b = if j + 1 < end { self.breaks[j + 1] } else { 1.0 };
-        let h = b - a;
-        let x = (s - a) / h;
-        let [a0, c0, c1, c2, c3, c4] = self.data[j];
-        // ∫₀ˣ Σ cₘ ξᵐ dξ = Σ cₘ x^{m+1}/(m+1), by Horner.
-        let speed = c0 + x * (c1 + x * (c2 + x * (c3 + x * c4)));
-        let integral = x * (c0 + x * (c1 / 2.0 + x * (c2 / 3.0 + x * (c3 / 4.0 + x * c4 / 5.0))));
-        (a0 + h * integral, speed)
-    }
-
-    /// The number of intervals of segment `i` (1 unless refined).
-    #[cfg(test)]
-    pub fn intervals(&self, i: usize) -> usize {
-        self.offsets[i + 1] - self.offsets[i]
     }
 }
 
@@ -225,12 +239,13 @@ mod tests {
         let t = ArcTables::new(3, |i, s| s.map(|s| speed(i, s)), speed, |i| (speed(i, 0.0), speed(i, 1.0)));
         assert_eq!(t.intervals(0), 1);
         assert!(t.intervals(1) > 1 && t.intervals(2) > 1, "{} {}", t.intervals(1), t.intervals(2));
-        assert!((t.totals()[0] - 1.19).abs() < 1e-14);
-        assert!((t.totals()[1] - (1.0 + 0.15 * (1.0 - 2f64.cos()))).abs() < 1e-12);
-        assert!((t.totals()[2] - 0.29).abs() < ARC_FRACTION_ACCURACY * 0.29, "{}", t.totals()[2]);
+        let totals: Vec<f64> = t.totals().collect();
+        assert!((totals[0] - 1.19).abs() < 1e-14);
+        assert!((totals[1] - (1.0 + 0.15 * (1.0 - 2f64.cos()))).abs() < 1e-12);
+        assert!((totals[2] - 0.29).abs() < ARC_FRACTION_ACCURACY * 0.29, "{}", totals[2]);
         // Along the kinked segment: A(s) = 0.3 s − s²/2 below 0.3.
         let (a, da) = t.at(2, 0.2);
         assert!((a - (0.06 - 0.02)).abs() < 1e-9 && (da - 0.1).abs() < 1e-6, "{a} {da}");
-        assert!((t.at(2, 1.0).0 - t.totals()[2]).abs() < 1e-15);
+        assert!((t.at(2, 1.0).0 - totals[2]).abs() < 1e-15);
     }
 }

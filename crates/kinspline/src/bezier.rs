@@ -100,16 +100,18 @@ fn interpolate_rotation_jet<const L: usize>(
 /// A rotation Bézier segment with the logarithms of its three control legs precomputed at
 /// build time: the first level of Eq. 5 slerps between fixed control points, so
 /// `p_k = c_k exp(s log(c_k⁻¹ c_{k+1}))` needs one exponential each instead of a full slerp.
+/// The last control point is not kept (it is the next key, and only enters through the last
+/// leg).
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct BezierSegment {
-    pub c: [UnitQuaternion<f64>; 4],
+    pub c: [UnitQuaternion<f64>; 3],
     legs: [Vector3<f64>; 3],
 }
 
 impl BezierSegment {
     pub fn new(c: [UnitQuaternion<f64>; 4]) -> Self {
         let leg = |k: usize| kernels::log(&(c[k].inverse() * c[k + 1]));
-        BezierSegment { c, legs: [leg(0), leg(1), leg(2)] }
+        BezierSegment { c: [c[0], c[1], c[2]], legs: [leg(0), leg(1), leg(2)] }
     }
 
     /// The orientation and body angular velocity (per unit `s`) at `s`: the exact derivative

@@ -171,28 +171,54 @@ pub struct KeyAxis {
 ///    the nearest well-conditioned keys (held constant beyond them; the origin when there are
 ///    none), and the translation left unexplained is returned as its residual.
 pub fn helical_series(motions: &[Isometry3<f64>], times: &[f64], min_angle: f64) -> Vec<KeyAxis> {
+    let mut motions = motions.to_vec();
+    let (axes, good) = series_axes(&mut motions, times, min_angle);
+    crate::map_indices(axes.len(), |i| KeyAxis {
+        axis: axes[i],
+        well_conditioned: good[i],
+        residual: residual(&axes[i], good[i], &motions[i]),
+    })
+}
+
+/// The part of the motion's translation that the axis leaves unexplained: zero for a
+/// well-conditioned key, `d − (I − R) Q_L − t_ham n` otherwise (rule 3 of [`helical_series`]).
+#[inline]
+pub(crate) fn residual(axis: &HelicalAxis, well_conditioned: bool, motion: &Isometry3<f64>) -> Vector3<f64> {
+    if well_conditioned {
+        return Vector3::zeros();
+    }
+    let r = axis.rotation().to_rotation_matrix().into_inner();
+    let explained = (Matrix3::identity() - r) * axis.location + axis.direction.into_inner() * axis.translation;
+    motion.translation.vector - explained
+}
+
+/// The axes of [`helical_series`] and whether each is well conditioned, without the residuals
+/// (see [`residual`]). The motions' quaternions are given their series signs in place (the
+/// translations are not touched), so a large series is not copied.
+pub(crate) fn series_axes(
+    motions: &mut [Isometry3<f64>],
+    times: &[f64],
+    min_angle: f64,
+) -> (Vec<HelicalAxis>, Vec<bool>) {
     // Quaternion sign: the one that puts the first key with a rotation at φ ∈ [0, π]; the others
     // follow by hemisphere continuity, so φ stays continuous.
-    let mut motions = motions.to_vec();
-    let mut rotations: Vec<UnitQuaternion<f64>> = motions.iter().map(|m| m.rotation).collect();
-    crate::slerp::make_hemisphere_continuous(&mut rotations);
-    if let Some(first) = rotations.iter().find(|q| 2.0 * q.imag().norm() > AXIS_DIRECTION_MIN_ANGLE) {
-        if first.w < 0.0 {
-            rotations.iter_mut().for_each(|q| *q = UnitQuaternion::new_unchecked(-q.into_inner()));
+    let defined = |m: &Isometry3<f64>| 2.0 * m.rotation.imag().norm() > AXIS_DIRECTION_MIN_ANGLE;
+    for i in 1..motions.len() {
+        let prev = motions[i - 1].rotation;
+        motions[i].rotation = crate::slerp::same_hemisphere(&motions[i].rotation, &prev);
+    }
+    if let Some(first) = motions.iter().find(|m| defined(m)) {
+        if first.rotation.w < 0.0 {
+            motions.iter_mut().for_each(|m| m.rotation = UnitQuaternion::new_unchecked(-m.rotation.into_inner()));
         }
     }
-    for (m, q) in motions.iter_mut().zip(rotations) {
-        m.rotation = q;
-    }
-    let motions = &motions[..];
+    let motions = &*motions;
     let mut axes: Vec<HelicalAxis> = crate::map_indices(motions.len(), |i| HelicalAxis::of_motion(&motions[i]));
-    let defined: Vec<bool> =
-        motions.iter().map(|m| 2.0 * m.rotation.imag().norm() > AXIS_DIRECTION_MIN_ANGLE).collect();
     // (1) Sign continuity, starting from the first key with a defined axis.
-    if let Some(first) = defined.iter().position(|&d| d) {
+    if let Some(first) = motions.iter().position(defined) {
         let mut prev = axes[first].direction;
         for i in first + 1..axes.len() {
-            if defined[i] {
+            if defined(&motions[i]) {
                 if axes[i].direction.dot(&prev) < 0.0 {
                     axes[i] = axes[i].flipped();
                 }
@@ -201,7 +227,7 @@ pub fn helical_series(motions: &[Isometry3<f64>], times: &[f64], min_angle: f64)
         }
         let mut next = axes[first].direction;
         for i in (0..first).rev() {
-            if defined[i] {
+            if defined(&motions[i]) {
                 if axes[i].direction.dot(&next) < 0.0 {
                     axes[i] = axes[i].flipped();
                 }
@@ -211,8 +237,8 @@ pub fn helical_series(motions: &[Isometry3<f64>], times: &[f64], min_angle: f64)
         // Keys without a rotation borrow the nearest defined key's direction (their rotation is
         // the identity, so the direction only carries t_ham = n·d).
         for i in 0..axes.len() {
-            if !defined[i] {
-                let j = nearest(&defined, i).unwrap_or(first);
+            if !defined(&motions[i]) {
+                let j = nearest(|k| defined(&motions[k]), axes.len(), i).unwrap_or(first);
                 let n = axes[j].direction;
                 let d = motions[i].translation.vector;
                 axes[i] = HelicalAxis { angle: 0.0, direction: n, translation: n.dot(&d), location: Vector3::zeros() };
@@ -229,43 +255,42 @@ pub fn helical_series(motions: &[Isometry3<f64>], times: &[f64], min_angle: f64)
             }
         }
     }
-    // (3) Ill-conditioned keys: Q_L from the neighbours, residual keeps the pose exact.
-    let good_idx: Vec<usize> = (0..axes.len()).filter(|&i| good[i]).collect();
-    crate::map_indices(axes.len(), |i| {
-        let mut axis = axes[i];
+    // (3) Ill-conditioned keys: Q_L interpolated between the nearest well-conditioned keys (which
+    // this pass does not change), one sweep with the previous and the next of them at hand.
+    // `after` is `None` until searched, `Some(None)` when no well-conditioned key follows.
+    let (mut before, mut after) = (None, None::<Option<usize>>);
+    for i in 0..axes.len() {
         if good[i] {
-            return KeyAxis { axis, well_conditioned: true, residual: Vector3::zeros() };
+            before = Some(i);
+            continue;
         }
-        axis.location = interpolate_location(&axes, &good_idx, times, i);
-        let r = axis.rotation().to_rotation_matrix().into_inner();
-        let explained = (Matrix3::identity() - r) * axis.location + axis.direction.into_inner() * axis.translation;
-        KeyAxis { axis, well_conditioned: false, residual: motions[i].translation.vector - explained }
-    })
+        if after.is_none_or(|a| a.is_some_and(|a| a < i)) {
+            after = Some((i + 1..axes.len()).find(|&k| good[k]));
+        }
+        axes[i].location = match (before, after.flatten()) {
+            (Some(a), Some(b)) => {
+                let w = (times[i] - times[a]) / (times[b] - times[a]);
+                axes[a].location * (1.0 - w) + axes[b].location * w
+            }
+            (Some(a), None) => axes[a].location,
+            (None, Some(b)) => axes[b].location,
+            (None, None) => Vector3::zeros(),
+        };
+    }
+    (axes, good)
 }
 
-fn nearest(flags: &[bool], i: usize) -> Option<usize> {
-    (1..flags.len()).find_map(|k| {
-        if i >= k && flags[i - k] {
+/// The index nearest `i` (the lower one first at equal distance) of `0..len` where `flag` holds.
+fn nearest(flag: impl Fn(usize) -> bool, len: usize, i: usize) -> Option<usize> {
+    (1..len).find_map(|k| {
+        if i >= k && flag(i - k) {
             Some(i - k)
-        } else if i + k < flags.len() && flags[i + k] {
+        } else if i + k < len && flag(i + k) {
             Some(i + k)
         } else {
             None
         }
     })
-}
-
-fn interpolate_location(axes: &[HelicalAxis], good: &[usize], times: &[f64], i: usize) -> Vector3<f64> {
-    let after = good.partition_point(|&g| g < i);
-    match (after.checked_sub(1).map(|k| good[k]), good.get(after).copied()) {
-        (Some(a), Some(b)) => {
-            let w = (times[i] - times[a]) / (times[b] - times[a]);
-            axes[a].location * (1.0 - w) + axes[b].location * w
-        }
-        (Some(a), None) => axes[a].location,
-        (None, Some(b)) => axes[b].location,
-        (None, None) => Vector3::zeros(),
-    }
 }
 
 #[cfg(test)]

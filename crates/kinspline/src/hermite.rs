@@ -56,7 +56,7 @@ impl<const D: usize> VectorCurve<D> {
     ) -> Result<Self, Error> {
         let n = h.len();
         debug_assert_eq!(x.len(), n + 1);
-        let chords: Vec<SVector<f64, D>> = (0..n).map(|i| (x[i + 1] - x[i]) / h[i]).collect();
+        let chord = |i: usize| (x[i + 1] - x[i]) / h[i];
         let stationary: Vec<bool> = (0..n)
             .map(|i| {
                 detect_stationary
@@ -66,19 +66,19 @@ impl<const D: usize> VectorCurve<D> {
             .collect();
         let v = match order {
             Order::CatmullRom => {
-                let mut v = catmull_rom_velocities(&chords, h, closed, &stationary, SVector::zeros());
+                let mut v = catmull_rom_velocities(chord, h, closed, &stationary, SVector::zeros());
                 if !closed && ends == EndCondition::Natural && n >= 2 {
                     // Zero second derivative: v₀ = 3d₀/2 − v₁/2 (and mirrored).
                     if !stationary[0] {
-                        v[0] = chords[0] * 1.5 - v[1] * 0.5;
+                        v[0] = chord(0) * 1.5 - v[1] * 0.5;
                     }
                     if !stationary[n - 1] {
-                        v[n] = chords[n - 1] * 1.5 - v[n - 1] * 0.5;
+                        v[n] = chord(n - 1) * 1.5 - v[n - 1] * 0.5;
                     }
                 }
                 v
             }
-            Order::Cubic => cubic_velocities(&chords, h, ends, closed, &stationary)?,
+            Order::Cubic => cubic_velocities(&x, h, ends, closed, &stationary)?,
         };
         Ok(VectorCurve { x, v, h: h.to_vec() })
     }
@@ -133,7 +133,7 @@ impl<const D: usize> VectorCurve<D> {
 /// `vₖ₋₁/hₖ₋₁ + 2(1/hₖ₋₁ + 1/hₖ) vₖ + vₖ₊₁/hₖ = 3(dₖ₋₁/hₖ₋₁ + dₖ/hₖ)` (de Boor, *A Practical
 /// Guide to Splines*, 1978, ch. IV), with natural, not-a-knot or chord-rate (reflect) ends.
 fn cubic_velocities<const D: usize>(
-    chords: &[SVector<f64, D>],
+    x: &[SVector<f64, D>],
     h: &[f64],
     ends: EndCondition,
     closed: bool,
@@ -142,12 +142,12 @@ fn cubic_velocities<const D: usize>(
     if closed {
         return Err(Error::Unsupported("closed curves with the C² spline"));
     }
-    let n = chords.len();
+    let n = h.len();
     let ones = vec![1.0f64; n];
     let zero = vec![SVector::<f64, D>::zeros(); n];
-    // Position chords ρᵢ = dᵢ hᵢ; with identity blocks the rotation equations reduce to the
+    // Position chords ρᵢ = xᵢ₊₁ − xᵢ; with identity blocks the rotation equations reduce to the
     // Euclidean cubic spline.
-    let rho: Vec<SVector<f64, D>> = chords.iter().zip(h).map(|(d, hi)| d * *hi).collect();
+    let rho: Vec<SVector<f64, D>> = (0..n).map(|i| x[i + 1] - x[i]).collect();
     let rows = c2_rows(&rho, h, &ones, &ones, &zero, &zero, ends, stationary);
     banded::solve(rows).ok_or(Error::SingularSystem)
 }

@@ -5,7 +5,7 @@ use nalgebra::{Isometry3, Matrix3, SVector, Translation3, UnitQuaternion, Vector
 
 use crate::arc_length::{ArcTables, MIN_SEGMENT_ARC};
 use crate::bezier::{self, Jet};
-use crate::helical_axis::{helical_series, relative_motion, HamReference, AXIS_DIRECTION_MIN_ANGLE};
+use crate::helical_axis::{relative_motion, residual, series_axes, HamReference, AXIS_DIRECTION_MIN_ANGLE};
 use crate::hermite::{Order, VectorCurve, STATIONARY_RELATIVE_DISTANCE};
 use crate::kernels::{Quats, Vecs};
 use crate::lie::{se3_exp, se3_log};
@@ -14,7 +14,7 @@ use crate::options::{
 };
 use crate::rotation_c2::{self, CubicSegment};
 use crate::slerp::{angle_between, from_rotvec, make_hemisphere_continuous, rotvec, same_hemisphere};
-use crate::tangents::{catmull_rom_velocities, natural_end_controls, shoemake_controls, EndCondition};
+use crate::tangents::{catmull_rom_velocities, natural_end_controls, shoemake_controls, EndCondition, KeyControls};
 use crate::Error;
 
 /// Input quaternions must have a norm within this of 1: nalgebra's `UnitQuaternion` is unit by
@@ -230,19 +230,18 @@ impl KinematicSpline {
             (TranslationMode::Screw, _) => {
                 RotationCurve::Screw(screw_controls(&keys, spacing, rotation_ends, closed, &still_rotation))
             }
-            (_, RotationMode::Shoemake) => {
-                let mut c = shoemake_controls(&quats, closed, &still_rotation)?;
+            (_, RotationMode::Shoemake | RotationMode::TimeAware) => {
+                let mut c = if options.rotation == RotationMode::Shoemake {
+                    shoemake_controls(&quats, closed, &still_rotation)?
+                } else {
+                    time_aware_controls(&quats, &dt, closed, &still_rotation)
+                };
                 if rotation_ends == EndCondition::Natural && !closed {
-                    natural_end_controls(&mut c);
+                    natural_end_controls(&quats, &mut c);
                 }
-                RotationCurve::Bezier(crate::map_indices(c.len(), |i| bezier::BezierSegment::new(c[i])))
-            }
-            (_, RotationMode::TimeAware) => {
-                let mut c = time_aware_controls(&quats, &dt, closed, &still_rotation);
-                if rotation_ends == EndCondition::Natural && !closed {
-                    natural_end_controls(&mut c);
-                }
-                RotationCurve::Bezier(crate::map_indices(c.len(), |i| bezier::BezierSegment::new(c[i])))
+                RotationCurve::Bezier(crate::map_indices(n, |i| {
+                    bezier::BezierSegment::new([quats[i], c[i].0, c[i + 1].1, quats[i + 1]])
+                }))
             }
             (_, RotationMode::C2) => {
                 RotationCurve::Cubic(rotation_c2::build(&quats, &dt, rotation_ends, &still_rotation)?)
@@ -278,10 +277,10 @@ impl KinematicSpline {
                     if !(time_weight.is_finite() && time_weight > 0.0) {
                         return Err(Error::Unsupported("the cumulative-arc time weight must be positive and finite"));
                     }
-                    let arc: f64 = tables.totals().iter().sum();
+                    let arc: f64 = tables.totals().sum();
                     let span: f64 = dt.iter().sum();
                     let lambda = if arc > MIN_SEGMENT_ARC { time_weight * arc / span } else { 1.0 };
-                    knot_spacing = tables.totals().iter().zip(&dt).map(|(t, d)| t + lambda * d).collect();
+                    knot_spacing = tables.totals().zip(&dt).map(|(t, d)| t + lambda * d).collect();
                     lambda
                 }
                 Synchronisation::Off => unreachable!(),
@@ -304,22 +303,20 @@ impl KinematicSpline {
                     HamReference::Identity => Isometry3::identity(),
                     HamReference::Pose(p) => p,
                 };
-                let motions = crate::map_indices(spline.keys.len(), |i| relative_motion(&spline.keys[i], &reference));
-                let mut series = helical_series(&motions, &spline.knots, options.axis_min_angle);
-                if closed {
-                    // The closing key is the first key: give it the first key's parameters so the
-                    // wrap-around tangents see one point (its own chain of signs and Q_L
-                    // interpolation could differ).
-                    series[n] = series[0];
-                }
-                let x: Vec<SVector<f64, 7>> = series
-                    .iter()
-                    .map(|k| {
-                        let (l, r) = (k.axis.location, k.residual);
-                        SVector::<f64, 7>::from([l.x, l.y, l.z, k.axis.translation, r.x, r.y, r.z])
-                    })
-                    .collect();
-                let directions = series.iter().map(|k| k.axis.direction.into_inner()).collect();
+                let mut motions =
+                    crate::map_indices(spline.keys.len(), |i| relative_motion(&spline.keys[i], &reference));
+                let (axes, good) = series_axes(&mut motions, &spline.knots, options.axis_min_angle);
+                // The closing key is the first key: it takes the first key's parameters so the
+                // wrap-around tangents see one point (its own chain of signs and Q_L interpolation
+                // could differ).
+                let key = |i: usize| if closed && i == n { 0 } else { i };
+                let x: Vec<SVector<f64, 7>> = crate::map_indices(axes.len(), |i| {
+                    let (a, g) = (&axes[key(i)], good[key(i)]);
+                    let (l, r) = (a.location, residual(a, g, &motions[key(i)]));
+                    SVector::<f64, 7>::from([l.x, l.y, l.z, a.translation, r.x, r.y, r.z])
+                });
+                let directions = crate::map_indices(axes.len(), |i| axes[key(i)].direction.into_inner());
+                drop((axes, good, motions));
                 TranslationCurve::Helical {
                     curve: VectorCurve::new(x, &knot_spacing, order, translation_ends, closed, false)?,
                     directions,
@@ -462,7 +459,7 @@ impl KinematicSpline {
     #[inline(always)]
     fn retiming_of(&self, i: usize) -> Option<(&ArcTables, f64, f64)> {
         let r = self.retiming.as_ref()?;
-        let total = r.tables.totals()[i];
+        let total = r.tables.total(i);
         if r.lambda == 0.0 && total < MIN_SEGMENT_ARC {
             return None;
         }
@@ -902,23 +899,19 @@ fn helical_translation_lanes<const L: usize>(
 
 /// Time-aware (non-uniform Catmull–Rom) quaternion controls, notes §1.4: `aᵢ = exp(Δᵢ ω̃ᵢ/3) qᵢ`,
 /// `bᵢ = exp(−Δᵢ₋₁ ω̃ᵢ/3) qᵢ`, with `ω̃ᵢ` the spacing-weighted mean of the space-frame chord rates
-/// `log(qᵢ₊₁ qᵢ⁻¹)/Δᵢ`.
-fn time_aware_controls(
-    q: &[UnitQuaternion<f64>],
-    dt: &[f64],
-    closed: bool,
-    still: &[bool],
-) -> Vec<[UnitQuaternion<f64>; 4]> {
+/// `log(qᵢ₊₁ qᵢ⁻¹)/Δᵢ`. Returned per key as `(aᵢ, bᵢ)`, as [`shoemake_controls`] does (`b₀` and
+/// `a_N` are not used and are the keys).
+fn time_aware_controls(q: &[UnitQuaternion<f64>], dt: &[f64], closed: bool, still: &[bool]) -> KeyControls {
     let n = dt.len();
     let chords: Vec<Vector3<f64>> = (0..n)
         .map(|i| rotvec(&same_hemisphere(&(q[i + 1] * q[i].inverse()), &UnitQuaternion::identity())) / dt[i])
         .collect();
-    let v = catmull_rom_velocities(&chords, dt, closed, still, Vector3::zeros());
-    (0..n)
+    let v = catmull_rom_velocities(|i| chords[i], dt, closed, still, Vector3::zeros());
+    (0..=n)
         .map(|i| {
-            let a = from_rotvec(&(v[i] * (dt[i] / 3.0))) * q[i];
-            let b = from_rotvec(&(v[i + 1] * (-dt[i] / 3.0))) * q[i + 1];
-            [q[i], a, b, q[i + 1]]
+            let a = if i < n { from_rotvec(&(v[i] * (dt[i] / 3.0))) * q[i] } else { q[i] };
+            let b = if i > 0 { from_rotvec(&(v[i] * (-dt[i - 1] / 3.0))) * q[i] } else { q[i] };
+            (a, b)
         })
         .collect()
 }
@@ -940,7 +933,7 @@ fn screw_controls(
             still_rotation[i] && (b - a).norm() <= STATIONARY_RELATIVE_DISTANCE * a.norm().max(b.norm()).max(1.0)
         })
         .collect();
-    let v = catmull_rom_velocities(&chords, h, closed, &still, Vector6::zeros());
+    let v = catmull_rom_velocities(|i| chords[i], h, closed, &still, Vector6::zeros());
     let mut c: Vec<[Isometry3<f64>; 4]> = (0..n)
         .map(|i| {
             let a = se3_exp(&(v[i] * (h[i] / 3.0))) * keys[i];
@@ -1016,7 +1009,10 @@ impl KinematicSpline {
     pub fn pose_straightforward(&self, t: f64) -> Result<Isometry3<f64>, Error> {
         let (i, s) = self.locate(t)?;
         let q = match &self.rotation {
-            RotationCurve::Bezier(c) => bezier::rotation_value(&c[i].c, s),
+            RotationCurve::Bezier(c) => {
+                let [c0, c1, c2] = c[i].c;
+                bezier::rotation_value(&[c0, c1, c2, self.keys[i + 1].rotation], s)
+            }
             RotationCurve::Cubic(c) => c[i].value_reference(s),
             RotationCurve::Screw(c) => return Ok(bezier::screw_value(&c[i], s)),
         };
@@ -1075,7 +1071,7 @@ mod tests {
                     cumulative[k + 1] = cumulative[k] + h / 6.0 * (speed(a) + 4.0 * speed(a + 0.5 * h) + speed(a + h));
                 }
                 let total = cumulative[panels];
-                assert!((r.tables.totals()[i] - total).abs() < 1e-11 * total.max(1.0));
+                assert!((r.tables.total(i) - total).abs() < 1e-11 * total.max(1.0));
                 let mut worst: f64 = 0.0;
                 for k in (0..=panels).step_by(100) {
                     let (u, _) = s.retime(i, k as f64 * h);

@@ -36,28 +36,40 @@ pub enum EndCondition {
     NotAKnot,
 }
 
-/// Velocities at the knots from the chord rates `chords[i] = log(x_{i+1} x_i⁻¹)/h_i`.
+/// Velocities at the knots from the chord rates `chord(i) = log(x_{i+1} x_i⁻¹)/h_i` of the
+/// `h.len()` segments (a function, so that no array of them need be stored).
 ///
 /// `closed` wraps around (the last key repeats the first); `stationary[i]` marks segment `i` as
 /// a stationary one: the velocity at both its ends is set to zero, so the curve rests there.
 /// Natural ends are not handled here (they are a property of the control points, see
 /// [`natural_end_controls`]); for them the reflected velocity is returned at the ends.
-pub(crate) fn catmull_rom_velocities<T>(chords: &[T], h: &[f64], closed: bool, stationary: &[bool], zero: T) -> Vec<T>
+pub(crate) fn catmull_rom_velocities<T>(
+    chord: impl Fn(usize) -> T,
+    h: &[f64],
+    closed: bool,
+    stationary: &[bool],
+    zero: T,
+) -> Vec<T>
 where
     T: Copy + Add<Output = T> + Mul<f64, Output = T>,
 {
-    let n = chords.len(); // segments; knots 0..=n
+    let n = h.len(); // segments; knots 0..=n
     let mut v = Vec::with_capacity(n + 1);
     let weighted = |dl: T, hl: f64, dr: T, hr: f64| (dl * hr + dr * hl) * (1.0 / (hl + hr));
+    // Each chord is needed by two knots: carried from one to the next.
+    let mut left = chord(0);
     for i in 0..=n {
         let vi = if i > 0 && i < n {
-            weighted(chords[i - 1], h[i - 1], chords[i], h[i])
+            let right = chord(i);
+            let vi = weighted(left, h[i - 1], right, h[i]);
+            left = right;
+            vi
         } else if closed && n >= 2 {
-            weighted(chords[n - 1], h[n - 1], chords[0], h[0])
-        } else if i == 0 {
-            chords[0]
+            weighted(chord(n - 1), h[n - 1], chord(0), h[0])
         } else {
-            chords[n - 1]
+            // The first (last) chord's rate: `left` is chord 0 at the first knot and chord
+            // n − 1 at the last.
+            left
         };
         v.push(vi);
     }
@@ -76,32 +88,37 @@ where
     v
 }
 
-/// Natural end controls for a quaternion Bézier spline: `a₀ = (q₀ : b₁)_{½}` and
-/// `b_N = (q_N : a_{N−1})_{½}` (zero second derivative at the ends; `splines` documentation,
+/// The inner control quaternions of a Bézier rotation spline, per key `i`: `(aᵢ, bᵢ)`, so that
+/// segment `i` has the controls `[qᵢ, aᵢ, bᵢ₊₁, qᵢ₊₁]` (half the memory of storing the four per
+/// segment).
+pub(crate) type KeyControls = Vec<(UnitQuaternion<f64>, UnitQuaternion<f64>)>;
+
+/// Natural end controls for a quaternion Bézier spline through the keys `q`: `a₀ = (q₀ : b₁)_{½}`
+/// and `b_N = (q_N : a_{N−1})_{½}` (zero second derivative at the ends; `splines` documentation,
 /// "end-conditions-natural").
-pub(crate) fn natural_end_controls(controls: &mut [[UnitQuaternion<f64>; 4]]) {
-    let n = controls.len();
+pub(crate) fn natural_end_controls(q: &[UnitQuaternion<f64>], controls: &mut KeyControls) {
+    let n = controls.len() - 1;
     if n < 2 {
         return;
     }
-    controls[0][1] = slerp(&controls[0][0], &controls[0][2], 0.5);
-    controls[n - 1][2] = slerp(&controls[n - 1][3], &controls[n - 1][1], 0.5);
+    controls[0].0 = slerp(&q[0], &controls[1].1, 0.5);
+    controls[n].1 = slerp(&q[n], &controls[n - 1].0, 0.5);
 }
 
 /// Shoemake's control quaternions (Shoemake 1985 §4.2, as used by Coburn & Crisco, Fig. 1):
 /// `aₙ = Bisect(Double(qₙ₋₁, qₙ), qₙ₊₁)`, `bₙ = Double(aₙ, qₙ)`, then the 1/3 rule
-/// `aₙ ← (qₙ : aₙ)_{⅓}`, `bₙ ← (qₙ : bₙ)_{⅓}`. Returns, per segment, `[qₙ, aₙ, bₙ₊₁, qₙ₊₁]`.
+/// `aₙ ← (qₙ : aₙ)_{⅓}`, `bₙ ← (qₙ : bₙ)_{⅓}`. Returns, per key, `(aₙ, bₙ)` ([`KeyControls`]).
 /// Ends: reflection (`a₀ = (q₀ : q₁)_{⅓}`) unless `closed`; the caller applies natural ends.
 pub(crate) fn shoemake_controls(
     q: &[UnitQuaternion<f64>],
     closed: bool,
     stationary: &[bool],
-) -> Result<Vec<[UnitQuaternion<f64>; 4]>, Error> {
+) -> Result<KeyControls, Error> {
     let n = q.len() - 1;
     let third = 1.0 / 3.0;
-    let mut a = Vec::with_capacity(n + 1);
-    let mut b = Vec::with_capacity(n + 1);
-    for i in 0..=n {
+    // The keys are independent (on all threads when long); the first degenerate one is reported.
+    let degenerate = std::sync::atomic::AtomicUsize::new(usize::MAX);
+    let mut c = crate::map_indices(n + 1, |i| {
         let prev = if i > 0 {
             Some(q[i - 1])
         } else if closed && n >= 2 {
@@ -116,29 +133,34 @@ pub(crate) fn shoemake_controls(
         } else {
             None
         };
-        let (ai, bi) = match (prev, next) {
-            (Some(p), Some(nx)) => {
-                let full = bisect(&double(&p, &q[i]), &nx).ok_or(Error::DegenerateTangent { index: i })?;
-                let back = double(&full, &q[i]);
-                (slerp(&q[i], &full, third), slerp(&q[i], &back, third))
-            }
+        match (prev, next) {
+            (Some(p), Some(nx)) => match bisect(&double(&p, &q[i]), &nx) {
+                Some(full) => {
+                    let back = double(&full, &q[i]);
+                    (slerp(&q[i], &full, third), slerp(&q[i], &back, third))
+                }
+                None => {
+                    degenerate.fetch_min(i, std::sync::atomic::Ordering::Relaxed);
+                    (q[i], q[i])
+                }
+            },
             // Reflected phantom point: a₀ = (q₀ : q₁)_{⅓}, b_N = (q_N : q_{N−1})_{⅓}.
             (None, Some(nx)) => (slerp(&q[i], &nx, third), q[i]),
             (Some(p), None) => (q[i], slerp(&q[i], &p, third)),
             (None, None) => (q[i], q[i]),
-        };
-        a.push(ai);
-        b.push(bi);
+        }
+    });
+    let first = degenerate.into_inner();
+    if first != usize::MAX {
+        return Err(Error::DegenerateTangent { index: first });
     }
     for (i, &still) in stationary.iter().enumerate() {
         if still {
-            a[i] = q[i];
-            b[i] = q[i];
-            a[i + 1] = q[i + 1];
-            b[i + 1] = q[i + 1];
+            c[i] = (q[i], q[i]);
+            c[i + 1] = (q[i + 1], q[i + 1]);
         }
     }
-    Ok((0..n).map(|i| [q[i], a[i], b[i + 1], q[i + 1]]).collect())
+    Ok(c)
 }
 
 #[cfg(test)]
@@ -149,7 +171,7 @@ mod tests {
     #[test]
     fn uniform_catmull_rom_is_central_difference() {
         let chords = [Vector3::new(1.0, 0.0, 0.0), Vector3::new(3.0, 0.0, 0.0)];
-        let v = catmull_rom_velocities(&chords, &[1.0, 1.0], false, &[false, false], Vector3::zeros());
+        let v = catmull_rom_velocities(|i| chords[i], &[1.0, 1.0], false, &[false, false], Vector3::zeros());
         assert_eq!(v[1], Vector3::new(2.0, 0.0, 0.0));
         assert_eq!(v[0], chords[0]);
         assert_eq!(v[2], chords[1]);
@@ -160,14 +182,14 @@ mod tests {
         // x = t² sampled at 0, 1, 3: exact derivative at t = 1 is 2; the weighted mean is exact
         // for quadratics.
         let chords = [1.0f64, (9.0 - 1.0) / 2.0];
-        let v = catmull_rom_velocities(&chords, &[1.0, 2.0], false, &[false, false], 0.0);
+        let v = catmull_rom_velocities(|i| chords[i], &[1.0, 2.0], false, &[false, false], 0.0);
         assert!((v[1] - 2.0).abs() < 1e-15);
     }
 
     #[test]
     fn stationary_segment_has_zero_end_velocities() {
         let chords = [1.0f64, 0.0, 2.0];
-        let v = catmull_rom_velocities(&chords, &[1.0, 1.0, 1.0], false, &[false, true, false], 0.0);
+        let v = catmull_rom_velocities(|i| chords[i], &[1.0, 1.0, 1.0], false, &[false, true, false], 0.0);
         assert_eq!((v[1], v[2]), (0.0, 0.0));
     }
 }
