@@ -264,7 +264,7 @@ pub(crate) fn series_axes(
             before = Some(i);
             continue;
         }
-        if after.is_none_or(|a| a.is_some_and(|a| a < i)) {
+        if after.map_or(true, |a| a.is_some_and(|a| a < i)) {
             after = Some((i + 1..axes.len()).find(|&k| good[k]));
         }
         axes[i].location = match (before, after.flatten()) {
