@@ -81,15 +81,22 @@ impl<const D: usize> Block<SVector<f64, D>> for f64 {
     }
 }
 
-/// One row `lower x_{k−1} + diag x_k + upper x_{k+1} (+ extra x_{k±2}) = rhs`. `extra` is the
-/// coefficient of `x₂` in row 0 or of `x_{N−2}` in row N (not-a-knot ends), zero elsewhere.
+/// One row `lower x_{k−1} + diag x_k + upper x_{k+1} = rhs`.
 #[derive(Clone, Copy)]
 pub(crate) struct Row<B, V> {
     pub lower: B,
     pub diag: B,
     pub upper: B,
-    pub extra: B,
     pub rhs: V,
+}
+
+/// A block-tridiagonal system with the two corner entries that not-a-knot ends add:
+/// `first_extra` is the coefficient of `x₂` in row 0, `last_extra` that of `x_{N−2}` in row N
+/// (zero for other ends; kept outside the rows, which would otherwise carry a zero block each).
+pub(crate) struct System<B, V> {
+    pub rows: Vec<Row<B, V>>,
+    pub first_extra: B,
+    pub last_extra: B,
 }
 
 /// The block elimination of a block-tridiagonal system, kept so that systems with the same
@@ -109,22 +116,23 @@ where
     B: Block<V>,
     V: Copy + Add<Output = V> + Sub<Output = V> + Mul<f64, Output = V>,
 {
-    /// Eliminates the matrix of `rows`, the `extra` entries of the first and last rows first.
-    /// Returns `None` on a singular pivot.
-    pub fn new(mut rows: Vec<Row<B, V>>) -> Option<Self> {
+    /// Eliminates the matrix of `system`, its corner entries first. Returns `None` on a singular
+    /// pivot.
+    pub fn new(system: System<B, V>) -> Option<Self> {
+        let System { mut rows, first_extra, last_extra } = system;
         let n = rows.len();
         let (mut first, mut last) = (None, None);
-        if n >= 3 && !rows[0].extra.is_zero() {
+        if n >= 3 && !first_extra.is_zero() {
             // Row 0 has `extra · x₂`; row 1 is `L₁x₀ + D₁x₁ + U₁x₂ = r₁`: subtract E₀U₁⁻¹·row 1.
-            let f = rows[0].extra.compose(&rows[1].upper.try_inverse()?);
+            let f = first_extra.compose(&rows[1].upper.try_inverse()?);
             let r1 = rows[1];
             rows[0].diag = rows[0].diag.minus(&f.compose(&r1.lower));
             rows[0].upper = rows[0].upper.minus(&f.compose(&r1.diag));
             first = Some(f);
         }
-        if n >= 3 && !rows[n - 1].extra.is_zero() {
+        if n >= 3 && !last_extra.is_zero() {
             // Row N has `extra · x_{N−2}`; row N−1 is `L x_{N−2} + D x_{N−1} + U x_N`.
-            let f = rows[n - 1].extra.compose(&rows[n - 2].lower.try_inverse()?);
+            let f = last_extra.compose(&rows[n - 2].lower.try_inverse()?);
             let rm = rows[n - 2];
             rows[n - 1].diag = rows[n - 1].diag.minus(&f.compose(&rm.upper));
             rows[n - 1].lower = rows[n - 1].lower.minus(&f.compose(&rm.diag));
@@ -143,9 +151,10 @@ where
         Some(Factored { rows, first, last })
     }
 
-    /// The right-hand sides of the rows the system was made from.
-    pub fn rhs(&self) -> impl Iterator<Item = V> + '_ {
-        self.rows.iter().map(|r| r.rhs)
+    /// The right-hand side of row `k` of the system it was made from.
+    #[inline]
+    pub fn rhs(&self, k: usize) -> V {
+        self.rows[k].rhs
     }
 
     /// The solution for right-hand sides `rhs` (one per row), written into `x`.
@@ -172,16 +181,16 @@ where
     }
 }
 
-/// Solves the block-tridiagonal system (with the optional `extra` entries of the first and last
-/// rows eliminated first). Returns `None` on a singular pivot.
-pub(crate) fn solve<B, V>(rows: Vec<Row<B, V>>) -> Option<Vec<V>>
+/// Solves the block-tridiagonal system (its corner entries eliminated first). Returns `None` on
+/// a singular pivot.
+pub(crate) fn solve<B, V>(system: System<B, V>) -> Option<Vec<V>>
 where
     B: Block<V>,
     V: Copy + Add<Output = V> + Sub<Output = V> + Mul<f64, Output = V>,
 {
-    let rhs: Vec<V> = rows.iter().map(|r| r.rhs).collect();
+    let rhs: Vec<V> = system.rows.iter().map(|r| r.rhs).collect();
     let mut x = Vec::with_capacity(rhs.len());
-    Factored::new(rows)?.solve_into(&rhs, &mut x);
+    Factored::new(system)?.solve_into(&rhs, &mut x);
     Some(x)
 }
 
@@ -207,16 +216,10 @@ mod tests {
                 lower: if k > 0 { a[k][k - 1] } else { 0.0 },
                 diag: a[k][k],
                 upper: if k < 4 { a[k][k + 1] } else { 0.0 },
-                extra: if k == 0 {
-                    a[0][2]
-                } else if k == 4 {
-                    a[4][2]
-                } else {
-                    0.0
-                },
                 rhs: Vector1::new(b[k]),
             })
             .collect();
+        let rows = System { rows, first_extra: a[0][2], last_extra: a[4][2] };
         let x = solve(rows).unwrap();
         for (got, want) in x.iter().zip(x_true) {
             assert!((got.x - want).abs() < 1e-13);

@@ -11,7 +11,7 @@
 
 use nalgebra::SVector;
 
-use crate::banded::{self, Row};
+use crate::banded::{self, Row, System};
 use crate::tangents::{catmull_rom_velocities, EndCondition};
 use crate::Error;
 
@@ -143,19 +143,17 @@ fn cubic_velocities<const D: usize>(
         return Err(Error::Unsupported("closed curves with the C² spline"));
     }
     let n = h.len();
-    let ones = vec![1.0f64; n];
-    let zero = vec![SVector::<f64, D>::zeros(); n];
     // Position chords ρᵢ = xᵢ₊₁ − xᵢ; with identity blocks the rotation equations reduce to the
     // Euclidean cubic spline.
     let rho: Vec<SVector<f64, D>> = (0..n).map(|i| x[i + 1] - x[i]).collect();
-    let rows = c2_rows(&rho, h, &ones, &ones, &zero, &zero, ends, stationary);
-    banded::solve(rows).ok_or(Error::SingularSystem)
+    let system = c2_rows(&rho, h, |_| 1.0, |_| 1.0, ends, stationary);
+    banded::solve(system).ok_or(Error::SingularSystem)
 }
 
 /// The end conditions [`c2_rows`] applies at the first and the last knot: not-a-knot couples the
 /// first (last) three knots; it needs three segments and falls back to natural at an end where
 /// one of the first (last) two segments is stationary.
-fn effective_ends(ends: EndCondition, stationary: &[bool]) -> (EndCondition, EndCondition) {
+pub(crate) fn effective_ends(ends: EndCondition, stationary: &[bool]) -> (EndCondition, EndCondition) {
     let n = stationary.len();
     let not_a_knot = ends == EndCondition::NotAKnot && n >= 3;
     let start = if ends == EndCondition::NotAKnot && !(not_a_knot && !stationary[0] && !stationary[1]) {
@@ -171,140 +169,138 @@ fn effective_ends(ends: EndCondition, stationary: &[bool]) -> (EndCondition, End
     (start, finish)
 }
 
-/// The right-hand sides of [`c2_rows`] for new velocity-dependent terms, written into `rhs`:
-/// `base` (the right-hand sides with zero terms) plus the terms' part (`−Nᵉₖ₋₁ + Nˢₖ` in the
-/// rows below; none in reflected, not-a-knot or stationary rows).
+/// The right-hand side of row `k` of [`c2_rows`] for new velocity-dependent terms: `base` (the
+/// right-hand side with zero terms) plus the terms' part, `−Nᵉₖ₋₁ + Nˢₖ` with `Nᵉᵢ = nl_end(i)`
+/// and `Nˢᵢ = nl_start(i)` the terms at the end and the start of segment `i` (none in reflected,
+/// not-a-knot or stationary rows). `ends` are [`effective_ends`]; `n` is the segment count.
+#[allow(clippy::too_many_arguments)]
+#[inline]
 pub(crate) fn c2_nonlinear_rhs<V>(
-    rhs: &mut [V],
-    base: impl Iterator<Item = V>,
-    nl_end: &[V],
-    nl_start: &[V],
-    ends: EndCondition,
+    k: usize,
+    n: usize,
+    base: V,
+    nl_end: impl Fn(usize) -> V,
+    nl_start: impl Fn(usize) -> V,
+    (start, finish): (EndCondition, EndCondition),
     stationary: &[bool],
-) where
-    V: Copy + std::ops::Add<Output = V> + std::ops::Sub<Output = V> + std::ops::Mul<f64, Output = V>,
+) -> V
+where
+    V: Copy + std::ops::Add<Output = V> + std::ops::Sub<Output = V>,
 {
-    let n = nl_end.len();
-    let zero = nl_end[0] * 0.0;
-    let (start, finish) = effective_ends(ends, stationary);
-    for (k, (r, b)) in rhs.iter_mut().zip(base).enumerate() {
-        let still = (k > 0 && stationary[k - 1]) || (k < n && stationary[k]);
-        let term = if still {
-            zero
-        } else if k == 0 {
-            if start == EndCondition::Natural {
-                nl_start[0]
-            } else {
-                zero
-            }
-        } else if k == n {
-            if finish == EndCondition::Natural {
-                zero - nl_end[n - 1]
-            } else {
-                zero
-            }
+    let still = (k > 0 && stationary[k - 1]) || (k < n && stationary[k]);
+    if still {
+        base
+    } else if k == 0 {
+        if start == EndCondition::Natural {
+            base + nl_start(0)
         } else {
-            nl_start[k] - nl_end[k - 1]
-        };
-        *r = b + term;
+            base
+        }
+    } else if k == n {
+        if finish == EndCondition::Natural {
+            base - nl_end(n - 1)
+        } else {
+            base
+        }
+    } else {
+        base + nl_start(k) - nl_end(k - 1)
     }
 }
 
-/// The rows of the C² knot-velocity system, shared by the Euclidean spline (`J = M = 1`,
-/// `nonlinear = 0`) and the rotation spline of [`crate::rotation_c2`].
+/// The rows of the C² knot-velocity system, shared by the Euclidean spline (`J = M = 1`) and
+/// the rotation spline of [`crate::rotation_c2`], with zero velocity-dependent terms (those enter
+/// the right-hand side through [`c2_nonlinear_rhs`]).
 ///
-/// Segment `i` carries the chord `ρᵢ`, spacing `Δᵢ`, the blocks `Pᵢ` (carries the start
-/// velocity `vᵢ` into the frame of key `i + 1`) and `Qᵢ = Pᵢ⁻¹` (the end velocity into the frame
-/// of key `i`), and the velocity-dependent acceleration terms at its end (`nl_end[i]`) and start
-/// (`nl_start[i]`). Interior row `k`:
+/// Segment `i` carries the chord `ρᵢ`, spacing `Δᵢ` and the blocks `Pᵢ = jac(i)` (carries the
+/// start velocity `vᵢ` into the frame of key `i + 1`) and `Qᵢ = jinv(i) = Pᵢ⁻¹` (the end
+/// velocity into the frame of key `i`), computed here, row by row, so that no array of them is
+/// stored. Interior row `k`:
 /// `(2/Δₖ₋₁) Pₖ₋₁ vₖ₋₁ + (4/Δₖ₋₁ + 4/Δₖ) vₖ + (2/Δₖ) Qₖ vₖ₊₁ = 6ρₖ₋₁/Δₖ₋₁² + 6ρₖ/Δₖ² − Nᵉₖ₋₁ + Nˢₖ`.
-#[allow(clippy::too_many_arguments)]
+/// Rows are built on all threads when there are many.
 pub(crate) fn c2_rows<B, V>(
     rho: &[V],
     h: &[f64],
-    jac: &[B],
-    jinv: &[B],
-    nl_end: &[V],
-    nl_start: &[V],
+    jac: impl Fn(usize) -> B + Sync + Send,
+    jinv: impl Fn(usize) -> B + Sync + Send,
     ends: EndCondition,
     stationary: &[bool],
-) -> Vec<Row<B, V>>
+) -> System<B, V>
 where
-    B: banded::Block<V>,
-    V: Copy + std::ops::Add<Output = V> + std::ops::Sub<Output = V> + std::ops::Mul<f64, Output = V>,
+    B: banded::Block<V> + Send + Sync,
+    V: Copy + Send + Sync + std::ops::Add<Output = V> + std::ops::Sub<Output = V> + std::ops::Mul<f64, Output = V>,
 {
     let n = rho.len();
     let zero_b = B::zero();
     let zero_v = rho[0] * 0.0;
-    let mut rows = Vec::with_capacity(n + 1);
     let (start, finish) = effective_ends(ends, stationary);
-    // Row 0.
-    rows.push(match start {
-        EndCondition::Natural => Row {
-            lower: zero_b,
-            diag: B::identity().scale(4.0 / h[0]),
-            upper: jinv[0].scale(2.0 / h[0]),
-            extra: zero_b,
-            rhs: rho[0] * (6.0 / (h[0] * h[0])) + nl_start[0],
-        },
-        EndCondition::Reflect => {
-            Row { lower: zero_b, diag: B::identity(), upper: zero_b, extra: zero_b, rhs: rho[0] * (1.0 / h[0]) }
+    let (mut first_extra, mut last_extra) = (zero_b, zero_b);
+    if start == EndCondition::NotAKnot && !stationary[0] {
+        first_extra = jinv(1).scale(-6.0 / (h[1] * h[1]));
+    }
+    if finish == EndCondition::NotAKnot && !stationary[n - 1] {
+        let a = n - 2;
+        last_extra = jac(a).scale(6.0 / (h[a] * h[a]));
+    }
+    let rows = crate::map_indices(n + 1, |k| {
+        // Stationary segments rest: zero velocity at both of their knots.
+        if (k > 0 && stationary[k - 1]) || (k < n && stationary[k]) {
+            return Row { lower: zero_b, diag: B::identity(), upper: zero_b, rhs: zero_v };
         }
-        EndCondition::NotAKnot => {
-            let (a2, b2) = (h[0] * h[0], h[1] * h[1]);
-            Row {
-                lower: zero_b,
-                diag: jac[0].scale(6.0 / a2),
-                upper: B::identity().scale(6.0 / a2 - 6.0 / b2),
-                extra: jinv[1].scale(-6.0 / b2),
-                rhs: rho[0] * (12.0 / (a2 * h[0])) - rho[1] * (12.0 / (b2 * h[1])),
-            }
+        if k == 0 {
+            return match start {
+                EndCondition::Natural => Row {
+                    lower: zero_b,
+                    diag: B::identity().scale(4.0 / h[0]),
+                    upper: jinv(0).scale(2.0 / h[0]),
+                    rhs: rho[0] * (6.0 / (h[0] * h[0])),
+                },
+                EndCondition::Reflect => {
+                    Row { lower: zero_b, diag: B::identity(), upper: zero_b, rhs: rho[0] * (1.0 / h[0]) }
+                }
+                EndCondition::NotAKnot => {
+                    let (a2, b2) = (h[0] * h[0], h[1] * h[1]);
+                    Row {
+                        lower: zero_b,
+                        diag: jac(0).scale(6.0 / a2),
+                        upper: B::identity().scale(6.0 / a2 - 6.0 / b2),
+                        rhs: rho[0] * (12.0 / (a2 * h[0])) - rho[1] * (12.0 / (b2 * h[1])),
+                    }
+                }
+            };
         }
-    });
-    for k in 1..n {
+        if k == n {
+            let l = n - 1;
+            return match finish {
+                EndCondition::Natural => Row {
+                    lower: jac(l).scale(2.0 / h[l]),
+                    diag: B::identity().scale(4.0 / h[l]),
+                    upper: zero_b,
+                    rhs: rho[l] * (6.0 / (h[l] * h[l])),
+                },
+                EndCondition::Reflect => {
+                    Row { lower: zero_b, diag: B::identity(), upper: zero_b, rhs: rho[l] * (1.0 / h[l]) }
+                }
+                EndCondition::NotAKnot => {
+                    let (a, b) = (l - 1, l);
+                    let (a2, b2) = (h[a] * h[a], h[b] * h[b]);
+                    Row {
+                        lower: B::identity().scale(6.0 / a2 - 6.0 / b2),
+                        diag: jinv(b).scale(-6.0 / b2),
+                        upper: zero_b,
+                        rhs: rho[a] * (12.0 / (a2 * h[a])) - rho[b] * (12.0 / (b2 * h[b])),
+                    }
+                }
+            };
+        }
         let (hl, hr) = (h[k - 1], h[k]);
-        rows.push(Row {
-            lower: jac[k - 1].scale(2.0 / hl),
+        Row {
+            lower: jac(k - 1).scale(2.0 / hl),
             diag: B::identity().scale(4.0 / hl + 4.0 / hr),
-            upper: jinv[k].scale(2.0 / hr),
-            extra: zero_b,
-            rhs: rho[k - 1] * (6.0 / (hl * hl)) + rho[k] * (6.0 / (hr * hr)) - nl_end[k - 1] + nl_start[k],
-        });
-    }
-    // Row N.
-    let l = n - 1;
-    rows.push(match finish {
-        EndCondition::Natural => Row {
-            lower: jac[l].scale(2.0 / h[l]),
-            diag: B::identity().scale(4.0 / h[l]),
-            upper: zero_b,
-            extra: zero_b,
-            rhs: rho[l] * (6.0 / (h[l] * h[l])) - nl_end[l],
-        },
-        EndCondition::Reflect => {
-            Row { lower: zero_b, diag: B::identity(), upper: zero_b, extra: zero_b, rhs: rho[l] * (1.0 / h[l]) }
-        }
-        EndCondition::NotAKnot => {
-            let (a, b) = (l - 1, l);
-            let (a2, b2) = (h[a] * h[a], h[b] * h[b]);
-            Row {
-                lower: B::identity().scale(6.0 / a2 - 6.0 / b2),
-                diag: jinv[b].scale(-6.0 / b2),
-                upper: zero_b,
-                extra: jac[a].scale(6.0 / a2),
-                rhs: rho[a] * (12.0 / (a2 * h[a])) - rho[b] * (12.0 / (b2 * h[b])),
-            }
+            upper: jinv(k).scale(2.0 / hr),
+            rhs: rho[k - 1] * (6.0 / (hl * hl)) + rho[k] * (6.0 / (hr * hr)),
         }
     });
-    // Stationary segments rest: zero velocity at both of their knots.
-    for (i, &still) in stationary.iter().enumerate() {
-        if still {
-            for k in [i, i + 1] {
-                rows[k] = Row { lower: zero_b, diag: B::identity(), upper: zero_b, extra: zero_b, rhs: zero_v };
-            }
-        }
-    }
-    rows
+    System { rows, first_extra, last_extra }
 }
 
 #[cfg(test)]

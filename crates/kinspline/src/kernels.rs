@@ -548,6 +548,12 @@ pub(crate) fn right_jacobian_inverse_times_lanes<const L: usize>(phi: &Vecs<L>, 
     x.combine(&px, &[0.5; L], &phi.cross(&px), &c)
 }
 
+/// [`right_jacobian_inverse_times_lanes`] for one vector.
+#[inline]
+pub(crate) fn right_jacobian_inverse_times(phi: &Vector3<f64>, x: &Vector3<f64>) -> Vector3<f64> {
+    right_jacobian_inverse_times_lanes(&Vecs::<1>::splat(phi), &Vecs::splat(x)).lane(0)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

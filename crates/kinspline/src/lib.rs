@@ -177,16 +177,16 @@ pub(crate) fn map_blocks<T: Send>(n: usize, min: usize, f: impl Fn(usize) -> T +
     (0..n).map(f).collect()
 }
 
-/// Writes `(a[i], b[i]) = f(i)` for every `i`, in place, on all threads when the `parallel`
-/// feature is on and the slices are long (as [`map_indices`], without allocating).
-pub(crate) fn fill_pairs<A: Send, B: Send>(a: &mut [A], b: &mut [B], f: impl Fn(usize) -> (A, B) + Sync + Send) {
+/// Writes `a[i] = f(i)` for every `i`, in place, on all threads when the `parallel` feature is
+/// on and the slice is long (as [`map_indices`], without allocating).
+pub(crate) fn fill<A: Send>(a: &mut [A], f: impl Fn(usize) -> A + Sync + Send) {
     #[cfg(feature = "parallel")]
     if a.len() >= PARALLEL_BUILD_MIN {
         use rayon::prelude::*;
-        a.par_iter_mut().zip(b.par_iter_mut()).enumerate().for_each(|(i, (x, y))| (*x, *y) = f(i));
+        a.par_iter_mut().enumerate().for_each(|(i, x)| *x = f(i));
         return;
     }
-    for (i, (x, y)) in a.iter_mut().zip(b.iter_mut()).enumerate() {
-        (*x, *y) = f(i);
+    for (i, x) in a.iter_mut().enumerate() {
+        *x = f(i);
     }
 }

@@ -10,16 +10,16 @@
 //! the terms `dJ_r[ṙ]ṙ`; it is solved by fixed-point iteration, each step an O(N) block solve
 //! ([`crate::banded`]).
 
-use nalgebra::{Matrix3, UnitQuaternion, Vector3};
+use nalgebra::{UnitQuaternion, Vector3};
 
 use crate::banded;
-use crate::hermite::{c2_nonlinear_rhs, c2_rows};
+use crate::hermite::{c2_nonlinear_rhs, c2_rows, effective_ends};
 use crate::kernels;
 use crate::lie::{right_jacobian, right_jacobian_derivative, right_jacobian_derivative_along, right_jacobian_inverse};
 use crate::slerp::{from_rotvec, rotvec};
 use crate::tangents::EndCondition;
 use crate::Error;
-use crate::{fill_pairs, map_indices};
+use crate::{fill, map_indices};
 
 /// The fixed-point iteration stops when no knot velocity changes by more than this many radians
 /// per segment (`|Δω| Δt`): far below any measurable rotation, and reached in a handful of
@@ -96,20 +96,24 @@ pub(crate) fn build(
 ) -> Result<Vec<CubicSegment>, Error> {
     let n = h.len();
     let rho: Vec<Vector3<f64>> = map_indices(n, |i| rotvec(&(q[i].inverse() * q[i + 1])));
-    let a: Vec<Matrix3<f64>> = map_indices(n, |i| right_jacobian_inverse(&(-rho[i] * 0.5)));
-    let b: Vec<Matrix3<f64>> = map_indices(n, |i| right_jacobian_inverse(&(rho[i] * 0.5)));
-    let p: Vec<Matrix3<f64>> = map_indices(n, |i| right_jacobian(&(rho[i] * 0.5)) * a[i]);
-    let pq: Vec<Matrix3<f64>> = map_indices(n, |i| right_jacobian(&(-rho[i] * 0.5)) * b[i]);
-    let mut nl_end = vec![Vector3::zeros(); n];
-    let mut nl_start = vec![Vector3::zeros(); n];
+    // Aᵢ ω and Bᵢ ω as Jacobian–vector products (no 3×3 blocks stored per segment).
+    let start_rate = |i: usize, w: &Vector3<f64>| kernels::right_jacobian_inverse_times(&(-rho[i] * 0.5), w);
+    let end_rate = |i: usize, w: &Vector3<f64>| kernels::right_jacobian_inverse_times(&(rho[i] * 0.5), w);
     let mut omega = vec![Vector3::zeros(); n + 1];
     let mut converged = false;
     // The matrix does not change between iterations, only the right-hand side: eliminate once.
-    let system = banded::Factored::new(c2_rows(&rho, h, &p, &pq, &nl_end, &nl_start, ends, stationary))
-        .ok_or(Error::SingularSystem)?;
-    drop((p, pq));
-    let mut rhs: Vec<Vector3<f64>> = system.rhs().collect();
+    let system = banded::Factored::new(c2_rows(
+        &rho,
+        h,
+        |i| right_jacobian(&(rho[i] * 0.5)) * right_jacobian_inverse(&(-rho[i] * 0.5)),
+        |i| right_jacobian(&(-rho[i] * 0.5)) * right_jacobian_inverse(&(rho[i] * 0.5)),
+        ends,
+        stationary,
+    ))
+    .ok_or(Error::SingularSystem)?;
+    let mut rhs: Vec<Vector3<f64>> = (0..=n).map(|k| system.rhs(k)).collect();
     let mut next = Vec::with_capacity(n + 1);
+    let effective = effective_ends(ends, stationary);
     for _ in 0..C2_MAX_ITERATIONS {
         system.solve_into(&rhs, &mut next);
         let change = (0..=n).map(|k| (next[k] - omega[k]).norm() * h[k.min(n - 1)]).fold(0.0, f64::max);
@@ -121,20 +125,18 @@ pub(crate) fn build(
             converged = true;
             break;
         }
-        // The velocity-dependent terms dJ_r(r)[ṙ] ṙ at both ends of every segment.
-        fill_pairs(&mut nl_start, &mut nl_end, |i| {
-            let (half, m0, m1) = (rho[i] * 0.5, a[i] * omega[i], b[i] * omega[i + 1]);
-            (right_jacobian_derivative_along(&-half, &m0), right_jacobian_derivative_along(&half, &m1))
-        });
-        c2_nonlinear_rhs(&mut rhs, system.rhs(), &nl_end, &nl_start, ends, stationary);
+        // The velocity-dependent terms dJ_r(r)[ṙ] ṙ at the start and the end of every segment.
+        let nl_start = |i: usize| right_jacobian_derivative_along(&(-rho[i] * 0.5), &start_rate(i, &omega[i]));
+        let nl_end = |i: usize| right_jacobian_derivative_along(&(rho[i] * 0.5), &end_rate(i, &omega[i + 1]));
+        fill(&mut rhs, |k| c2_nonlinear_rhs(k, n, system.rhs(k), nl_end, nl_start, effective, stationary));
     }
     if !converged {
         return Err(Error::C2NotConverged);
     }
     Ok(map_indices(n, |i| {
         // Hermite cubic in s: r(0) = −ρ/2, r(1) = ρ/2, r'(0) = Δ Aᵢ ωᵢ, r'(1) = Δ Bᵢ ωᵢ₊₁.
-        let m0 = a[i] * omega[i] * h[i];
-        let m1 = b[i] * omega[i + 1] * h[i];
+        let m0 = start_rate(i, &omega[i]) * h[i];
+        let m1 = end_rate(i, &omega[i + 1]) * h[i];
         let r = rho[i];
         CubicSegment {
             q_mid: q[i] * from_rotvec(&(r * 0.5)),
