@@ -42,8 +42,15 @@ pub const ARC_FRACTION_ACCURACY: f64 = 1e-9;
 /// rounding. 1e-9 rad is far below the resolution of any kinematic measurement.
 pub const MIN_SEGMENT_ARC: f64 = 1e-9;
 
+/// Gauss–Legendre points per interval: the speed is sampled there, so `NODES` speed evaluations
+/// are what a smooth segment costs. Five, because with four (a cubic interpolant) a third of
+/// the segments of a smooth 200 Hz motion miss [`ARC_REFINE_TOLERANCE`] and are halved, which
+/// costs more than the fifth point (measured with `examples/build_profile.rs`: 1.38 intervals
+/// per segment with four points, 1.03 with five).
+pub(crate) const NODES: usize = 5;
+
 /// Five-point Gauss–Legendre nodes on [0, 1] and weights (Abramowitz & Stegun, Table 25.4).
-const GAUSS5: [(f64, f64); 5] = [
+const GAUSS: [(f64, f64); NODES] = [
     (0.046_910_077_030_668_004, 0.118_463_442_528_094_54),
     (0.230_765_344_947_158_45, 0.239_314_335_249_683_23),
     (0.5, 0.284_444_444_444_444_44),
@@ -56,7 +63,7 @@ const GAUSS5: [(f64, f64); 5] = [
 struct Piece {
     a: f64,
     b: f64,
-    f: SVector<f64, 5>,
+    f: SVector<f64, NODES>,
     integral: f64,
     sa: f64,
     sb: f64,
@@ -86,24 +93,24 @@ struct ArcBlock {
     breaks: Vec<f64>,
     /// Per interval: `A` at its start and the coefficients `c₀..c₄` of `|ω|` in the local
     /// variable `x ∈ [0, 1]`.
-    data: Vec<[f64; 6]>,
+    data: Vec<[f64; NODES + 1]>,
     /// Per segment: the arc length `S`.
     totals: Vec<f64>,
 }
 
 /// The inverse of the 5×5 Vandermonde matrix of the Gauss nodes: maps node values to monomial
 /// coefficients of the interpolating polynomial.
-fn vandermonde_inverse() -> nalgebra::SMatrix<f64, 5, 5> {
-    let v = nalgebra::SMatrix::<f64, 5, 5>::from_fn(|r, c| GAUSS5[r].0.powi(c as i32));
+fn vandermonde_inverse() -> nalgebra::SMatrix<f64, NODES, NODES> {
+    let v = nalgebra::SMatrix::<f64, NODES, NODES>::from_fn(|r, c| GAUSS[r].0.powi(c as i32));
     v.try_inverse().expect("distinct Gauss nodes")
 }
 
 /// Node values and Gauss integral on `[a, b]` of the speed, evaluated at all five nodes at once
 /// by `speeds`.
-fn gauss(speeds: &impl Fn(&[f64; 5]) -> [f64; 5], a: f64, b: f64) -> (SVector<f64, 5>, f64) {
+fn gauss(speeds: &impl Fn(&[f64; NODES]) -> [f64; NODES], a: f64, b: f64) -> (SVector<f64, NODES>, f64) {
     let h = b - a;
-    let f = SVector::<f64, 5>::from(speeds(&GAUSS5.map(|(x, _)| a + x * h)));
-    let integral = GAUSS5.iter().zip(f.iter()).map(|(&(_, w), fm)| w * fm).sum::<f64>() * h;
+    let f = SVector::<f64, NODES>::from(speeds(&GAUSS.map(|(x, _)| a + x * h)));
+    let integral = GAUSS.iter().zip(f.iter()).map(|(&(_, w), fm)| w * fm).sum::<f64>() * h;
     (f, integral)
 }
 
@@ -114,7 +121,7 @@ impl ArcTables {
     /// Blocks of segments are tabulated on all threads (each segment's table is its own).
     pub fn new(
         segments: usize,
-        speeds: impl Fn(usize, &[f64; 5]) -> [f64; 5] + Sync + Send,
+        speeds: impl Fn(usize, &[f64; NODES]) -> [f64; NODES] + Sync + Send,
         speed: impl Fn(usize, f64) -> f64 + Sync + Send,
         ends: impl Fn(usize) -> (f64, f64) + Sync + Send,
     ) -> Self {
@@ -151,10 +158,14 @@ impl ArcTables {
         let b = if j + 1 < end { block.breaks[j + 1] } else { 1.0 };
         let h = b - a;
         let x = (s - a) / h;
-        let [a0, c0, c1, c2, c3, c4] = block.data[j];
-        // ∫₀ˣ Σ cₘ ξᵐ dξ = Σ cₘ x^{m+1}/(m+1), by Horner.
-        let speed = c0 + x * (c1 + x * (c2 + x * (c3 + x * c4)));
-        let integral = x * (c0 + x * (c1 / 2.0 + x * (c2 / 3.0 + x * (c3 / 4.0 + x * c4 / 5.0))));
+        let row = &block.data[j];
+        // |ω| = Σ cₘ xᵐ and ∫₀ˣ |ω| dξ = Σ cₘ x^{m+1}/(m+1), by Horner.
+        let (mut speed, mut integral) = (0.0, 0.0);
+        for m in (0..NODES).rev() {
+            speed = speed * x + row[m + 1];
+            integral = integral * x + row[m + 1] / (m + 1) as f64;
+        }
+        let (a0, integral) = (row[0], integral * x);
         (a0 + h * integral, speed)
     }
 
@@ -171,7 +182,7 @@ impl ArcBlock {
     /// this block).
     fn tabulate(
         range: std::ops::Range<usize>,
-        speeds: &impl Fn(usize, &[f64; 5]) -> [f64; 5],
+        speeds: &impl Fn(usize, &[f64; NODES]) -> [f64; NODES],
         speed: &impl Fn(usize, f64) -> f64,
         ends: &impl Fn(usize) -> (f64, f64),
     ) -> Self {
@@ -189,7 +200,7 @@ impl ArcBlock {
         for i in range {
             t.offsets.push(offset(&t));
             let speed = |s: f64| speed(i, s);
-            let speeds = |s: &[f64; 5]| speeds(i, s);
+            let speeds = |s: &[f64; NODES]| speeds(i, s);
             let (first, last) = ends(i);
             // The whole segment is the first interval (module doc); it carries the exact speeds
             // at its ends, which its degree-4 polynomial (fitted at the interior Gauss nodes)
@@ -202,7 +213,7 @@ impl ArcBlock {
             let mut acc = 0.0;
             while let Some(p) = stack.pop() {
                 let c = vinv * p.f;
-                let at_end = c[0] + c[1] + c[2] + c[3] + c[4];
+                let at_end = c.sum();
                 if p.depth < MAX_REFINE_DEPTH && ((c[0] - p.sa).abs() > tol || (at_end - p.sb).abs() > tol) {
                     let m = 0.5 * (p.a + p.b);
                     let sm = speed(m);
@@ -213,7 +224,9 @@ impl ArcBlock {
                     continue;
                 }
                 t.breaks.push(p.a);
-                t.data.push([acc, c[0], c[1], c[2], c[3], c[4]]);
+                let mut row = [acc; NODES + 1];
+                row[1..].copy_from_slice(c.as_slice());
+                t.data.push(row);
                 acc += p.integral;
             }
             t.totals.push(acc);

@@ -137,6 +137,31 @@ impl BezierSegment {
         interpolate_rotation_jet(&p4, &p5, s)
     }
 
+    /// The angular speeds `|ω(s)|` (per unit `s`) at `L` parameters: [`Self::rotation_jet_lanes`]
+    /// with the last level's velocity measured in the frame of its start point `p₄` instead of
+    /// the result's (the same length): `ω = R(u)ᵀ ω₄ + J_r(u) u̇` has the length of
+    /// `ω₄ + J_l(u) u̇`, since `R(u) J_r(u) = J_l(u) = J_r(−u)` (Barfoot 2017, §7.1.3), so the
+    /// last level needs no exponential and no rotation.
+    #[inline(always)]
+    pub fn speeds_lanes<const L: usize>(&self, s: &[f64; L]) -> [f64; L] {
+        let p1 =
+            (Quats::splat(&self.c[0]).mul(&exp_lanes(&Vecs::scaled(&self.legs[0], s))), Vecs::splat(&self.legs[0]));
+        let p2 =
+            (Quats::splat(&self.c[1]).mul(&exp_lanes(&Vecs::scaled(&self.legs[1], s))), Vecs::splat(&self.legs[1]));
+        let p3 =
+            (Quats::splat(&self.c[2]).mul(&exp_lanes(&Vecs::scaled(&self.legs[2], s))), Vecs::splat(&self.legs[2]));
+        let (q4, w4) = interpolate_rotation_jet(&p1, &p2, s);
+        let (q5, w5) = interpolate_rotation_jet(&p2, &p3, s);
+        // The last level as in interpolate_rotation_jet, up to u and u̇.
+        let qc = q4.inv_mul(&q5);
+        let wc = w5.add_scaled(&rotate_inv_lanes(&qc, &w4), &[-1.0; L]);
+        let l = log_lanes(&qc);
+        let ld = right_jacobian_inverse_times_lanes(&l, &wc);
+        let ud = l.add_scaled(&ld, s);
+        let minus_u = l.times(&s.map(|s| -s));
+        w4.add_scaled(&right_jacobian_times_lanes(&minus_u, &ud), &[1.0; L]).norm_squared().map(f64::sqrt)
+    }
+
     /// The angular speeds (per unit `s`) at `s = 0` and `s = 1`: three times the first and the
     /// last control leg, as for a Euclidean cubic Bézier curve (the level-2 and level-3 slerps
     /// contribute nothing at the ends; tested against the exact jet).
@@ -277,6 +302,20 @@ mod tests {
                 let j = jet(&c, s, false);
                 assert!((q.coords - j.q.coords).norm() < 1e-14, "s = {s}");
                 assert!((w - j.w).norm() < 1e-13 * j.w.norm().max(1.0), "s = {s}: {}", (w - j.w).norm());
+            }
+        }
+    }
+
+    #[test]
+    fn speeds_are_the_lengths_of_the_jet_velocities() {
+        let wide = [[0.0, 0.0, 0.0], [1.4, 0.3, 0.0], [2.0, 1.5, -0.7], [3.4, 0.3, -1.6]];
+        for c in [controls(), wide.map(|r| iso(r, [0.0; 3]))] {
+            let seg = BezierSegment::new(c.map(|x| x.rotation));
+            for k in 0..=20 {
+                let s = [k as f64 / 20.0, 0.3];
+                let speeds = seg.speeds_lanes(&s);
+                let want = jet(&c, s[0], false).w.norm();
+                assert!((speeds[0] - want).abs() < 1e-13 * want.max(1.0), "s = {}: {} {want}", s[0], speeds[0]);
             }
         }
     }

@@ -3,7 +3,7 @@
 
 use nalgebra::{Isometry3, Matrix3, SVector, Translation3, UnitQuaternion, Vector3, Vector6};
 
-use crate::arc_length::{ArcTables, MIN_SEGMENT_ARC};
+use crate::arc_length::{ArcTables, MIN_SEGMENT_ARC, NODES};
 use crate::bezier::{self, Jet};
 use crate::helical_axis::{relative_motion, residual, series_axes, HamReference, AXIS_DIRECTION_MIN_ANGLE};
 use crate::hermite::{Order, VectorCurve, STATIONARY_RELATIVE_DISTANCE};
@@ -419,7 +419,7 @@ impl KinematicSpline {
 
     /// The angular speeds (per unit `s`) at five parameters of segment `i`, the Bézier ones
     /// evaluated together, lane by lane.
-    fn rotation_speeds(&self, i: usize, s: &[f64; 5]) -> [f64; 5] {
+    fn rotation_speeds(&self, i: usize, s: &[f64; NODES]) -> [f64; NODES] {
         match &self.rotation {
             RotationCurve::Bezier(c) => {
                 #[cfg(target_arch = "x86_64")]
@@ -755,14 +755,14 @@ impl KinematicSpline {
 
 /// Angular speeds of a Bézier segment at five parameters, lane by lane.
 #[inline(always)]
-fn bezier_speeds(c: &bezier::BezierSegment, s: &[f64; 5]) -> [f64; 5] {
-    c.rotation_jet_lanes(s).1.norm_squared().map(f64::sqrt)
+fn bezier_speeds(c: &bezier::BezierSegment, s: &[f64; NODES]) -> [f64; NODES] {
+    c.speeds_lanes(s)
 }
 
 /// [`bezier_speeds`] compiled for AVX2 (the same bits; see `emit_poses`).
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
-unsafe fn bezier_speeds_avx2(c: &bezier::BezierSegment, s: &[f64; 5]) -> [f64; 5] {
+unsafe fn bezier_speeds_avx2(c: &bezier::BezierSegment, s: &[f64; NODES]) -> [f64; NODES] {
     bezier_speeds(c, s)
 }
 
