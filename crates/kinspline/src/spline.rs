@@ -566,9 +566,7 @@ impl KinematicSpline {
         for (k, &t) in ts.iter().enumerate() {
             let (i, sk) = self.step(&mut cursor, k, t)?;
             if pending > 0 && i != seg {
-                for (l, &sl) in s.iter().enumerate().take(pending) {
-                    emit(first + l, self.pose_on_segment(seg, sl));
-                }
+                self.emit_partial(seg, &s[..pending], first, &mut emit);
                 pending = 0;
             }
             if pending == 0 {
@@ -585,10 +583,33 @@ impl KinematicSpline {
                 pending = 0;
             }
         }
-        for (l, &sl) in s.iter().enumerate().take(pending) {
-            emit(first + l, self.pose_on_segment(seg, sl));
+        if pending > 0 {
+            self.emit_partial(seg, &s[..pending], first, &mut emit);
         }
         Ok(())
+    }
+
+    /// The poses of fewer than [`POSE_LANES`] queries on segment `seg` (queries `first..` of the
+    /// walk): one alone by the single evaluation, more in four or eight lanes with the unused
+    /// lanes repeating the last parameter (their results are dropped). Lanes do not interact, so
+    /// the results are the bits of single evaluations; with a few queries per segment (the
+    /// command's `--per-segment 5`) this keeps the evaluation in lanes.
+    #[inline(always)]
+    fn emit_partial(&self, seg: usize, s: &[f64], first: usize, emit: &mut impl FnMut(usize, Isometry3<f64>)) {
+        fn padded<const L: usize>(s: &[f64]) -> [f64; L] {
+            let mut p = [s[s.len() - 1]; L];
+            p[..s.len()].copy_from_slice(s);
+            p
+        }
+        let mut out = [Isometry3::identity(); POSE_LANES];
+        match s.len() {
+            1 => out[0] = self.pose_on_segment(seg, s[0]),
+            2..=4 => self.poses_on_segment(seg, &padded::<4>(s), &mut out[..4]),
+            _ => self.poses_on_segment(seg, &padded::<POSE_LANES>(s), &mut out),
+        }
+        for (l, p) in out.iter().take(s.len()).enumerate() {
+            emit(first + l, *p);
+        }
     }
 
     /// The pose and its first derivatives at segment `i`, parameter `s ∈ [0, 1]`: the one-sided

@@ -497,6 +497,25 @@ fn sorted_and_unsorted_batches_agree_with_single_queries() {
 }
 
 #[test]
+fn batches_with_few_queries_per_segment_give_the_bits_of_single_queries() {
+    // One to nine queries per segment: batches of partly filled lanes (padded four- and
+    // eight-lane evaluations) must give exactly the single evaluations, in every mode.
+    let times = uneven_times();
+    let keys = keys(&times);
+    for (name, o) in open_modes() {
+        let s = build(&times, &keys, &o);
+        let mut q = Vec::new();
+        for (i, w) in s.knots().windows(2).enumerate() {
+            let count = 1 + i % 9;
+            q.extend((0..count).map(|j| w[0] + (w[1] - w[0]) * (j as f64 + 0.3) / count as f64));
+        }
+        let single: Vec<_> = q.iter().map(|&t| s.pose(t).unwrap()).collect();
+        assert_eq!(s.poses(&q).unwrap(), single, "{name}");
+        assert_eq!(s.poses_par(&q).unwrap(), single, "{name}");
+    }
+}
+
+#[test]
 fn the_accuracy_on_a_smooth_motion_is_what_a_cubic_gives() {
     // Keys every 0.1 of the smooth test motion: all C1/C2 modes should be within ~1e-3 rad.
     let times: Vec<f64> = (0..=30).map(|i| i as f64 * 0.1).collect();
