@@ -116,17 +116,20 @@ fn gauss(speeds: &impl Fn(&[f64; NODES]) -> [f64; NODES], a: f64, b: f64) -> (SV
 
 impl ArcTables {
     /// Tabulates `segments` segments, segment `i` having angular speed `speed(i, s)` (rad per unit
-    /// `s`), evaluated at five parameters at once by `speeds(i, &[s; 5])` (the Gauss nodes of an
-    /// interval, which a batch evaluation computes faster), and exact end speeds `ends(i)`.
-    /// Blocks of segments are tabulated on all threads (each segment's table is its own).
+    /// `s`), evaluated at the [`NODES`] parameters of an interval at once by `speeds(i, &s)`
+    /// (which a batch evaluation computes faster), for segments `i` and `i + 1` at once by
+    /// `pairs(i, &s)` (the first interval of every segment has the same nodes), and exact end
+    /// speeds `ends(i)`. Blocks of segments are tabulated on all threads (each segment's table
+    /// is its own).
     pub fn new(
         segments: usize,
         speeds: impl Fn(usize, &[f64; NODES]) -> [f64; NODES] + Sync + Send,
+        pairs: impl Fn(usize, &[f64; NODES]) -> [[f64; NODES]; 2] + Sync + Send,
         speed: impl Fn(usize, f64) -> f64 + Sync + Send,
         ends: impl Fn(usize) -> (f64, f64) + Sync + Send,
     ) -> Self {
         let blocks = crate::map_blocks(segments.div_ceil(BLOCK), 2, |k| {
-            ArcBlock::tabulate(k * BLOCK..segments.min((k + 1) * BLOCK), &speeds, &speed, &ends)
+            ArcBlock::tabulate(k * BLOCK..segments.min((k + 1) * BLOCK), &speeds, &pairs, &speed, &ends)
         });
         ArcTables { blocks }
     }
@@ -183,9 +186,15 @@ impl ArcBlock {
     fn tabulate(
         range: std::ops::Range<usize>,
         speeds: &impl Fn(usize, &[f64; NODES]) -> [f64; NODES],
+        pairs: &impl Fn(usize, &[f64; NODES]) -> [[f64; NODES]; 2],
         speed: &impl Fn(usize, f64) -> f64,
         ends: &impl Fn(usize) -> (f64, f64),
     ) -> Self {
+        let nodes = GAUSS.map(|(x, _)| x);
+        let integral = |f: &[f64; NODES]| GAUSS.iter().zip(f).map(|(&(_, w), fm)| w * fm).sum::<f64>();
+        let end = range.end;
+        // The first interval's node values of the next segment, when computed with this one's.
+        let mut next: Option<[f64; NODES]> = None;
         let vinv = vandermonde_inverse();
         let segments = range.len();
         let mut t = ArcBlock {
@@ -206,7 +215,16 @@ impl ArcBlock {
             // at its ends, which its degree-4 polynomial (fitted at the interior Gauss nodes)
             // must reproduce. Pieces are refined depth-first, left to right, so intervals come
             // out in order.
-            let (f, estimate) = gauss(&speeds, 0.0, 1.0);
+            let f = match next.take() {
+                Some(f) => f,
+                None if i + 1 < end => {
+                    let [f, g] = pairs(i, &nodes);
+                    next = Some(g);
+                    f
+                }
+                None => speeds(&nodes),
+            };
+            let (f, estimate) = (SVector::<f64, NODES>::from(f), integral(&f));
             stack.push(Piece { a: 0.0, b: 1.0, f, integral: estimate, sa: first, sb: last, depth: 0 });
             // Speed error allowed: its integral over the segment stays below the tolerance of S.
             let tol = ARC_REFINE_TOLERANCE * f64::max(estimate, f64::MIN_POSITIVE);
@@ -249,7 +267,13 @@ mod tests {
         // A kink (the angular velocity passing through zero): |s − 0.3|, integral 0.29.
         let kink = |s: f64| (s - 0.3f64).abs();
         let speed = |i: usize, s: f64| [quartic, wavy, kink][i](s);
-        let t = ArcTables::new(3, |i, s| s.map(|s| speed(i, s)), speed, |i| (speed(i, 0.0), speed(i, 1.0)));
+        let t = ArcTables::new(
+            3,
+            |i, s| s.map(|s| speed(i, s)),
+            |i, s| [s.map(|s| speed(i, s)), s.map(|s| speed(i + 1, s))],
+            speed,
+            |i| (speed(i, 0.0), speed(i, 1.0)),
+        );
         assert_eq!(t.intervals(0), 1);
         assert!(t.intervals(1) > 1 && t.intervals(2) > 1, "{} {}", t.intervals(1), t.intervals(2));
         let totals: Vec<f64> = t.totals().collect();

@@ -142,24 +142,9 @@ impl BezierSegment {
     /// the result's (the same length): `ω = R(u)ᵀ ω₄ + J_r(u) u̇` has the length of
     /// `ω₄ + J_l(u) u̇`, since `R(u) J_r(u) = J_l(u) = J_r(−u)` (Barfoot 2017, §7.1.3), so the
     /// last level needs no exponential and no rotation.
-    #[inline(always)]
+    #[cfg(test)]
     pub fn speeds_lanes<const L: usize>(&self, s: &[f64; L]) -> [f64; L] {
-        let p1 =
-            (Quats::splat(&self.c[0]).mul(&exp_lanes(&Vecs::scaled(&self.legs[0], s))), Vecs::splat(&self.legs[0]));
-        let p2 =
-            (Quats::splat(&self.c[1]).mul(&exp_lanes(&Vecs::scaled(&self.legs[1], s))), Vecs::splat(&self.legs[1]));
-        let p3 =
-            (Quats::splat(&self.c[2]).mul(&exp_lanes(&Vecs::scaled(&self.legs[2], s))), Vecs::splat(&self.legs[2]));
-        let (q4, w4) = interpolate_rotation_jet(&p1, &p2, s);
-        let (q5, w5) = interpolate_rotation_jet(&p2, &p3, s);
-        // The last level as in interpolate_rotation_jet, up to u and u̇.
-        let qc = q4.inv_mul(&q5);
-        let wc = w5.add_scaled(&rotate_inv_lanes(&qc, &w4), &[-1.0; L]);
-        let l = log_lanes(&qc);
-        let ld = right_jacobian_inverse_times_lanes(&l, &wc);
-        let ud = l.add_scaled(&ld, s);
-        let minus_u = l.times(&s.map(|s| -s));
-        w4.add_scaled(&right_jacobian_times_lanes(&minus_u, &ud), &[1.0; L]).norm_squared().map(f64::sqrt)
+        speeds_gathered(&[self; L], s)
     }
 
     /// The angular speeds (per unit `s`) at `s = 0` and `s = 1`: three times the first and the
@@ -187,6 +172,36 @@ impl BezierSegment {
         let p5 = slerp_lanes(&p2, &p3, s);
         slerp_lanes(&p4, &p5, s)
     }
+}
+
+/// [`BezierSegment::speeds_lanes`] with each lane on its own segment: lane `l` is segment
+/// `segs[l]` at `s[l]` (so that the Gauss nodes of two segments fill more of the vector lanes
+/// than one segment's five do). Every lane has the arithmetic of the one-lane case.
+#[inline(always)]
+pub(crate) fn speeds_gathered<const L: usize>(segs: &[&BezierSegment; L], s: &[f64; L]) -> [f64; L] {
+    /// `p_k = c_k exp(s L_k)` and its constant body rate `L_k`, lane by lane.
+    #[inline(always)]
+    fn point<const L: usize>(segs: &[&BezierSegment; L], s: &[f64; L], k: usize) -> (Quats<L>, Vecs<L>) {
+        let c = Quats {
+            w: segs.map(|g| g.c[k].w),
+            x: segs.map(|g| g.c[k].i),
+            y: segs.map(|g| g.c[k].j),
+            z: segs.map(|g| g.c[k].k),
+        };
+        let leg = Vecs { x: segs.map(|g| g.legs[k].x), y: segs.map(|g| g.legs[k].y), z: segs.map(|g| g.legs[k].z) };
+        (c.mul(&exp_lanes(&leg.times(s))), leg)
+    }
+    let (p1, p2, p3) = (point(segs, s, 0), point(segs, s, 1), point(segs, s, 2));
+    let (q4, w4) = interpolate_rotation_jet(&p1, &p2, s);
+    let (q5, w5) = interpolate_rotation_jet(&p2, &p3, s);
+    // The last level as in interpolate_rotation_jet, up to u and u̇.
+    let qc = q4.inv_mul(&q5);
+    let wc = w5.add_scaled(&rotate_inv_lanes(&qc, &w4), &[-1.0; L]);
+    let l = log_lanes(&qc);
+    let ld = right_jacobian_inverse_times_lanes(&l, &wc);
+    let ud = l.add_scaled(&ld, s);
+    let minus_u = l.times(&s.map(|s| -s));
+    w4.add_scaled(&right_jacobian_times_lanes(&minus_u, &ud), &[1.0; L]).norm_squared().map(f64::sqrt)
 }
 
 /// de Casteljau evaluation of a rotation Bézier segment, value only (six slerps, Eq. 5): the

@@ -268,6 +268,7 @@ impl KinematicSpline {
             let tables = ArcTables::new(
                 n,
                 |i, s| spline.rotation_speeds(i, s),
+                |i, s| spline.rotation_speeds_pair(i, s),
                 |i, s| spline.rotation_jet(i, s).1.norm(),
                 |i| spline.rotation_end_speeds(i),
             );
@@ -430,6 +431,22 @@ impl KinematicSpline {
                 bezier_speeds(&c[i], s)
             }
             _ => s.map(|s| self.rotation_jet(i, s).1.norm()),
+        }
+    }
+
+    /// [`Self::rotation_speeds`] of segments `i` and `i + 1` at the same parameters (the Bézier
+    /// ones in one batch).
+    fn rotation_speeds_pair(&self, i: usize, s: &[f64; NODES]) -> [[f64; NODES]; 2] {
+        match &self.rotation {
+            RotationCurve::Bezier(c) => {
+                #[cfg(target_arch = "x86_64")]
+                if std::arch::is_x86_feature_detected!("avx2") {
+                    // SAFETY: the processor supports AVX2, checked on the line above.
+                    return unsafe { bezier_speeds_pair_avx2(&c[i], &c[i + 1], s) };
+                }
+                bezier_speeds_pair(&c[i], &c[i + 1], s)
+            }
+            _ => [self.rotation_speeds(i, s), self.rotation_speeds(i + 1, s)],
         }
     }
 
@@ -777,7 +794,26 @@ impl KinematicSpline {
 /// Angular speeds of a Bézier segment at five parameters, lane by lane.
 #[inline(always)]
 fn bezier_speeds(c: &bezier::BezierSegment, s: &[f64; NODES]) -> [f64; NODES] {
-    c.speeds_lanes(s)
+    bezier::speeds_gathered(&[c; NODES], s)
+}
+
+/// [`bezier_speeds`] of two segments at the same parameters, in one batch of twice the lanes.
+#[inline(always)]
+fn bezier_speeds_pair(a: &bezier::BezierSegment, b: &bezier::BezierSegment, s: &[f64; NODES]) -> [[f64; NODES]; 2] {
+    let segs: [&bezier::BezierSegment; 2 * NODES] = std::array::from_fn(|l| if l < NODES { a } else { b });
+    let both = bezier::speeds_gathered(&segs, &std::array::from_fn(|l| s[l % NODES]));
+    [std::array::from_fn(|l| both[l]), std::array::from_fn(|l| both[NODES + l])]
+}
+
+/// [`bezier_speeds_pair`] compiled for AVX2 (the same bits; see `emit_poses`).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn bezier_speeds_pair_avx2(
+    a: &bezier::BezierSegment,
+    b: &bezier::BezierSegment,
+    s: &[f64; NODES],
+) -> [[f64; NODES]; 2] {
+    bezier_speeds_pair(a, b, s)
 }
 
 /// [`bezier_speeds`] compiled for AVX2 (the same bits; see `emit_poses`).
