@@ -250,6 +250,10 @@ impl ArcBlock {
             t.totals.push(acc);
         }
         t.offsets.push(offset(&t));
+        // Refined segments grew the interval arrays past their first capacity (by doubling):
+        // give the excess back.
+        t.breaks.shrink_to_fit();
+        t.data.shrink_to_fit();
         t
     }
 }
