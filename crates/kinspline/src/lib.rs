@@ -177,6 +177,14 @@ pub(crate) fn map_blocks<T: Send>(n: usize, min: usize, f: impl Fn(usize) -> T +
     (0..n).map(f).collect()
 }
 
+/// `(a(), b())`, the two on different threads when the `parallel` feature is on.
+pub(crate) fn join<A: Send, B: Send>(a: impl FnOnce() -> A + Send, b: impl FnOnce() -> B + Send) -> (A, B) {
+    #[cfg(feature = "parallel")]
+    return rayon::join(a, b);
+    #[cfg(not(feature = "parallel"))]
+    (a(), b())
+}
+
 /// Writes `a[i] = f(i)` for every `i`, in place, on all threads when the `parallel` feature is
 /// on and the slice is long (as [`map_indices`], without allocating).
 pub(crate) fn fill<A: Send>(a: &mut [A], f: impl Fn(usize) -> A + Sync + Send) {

@@ -223,30 +223,43 @@ impl KinematicSpline {
         let rotation_ends = if options.rotation == RotationMode::C2 { ends } else { c1_ends };
         let translation_ends = if order == Order::Cubic { ends } else { c1_ends };
 
-        let rotation = match (options.translation, options.rotation) {
-            (TranslationMode::Screw, RotationMode::C2) => {
-                return Err(Error::Unsupported("the screw mode with the C² rotation mode"))
-            }
-            (TranslationMode::Screw, _) => {
-                RotationCurve::Screw(screw_controls(&keys, spacing, rotation_ends, closed, &still_rotation))
-            }
-            (_, RotationMode::Shoemake | RotationMode::TimeAware) => {
-                let mut c = if options.rotation == RotationMode::Shoemake {
-                    shoemake_controls(&quats, closed, &still_rotation)?
-                } else {
-                    time_aware_controls(&quats, &dt, closed, &still_rotation)
-                };
-                if rotation_ends == EndCondition::Natural && !closed {
-                    natural_end_controls(&quats, &mut c);
+        let build_rotation = || -> Result<RotationCurve, Error> {
+            Ok(match (options.translation, options.rotation) {
+                (TranslationMode::Screw, RotationMode::C2) => {
+                    return Err(Error::Unsupported("the screw mode with the C² rotation mode"))
                 }
-                RotationCurve::Bezier(crate::map_indices(n, |i| {
-                    bezier::BezierSegment::new([quats[i], c[i].0, c[i + 1].1, quats[i + 1]])
-                }))
-            }
-            (_, RotationMode::C2) => {
-                RotationCurve::Cubic(rotation_c2::build(&quats, &dt, rotation_ends, &still_rotation)?)
-            }
+                (TranslationMode::Screw, _) => {
+                    RotationCurve::Screw(screw_controls(&keys, spacing, rotation_ends, closed, &still_rotation))
+                }
+                (_, RotationMode::Shoemake | RotationMode::TimeAware) => {
+                    let mut c = if options.rotation == RotationMode::Shoemake {
+                        shoemake_controls(&quats, closed, &still_rotation)?
+                    } else {
+                        time_aware_controls(&quats, &dt, closed, &still_rotation)
+                    };
+                    if rotation_ends == EndCondition::Natural && !closed {
+                        natural_end_controls(&quats, &mut c);
+                    }
+                    RotationCurve::Bezier(crate::map_indices(n, |i| {
+                        bezier::BezierSegment::new([quats[i], c[i].0, c[i + 1].1, quats[i + 1]])
+                    }))
+                }
+                (_, RotationMode::C2) => {
+                    RotationCurve::Cubic(rotation_c2::build(&quats, &dt, rotation_ends, &still_rotation)?)
+                }
+            })
         };
+        // A direct translation without re-timing does not depend on the rotation: the two are
+        // built at once (each C² part has a sequential block solve).
+        let independent =
+            options.translation == TranslationMode::Direct && options.synchronisation == Synchronisation::Off;
+        let (rotation, early_translation) = crate::join(build_rotation, || {
+            independent.then(|| {
+                let x = keys.iter().map(|k| k.translation.vector).collect();
+                VectorCurve::new(x, spacing, order, translation_ends, closed, true)
+            })
+        });
+        let rotation = rotation?;
 
         let mut spline = KinematicSpline {
             knots,
@@ -290,10 +303,13 @@ impl KinematicSpline {
         }
 
         spline.translation = match options.translation {
-            TranslationMode::Direct => {
-                let x = spline.keys.iter().map(|k| k.translation.vector).collect();
-                TranslationCurve::Direct(VectorCurve::new(x, &knot_spacing, order, translation_ends, closed, true)?)
-            }
+            TranslationMode::Direct => match early_translation {
+                Some(curve) => TranslationCurve::Direct(curve?),
+                None => {
+                    let x = spline.keys.iter().map(|k| k.translation.vector).collect();
+                    TranslationCurve::Direct(VectorCurve::new(x, &knot_spacing, order, translation_ends, closed, true)?)
+                }
+            },
             TranslationMode::Helical => {
                 let reference = match options.reference {
                     HamReference::FirstKey => spline.keys[0],
