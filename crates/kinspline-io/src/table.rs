@@ -526,22 +526,43 @@ fn push_float(out: &mut Vec<u8>, v: f64) {
 
 /// Appends `s` (a formatted number: at most 24 bytes) with fixed-size 8-byte copies, which
 /// compile to single moves, instead of a library call per number (measured: the call was a
-/// tenth of the command's time).
+/// tenth of the command's time), straight into the spare capacity (no zero-filling first).
+/// Numbers shorter than 8 bytes are copied as they are (measured: splitting them into 4-byte
+/// copies was slower).
 #[inline]
 fn push_short(out: &mut Vec<u8>, s: &[u8]) {
-    let (n, at) = (s.len(), out.len());
-    if !(8..=24).contains(&n) {
+    /// Copies the `W` bytes at offset `k` of `src` to offset `k` of `dst`.
+    ///
+    /// SAFETY (for the caller): `k + W` bytes are readable at `src` and writable at `dst`.
+    #[inline(always)]
+    unsafe fn chunk<const W: usize>(src: *const u8, dst: *mut u8, k: usize) {
+        // SAFETY: guaranteed by the caller.
+        unsafe { std::ptr::copy_nonoverlapping(src.add(k), dst.add(k), W) }
+    }
+    let n = s.len();
+    if n > 24 {
         out.extend_from_slice(s);
         return;
     }
-    out.extend_from_slice(&[0; 24]);
-    let mut copy = |from: usize| out[at + from..at + from + 8].copy_from_slice(&s[from..from + 8]);
-    copy(0);
-    if n > 16 {
-        copy(8);
+    out.reserve(24);
+    let at = out.len();
+    // SAFETY: `reserve(24)` leaves at least 24 ≥ n writable bytes from `at`. Every copy reads
+    // and writes the same offsets inside `0..n` (for 8 ≤ n: 0..8, 8..16 when n > 16, n−8..n;
+    // below 8 all n at once), and together they cover `0..n`, so `set_len` exposes only bytes
+    // just written.
+    unsafe {
+        let (src, dst) = (s.as_ptr(), out.as_mut_ptr().add(at));
+        if n >= 8 {
+            chunk::<8>(src, dst, 0);
+            if n > 16 {
+                chunk::<8>(src, dst, 8);
+            }
+            chunk::<8>(src, dst, n - 8);
+        } else {
+            std::ptr::copy_nonoverlapping(src, dst, n);
+        }
+        out.set_len(at + n);
     }
-    copy(n - 8);
-    out.truncate(at + n);
 }
 
 /// One row, with its line end, in `line` (cleared first).
