@@ -123,7 +123,28 @@ enum Target {
     File {
         writer: BufWriter<tempfile::NamedTempFile>,
         dest: PathBuf,
+        /// Bytes handed to the file so far, and how many of them write-back was started for.
+        written: u64,
+        flushed_from: u64,
     },
+}
+
+/// Write-back of a file output is started every this many bytes (Linux), so that the disk
+/// works while the rest is computed and the final `fsync` waits only for the last stretch
+/// instead of the whole file.
+#[cfg(target_os = "linux")]
+const WRITE_BACK_EVERY: u64 = 32 << 20;
+
+/// Starts (does not wait for) the write-back of `len` bytes of `file` from `offset`
+/// (`sync_file_range(2)` with `SYNC_FILE_RANGE_WRITE`). Failure is ignored: the `fsync` of
+/// [`Output::commit`] still writes and checks everything.
+#[cfg(target_os = "linux")]
+fn start_write_back(file: &File, offset: u64, len: u64) {
+    use std::os::fd::AsRawFd;
+    let (Ok(offset), Ok(len)) = (i64::try_from(offset), i64::try_from(len)) else { return };
+    // SAFETY: the descriptor is open for the lifetime of `file`; the call only reads its
+    // arguments.
+    let _ = unsafe { libc::sync_file_range(file.as_raw_fd(), offset, len, libc::SYNC_FILE_RANGE_WRITE) };
 }
 
 impl Output {
@@ -163,7 +184,8 @@ impl Output {
             .suffix(".partial")
             .tempfile_in(&dir)
             .map_err(|e| OutputError::Write { path: name.clone(), source: plain(e) })?;
-        Ok(Output { target: Target::File { writer: BufWriter::new(tmp), dest }, name })
+        let target = Target::File { writer: BufWriter::new(tmp), dest, written: 0, flushed_from: 0 };
+        Ok(Output { target, name })
     }
 
     /// The name used in messages.
@@ -178,7 +200,7 @@ impl Output {
         match self.target {
             Target::Stdout(mut w) => w.flush().map_err(err),
             Target::Special(mut w) => w.flush().map_err(err),
-            Target::File { writer, dest } => {
+            Target::File { writer, dest, .. } => {
                 let tmp = writer.into_inner().map_err(|e| err(e.into_error()))?;
                 // The temporary file is private (0600); give the output the permissions of the
                 // file it replaces, or the usual rw-r--r-- for a new one.
@@ -201,7 +223,22 @@ impl Write for Output {
         match &mut self.target {
             Target::Stdout(w) => w.write(buf),
             Target::Special(w) => w.write(buf),
-            Target::File { writer, .. } => writer.write(buf).map_err(plain),
+            Target::File { writer, written, flushed_from, .. } => {
+                let n = writer.write(buf).map_err(plain)?;
+                #[cfg(target_os = "linux")]
+                {
+                    // What the buffer has passed on to the file.
+                    *written += n as u64;
+                    let in_file = *written - writer.buffer().len() as u64;
+                    if in_file - *flushed_from >= WRITE_BACK_EVERY {
+                        start_write_back(writer.get_ref().as_file(), *flushed_from, in_file - *flushed_from);
+                        *flushed_from = in_file;
+                    }
+                }
+                #[cfg(not(target_os = "linux"))]
+                let _ = (written, flushed_from);
+                Ok(n)
+            }
         }
     }
     fn flush(&mut self) -> io::Result<()> {
