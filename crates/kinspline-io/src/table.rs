@@ -771,6 +771,36 @@ mod tests {
         assert_eq!(e.row, Some(3));
     }
 
+    /// `push_float` appends exactly Żmij's text (every length, after any prefix), which reads
+    /// back to the same number.
+    fn check_appended(v: f64, prefix: usize) {
+        let mut out = vec![b'x'; prefix];
+        push_float(&mut out, v);
+        let want = if v.is_finite() { zmij::Buffer::new().format_finite(v).to_string() } else { format!("{v}") };
+        assert!(out[..prefix].iter().all(|&b| b == b'x'), "{v}: prefix kept");
+        assert_eq!(std::str::from_utf8(&out[prefix..]).unwrap(), want, "{v}");
+        if v.is_finite() {
+            assert_eq!(want.parse::<f64>().unwrap(), v);
+        }
+    }
+
+    #[test]
+    fn numbers_of_every_length_are_appended_exactly() {
+        let values = [0.0, -0.0, 1.0, 0.5, -2.5, 12.345, 0.001, 1e-7, 123456.0, 0.1, 1.0 / 3.0, -1e300, 5e-324];
+        for (k, v) in values.into_iter().chain([f64::NAN, f64::INFINITY]).enumerate() {
+            for prefix in [0, 1, 7, 8, 23, 24 + k] {
+                check_appended(v, prefix);
+            }
+        }
+    }
+
+    proptest::proptest! {
+        #[test]
+        fn any_number_is_appended_exactly(bits in proptest::prelude::any::<u64>(), prefix in 0usize..40) {
+            check_appended(f64::from_bits(bits), prefix);
+        }
+    }
+
     #[test]
     fn round_trip_precision() {
         let pose = Isometry3::new(Vector3::new(0.1, 1.0 / 3.0, -2e-17), Vector3::new(0.3, -0.2, 0.1));
