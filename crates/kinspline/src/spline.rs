@@ -434,8 +434,8 @@ impl KinematicSpline {
         }
     }
 
-    /// The angular speeds (per unit `s`) at five parameters of segment `i`, the Bézier ones
-    /// evaluated together, lane by lane.
+    /// The angular speeds (per unit `s`) at the [`NODES`] parameters of segment `i`, the Bézier
+    /// ones evaluated together, lane by lane.
     fn rotation_speeds(&self, i: usize, s: &[f64; NODES]) -> [f64; NODES] {
         match &self.rotation {
             RotationCurve::Bezier(c) => {
@@ -807,7 +807,7 @@ impl KinematicSpline {
     }
 }
 
-/// Angular speeds of a Bézier segment at five parameters, lane by lane.
+/// Angular speeds of a Bézier segment at [`NODES`] parameters, lane by lane.
 #[inline(always)]
 fn bezier_speeds(c: &bezier::BezierSegment, s: &[f64; NODES]) -> [f64; NODES] {
     bezier::speeds_gathered(&[c; NODES], s)
