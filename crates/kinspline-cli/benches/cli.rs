@@ -30,21 +30,7 @@ fn main() {
         for preset in ["default", "c2", "time-aware", "paper"] {
             let out = if place == "disk" { dir.path().join(format!("out-{preset}.csv")) } else { shm_out.clone() };
             let _ = std::fs::remove_file(&shm_out);
-            let args = [
-                "interpolate",
-                keys.to_str().unwrap(),
-                "--per-segment",
-                "5",
-                "--preset",
-                preset,
-                "-o",
-                out.to_str().unwrap(),
-            ];
-            let (secs, rows, rss) = timed_run(bin, &args);
-            println!(
-                "output on {place:<14} preset {preset:<10} {ROWS} keys -> {rows} rows in {secs:.2} s: {:.2} M output rows/s, peak RSS {rss} kB",
-                rows as f64 / secs / 1e6
-            );
+            report(&format!("output on {place:<14}"), preset, interpolate(bin, &keys, preset, &out));
         }
     }
     // Fifty bodies of 20 000 keys each (the same 10⁶ rows): built in parallel, then evaluated
@@ -56,22 +42,8 @@ fn main() {
         // disk slows down (the disk floor below shows it), and this measures the command.
         let out = if shm.is_dir() { shm_out.clone() } else { dir.path().join(format!("bodies-out-{preset}.csv")) };
         let _ = std::fs::remove_file(&shm_out);
-        let args = [
-            "interpolate",
-            bodies.to_str().unwrap(),
-            "--per-segment",
-            "5",
-            "--preset",
-            preset,
-            "-o",
-            out.to_str().unwrap(),
-        ];
-        let (secs, rows, rss) = timed_run(bin, &args);
-        println!(
-            "{BODIES} bodies, output {}, preset {preset:<10} {ROWS} keys -> {rows} rows in {secs:.2} s: {:.2} M output rows/s, peak RSS {rss} kB",
-            if shm.is_dir() { "in memory" } else { "on disk" },
-            rows as f64 / secs / 1e6
-        );
+        let place = if shm.is_dir() { "in memory" } else { "on disk" };
+        report(&format!("{BODIES} bodies, output {place},"), preset, interpolate(bin, &bodies, preset, &out));
     }
     // The disk's floor: the same bytes copied to a new file on it and synced.
     let _ = Command::new("sync").status();
@@ -123,6 +95,21 @@ fn write_table(path: &std::path::Path, bodies: usize, rows: usize) {
             .unwrap();
         }
     }
+}
+
+/// `kinspline interpolate TABLE --per-segment 5 --preset PRESET -o OUT`, timed by [`timed_run`].
+fn interpolate(bin: &str, table: &std::path::Path, preset: &str, out: &std::path::Path) -> (f64, usize, String) {
+    let args =
+        ["interpolate", table.to_str().unwrap(), "--per-segment", "5", "--preset", preset, "-o", out.to_str().unwrap()];
+    timed_run(bin, &args)
+}
+
+/// One result line: what was run, the preset, rows, seconds, rows per second and peak RSS.
+fn report(what: &str, preset: &str, (secs, rows, rss): (f64, usize, String)) {
+    println!(
+        "{what} preset {preset:<10} {ROWS} keys -> {rows} rows in {secs:.2} s: {:.2} M output rows/s, peak RSS {rss} kB",
+        rows as f64 / secs / 1e6
+    );
 }
 
 /// Runs the command after a `sync` (so that no run pays for the previous one's write-back):

@@ -109,9 +109,13 @@ fn vandermonde_inverse() -> nalgebra::SMatrix<f64, NODES, NODES> {
 /// by `speeds`.
 fn gauss(speeds: &impl Fn(&[f64; NODES]) -> [f64; NODES], a: f64, b: f64) -> (SVector<f64, NODES>, f64) {
     let h = b - a;
-    let f = SVector::<f64, NODES>::from(speeds(&GAUSS.map(|(x, _)| a + x * h)));
-    let integral = GAUSS.iter().zip(f.iter()).map(|(&(_, w), fm)| w * fm).sum::<f64>() * h;
-    (f, integral)
+    let f = speeds(&GAUSS.map(|(x, _)| a + x * h));
+    (SVector::from(f), gauss_rule(&f) * h)
+}
+
+/// The Gauss–Legendre rule on `[0, 1]` applied to the node values `f`.
+fn gauss_rule(f: &[f64; NODES]) -> f64 {
+    GAUSS.iter().zip(f).map(|(&(_, w), fm)| w * fm).sum()
 }
 
 impl ArcTables {
@@ -191,7 +195,6 @@ impl ArcBlock {
         ends: &impl Fn(usize) -> (f64, f64),
     ) -> Self {
         let nodes = GAUSS.map(|(x, _)| x);
-        let integral = |f: &[f64; NODES]| GAUSS.iter().zip(f).map(|(&(_, w), fm)| w * fm).sum::<f64>();
         let end = range.end;
         // The first interval's node values of the next segment, when computed with this one's.
         let mut next: Option<[f64; NODES]> = None;
@@ -224,7 +227,7 @@ impl ArcBlock {
                 }
                 None => speeds(&nodes),
             };
-            let (f, estimate) = (SVector::<f64, NODES>::from(f), integral(&f));
+            let (f, estimate) = (SVector::<f64, NODES>::from(f), gauss_rule(&f));
             stack.push(Piece { a: 0.0, b: 1.0, f, integral: estimate, sa: first, sb: last, depth: 0 });
             // Speed error allowed: its integral over the segment stays below the tolerance of S.
             let tol = ARC_REFINE_TOLERANCE * f64::max(estimate, f64::MIN_POSITIVE);

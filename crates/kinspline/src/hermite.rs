@@ -169,6 +169,13 @@ pub(crate) fn effective_ends(ends: EndCondition, stationary: &[bool]) -> (EndCon
     (start, finish)
 }
 
+/// Whether knot `k` ends or starts a stationary segment: its velocity is zero (its row of
+/// [`c2_rows`] is `vₖ = 0`).
+#[inline]
+fn rests(k: usize, stationary: &[bool]) -> bool {
+    (k > 0 && stationary[k - 1]) || stationary.get(k).copied().unwrap_or(false)
+}
+
 /// The right-hand side of row `k` of [`c2_rows`] for new velocity-dependent terms: `base` (the
 /// right-hand side with zero terms) plus the terms' part, `−Nᵉₖ₋₁ + Nˢₖ` with `Nᵉᵢ = nl_end(i)`
 /// and `Nˢᵢ = nl_start(i)` the terms at the end and the start of segment `i` (none in reflected,
@@ -187,8 +194,7 @@ pub(crate) fn c2_nonlinear_rhs<V>(
 where
     V: Copy + std::ops::Add<Output = V> + std::ops::Sub<Output = V>,
 {
-    let still = (k > 0 && stationary[k - 1]) || (k < n && stationary[k]);
-    if still {
+    if rests(k, stationary) {
         base
     } else if k == 0 {
         if start == EndCondition::Natural {
@@ -243,7 +249,7 @@ where
     }
     let rows = crate::map_indices(n + 1, |k| {
         // Stationary segments rest: zero velocity at both of their knots.
-        if (k > 0 && stationary[k - 1]) || (k < n && stationary[k]) {
+        if rests(k, stationary) {
             return Row { lower: zero_b, diag: B::identity(), upper: zero_b, rhs: zero_v };
         }
         if k == 0 {

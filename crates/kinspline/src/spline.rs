@@ -593,13 +593,12 @@ impl KinematicSpline {
         let mut cursor = Cursor { seg: None, last: f64::NEG_INFINITY };
         let mut first = 0;
         let mut s = [0.0; POSE_LANES];
-        let mut lanes = [Isometry3::identity(); POSE_LANES];
         let mut pending = 0;
         let mut seg = 0;
         for (k, &t) in ts.iter().enumerate() {
             let (i, sk) = self.step(&mut cursor, k, t)?;
             if pending > 0 && i != seg {
-                self.emit_partial(seg, &s[..pending], first, &mut emit);
+                self.emit_batch(seg, &s[..pending], first, &mut emit);
                 pending = 0;
             }
             if pending == 0 {
@@ -609,26 +608,23 @@ impl KinematicSpline {
             s[pending] = sk;
             pending += 1;
             if pending == POSE_LANES {
-                self.poses_on_segment(i, &s, &mut lanes);
-                for (l, p) in lanes.iter().enumerate() {
-                    emit(first + l, *p);
-                }
+                self.emit_batch(i, &s, first, &mut emit);
                 pending = 0;
             }
         }
         if pending > 0 {
-            self.emit_partial(seg, &s[..pending], first, &mut emit);
+            self.emit_batch(seg, &s[..pending], first, &mut emit);
         }
         Ok(())
     }
 
-    /// The poses of fewer than [`POSE_LANES`] queries on segment `seg` (queries `first..` of the
-    /// walk): one alone by the single evaluation, more in four or eight lanes with the unused
-    /// lanes repeating the last parameter (their results are dropped). Lanes do not interact, so
-    /// the results are the bits of single evaluations; with a few queries per segment (the
-    /// command's `--per-segment 5`) this keeps the evaluation in lanes.
+    /// The poses of up to [`POSE_LANES`] queries on segment `seg` (queries `first..` of the
+    /// walk): one alone by the single evaluation, more in four or eight lanes, a partial batch
+    /// with the unused lanes repeating its last parameter (their results are dropped). Lanes do
+    /// not interact, so the results are the bits of single evaluations; with a few queries per
+    /// segment (the command's `--per-segment 5`) this keeps the evaluation in lanes.
     #[inline(always)]
-    fn emit_partial(&self, seg: usize, s: &[f64], first: usize, emit: &mut impl FnMut(usize, Isometry3<f64>)) {
+    fn emit_batch(&self, seg: usize, s: &[f64], first: usize, emit: &mut impl FnMut(usize, Isometry3<f64>)) {
         fn padded<const L: usize>(s: &[f64]) -> [f64; L] {
             let mut p = [s[s.len() - 1]; L];
             p[..s.len()].copy_from_slice(s);
