@@ -16,9 +16,10 @@ fn main() {
     write_table(&keys, 1, ROWS);
     // Output on the disk (the temporary directory) and, where the machine has it, in memory
     // (/dev/shm, tmpfs): the first includes the disk's own write speed, which the last line
-    // measures by copying the same output with an fsync. Every disk run writes a new file (a
-    // file replaced on the disk is freed in the background, which measurably slowed the runs
-    // that followed); the memory runs' file is removed before each run, outside the timing.
+    // measures by copying the same output with an fsync. Every disk run writes a new file
+    // (replacing a 0.7 GB file costs the replacing run ≈ 0.2 s on this machine, measured by
+    // hand, which a run writing a new file does not pay); the memory runs' file is removed
+    // before each run, outside the timing.
     let shm = std::path::Path::new("/dev/shm");
     let mut places = vec!["disk"];
     if shm.is_dir() {
