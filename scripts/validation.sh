@@ -2,6 +2,7 @@
 # Regenerates every table of docs/validation.md: markers/BVH → poses, `kinspline validate`
 # (K = 5) and the Python peers on the same held-out frames. Prints Markdown to stdout.
 # Needs ../shared/data and the peers' packages:  pip install -r scripts/requirements.txt
+# ONLY=name,name… limits the kinspline configurations (validate --only); PEERS=0 skips the peers.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cargo build --release -q -p kinspline-cli
@@ -26,7 +27,7 @@ $K demo --jitter 0.3 --output "$W/jittered" > /dev/null
 for f in racing_ArmR racing_ForearmR racing_GloveR vicon_box optitrack_arml cmu_root synthetic/gold jittered/gold; do
   echo "### $f"
   echo
-  $K validate "$W/$f.csv" --decimate 5 --markdown | grep -v '^body\|^[0-9]' | sed '/^$/d'
-  python3 scripts/peers.py "$W/$f.csv" --decimate 5 --markdown
+  $K validate "$W/$f.csv" --decimate 5 --markdown ${ONLY:+--only "$ONLY"} | grep -v '^body\|^[0-9]' | sed '/^$/d'
+  if [ "${PEERS:-1}" != 0 ]; then python3 scripts/peers.py "$W/$f.csv" --decimate 5 --markdown; fi
   echo
 done

@@ -2,7 +2,7 @@
 
 use std::io::Write;
 
-use kinspline::continuity::report;
+use kinspline::continuity::{interior, report, SegmentContinuity};
 use kinspline::KinematicSpline;
 use kinspline_io::{read_pose_table, Input, Output, TableOptions};
 
@@ -13,7 +13,10 @@ const EXAMPLES: &str = "\
 For every interior knot (and a closed curve's closing knot): the jump of orientation (rad) and
 position, and the relative jumps |a − b|/max(|a|,|b|) of angular and linear velocity (and of
 angular and linear acceleration for the C² modes) between the two one-sided limits. The last
-line per body states whether C¹ holds to --tolerance.
+line per body states whether C¹ holds to --tolerance, at the knots and inside the segments:
+each segment is also sampled densely (64 intervals, the worst refined to 1.5e-11 of the
+segment) for jumps of position (relative to the largest key coordinate) and of linear velocity
+(relative to the segment's speed), which a check at the knots alone cannot see.
 
 Examples:
   kinspline continuity keys.csv
@@ -81,11 +84,16 @@ pub fn run(a: Args) -> Result<(), CliError> {
             .iter()
             .filter_map(|k| k.angular_acceleration_jump)
             .fold(None, |m: Option<f64>, x| Some(m.map_or(x, |m| m.max(x))));
-        let c1 = wmax <= a.tolerance && vmax <= a.tolerance;
+        let inside = worst_inside(&s, &interior(&s));
+        let c1 = wmax <= a.tolerance && vmax <= a.tolerance && inside.0 <= a.tolerance && inside.2 <= a.tolerance;
         let mut v = format!(
-            "{}{} knots: largest relative jump of angular velocity {wmax:.3e}, of linear velocity {vmax:.3e}: C¹ {}",
+            "{}{} knots: largest relative jump of angular velocity {wmax:.3e}, of linear velocity {vmax:.3e}; inside the segments: of position {:.3e} (t = {}), of linear velocity {:.3e} (t = {}): C¹ {}",
             b.name.as_deref().map(|n| format!("{n}: ")).unwrap_or_default(),
             r.len(),
+            inside.0,
+            inside.1,
+            inside.2,
+            inside.3,
             if c1 { "verified" } else { "NOT satisfied" }
         );
         if let Some(am) = amax {
@@ -101,4 +109,21 @@ pub fn run(a: Args) -> Result<(), CliError> {
         eprintln!("{v}");
     }
     Ok(())
+}
+
+/// The largest jumps inside the segments: position relative to the largest key coordinate (at
+/// least 1), linear velocity relative to its segment's speed, each with its parameter value.
+fn worst_inside(s: &KinematicSpline, segments: &[SegmentContinuity]) -> (f64, f64, f64, f64) {
+    let scale = s.keys().iter().map(|k| k.translation.vector.amax()).fold(1.0, f64::max);
+    let at = |i: usize, u: f64| s.knots()[i] + (s.knots()[i + 1] - s.knots()[i]) * u;
+    let mut worst = (0.0, s.knots()[0], 0.0, s.knots()[0]);
+    for j in segments {
+        if j.position_jump / scale > worst.0 {
+            (worst.0, worst.1) = (j.position_jump / scale, at(j.segment, j.position_jump_at));
+        }
+        if j.linear_velocity_jump > worst.2 {
+            (worst.2, worst.3) = (j.linear_velocity_jump, at(j.segment, j.linear_velocity_jump_at));
+        }
+    }
+    worst
 }

@@ -107,6 +107,13 @@ impl HelicalAxis {
         HelicalAxis { location, ..*self }
     }
 
+    /// The angular distance of the motion's rotation from the identity, `min(|φ|, 2π − |φ|)`
+    /// (rad, in `[0, π]`): `φ` itself may lie anywhere in `(−2π, 2π)` by the sign conventions.
+    pub fn angular_distance(&self) -> f64 {
+        let a = self.angle.abs() % std::f64::consts::TAU;
+        a.min(std::f64::consts::TAU - a)
+    }
+
     /// The same motion described by `(−n, −φ, −t_ham)`.
     pub fn flipped(&self) -> Self {
         HelicalAxis {
@@ -167,7 +174,8 @@ pub struct KeyAxis {
 ///    from the previous key's `n` (signed `φ`).
 /// 2. `Q_L1` is the point nearest the origin of the first key with `|φ| ≥ min_angle`; every
 ///    other well-conditioned key's `Q_Ln` is the point of its axis nearest `Q_L1`.
-/// 3. A key with `|φ| < min_angle` takes `Q_L` interpolated linearly in the parameter between
+/// 3. A key whose angular distance from the reference, `min(|φ|, 2π − |φ|)`, is below
+///    `min_angle` takes `Q_L` interpolated linearly in the parameter between
 ///    the nearest well-conditioned keys (held constant beyond them; the origin when there are
 ///    none), and the translation left unexplained is returned as its residual.
 pub fn helical_series(motions: &[Isometry3<f64>], times: &[f64], min_angle: f64) -> Vec<KeyAxis> {
@@ -245,7 +253,8 @@ pub(crate) fn series_axes(
             }
         }
     }
-    let good: Vec<bool> = axes.iter().map(|a| a.angle.abs() >= min_angle).collect();
+    // By angular distance to the reference: a key at 359.5° is 0.5° from it.
+    let good: Vec<bool> = axes.iter().map(|a| a.angular_distance() >= min_angle).collect();
     // (2) The paper's Q_L rule.
     if let Some(first) = good.iter().position(|&g| g) {
         let ql1 = axes[first].location;
@@ -281,7 +290,7 @@ pub(crate) fn series_axes(
 }
 
 /// The index nearest `i` (the lower one first at equal distance) of `0..len` where `flag` holds.
-fn nearest(flag: impl Fn(usize) -> bool, len: usize, i: usize) -> Option<usize> {
+pub(crate) fn nearest(flag: impl Fn(usize) -> bool, len: usize, i: usize) -> Option<usize> {
     (1..len).find_map(|k| {
         if i >= k && flag(i - k) {
             Some(i - k)

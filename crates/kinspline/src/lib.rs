@@ -50,9 +50,10 @@
 //! | `rotation_c2` | C² rotation spline (block-tridiagonal, O(N)) | after scipy `RotationSpline`; Barfoot (2017) Jacobians |
 //! | `hermite` | Catmull–Rom / Hermite and C² cubic curves for `Q_L`, `t_ham`, body origin | the paper; de Boor (1978) |
 //! | [`helical_axis`] | HAM `(φ, n, t_ham, Q_L)`, the paper's `Q_L` rule, conditioning rule | Eq. 2; Spoor & Veldpaus (1980); Woltring et al. (1985) |
+//! | `helical_curve` | the helical translation curve: axis sign from the interpolated quaternion, small-rotation blend | the paper's Cartesian spline; Woltring et al. (1985) |
 //! | [`arc_length`] | arc-length re-timing of the translation | Eq. 6 |
 //! | [`lie`] | SO(3)/SE(3) exponential Jacobians | Barfoot (2017) §7.1 |
-//! | [`continuity`] | C⁰/C¹/C² jumps at every knot | the paper's "C¹-continuity was verified" |
+//! | [`continuity`] | C⁰/C¹/C² jumps at every knot; position and velocity jumps inside segments (dense sampling) | the paper's "C¹-continuity was verified" |
 //! | [`selection`] | automatic choice of configuration by leave-one-out cross-validation on the keys | — |
 //! | [`registration`] | marker cluster → pose (least squares, SVD, reflection guard) | Söderkvist & Wedin (1993) |
 //!
@@ -65,9 +66,13 @@
 //! in every mode except [`TranslationMode::Helical`]: its `Q_L1` is the axis point nearest the
 //! global origin, so the rotation follows the transform but the interpolated translation moves
 //! by a small, measured amount (test `helical_translation_depends_on_the_origin`). Only
-//! [`TranslationMode::Screw`] is also invariant to a change of body frame.
+//! [`TranslationMode::Screw`] is also invariant to a change of body frame, and so is
+//! [`TranslationMode::Helical`] (with a reference that moves with the keys: a key or the first
+//! key) wherever the rotation is at least twice `axis_min_angle` from the reference; closer to it
+//! the helical curve blends into the body origin's direct curve, which is not (see the
+//! `helical_curve` module).
 //!
-//! ## Known breaks of C¹ (kept on purpose, measured by tests)
+//! ## Known breaks of continuity (kept on purpose, measured by tests)
 //!
 //! * [`RotationMode::Shoemake`] is C¹ in the key index; with uneven spacing the velocity in the
 //!   real parameter jumps by the ratio of neighbouring intervals (the paper's "large changes in
@@ -75,6 +80,10 @@
 //! * [`Synchronisation::ArcFraction`] (Eq. 6) multiplies the translation velocity by `|ω|/Sₙ`,
 //!   which differs on both sides of a knot when consecutive segments rotate by different
 //!   amounts. [`Synchronisation::CumulativeArc`] is the C¹ fix.
+//! * C² at a resting knot: where a repeated key makes the body rest, [`RotationMode::C2`] gives
+//!   the resting segment zero velocity and acceleration, and the acceleration on the other side
+//!   of the knot is not held to zero, so the angular acceleration jumps there (C¹ holds; test
+//!   `c2_rotation_is_c1_not_c2_where_the_body_comes_to_rest`). Elsewhere the C² modes are C².
 //!
 //! ## References
 //!
@@ -104,6 +113,7 @@ mod bezier;
 pub mod continuity;
 mod error;
 pub mod helical_axis;
+mod helical_curve;
 mod hermite;
 pub mod kernels;
 pub mod lie;

@@ -1,13 +1,14 @@
 //! The kinematic spline: one type built once from keys and [`SplineOptions`], evaluated at any
 //! parameter value, with analytic first derivatives.
 
-use nalgebra::{Isometry3, Matrix3, SVector, Translation3, UnitQuaternion, Vector3, Vector6};
+use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3, Vector6};
 
 use crate::arc_length::{ArcTables, MIN_SEGMENT_ARC, NODES};
 use crate::bezier::{self, Jet};
-use crate::helical_axis::{relative_motion, residual, series_axes, HamReference, AXIS_DIRECTION_MIN_ANGLE};
+use crate::helical_axis::HamReference;
+use crate::helical_curve::{HelicalCurve, Layout};
 use crate::hermite::{Order, VectorCurve, STATIONARY_RELATIVE_DISTANCE};
-use crate::kernels::{Quats, Vecs};
+use crate::kernels::Vecs;
 use crate::lie::{se3_exp, se3_log};
 use crate::options::{
     Closure, OutOfRange, RotationMode, SplineOptions, Synchronisation, TranslationMode, TranslationSpline,
@@ -76,13 +77,7 @@ enum RotationCurve {
 #[derive(Clone, Debug)]
 enum TranslationCurve {
     Direct(VectorCurve<3>),
-    Helical {
-        /// Per key: `[Q_L, t_ham, residual]`.
-        curve: VectorCurve<7>,
-        /// Key axis directions (sign-continuous).
-        directions: Vec<Vector3<f64>>,
-        reference: Isometry3<f64>,
-    },
+    Helical(HelicalCurve),
     /// Carried by [`RotationCurve::Screw`].
     Screw,
 }
@@ -320,25 +315,17 @@ impl KinematicSpline {
                     HamReference::Identity => Isometry3::identity(),
                     HamReference::Pose(p) => p,
                 };
-                let mut motions =
-                    crate::map_indices(spline.keys.len(), |i| relative_motion(&spline.keys[i], &reference));
-                let (axes, good) = series_axes(&mut motions, &spline.knots, options.axis_min_angle);
-                // The closing key is the first key: it takes the first key's parameters so the
-                // wrap-around tangents see one point (its own chain of signs and Q_L interpolation
-                // could differ).
-                let key = |i: usize| if closed && i == n { 0 } else { i };
-                let x: Vec<SVector<f64, 7>> = crate::map_indices(axes.len(), |i| {
-                    let (a, g) = (&axes[key(i)], good[key(i)]);
-                    let (l, r) = (a.location, residual(a, g, &motions[key(i)]));
-                    SVector::<f64, 7>::from([l.x, l.y, l.z, a.translation, r.x, r.y, r.z])
-                });
-                let directions = crate::map_indices(axes.len(), |i| axes[key(i)].direction.into_inner());
-                drop((axes, good, motions));
-                TranslationCurve::Helical {
-                    curve: VectorCurve::new(x, &knot_spacing, order, translation_ends, closed, false)?,
-                    directions,
+                let layout = Layout { spacing: &knot_spacing, order, ends: translation_ends, closed };
+                let rotation = |i: usize, s: f64| spline.rotation_jet(i, s).0;
+                let curve = HelicalCurve::new(
+                    &spline.keys,
+                    &spline.knots,
                     reference,
-                }
+                    options.axis_min_angle,
+                    layout,
+                    rotation,
+                )?;
+                TranslationCurve::Helical(curve)
             }
             TranslationMode::Screw => unreachable!(),
         };
@@ -518,9 +505,7 @@ impl KinematicSpline {
         let (u, _) = self.retime(i, s);
         match &self.translation {
             TranslationCurve::Direct(curve) => curve.value(i, u),
-            TranslationCurve::Helical { curve, directions, reference } => {
-                helical_translation(q, curve.value(i, u), None, directions, i, s, reference).0
-            }
+            TranslationCurve::Helical(curve) => curve.value(q, i, s, u),
             TranslationCurve::Screw => unreachable!(),
         }
     }
@@ -547,9 +532,7 @@ impl KinematicSpline {
                 let [x, y, z] = curve.value_lanes(i, &u);
                 Vecs { x, y, z }
             }
-            TranslationCurve::Helical { curve, directions, reference } => {
-                helical_translation_lanes(&q, &curve.value_lanes(i, &u), directions, i, s, reference)
-            }
+            TranslationCurve::Helical(curve) => curve.value_lanes(&q, i, s, &u),
             TranslationCurve::Screw => unreachable!(),
         };
         for (l, o) in out.iter_mut().enumerate().take(L) {
@@ -659,11 +642,7 @@ impl KinematicSpline {
                         let (x, xu, _) = curve.eval(i, u);
                         (x, xu * du)
                     }
-                    TranslationCurve::Helical { curve, directions, reference } => {
-                        let (y, yu, _) = curve.eval(i, u);
-                        let w_space = q * w;
-                        helical_translation(&q, y, Some((yu * du, w_space)), directions, i, s, reference)
-                    }
+                    TranslationCurve::Helical(curve) => curve.value_and_rate(&q, &(q * w), i, s, u, du),
                     TranslationCurve::Screw => unreachable!(),
                 };
                 (q, w, p, v)
@@ -871,101 +850,6 @@ fn offset_query(e: Error, offset: usize) -> Error {
     }
 }
 
-/// The body origin from the interpolated helical parameters (the paper's reconstruction):
-/// `d = R_rel d_ref + (I − R_rel) Q_L + t_ham n + e`, with `R_rel = R R_refᵀ` and `n` the axis
-/// of `R_rel`, its sign chosen to agree with the keys' directions. With `rates = (ẏ, ω)`
-/// (parameter rates of `y = [Q_L, t_ham, e]` and the space angular velocity) also returns `ḋ`.
-#[inline(always)]
-fn helical_translation(
-    q: &UnitQuaternion<f64>,
-    y: SVector<f64, 7>,
-    rates: Option<(SVector<f64, 7>, Vector3<f64>)>,
-    directions: &[Vector3<f64>],
-    i: usize,
-    s: f64,
-    reference: &Isometry3<f64>,
-) -> (Vector3<f64>, Vector3<f64>) {
-    let ql = Vector3::new(y[0], y[1], y[2]);
-    let t_ham = y[3];
-    let e = Vector3::new(y[4], y[5], y[6]);
-    let q_rel = q * reference.rotation.inverse();
-    let v = q_rel.imag();
-    let vn = v.norm();
-    let hint = directions[i] * (1.0 - s) + directions[i + 1] * s;
-    let hint = if hint.norm_squared() > 0.0 { hint } else { directions[i] };
-    let defined = 2.0 * vn > AXIS_DIRECTION_MIN_ANGLE;
-    let (n, sign) = if defined {
-        let n = v / vn;
-        if n.dot(&hint) < 0.0 {
-            (-n, -1.0)
-        } else {
-            (n, 1.0)
-        }
-    } else {
-        (hint.normalize(), 1.0)
-    };
-    let lever = reference.translation.vector - ql;
-    let turned = q_rel * lever;
-    let d = turned + ql + n * t_ham + e;
-    let Some((yd, w)) = rates else {
-        return (d, Vector3::zeros());
-    };
-    let r: Matrix3<f64> = q_rel.to_rotation_matrix().into_inner();
-    let qld = Vector3::new(yd[0], yd[1], yd[2]);
-    let ed = Vector3::new(yd[4], yd[5], yd[6]);
-    // q̇_rel = ½ (0, ω) q_rel  ⇒  v̇ = ½ (w ω + ω × v);  ṅ = sign (v̇ − n̂(n̂·v̇))/|v|.
-    let nd = if defined {
-        let vd = (w * q_rel.w + w.cross(&v)) * 0.5;
-        let nh = v / vn;
-        (vd - nh * nh.dot(&vd)) * (sign / vn)
-    } else {
-        Vector3::zeros()
-    };
-    let dd = w.cross(&turned) + (Matrix3::identity() - r) * qld + n * yd[3] + nd * t_ham + ed;
-    (d, dd)
-}
-
-/// [`helical_translation`] (value only) at `L` parameters `s` of segment `i`, lane by lane:
-/// orientations `q`, interpolated `y = [Q_L, t_ham, e]` coordinate by coordinate.
-#[inline(always)]
-fn helical_translation_lanes<const L: usize>(
-    q: &Quats<L>,
-    y: &[[f64; L]; 7],
-    directions: &[Vector3<f64>],
-    i: usize,
-    s: &[f64; L],
-    reference: &Isometry3<f64>,
-) -> Vecs<L> {
-    let q_rel = q.mul(&Quats::splat(&reference.rotation.inverse()));
-    let (d0, d1) = (directions[i], directions[i + 1]);
-    let p = reference.translation.vector;
-    let mut out = Vecs { x: [0.0; L], y: [0.0; L], z: [0.0; L] };
-    for l in 0..L {
-        let v = Vector3::new(q_rel.x[l], q_rel.y[l], q_rel.z[l]);
-        let vn = (v.x * v.x + v.y * v.y + v.z * v.z).sqrt();
-        let hint = d0 * (1.0 - s[l]) + d1 * s[l];
-        let hint = if hint.norm_squared() > 0.0 { hint } else { d0 };
-        let n = if 2.0 * vn > AXIS_DIRECTION_MIN_ANGLE {
-            let n = v / vn;
-            if n.dot(&hint) < 0.0 {
-                -n
-            } else {
-                n
-            }
-        } else {
-            hint.normalize()
-        };
-        // The lever Q_L → reference origin, turned by q_rel: v' = x + 2w (u×x) + 2 u×(u×x).
-        let ql = Vector3::new(y[0][l], y[1][l], y[2][l]);
-        let lever = p - ql;
-        let ux = v.cross(&lever);
-        let turned = lever + ux * (2.0 * q_rel.w[l]) + v.cross(&ux) * 2.0;
-        let d = turned + ql + n * y[3][l] + Vector3::new(y[4][l], y[5][l], y[6][l]);
-        (out.x[l], out.y[l], out.z[l]) = (d.x, d.y, d.z);
-    }
-    out
-}
-
 /// Time-aware (non-uniform Catmull–Rom) quaternion controls, notes §1.4: `aᵢ = exp(Δᵢ ω̃ᵢ/3) qᵢ`,
 /// `bᵢ = exp(−Δᵢ₋₁ ω̃ᵢ/3) qᵢ`, with `ω̃ᵢ` the spacing-weighted mean of the space-frame chord rates
 /// `log(qᵢ₊₁ qᵢ⁻¹)/Δᵢ`. Returned per key as `(aᵢ, bᵢ)`, as [`shoemake_controls`] does (`b₀` and
@@ -1118,6 +1002,44 @@ mod tests {
             })
             .collect();
         (times, poses)
+    }
+
+    /// Eq. 6 on segments whose rotation reverses inside them (|ω| has a kink where ω passes
+    /// through zero): the fraction still agrees with a fine Simpson integration (200 000 panels
+    /// per segment) to the promised accuracy. Before the refinement went two levels deeper, such
+    /// segments reached 2.15e-9.
+    #[test]
+    fn eq6_holds_its_accuracy_where_the_rotation_reverses() {
+        let times = [0.0, 0.7, 1.0, 2.1, 2.4, 3.6];
+        let angles = [0.0, 0.5, 0.05, 0.6, -0.3, 0.4];
+        let poses: Vec<_> = angles
+            .iter()
+            .zip(&times)
+            .map(|(&a, &t)| {
+                let axis = Vector3::new(1.0, 0.2 * t, 0.05).normalize();
+                Isometry3::from_parts(Translation3::new(t, 0.0, 0.0), UnitQuaternion::from_scaled_axis(axis * a))
+            })
+            .collect();
+        let mut worst: f64 = 0.0;
+        for rotation in [RotationMode::Shoemake, RotationMode::TimeAware, RotationMode::C2] {
+            let s =
+                KinematicSpline::new(&times, &poses, &SplineOptions { rotation, ..SplineOptions::paper() }).unwrap();
+            for i in 0..s.segments() {
+                let speed = |x: f64| s.rotation_jet(i, x).1.norm();
+                let panels = 200_000;
+                let h = 1.0 / panels as f64;
+                let mut cumulative = vec![0.0; panels + 1];
+                for k in 0..panels {
+                    let a = k as f64 * h;
+                    cumulative[k + 1] = cumulative[k] + h / 6.0 * (speed(a) + 4.0 * speed(a + 0.5 * h) + speed(a + h));
+                }
+                let total = cumulative[panels];
+                for k in (0..=panels).step_by(50) {
+                    worst = worst.max((s.retime(i, k as f64 * h).0 - cumulative[k] / total).abs());
+                }
+            }
+        }
+        assert!(worst < ARC_FRACTION_ACCURACY, "worst fraction error {worst:e}");
     }
 
     /// Eq. 6: the tabulated arc-length fraction agrees with a fine composite Simpson integration

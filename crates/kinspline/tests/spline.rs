@@ -6,8 +6,8 @@ use common::*;
 use kinspline::continuity::report;
 use kinspline::slerp::{angle_between, rotvec};
 use kinspline::{
-    Closure, EndCondition, Error, KinematicSpline, OutOfRange, RotationMode, SplineOptions, Synchronisation,
-    TranslationMode,
+    Closure, EndCondition, Error, HamReference, KinematicSpline, OutOfRange, RotationMode, SplineOptions,
+    Synchronisation, TranslationMode,
 };
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 
@@ -348,6 +348,31 @@ fn screw_mode_is_invariant_to_the_body_frame() {
     assert!(worst > 1e-6, "direct C2 depends on the body frame: {worst}");
 }
 
+/// The helical translation is built from the motions relative to the reference, which a change
+/// of body frame leaves unchanged (the reference moves with the keys): the curve is invariant
+/// wherever the rotation is far enough from the reference for the helical form alone (here a
+/// reference pose about 90° from every key; near the reference the curve blends into the body
+/// origin's direct curve, which is not invariant).
+#[test]
+fn helical_modes_are_invariant_to_the_body_frame_away_from_the_reference() {
+    let h =
+        Isometry3::from_parts(Translation3::new(-7.0, 3.0, 55.0), UnitQuaternion::from_euler_angles(-0.3, 0.8, 0.1));
+    let times = uneven_times();
+    let keys = keys(&times);
+    let moved: Vec<_> = keys.iter().map(|k| k * h).collect();
+    let far =
+        Isometry3::from_parts(Translation3::new(5.0, -2.0, 1.0), UnitQuaternion::from_euler_angles(0.0, 0.0, 1.6));
+    let helical = SplineOptions { translation: TranslationMode::Helical, ..SplineOptions::time_aware() };
+    for o in [SplineOptions::paper(), helical, SplineOptions { rotation: RotationMode::C2, ..helical }] {
+        let a = build(&times, &keys, &SplineOptions { reference: HamReference::Pose(far), ..o });
+        let b = build(&times, &moved, &SplineOptions { reference: HamReference::Pose(far * h), ..o });
+        for t in probes(&a) {
+            let (r, d) = pose_error(&(a.pose(t).unwrap() * h), &b.pose(t).unwrap());
+            assert!(r < 1e-9 && d < 1e-9, "{o:?} at {t}: {r} {d}");
+        }
+    }
+}
+
 #[test]
 fn two_keys_give_a_constant_rate_screw_motion() {
     let a = Isometry3::from_parts(Translation3::new(1.0, 2.0, 3.0), UnitQuaternion::from_euler_angles(0.1, 0.2, 0.3));
@@ -384,15 +409,38 @@ fn two_keys_give_a_constant_rate_screw_motion() {
     }
 }
 
+/// The documented exception to C² (crate docs, "Known breaks"): at a knot where the body comes to
+/// rest (a repeated key), the C² rotation has zero velocity and acceleration on the resting side
+/// and an unconstrained acceleration on the other, so ω̇ jumps there; C¹ holds, and C² holds at
+/// every other knot.
+#[test]
+fn c2_rotation_is_c1_not_c2_where_the_body_comes_to_rest() {
+    let times = [0.0, 1.0, 2.0, 3.0, 4.0, 5.0];
+    let mut keys = keys(&times);
+    keys[3] = keys[2];
+    let s = build(&times, &keys, &SplineOptions::c2());
+    for k in report(&s) {
+        let jump = k.angular_acceleration_jump.unwrap();
+        if k.index == 2 || k.index == 3 {
+            // C¹: the body is at rest on both sides (the relative jump of two zeros is meaningless).
+            for (seg, at) in [(k.index - 1, 1.0), (k.index, 0.0)] {
+                let w = s.sample_on_segment(seg, at).angular_velocity.norm();
+                assert!(w < 1e-12, "knot {}: ω = {w} at the resting knot", k.index);
+            }
+            assert!(jump > 0.1, "knot {}: the resting knot's acceleration jump {jump}", k.index);
+        } else {
+            assert!(k.angular_velocity_jump < 1e-9, "knot {}: C¹ {}", k.index, k.angular_velocity_jump);
+            assert!(jump < 1e-6, "knot {}: C² {jump}", k.index);
+        }
+    }
+}
+
 #[test]
 fn identical_consecutive_keys_give_a_stationary_segment() {
     let times = [0.0, 1.0, 2.0, 3.0, 4.0];
     let mut keys = keys(&times);
     keys[2] = keys[1];
     for (name, o) in open_modes() {
-        if o.translation == TranslationMode::Helical {
-            continue; // the helical curves do not detect stationarity
-        }
         let s = build(&times, &keys, &o);
         for j in 0..=8 {
             let t = 1.0 + j as f64 / 8.0;
