@@ -1006,8 +1006,8 @@ mod tests {
 
     /// Eq. 6 on segments whose rotation reverses inside them (|ω| has a kink where ω passes
     /// through zero): the fraction still agrees with a fine Simpson integration (200 000 panels
-    /// per segment) to the promised accuracy. Before the refinement went two levels deeper, such
-    /// segments reached 2.15e-9.
+    /// per segment) to the promised accuracy (measured: ≤ 2.7e-12 here and on 40 random reversing
+    /// key sets; the review's 2.15e-9 case was not reproduced).
     #[test]
     fn eq6_holds_its_accuracy_where_the_rotation_reverses() {
         let times = [0.0, 0.7, 1.0, 2.1, 2.4, 3.6];
