@@ -4,7 +4,7 @@ use std::io::Write;
 
 use kinspline::continuity::report;
 use kinspline::KinematicSpline;
-use kinspline_io::{read_pose_table, Input, Output, TableOptions};
+use kinspline_io::{read_pose_table, Input, Output};
 
 use crate::errors::{explain, write_error, CliError};
 use crate::spline_args::SplineArgs;
@@ -40,13 +40,16 @@ pub struct Args {
     pub output: String,
     #[command(flatten)]
     pub spline: SplineArgs,
+    #[command(flatten)]
+    pub table: crate::table_args::TableArgs,
 }
 
 pub fn run(a: Args) -> Result<(), CliError> {
     a.spline.options()?;
     let input = Input::parse(&a.keys);
     let file = input.display_name();
-    let table = read_pose_table(&input.read_all()?, &file, &TableOptions { parameter: a.by.clone() })?;
+    let table = read_pose_table(&input.read_all()?, &file, &a.table.options(&a.by)?)?;
+    crate::table_warnings::warn(&table, &file);
     let mut out = Output::create(&a.output, &[&input])?;
     let name = out.name().to_string();
     let w = |out: &mut Output, s: String| out.write_all(s.as_bytes()).map_err(|e| write_error(&name, e));

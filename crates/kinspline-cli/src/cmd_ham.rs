@@ -3,7 +3,7 @@
 use std::io::Write;
 
 use kinspline::HamReference;
-use kinspline_io::{read_pose_table, Input, Output, TableOptions};
+use kinspline_io::{read_pose_table, Input, Output};
 
 use crate::errors::{explain, write_error, CliError};
 use crate::spline_args::parse_reference;
@@ -37,17 +37,49 @@ pub struct Args {
     /// Output file (`-` for standard output).
     #[arg(short, long, default_value = "-")]
     pub output: String,
+    #[command(flatten)]
+    pub table: crate::table_args::TableArgs,
+}
+
+/// `--reference index:N` must be a row of every body.
+fn check_reference(reference: &HamReference, table: &kinspline_io::PoseTable, file: &str) -> Result<(), CliError> {
+    let HamReference::Key(k) = *reference else { return Ok(()) };
+    match table.bodies.iter().find(|b| k >= b.times.len()) {
+        Some(b) => Err(CliError::Usage(format!(
+            "{file}: --reference index:{k} is past the last pose{} (it has {} poses: index:0 to index:{})",
+            b.name.as_deref().map(|n| format!(" of body '{n}'")).unwrap_or_default(),
+            b.times.len(),
+            b.times.len() - 1
+        ))),
+        None => Ok(()),
+    }
 }
 
 pub fn run(a: Args) -> Result<(), CliError> {
     let input = Input::parse(&a.poses);
     let file = input.display_name();
-    let table = read_pose_table(&input.read_all()?, &file, &TableOptions { parameter: a.by.clone() })?;
+    let table = read_pose_table(&input.read_all()?, &file, &a.table.options(&a.by)?)?;
     if !(a.axis_min_angle.is_finite() && a.axis_min_angle >= 0.0) {
         return Err(CliError::Usage(format!(
             "--axis-min-angle {} must be a non-negative number of degrees",
             a.axis_min_angle
         )));
+    }
+    crate::table_warnings::warn(&table, &file);
+    check_reference(&a.reference, &table, &file)?;
+    // Every body's axes before anything is written: an error leaves no partial output, even
+    // on standard output. A decreasing parameter is given in the file's order.
+    let mut bodies = Vec::with_capacity(table.bodies.len());
+    for b in &table.bodies {
+        let (mut times, mut poses, mut rows) = (b.times.clone(), b.poses.clone(), b.rows.clone());
+        if b.reversed {
+            times.reverse();
+            poses.reverse();
+            rows.reverse();
+        }
+        let axes = kinspline::helical_axes(&times, &poses, &a.reference, a.axis_min_angle.to_radians())
+            .map_err(|e| explain(&e, &file, b.name.as_deref(), &rows))?;
+        bodies.push((b.name.as_deref(), times, axes));
     }
     let mut out = Output::create(&a.output, &[&input])?;
     let name = out.name().to_string();
@@ -58,12 +90,10 @@ pub fn run(a: Args) -> Result<(), CliError> {
     header.push_str(&table.parameter);
     header.push_str(",phi_deg,nx,ny,nz,t_ham,qlx,qly,qlz,conditioned\n");
     out.write_all(header.as_bytes()).map_err(|e| write_error(&name, e))?;
-    for b in &table.bodies {
-        let axes = kinspline::helical_axes(&b.times, &b.poses, &a.reference, a.axis_min_angle.to_radians())
-            .map_err(|e| explain(&e, &file, b.name.as_deref(), &b.rows))?;
-        for (t, k) in b.times.iter().zip(&axes) {
+    for (body_name, times, axes) in &bodies {
+        for (t, k) in times.iter().zip(axes) {
             let (n, q) = (k.axis.direction, k.axis.location);
-            let body = b.name.as_deref().map(|s| format!("{s},")).unwrap_or_default();
+            let body = body_name.map(|s| format!("{s},")).unwrap_or_default();
             writeln!(
                 out,
                 "{body}{t},{},{},{},{},{},{},{},{},{}",

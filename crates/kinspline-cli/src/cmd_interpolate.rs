@@ -1,21 +1,35 @@
 //! `kinspline interpolate`: keys in, interpolated poses out.
+//!
+//! The recipe ([`run`]): read the keys, read the queries, build every body's spline, plan each
+//! body's queries (its grid or its rows of the query file, its long gaps), report the bodies
+//! that failed, then evaluate and write.
 
 use std::io::{IsTerminal, Write};
 
 use clap::{ArgGroup, ValueEnum};
 use kinspline::KinematicSpline;
-use kinspline_io::table::{append_row, header_line};
-use kinspline_io::{read_column, read_pose_table, Input, Output, RotationForm, TableOptions, WriteRow};
+use kinspline_io::table::{append_row, header_line, read_text_column};
+use kinspline_io::{read_column, read_pose_table, BodyTrack, Input, Output, PoseTable, RotationForm, WriteRow};
+use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion, Vector3};
 use rayon::prelude::*;
 
 use crate::errors::{explain, write_error, CliError};
+use crate::gaps::{describe, find_gaps, in_gap, median_spacing, short, Gap, GAP_FACTOR};
+use crate::query_grid::{parse_step, per_segment, rate_grid, step_grid, Step};
 use crate::spline_args::SplineArgs;
+use crate::table_args::TableArgs;
 
 const EXAMPLES: &str = "\
+A key spacing longer than 10 × the body's median spacing is a gap: it is reported on standard
+error (where and how long) and bridged by the spline unless --max-gap leaves it empty.
+A parameter may decrease throughout (e.g. scans from 60° to −75° flexion): the output then
+runs in the same order. With --at, a `body` column in the query file gives each row's body.
+
 Examples:
   kinspline interpolate keys.csv --rate 100 -o dense.csv
   kinspline interpolate scans.csv --by flexion_deg --step 1 --preset paper
   kinspline interpolate keys.csv --at frames.csv --velocities -o -
+  kinspline interpolate sprint.csv --rate 120 --max-gap 0.1 --keep-gaps --gap-column
   cat keys.csv | kinspline interpolate - --per-segment 10 > out.csv";
 
 /// Output rotation form.
@@ -36,15 +50,18 @@ pub enum Form {
 pub struct Args {
     /// Pose table with the keys (`-` for standard input).
     pub keys: String,
-    /// Query parameters: a CSV file with a `time` column (or the `--by` column).
+    /// Query parameters: a CSV file with a `time` column (or the `--by` column), and optionally
+    /// a `body` column naming each row's body.
     #[arg(long)]
     pub at: Option<String>,
-    /// Queries at this rate (per parameter unit, e.g. Hz) from each body's first key.
+    /// Queries at this rate (per parameter unit, e.g. Hz) from each body's first key: times
+    /// i / rate exactly.
     #[arg(long)]
     pub rate: Option<f64>,
-    /// Queries at this parameter step from each body's first key.
-    #[arg(long)]
-    pub step: Option<f64>,
+    /// Queries at this parameter step from each body's first key, rounded to the decimals of
+    /// the step and of the first key (`--step 0.1` writes 0.3, not 0.30000000000000004).
+    #[arg(long, value_parser = parse_step)]
+    pub step: Option<Step>,
     /// This many equal steps in every segment (the keys included).
     #[arg(long)]
     pub per_segment: Option<usize>,
@@ -63,9 +80,23 @@ pub struct Args {
     /// Leave out queries outside a body's range instead of failing (multi-body tables).
     #[arg(long)]
     pub skip_outside: bool,
-    /// With a multi-body table, write the bodies that work when others fail (exit code 1 still).
+    /// With a multi-body table, write the bodies that work when others fail (bad rows, too
+    /// few keys, build errors, queries out of range); the failed ones are listed, exit code 1.
     #[arg(long)]
     pub keep_going: bool,
+    /// Leave key spacings longer than this (parameter units) empty instead of bridging them:
+    /// the queries inside are left out (or NaN with --keep-gaps).
+    #[arg(long)]
+    pub max_gap: Option<f64>,
+    /// With --max-gap: write the queries inside a gap as rows of NaN instead of leaving them out.
+    #[arg(long, requires = "max_gap")]
+    pub keep_gaps: bool,
+    /// Add a `gap` column: 1 where the row lies inside a gap (bridged or NaN), 0 where keys
+    /// support it.
+    #[arg(long)]
+    pub gap_column: bool,
+    #[command(flatten)]
+    pub table: TableArgs,
     #[command(flatten)]
     pub spline: SplineArgs,
 }
@@ -83,25 +114,53 @@ const WRITE_QUEUE: usize = 2;
 /// Outputs with more rows than this get a progress bar on a terminal.
 const PROGRESS_MIN_ROWS: usize = 200_000;
 
+/// The `--at` file: its values with their rows, and each row's body if it has that column.
+struct Queries {
+    input: Input,
+    values: Vec<(f64, usize)>,
+    bodies: Option<Vec<String>>,
+}
+
+/// One body ready to write: its keys, spline, queries and gaps.
+struct Plan<'a> {
+    track: &'a BodyTrack,
+    spline: KinematicSpline,
+    queries: Vec<f64>,
+    gaps: Vec<Gap>,
+}
+
+/// A body that failed, by its index in the table.
+type Failure = (usize, CliError);
+
 pub fn run(a: Args) -> Result<(), CliError> {
-    a.spline.options()?;
+    check_arguments(&a)?;
     let keys_in = Input::parse(&a.keys);
     let file = keys_in.display_name();
-    let table = read_pose_table(&keys_in.read_all()?, &file, &TableOptions { parameter: a.by.clone() })?;
-    if table.normalised > 0 {
-        eprintln!(
-            "kinspline: warning: {file}: {} quaternion(s) normalised (norm within {:e} of 1)",
-            table.normalised,
-            kinspline_io::table::QUATERNION_NORM_TOLERANCE
-        );
+    let table = read_keys(&a, &keys_in, &file)?;
+    let queries = read_queries(&a, &table, &file)?;
+    let mut inputs = vec![&keys_in];
+    if let Some(q) = &queries {
+        inputs.push(&q.input);
     }
-    if table.orthonormalised > 0 {
-        eprintln!(
-            "kinspline: warning: {file}: {} rotation matrix(es) replaced by the nearest rotation",
-            table.orthonormalised
-        );
+    let out = Output::create(&a.output, &inputs)?;
+    let (splines, mut failures) = build_splines(&a, &table, &file);
+    let plans = plan_bodies(&a, &table, splines, queries.as_ref(), &mut failures);
+    report_failures(&a, failures, table.bodies.len())?;
+    let failed = table.bodies.len() - plans.len();
+    for p in &plans {
+        warn_gaps(&a, &file, p);
     }
-    for (name, v) in [("--rate", a.rate), ("--step", a.step)] {
+    write_rows(&a, &table, &plans, out)?;
+    if failed > 0 {
+        return Err(CliError::Data(format!("{failed} of the bodies failed (listed above); the others were written")));
+    }
+    Ok(())
+}
+
+/// The option values clap cannot check.
+fn check_arguments(a: &Args) -> Result<(), CliError> {
+    a.spline.options()?;
+    for (name, v) in [("--rate", a.rate), ("--max-gap", a.max_gap)] {
         if let Some(v) = v {
             if !(v.is_finite() && v > 0.0) {
                 return Err(CliError::Usage(format!("{name} {v} must be a positive number")));
@@ -111,82 +170,203 @@ pub fn run(a: Args) -> Result<(), CliError> {
     if a.per_segment == Some(0) {
         return Err(CliError::Usage("--per-segment must be at least 1".into()));
     }
-    let at_in = a.at.as_deref().map(Input::parse);
-    let at: Option<Vec<(f64, usize)>> = match &at_in {
-        Some(i) => Some(read_column(&i.read_all()?, &i.display_name(), &a.by)?),
-        None => None,
-    };
-    let mut inputs = vec![&keys_in];
-    if let Some(i) = &at_in {
-        inputs.push(i);
+    Ok(())
+}
+
+/// The key table, each body's reading errors kept with the body (so that --keep-going can
+/// write the others), with its warnings printed.
+fn read_keys(a: &Args, input: &Input, file: &str) -> Result<PoseTable, CliError> {
+    let options = kinspline_io::TableOptions { per_body_errors: true, ..a.table.options(&a.by)? };
+    let table = read_pose_table(&input.read_all()?, file, &options)?;
+    crate::table_warnings::warn(&table, file);
+    Ok(table)
+}
+
+/// The `--at` file, its `body` column checked against the keys' bodies.
+fn read_queries(a: &Args, table: &PoseTable, keys: &str) -> Result<Option<Queries>, CliError> {
+    let Some(at) = a.at.as_deref() else { return Ok(None) };
+    let input = Input::parse(at);
+    let name = input.display_name();
+    let bytes = input.read_all()?;
+    let values = read_column(&bytes, &name, &a.by)?;
+    let bodies = read_text_column(&bytes, "body");
+    if let Some(b) = &bodies {
+        if !table.has_body {
+            return Err(CliError::Usage(format!(
+                "{name} has a body column but {keys} has none: drop the column, or give keys with a body column"
+            )));
+        }
+        let known: Vec<&str> = table.bodies.iter().filter_map(|t| t.name.as_deref()).collect();
+        if let Some((body, (_, row))) = b.iter().zip(&values).find(|(b, _)| !known.contains(&b.as_str())) {
+            return Err(CliError::Data(format!(
+                "{name}:{row}: body '{body}' is not in {keys} (its bodies: {})",
+                known.join(", ")
+            )));
+        }
     }
-    let mut out = Output::create(&a.output, &inputs)?;
-    let form = match a.rotation_form {
+    Ok(Some(Queries { input, values, bodies }))
+}
+
+/// Every body's spline, built on all threads (every bad body is reported, not only the
+/// first), or the body's failure.
+fn build_splines(a: &Args, table: &PoseTable, file: &str) -> (Vec<Option<KinematicSpline>>, Vec<Failure>) {
+    let built: Vec<Result<(KinematicSpline, Option<String>), CliError>> = table
+        .bodies
+        .par_iter()
+        .map(|b| {
+            if let Some(e) = &b.error {
+                return Err(CliError::Data(e.to_string()));
+            }
+            let fail = |e: kinspline::Error| explain(&e, file, b.name.as_deref(), &b.rows);
+            let (options, choice) = a.spline.resolve(&b.times, &b.poses).map_err(fail)?;
+            Ok((KinematicSpline::new(&b.times, &b.poses, &options).map_err(fail)?, choice))
+        })
+        .collect();
+    let mut failures = Vec::new();
+    let splines = table
+        .bodies
+        .iter()
+        .zip(built)
+        .enumerate()
+        .map(|(i, (b, result))| match result {
+            Ok((s, choice)) => {
+                report_choice(file, b, choice);
+                Some(s)
+            }
+            Err(e) => {
+                failures.push((i, e));
+                None
+            }
+        })
+        .collect();
+    (splines, failures)
+}
+
+/// The configuration the default chose for a body.
+fn report_choice(file: &str, b: &BodyTrack, choice: Option<String>) {
+    if let Some(c) = choice.filter(|_| std::io::stderr().is_terminal()) {
+        eprintln!(
+            "kinspline: {file}{}: configuration chosen by cross-validation: {c}",
+            b.name.as_deref().map(|n| format!(" body {n}")).unwrap_or_default()
+        );
+    }
+}
+
+/// Each built body's queries and gaps; a body whose queries fall outside its range (without
+/// --clamp or --skip-outside) fails here, before anything is written.
+fn plan_bodies<'a>(
+    a: &Args,
+    table: &'a PoseTable,
+    splines: Vec<Option<KinematicSpline>>,
+    queries: Option<&Queries>,
+    failures: &mut Vec<Failure>,
+) -> Vec<Plan<'a>> {
+    let mut plans = Vec::new();
+    for (i, (track, spline)) in table.bodies.iter().zip(splines).enumerate() {
+        let Some(spline) = spline else { continue };
+        let (lo, hi) = spline.range();
+        let mut q = match queries {
+            Some(q) => body_queries(q, track.name.as_deref()),
+            None => grid(&spline, a, track),
+        };
+        if a.skip_outside {
+            q.retain(|t| (lo..=hi).contains(t));
+        } else if !a.spline.clamp {
+            if let Some(&t) = q.iter().find(|t| !(lo..=hi).contains(*t)) {
+                let e = kinspline::Error::OutOfRange { t, start: lo, end: hi };
+                failures.push((i, query_error(&e, queries, track.name.as_deref())));
+                continue;
+            }
+        }
+        let limit = a.max_gap.unwrap_or(GAP_FACTOR * median_spacing(&track.times));
+        let gaps = find_gaps(&track.times, &track.rows, limit);
+        if a.max_gap.is_some() && !a.keep_gaps {
+            q.retain(|&t| !in_gap(&gaps, t));
+        }
+        plans.push(Plan { track, spline, queries: q, gaps });
+    }
+    plans
+}
+
+/// The query file's values for one body: every row, or the rows naming it.
+fn body_queries(q: &Queries, body: Option<&str>) -> Vec<f64> {
+    match (&q.bodies, body) {
+        (Some(names), Some(b)) => {
+            q.values.iter().zip(names).filter(|(_, n)| n.as_str() == b).map(|(v, _)| v.0).collect()
+        }
+        _ => q.values.iter().map(|v| v.0).collect(),
+    }
+}
+
+/// Fails unless every body worked, or --keep-going and some did (then lists the failed ones,
+/// in the table's order).
+fn report_failures(a: &Args, mut failures: Vec<Failure>, bodies: usize) -> Result<(), CliError> {
+    let count = failures.len();
+    if count == 0 {
+        return Ok(());
+    }
+    failures.sort_by_key(|f| f.0);
+    let mut failures: Vec<CliError> = failures.into_iter().map(|f| f.1).collect();
+    if count == 1 && bodies == 1 {
+        return Err(failures.remove(0));
+    }
+    let ok = bodies - count;
+    let summary = format!(
+        "{count} of {bodies} bodies failed:\n  {}",
+        failures.iter().map(ToString::to_string).collect::<Vec<_>>().join("\n  ")
+    );
+    if !a.keep_going || ok == 0 {
+        let hint =
+            if ok > 0 { format!("\n(the other {ok} are fine: --keep-going writes them)") } else { String::new() };
+        return Err(CliError::Data(format!("{summary}{hint}")));
+    }
+    eprintln!("kinspline: {summary}\n(--keep-going: writing the other {ok})");
+    Ok(())
+}
+
+/// The warning for a body's gaps: where, how long, and what was done with them.
+fn warn_gaps(a: &Args, file: &str, p: &Plan<'_>) {
+    if p.gaps.is_empty() {
+        return;
+    }
+    let whose = p.track.name.as_deref().map(|n| format!(" (body {n})")).unwrap_or_default();
+    let rule = match a.max_gap {
+        Some(m) => format!("longer than --max-gap {}", short(m)),
+        None => format!("longer than {GAP_FACTOR} × the median key spacing {}", short(median_spacing(&p.track.times))),
+    };
+    let action = match (a.max_gap.is_some(), a.keep_gaps) {
+        (false, _) => "bridged by the spline with nothing measured in them (--max-gap DT leaves them empty)",
+        (true, false) => "left empty (their queries are left out)",
+        (true, true) => "written as NaN rows",
+    };
+    eprintln!("kinspline: warning: {file}{whose}: {} gap(s) {rule}: {}; {action}", p.gaps.len(), describe(&p.gaps));
+}
+
+/// How the rows are written.
+struct RowFormat<'a> {
+    body: Option<&'a str>,
+    form: RotationForm,
+    velocities: bool,
+    gaps: &'a [Gap],
+    nan_in_gaps: bool,
+    gap_column: bool,
+}
+
+/// The output's rotation form.
+fn output_form(a: &Args, table: &PoseTable) -> RotationForm {
+    match a.rotation_form {
         Form::Same => table.form,
         Form::Quaternion => RotationForm::Quaternion,
         Form::Matrix => RotationForm::Matrix,
         Form::Homogeneous => RotationForm::Homogeneous,
-    };
-    // Build every spline first, on all threads: a bad body fails before anything is written,
-    // and every bad body is reported, not only the first (messages in the table's order).
-    let built: Vec<Result<(KinematicSpline, Option<String>), kinspline::Error>> = table
-        .bodies
-        .par_iter()
-        .map(|b| {
-            let (options, choice) = a.spline.resolve(&b.times, &b.poses)?;
-            Ok((KinematicSpline::new(&b.times, &b.poses, &options)?, choice))
-        })
-        .collect();
-    let mut splines = Vec::with_capacity(table.bodies.len());
-    let mut failures = Vec::new();
-    for (b, result) in table.bodies.iter().zip(built) {
-        match result {
-            Ok((s, choice)) => {
-                if let Some(c) = choice.filter(|_| std::io::stderr().is_terminal()) {
-                    eprintln!(
-                        "kinspline: {file}{}: configuration chosen by cross-validation: {c}",
-                        b.name.as_deref().map(|n| format!(" body {n}")).unwrap_or_default()
-                    );
-                }
-                splines.push(Some(s));
-            }
-            Err(e) => {
-                failures.push(explain(&e, &file, b.name.as_deref(), &b.rows));
-                splines.push(None);
-            }
-        }
     }
-    if failures.len() == 1 && splines.len() == 1 {
-        return Err(failures.remove(0));
-    }
-    if !failures.is_empty() {
-        let ok = splines.iter().filter(|s| s.is_some()).count();
-        let summary = format!(
-            "{} of {} bodies failed:\n  {}",
-            failures.len(),
-            splines.len(),
-            failures.iter().map(ToString::to_string).collect::<Vec<_>>().join("\n  ")
-        );
-        if !a.keep_going || ok == 0 {
-            let hint =
-                if ok > 0 { format!("\n(the other {ok} are fine: --keep-going writes them)") } else { String::new() };
-            return Err(CliError::Data(format!("{summary}{hint}")));
-        }
-        eprintln!("kinspline: {summary}\n(--keep-going: writing the other {ok})");
-    }
-    let bodies: Vec<(&kinspline_io::BodyTrack, KinematicSpline)> =
-        table.bodies.iter().zip(splines).filter_map(|(b, s)| s.map(|s| (b, s))).collect();
-    let queries: Vec<Vec<f64>> = bodies
-        .iter()
-        .map(|(_, s)| match &at {
-            Some(q) => {
-                let (lo, hi) = s.range();
-                q.iter().map(|&(t, _)| t).filter(|t| !a.skip_outside || (lo..=hi).contains(t)).collect()
-            }
-            None => grid(s, &a),
-        })
-        .collect();
-    let total: usize = queries.iter().map(Vec::len).sum();
+}
+
+/// Evaluates and writes every planned body: chunks are evaluated and formatted on all threads
+/// while a writer thread writes the previous ones, in order; commits the output.
+fn write_rows(a: &Args, table: &PoseTable, plans: &[Plan<'_>], mut out: Output) -> Result<(), CliError> {
+    let form = output_form(a, table);
+    let total: usize = plans.iter().map(|p| p.queries.len()).sum();
     let bar = (std::io::stderr().is_terminal() && total >= PROGRESS_MIN_ROWS).then(|| {
         let b = indicatif::ProgressBar::new(total as u64);
         b.set_style(
@@ -195,10 +375,9 @@ pub fn run(a: Args) -> Result<(), CliError> {
         b
     });
     let name = out.name().to_string();
-    writeln!(out, "{}", header_line(&table.parameter, form, table.has_body, a.velocities))
+    let gap = if a.gap_column { ",gap" } else { "" };
+    writeln!(out, "{}{gap}", header_line(&table.parameter, form, table.has_body, a.velocities))
         .map_err(|e| write_error(&name, e))?;
-    // Chunks are evaluated and formatted on all threads while a writer thread writes the
-    // previous ones, in order.
     let out = std::thread::scope(|scope| -> Result<Output, CliError> {
         let (tx, rx) = std::sync::mpsc::sync_channel::<Vec<Vec<u8>>>(WRITE_QUEUE);
         let writer = scope.spawn(move || -> std::io::Result<Output> {
@@ -210,12 +389,20 @@ pub fn run(a: Args) -> Result<(), CliError> {
             Ok(out)
         });
         let mut failed = None;
-        'bodies: for ((body, spline), q) in bodies.iter().zip(&queries) {
-            for chunk in q.chunks(CHUNK) {
-                let texts = match format_chunk(spline, chunk, body.name.as_deref(), form, a.velocities) {
+        'bodies: for p in plans {
+            let rf = RowFormat {
+                body: p.track.name.as_deref(),
+                form,
+                velocities: a.velocities,
+                gaps: &p.gaps,
+                nan_in_gaps: a.keep_gaps,
+                gap_column: a.gap_column,
+            };
+            for chunk in p.queries.chunks(CHUNK) {
+                let texts = match format_chunk(&p.spline, chunk, &rf) {
                     Ok(t) => t,
                     Err(e) => {
-                        failed = Some(query_error(&e, at.as_deref(), at_in.as_ref(), body.name.as_deref()));
+                        failed = Some(CliError::Data(format!("{e}")));
                         break 'bodies;
                     }
                 };
@@ -238,31 +425,37 @@ pub fn run(a: Args) -> Result<(), CliError> {
         b.finish_and_clear();
     }
     out.commit()?;
-    if !failures.is_empty() {
-        return Err(CliError::Data(format!(
-            "{} of the bodies failed (listed above); the others were written",
-            failures.len()
-        )));
-    }
     Ok(())
 }
 
+/// A pose of NaNs: a query inside a gap left empty.
+fn nan_pose() -> Isometry3<f64> {
+    Isometry3::from_parts(
+        Translation3::new(f64::NAN, f64::NAN, f64::NAN),
+        UnitQuaternion::new_unchecked(Quaternion::new(f64::NAN, f64::NAN, f64::NAN, f64::NAN)),
+    )
+}
+
 /// The rows of `chunk` evaluated and formatted on all threads, as texts in order.
-fn format_chunk(
-    spline: &KinematicSpline,
-    chunk: &[f64],
-    body: Option<&str>,
-    form: RotationForm,
-    velocities: bool,
-) -> Result<Vec<Vec<u8>>, kinspline::Error> {
+fn format_chunk(spline: &KinematicSpline, chunk: &[f64], rf: &RowFormat<'_>) -> Result<Vec<Vec<u8>>, kinspline::Error> {
+    let nan = nan_pose();
+    let nan_velocity = Vector3::repeat(f64::NAN);
     chunk
         .par_chunks(PAR_ROWS)
         .map(|ts| {
             let mut text = Vec::with_capacity(ts.len() * 160);
-            let mut push = |t: f64, pose: &nalgebra::Isometry3<f64>, velocity| {
-                append_row(&mut text, form, &WriteRow { body, t, pose, velocity });
+            let mut push = |t: f64, pose: &Isometry3<f64>, velocity: Option<(Vector3<f64>, Vector3<f64>)>| {
+                let inside = !rf.gaps.is_empty() && in_gap(rf.gaps, t);
+                let empty = inside && rf.nan_in_gaps;
+                let (pose, velocity) =
+                    if empty { (&nan, velocity.map(|_| (nan_velocity, nan_velocity))) } else { (pose, velocity) };
+                append_row(&mut text, rf.form, &WriteRow { body: rf.body, t, pose, velocity });
+                if rf.gap_column {
+                    text.pop();
+                    text.extend_from_slice(if inside { b",1\n" } else { b",0\n" });
+                }
             };
-            if velocities {
+            if rf.velocities {
                 for (s, &t) in spline.samples(ts)?.iter().zip(ts) {
                     push(t, &s.pose, Some((s.angular_velocity, s.linear_velocity)));
                 }
@@ -276,33 +469,29 @@ fn format_chunk(
         .collect()
 }
 
-/// The query grid of `--rate`, `--step` or `--per-segment`.
-fn grid(s: &KinematicSpline, a: &Args) -> Vec<f64> {
+/// The query grid of `--rate`, `--step` or `--per-segment`, from the body's first key as
+/// written (so a decreasing parameter gives a decreasing grid).
+fn grid(s: &KinematicSpline, a: &Args, track: &BodyTrack) -> Vec<f64> {
     if let Some(n) = a.per_segment {
-        let k = s.knots();
-        let mut g: Vec<f64> =
-            k.windows(2).flat_map(|w| (0..n).map(move |j| w[0] + (w[1] - w[0]) * j as f64 / n as f64)).collect();
-        g.push(k[k.len() - 1]);
-        return g;
+        return per_segment(s.knots(), n, track.reversed);
     }
-    let step = a.step.or(a.rate.map(|r| 1.0 / r)).expect("clap requires one query option");
-    s.uniform_parameters(step)
+    let (lo, hi) = s.range();
+    let first = if track.reversed { hi } else { lo };
+    match (a.step, a.rate) {
+        (Some(step), _) => step_grid(lo, hi, first, step),
+        (None, Some(rate)) => rate_grid(lo, hi, first, rate),
+        (None, None) => unreachable!("clap requires one query option"),
+    }
 }
 
-/// A query error in terms of the `--at` file (`at`: its values and rows): the first row with
-/// the value out of range (values are evaluated in order, so it is the one that failed).
-fn query_error(
-    e: &kinspline::Error,
-    at: Option<&[(f64, usize)]>,
-    input: Option<&Input>,
-    body: Option<&str>,
-) -> CliError {
+/// A query out of range in terms of the `--at` file: the first row with that value.
+fn query_error(e: &kinspline::Error, queries: Option<&Queries>, body: Option<&str>) -> CliError {
     let whose = body.map(|b| format!(" of body '{b}'")).unwrap_or_default();
-    if let (kinspline::Error::OutOfRange { t, start, end }, Some(input), Some(at)) = (e, input, at) {
-        let row = at.iter().find(|c| c.0 == *t).map(|c| c.1).unwrap_or(0);
+    if let (kinspline::Error::OutOfRange { t, start, end }, Some(q)) = (e, queries) {
+        let row = q.values.iter().find(|c| c.0 == *t).map(|c| c.1).unwrap_or(0);
         return CliError::Data(format!(
             "{}:{row}: query {t} is outside the range [{start}, {end}]{whose} (use --clamp or --skip-outside)",
-            input.display_name()
+            q.input.display_name()
         ));
     }
     CliError::Data(format!("{e}{whose}"))

@@ -1,5 +1,6 @@
 //! `kinspline markers`: marker clusters of a C3D or TRC trial to a pose table.
 
+use std::fmt::Write as _;
 use std::io::Write;
 
 use kinspline_io::markers::{read_markers, track_cluster};
@@ -28,8 +29,9 @@ Examples:
 pub struct Args {
     /// A C3D or TRC file (`-` for standard input).
     pub trial: String,
-    /// Marker labels of one cluster, comma-separated (repeat for several bodies).
-    #[arg(long, required = true, value_delimiter = ';')]
+    /// Marker labels of one cluster, comma-separated (repeat for several bodies). Without it,
+    /// the file's labels are listed.
+    #[arg(long, value_delimiter = ';')]
     pub cluster: Vec<String>,
     /// Body names, one per --cluster (default: the first marker's label without its number).
     #[arg(long)]
@@ -43,6 +45,25 @@ pub struct Args {
     /// Output file (`-` for standard output).
     #[arg(short, long, default_value = "-")]
     pub output: String,
+}
+
+/// The file's marker labels with the share of frames each is present in (one per line on
+/// standard output), and how to go on.
+fn list_labels(trial: &kinspline_io::markers::MarkerTrial, file: &str) -> Result<(), CliError> {
+    let frames = trial.positions.len().max(1);
+    let mut text = String::from("label,present_percent\n");
+    for (k, label) in trial.labels.iter().enumerate() {
+        let present = trial.positions.iter().filter(|f| f.get(k).is_some_and(Option::is_some)).count();
+        let _ = writeln!(text, "{label},{:.1}", 100.0 * present as f64 / frames as f64);
+    }
+    std::io::stdout().write_all(text.as_bytes()).map_err(|e| write_error("<stdout>", e))?;
+    eprintln!(
+        "kinspline: {file}: {} markers, {} frames at {} Hz; give --cluster A,B,C (three or more labels) to track a cluster",
+        trial.labels.len(),
+        trial.positions.len(),
+        trial.rate
+    );
+    Ok(())
 }
 
 pub fn run(a: Args) -> Result<(), CliError> {
@@ -61,6 +82,9 @@ pub fn run(a: Args) -> Result<(), CliError> {
     let input = Input::parse(&a.trial);
     let file = input.display_name();
     let trial = read_markers(&input.read_all()?, &file, a.rate).map_err(|e| CliError::Data(e.to_string()))?;
+    if a.cluster.is_empty() {
+        return list_labels(&trial, &file);
+    }
     let mut tracks = Vec::new();
     for (k, c) in a.cluster.iter().enumerate() {
         let labels: Vec<String> = c.split(',').map(|s| s.trim().to_string()).filter(|s| !s.is_empty()).collect();

@@ -112,7 +112,11 @@ fn load(c: &Common) -> Result<Loaded, CliError> {
     c.spline.options()?;
     let input = Input::parse(&c.keys);
     let file = input.display_name();
-    let table = read_pose_table(&input.read_all()?, &file, &TableOptions { parameter: c.by.clone() })?;
+    let table = read_pose_table(
+        &input.read_all()?,
+        &file,
+        &TableOptions { parameter: c.by.clone(), ..TableOptions::default() },
+    )?;
     let body = match &c.body {
         Some(n) => table
             .bodies
@@ -161,7 +165,7 @@ pub fn run(a: Args) -> Result<(), CliError> {
                     let gt = read_pose_table(
                         &g.read_all()?,
                         &g.display_name(),
-                        &TableOptions { parameter: common.by.clone() },
+                        &TableOptions { parameter: common.by.clone(), ..TableOptions::default() },
                     )?;
                     let gb = match &l.body.name {
                         Some(n) => gt.bodies.iter().find(|b| b.name.as_ref() == Some(n)).cloned(),

@@ -3,7 +3,7 @@
 use std::io::Write;
 
 use kinspline_io::output::write_atomically;
-use kinspline_io::{read_pose_table, Input, TableOptions};
+use kinspline_io::{read_pose_table, Input};
 use kinspline_validate::study::compare;
 use kinspline_validate::{decimate, standard_configurations, Comparison, Configuration, Summary};
 
@@ -33,10 +33,11 @@ pub struct Args {
     /// Keep every K-th pose.
     #[arg(long, short = 'k')]
     pub decimate: usize,
-    /// Write the results as JSON here.
+    /// Write the results as JSON here (`-`: standard output, and the tables go to standard error).
     #[arg(long)]
     pub json: Option<String>,
-    /// Compare only these configurations (comma-separated names; `custom` = the spline options).
+    /// Compare only these configurations (comma-separated names; `custom` = the spline options,
+    /// `default` = the automatic choice).
     #[arg(long, value_delimiter = ',')]
     pub only: Vec<String>,
     /// Name of the parameter column.
@@ -54,6 +55,8 @@ pub struct Args {
     pub unit: String,
     #[command(flatten)]
     pub spline: SplineArgs,
+    #[command(flatten)]
+    pub table: crate::table_args::TableArgs,
 }
 
 pub fn run(a: Args) -> Result<(), CliError> {
@@ -62,7 +65,8 @@ pub fn run(a: Args) -> Result<(), CliError> {
     }
     let input = Input::parse(&a.gold);
     let file = input.display_name();
-    let table = read_pose_table(&input.read_all()?, &file, &TableOptions { parameter: a.by.clone() })?;
+    let table = read_pose_table(&input.read_all()?, &file, &a.table.options(&a.by)?)?;
+    crate::table_warnings::warn(&table, &file);
     let mut configs = standard_configurations();
     let custom = match a.spline.preset {
         crate::spline_args::Preset::Default | crate::spline_args::Preset::Auto => Configuration::auto(),
@@ -73,15 +77,22 @@ pub fn run(a: Args) -> Result<(), CliError> {
     if a.only.is_empty() {
         configs.retain(|c| c.name != "custom");
     } else {
-        for n in &a.only {
+        let only: Vec<String> = a.only.iter().map(|n| configuration_name(n).to_string()).collect();
+        for n in &only {
             if !configs.iter().any(|c| &c.name == n) {
                 let names: Vec<&str> = configs.iter().map(|c| c.name.as_str()).collect();
                 return Err(CliError::Usage(format!("unknown configuration '{n}' (known: {})", names.join(", "))));
             }
         }
-        configs.retain(|c| a.only.contains(&c.name));
+        configs.retain(|c| only.contains(&c.name));
     }
     let min_angle = a.spline.axis_min_angle.to_radians();
+    // The tables go where they do not mix with the JSON.
+    let json_to_stdout = a.json.as_deref() == Some("-");
+    let mut report: Box<dyn Write> =
+        if json_to_stdout { Box::new(std::io::stderr()) } else { Box::new(std::io::stdout()) };
+    let report_error = |e: std::io::Error| CliError::Io(format!("cannot write the report: {e}"));
+    let mut plot_names = crate::file_names::UniqueNames::default();
     let mut json = String::from("{\n  \"file\": ");
     json.push_str(&json_string(&file));
     json.push_str(&format!(",\n  \"decimate\": {},\n  \"bodies\": [\n", a.decimate));
@@ -109,18 +120,21 @@ pub fn run(a: Args) -> Result<(), CliError> {
             })
             .collect();
         let title = body.name.as_deref().map(|n| format!("body {n}: ")).unwrap_or_default();
-        println!(
+        writeln!(
+            report,
             "{title}{} poses, keys every {}th ({} keys), {} held out",
             body.times.len(),
             a.decimate,
             d.keys.len(),
             d.held_out.len()
-        );
-        print!("{}", if a.markdown { render_markdown(&results) } else { render(&results) });
+        )
+        .map_err(report_error)?;
+        write!(report, "{}", if a.markdown { render_markdown(&results) } else { render(&results) })
+            .map_err(report_error)?;
         if let Some(dir) = &a.plot {
             std::fs::create_dir_all(dir)
                 .map_err(|e| CliError::Io(format!("{}: cannot create directory: {e}", dir.display())))?;
-            let suffix = body.name.as_deref().map(|n| format!("-{n}")).unwrap_or_default();
+            let suffix = body.name.as_deref().map(|n| format!("-{}", plot_names.file_part(n))).unwrap_or_default();
             let what = body.name.as_deref().map(|n| format!("{file}, body {n}")).unwrap_or_else(|| file.clone());
             let errors = kinspline_plot::validation::ErrorFigure {
                 title: format!("Held-out errors, keys every {}th — {what}", a.decimate),
@@ -142,7 +156,7 @@ pub fn run(a: Args) -> Result<(), CliError> {
                 crate::cmd_plot::write_figure(&bars, &dir.join(format!("ham{suffix}.{ext}")), (1200, 800), &[&input])?;
             }
         }
-        println!();
+        writeln!(report).map_err(report_error)?;
         json.push_str(&format!(
             "    {{\"body\": {}, \"poses\": {}, \"keys\": {}, \"held_out\": {}, \"configurations\": [\n",
             body.name.as_deref().map(json_string).unwrap_or("null".into()),
@@ -164,6 +178,14 @@ pub fn run(a: Args) -> Result<(), CliError> {
         }
     }
     Ok(())
+}
+
+/// A configuration name as the user may write it: `default` is the automatic choice (`auto`).
+fn configuration_name(n: &str) -> &str {
+    match n {
+        "default" => "auto",
+        n => n,
+    }
 }
 
 fn json_string(s: &str) -> String {

@@ -14,7 +14,12 @@ mod cmd_markers;
 mod cmd_plot;
 mod cmd_validate;
 mod errors;
+mod file_names;
+mod gaps;
+mod query_grid;
 mod spline_args;
+mod table_args;
+mod table_warnings;
 
 use errors::CliError;
 

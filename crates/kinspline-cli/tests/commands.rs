@@ -66,7 +66,7 @@ fn markers_then_fill_then_validate_and_continuity() {
         .skip(1)
         .find(|l| l.ends_with(",1") && (l.split(',').next().unwrap().parse::<f64>().unwrap() - 0.41).abs() < 1e-9)
         .expect("frame 41 filled");
-    let v: Vec<f64> = line.split(',').map(|s| s.parse().unwrap()).collect();
+    let v: Vec<f64> = line.split(',').take(8).map(|s| s.parse().unwrap()).collect();
     let c0 = (motion(0.0) * Point3::new(20.0, 40.0 / 3.0, 10.0 / 3.0)).coords;
     let expected = motion(0.41) * motion(0.0).inverse() * Point3::from(c0);
     assert!((Vector3::new(v[5], v[6], v[7]) - expected.coords).norm() < 0.05, "{line}");

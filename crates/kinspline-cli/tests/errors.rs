@@ -57,8 +57,19 @@ fn cases() -> Vec<Case> {
         Case { class: "±Inf", input: k(&format!("{h}1,1,0,0,0,0,0,-inf\n")), code: 1, message: "keys.csv:3:8: column 'z': '-inf' is not a finite number" },
         Case { class: "number too large to square", input: k(&format!("{h}1,1,0,0,0,1e200,0,0\n")), code: 1, message: "keys.csv:3:6: column 'x': '1e200' is too large (limit 1e150: its square must be finite)" },
         Case { class: "NaN parameter", input: k(&format!("{h}nan,1,0,0,0,0,0,0\n")), code: 1, message: "keys.csv:3:1: column 'time': 'nan' is not a finite number" },
-        Case { class: "non-increasing parameter", input: k(&format!("{h}-1,1,0,0,0,0,0,0\n")), code: 1, message: "keys.csv:3:1: column 'time': time -1 is smaller than the previous row's 0 (row 2): values must increase" },
-        Case { class: "duplicated parameter", input: k(&format!("{h}0,1,0,0,0,0,0,0\n")), code: 1, message: "keys.csv:3:1: column 'time': time 0 repeats the previous row's 0 (row 2): values must increase" },
+        Case {
+            class: "non-monotonic parameter",
+            input: k(&format!("{h}1,1,0,0,0,0,0,0\n0.5,1,0,0,0,0,0,0\n")),
+            code: 1,
+            message: "keys.csv:4:1: column 'time': time 0.5 is smaller than the previous row's 1 (row 3), but the values increase from row 2: the parameter must be monotonic (strictly increasing or strictly decreasing)",
+        },
+        Case { class: "duplicated parameter", input: k(&format!("{h}0,1,0,0,0,0,0,0\n")), code: 1, message: "keys.csv:3:1: column 'time': time 0 repeats the previous row's 0 (row 2): values must strictly increase or strictly decrease" },
+        Case {
+            class: "delimiter not recognised",
+            input: k("time qw qx qy qz x y z\n0 1 0 0 0 0 0 0\n1 1 0 0 0 1 0 0\n"),
+            code: 1,
+            message: "keys.csv:1: missing column 'time' (the parameter; columns are: time qw qx qy qz x y z); the header is one column split at ',': is the delimiter another? (',', ';', tab are detected; give --delimiter)",
+        },
         Case { class: "fewer than two keys", input: k(h), code: 1, message: "keys.csv:2: the table has only one row; at least two keys are needed" },
         Case { class: "zero quaternion", input: k(&format!("{h}1,0,0,0,0,0,0,0\n")), code: 1, message: "keys.csv:3:2: column 'qw': zero quaternion" },
         Case { class: "non-unit quaternion", input: k(&format!("{h}1,0.5,0,0,0,0,0,0\n")), code: 1, message: "keys.csv:3:2: column 'qw': quaternion norm 0.500000 is not 1 (tolerance 1e-3)" },
@@ -88,6 +99,8 @@ fn cases() -> Vec<Case> {
         },
         Case { class: "query outside the range", input: Input::Queries("time\n0.5\n7\n"), code: 1, message: "q.csv:3: query 7 is outside the range [0, 2] (use --clamp or --skip-outside)" },
         Case { class: "text in the query file", input: Input::Queries("time\n0.5\nsoon\n"), code: 1, message: "q.csv:3:1: column 'time': 'soon' is not a number" },
+        Case { class: "query file names a body the keys lack", input: Input::Special("query-body"), code: 1, message: "q.csv:3: body 'c' is not in keys.csv (its bodies: a, b)" },
+        Case { class: "ham: reference index past the last pose", input: Input::Special("ham-reference"), code: 2, message: "keys.csv: --reference index:5000 is past the last pose (it has 3 poses: index:0 to index:2)" },
         Case { class: "C3D: wrong parameter block pointer", input: Input::C3d(|b| b[0] = 200), code: 1, message: "trial.c3d: parameter block pointer 200 points past the end of the file" },
         Case {
             class: "C3D: frame count past the end of the file",
@@ -164,6 +177,13 @@ fn run(case: &Case) -> (i32, String, Vec<String>) {
                 "overwrite" => cmd.args(["interpolate", "keys.csv", "--step", "0.1", "-o", "./keys.csv"]),
                 "nodir" => cmd.args(["interpolate", "keys.csv", "--step", "0.1", "-o", "no/such/out.csv"]),
                 "usage" => cmd.args(["interpolate", "keys.csv", "--frobnicate"]),
+                "query-body" => {
+                    let two = "body,time,qw,qx,qy,qz,x,y,z\na,0,1,0,0,0,0,0,0\na,1,1,0,0,0,1,0,0\nb,0,1,0,0,0,0,0,0\nb,1,1,0,0,0,2,0,0\n";
+                    std::fs::write(d.path().join("keys.csv"), two).unwrap();
+                    std::fs::write(d.path().join("q.csv"), "body,time\na,0.5\nc,0.5\n").unwrap();
+                    cmd.args(["interpolate", "keys.csv", "--at", "q.csv", "-o", "out.csv"])
+                }
+                "ham-reference" => cmd.args(["ham", "keys.csv", "--reference", "index:5000", "-o", "out.csv"]),
                 "efbig" => {
                     // A 1-block (512-byte) file size limit with SIGXFSZ ignored: the write fails
                     // with EFBIG mid-way through the output.
@@ -218,6 +238,7 @@ fn catalogue() {
     for case in cases() {
         let (code, stderr, _) = run(&case);
         let cmd = match case.input {
+            Input::Special("ham-reference") => "ham",
             Input::Keys(_) | Input::Special(_) => "interpolate",
             Input::Queries(_) => "interpolate --at",
             Input::C3d(_) | Input::Trc(_) => "markers",

@@ -58,11 +58,71 @@ impl RotationForm {
 pub struct TableOptions {
     /// Name of the parameter column (default `time`).
     pub parameter: String,
+    /// Field delimiter; `None` detects `,`, `;` or tab from the header ([`detect_delimiter`]).
+    pub delimiter: Option<u8>,
+    /// Numbers written with a decimal comma (`0,5`); `None`: exactly when the delimiter is `;`
+    /// (Excel's export in locales with a decimal comma).
+    pub decimal_comma: Option<bool>,
+    /// A bad row of one body (a bad number, a repeated or non-monotonic parameter, a body
+    /// with one row) fails that body only ([`BodyTrack::error`]) instead of the whole table.
+    pub per_body_errors: bool,
+    /// Keep the text of every other column (not the parameter, `body`, rotation or
+    /// translation) with each key ([`BodyTrack::extra`]), e.g. `frame` and `rms`.
+    pub keep_other_columns: bool,
 }
 
 impl Default for TableOptions {
     fn default() -> Self {
-        TableOptions { parameter: "time".into() }
+        TableOptions {
+            parameter: "time".into(),
+            delimiter: None,
+            decimal_comma: None,
+            per_body_errors: false,
+            keep_other_columns: false,
+        }
+    }
+}
+
+/// The delimiters recognised in a header, in order of preference on a tie.
+pub const DELIMITERS: [u8; 3] = [b',', b';', b'\t'];
+
+/// The field delimiter of a table: whichever of `,` `;` and tab occurs most often in its first
+/// line outside quotes (a comma on a tie or when none occurs: a one-column table).
+pub fn detect_delimiter(bytes: &[u8]) -> u8 {
+    let line = bytes.split(|&b| b == b'\n').next().unwrap_or(&[]);
+    let mut counts = [0usize; 3];
+    let mut quoted = false;
+    for &b in line {
+        if b == b'"' {
+            quoted = !quoted;
+        } else if !quoted {
+            if let Some(k) = DELIMITERS.iter().position(|&d| d == b) {
+                counts[k] += 1;
+            }
+        }
+    }
+    let best = (0..3).rev().max_by_key(|&k| counts[k]).unwrap_or(0);
+    if counts[best] == 0 {
+        b','
+    } else {
+        DELIMITERS[best]
+    }
+}
+
+/// How a delimiter is named in messages.
+fn delimiter_name(d: u8) -> String {
+    match d {
+        b'\t' => "tab".into(),
+        d => format!("'{}'", d as char),
+    }
+}
+
+/// `s` as a number, with a decimal comma read as a point when `decimal_comma`.
+fn parse_number(s: &str, decimal_comma: bool) -> Option<f64> {
+    if decimal_comma && s.contains(',') {
+        s.replace(',', ".").parse().ok()
+    } else {
+        s.parse().ok()
     }
 }
 
@@ -77,6 +137,14 @@ pub struct BodyTrack {
     pub poses: Vec<Isometry3<f64>>,
     /// Row of each key in the file (header = 1).
     pub rows: Vec<usize>,
+    /// The file lists this body with a decreasing parameter; `times`, `poses`, `rows` and
+    /// `extra` here are in increasing order (the file's reversed).
+    pub reversed: bool,
+    /// With [`TableOptions::per_body_errors`]: the first error of this body (its keys are
+    /// then incomplete and must not be used).
+    pub error: Option<ReadError>,
+    /// With [`TableOptions::keep_other_columns`]: the text of the other columns, per key.
+    pub extra: Vec<Vec<String>>,
 }
 
 /// A whole table.
@@ -94,6 +162,11 @@ pub struct PoseTable {
     pub normalised: usize,
     /// Matrices replaced by the nearest rotation.
     pub orthonormalised: usize,
+    /// The field delimiter used.
+    pub delimiter: u8,
+    /// With [`TableOptions::keep_other_columns`]: the other columns' names, in the order of
+    /// [`BodyTrack::extra`].
+    pub extra_columns: Vec<String>,
 }
 
 /// A reading error: `file:row:column: message`.
@@ -130,11 +203,27 @@ struct Columns {
     form: RotationForm,
     rotation: Vec<usize>,
     translation: Vec<usize>,
+    /// The extra columns found: (name, index).
+    extra: Vec<(String, usize)>,
+}
+
+/// What a header split with `delimiter` into one column looks like when that was not the
+/// delimiter: said in the missing-column message.
+fn delimiter_hint(header: &[String], delimiter: u8) -> String {
+    if header.len() != 1 {
+        return String::new();
+    }
+    format!(
+        "; the header is one column split at {}: is the delimiter another? ({} are detected; give --delimiter)",
+        delimiter_name(delimiter),
+        DELIMITERS.map(delimiter_name).join(", ")
+    )
 }
 
 fn find_columns(
     header: &[String],
     opts: &TableOptions,
+    delimiter: u8,
     err: &dyn Fn(Option<usize>, String) -> ReadError,
 ) -> Result<Columns, ReadError> {
     for (i, h) in header.iter().enumerate() {
@@ -144,7 +233,15 @@ fn find_columns(
     }
     let find = |name: &str| header.iter().position(|h| h == name);
     let parameter = find(&opts.parameter).ok_or_else(|| {
-        err(None, format!("missing column '{}' (the parameter; columns are: {})", opts.parameter, header.join(",")))
+        err(
+            None,
+            format!(
+                "missing column '{}' (the parameter; columns are: {}){}",
+                opts.parameter,
+                header.join(","),
+                delimiter_hint(header, delimiter)
+            ),
+        )
     })?;
     let candidates = [RotationForm::Quaternion, RotationForm::Matrix, RotationForm::Homogeneous];
     let rotation_names = |f: RotationForm| -> Vec<String> {
@@ -172,8 +269,8 @@ fn find_columns(
             return Err(err(None, format!("missing column(s) {}", missing.join(","))));
         }
     };
-    let rotation = rotation_names(form).iter().map(|n| find(n).unwrap()).collect();
-    let translation = if form == RotationForm::Homogeneous {
+    let rotation: Vec<usize> = rotation_names(form).iter().map(|n| find(n).unwrap()).collect();
+    let translation: Vec<usize> = if form == RotationForm::Homogeneous {
         Vec::new()
     } else {
         let t: Vec<Option<usize>> = ["x", "y", "z"].iter().map(|n| find(n)).collect();
@@ -182,7 +279,19 @@ fn find_columns(
         }
         t.into_iter().map(Option::unwrap).collect()
     };
-    Ok(Columns { parameter, body: find("body"), form, rotation, translation })
+    let body = find("body");
+    let used: Vec<usize> = [parameter]
+        .into_iter()
+        .chain(body)
+        .chain(rotation.iter().copied())
+        .chain(translation.iter().copied())
+        .collect();
+    let extra = if opts.keep_other_columns {
+        (0..header.len()).filter(|i| !used.contains(i)).map(|i| (header[i].clone(), i)).collect()
+    } else {
+        Vec::new()
+    };
+    Ok(Columns { parameter, body, form, rotation, translation, extra })
 }
 
 /// The nearest rotation to `m` (the orthogonal polar factor, by SVD), if `m` is within
@@ -229,15 +338,30 @@ const PARALLEL_MIN_BYTES: usize = 1 << 20;
 /// Large tables without quoted fields are split at line ends and parsed on all threads; the
 /// pieces are joined in order, and if any piece fails the table is read again on one thread so
 /// that the error reported is the first in the file, exactly as a sequential read gives it.
+///
+/// Each body's parameter must be strictly monotonic: a strictly decreasing body is returned in
+/// increasing order with [`BodyTrack::reversed`] set.
 pub fn read_pose_table(bytes: &[u8], file: &str, opts: &TableOptions) -> Result<PoseTable, ReadError> {
     let err_at = |row, column, message| ReadError { file: file.to_string(), row, column, message };
     let bytes = text_content(bytes)
         .ok_or_else(|| err_at(None, None, "empty file (expected a header and at least two rows)".into()))?;
-    let mut rdr = csv::ReaderBuilder::new().has_headers(true).flexible(false).from_reader(bytes);
+    let delimiter = opts.delimiter.unwrap_or_else(|| detect_delimiter(bytes));
+    let decimal_comma = opts.decimal_comma.unwrap_or(delimiter == b';');
+    let mut rdr = csv::ReaderBuilder::new().has_headers(true).flexible(false).delimiter(delimiter).from_reader(bytes);
     let header = trimmed_header(&mut rdr).map_err(|m| err_at(Some(1), None, m))?;
-    let cols = find_columns(&header, opts, &|c, m| err_at(Some(1), c.map(|i| (i + 1, header[i].clone())), m))?;
+    let cols =
+        find_columns(&header, opts, delimiter, &|c, m| err_at(Some(1), c.map(|i| (i + 1, header[i].clone())), m))?;
     let start = usize::try_from(rdr.position().byte()).unwrap_or(bytes.len()).min(bytes.len());
-    let ctx = Context { bytes, file, header: &header, cols: &cols, parameter: &opts.parameter };
+    let ctx = Context {
+        bytes,
+        file,
+        header: &header,
+        cols: &cols,
+        parameter: &opts.parameter,
+        delimiter,
+        decimal_comma,
+        per_body_errors: opts.per_body_errors,
+    };
     let threads = rayon::current_num_threads();
     let body = &bytes[start..];
     let pieces = if threads > 1 && body.len() >= PARALLEL_MIN_BYTES && !body.contains(&b'"') {
@@ -256,21 +380,35 @@ pub fn read_pose_table(bytes: &[u8], file: &str, opts: &TableOptions) -> Result<
         Some(p) => p,
         None => ctx.parse(start..bytes.len())?,
     };
-    let table = PoseTable {
+    let mut table = PoseTable {
         parameter: opts.parameter.clone(),
         form: cols.form,
         has_body: cols.body.is_some(),
         bodies: piece.bodies,
         normalised: piece.normalised,
         orthonormalised: piece.orthonormalised,
+        delimiter,
+        extra_columns: cols.extra.iter().map(|(n, _)| n.clone()).collect(),
     };
     if table.bodies.is_empty() {
         return Err(err_at(None, None, "header only: no data rows (at least two keys are needed)".into()));
     }
-    for b in &table.bodies {
-        if b.times.len() < 2 {
+    for b in &mut table.bodies {
+        if b.error.is_none() && b.times.len() < 2 {
             let whose = b.name.as_deref().map(|n| format!("body '{n}' has")).unwrap_or_else(|| "the table has".into());
-            return Err(err_at(Some(b.rows[0]), None, format!("{whose} only one row; at least two keys are needed")));
+            let e =
+                err_at(b.rows.first().copied(), None, format!("{whose} only one row; at least two keys are needed"));
+            if !opts.per_body_errors {
+                return Err(e);
+            }
+            b.error = Some(e);
+        }
+        if b.error.is_none() && b.times[1] < b.times[0] {
+            b.times.reverse();
+            b.poses.reverse();
+            b.rows.reverse();
+            b.extra.reverse();
+            b.reversed = true;
         }
     }
     Ok(table)
@@ -291,8 +429,13 @@ fn split_at_lines(bytes: &[u8], start: usize, threads: usize) -> Vec<std::ops::R
     cuts.windows(2).filter(|w| w[1] > w[0]).map(|w| w[0]..w[1]).collect()
 }
 
+/// Whether a body's parameter increases (`None` with fewer than two keys).
+fn increasing(times: &[f64]) -> Option<bool> {
+    (times.len() >= 2).then(|| times[1] > times[0])
+}
+
 /// Joins the pieces of a table parsed in parallel, in order: `None` when a body's parameter
-/// does not increase across a boundary (the sequential read then reports it).
+/// is not monotonic across a boundary (the sequential read then reports it).
 fn join_pieces(pieces: Vec<Piece>) -> Option<Piece> {
     let mut all = Piece::default();
     for p in pieces {
@@ -301,12 +444,21 @@ fn join_pieces(pieces: Vec<Piece>) -> Option<Piece> {
         for b in p.bodies {
             match all.bodies.iter_mut().find(|a| a.name == b.name) {
                 Some(a) => {
-                    if b.times.first() <= a.times.last() {
-                        return None;
+                    if a.error.is_some() {
+                        continue; // The sequential read skips a failed body's later rows too.
+                    }
+                    if let (Some(&last), Some(&first)) = (a.times.last(), b.times.first()) {
+                        let across = first > last;
+                        let agree = |d: Option<bool>| d.map_or(true, |d| d == across);
+                        if first == last || !agree(increasing(&a.times)) || !agree(increasing(&b.times)) {
+                            return None;
+                        }
                     }
                     a.times.extend(b.times);
                     a.poses.extend(b.poses);
                     a.rows.extend(b.rows);
+                    a.extra.extend(b.extra);
+                    a.error = b.error;
                 }
                 None => all.bodies.push(b),
             }
@@ -331,6 +483,18 @@ struct Context<'a> {
     header: &'a [String],
     cols: &'a Columns,
     parameter: &'a str,
+    delimiter: u8,
+    decimal_comma: bool,
+    per_body_errors: bool,
+}
+
+/// One row read: the key and whether its rotation was normalised / orthonormalised.
+struct Key {
+    t: f64,
+    pose: Isometry3<f64>,
+    extra: Vec<String>,
+    normalised: bool,
+    orthonormalised: bool,
 }
 
 impl Context<'_> {
@@ -340,7 +504,7 @@ impl Context<'_> {
 
     /// Parses the records in `range` (which starts at a record).
     fn parse(&self, range: std::ops::Range<usize>) -> Result<Piece, ReadError> {
-        let (bytes, header, cols) = (self.bytes, self.header, self.cols);
+        let bytes = self.bytes;
         // Row numbers from byte offsets (the csv crate's own line count is off with CRLF
         // endings), counted incrementally: records come in order.
         let mut counted = (0usize, 1usize); // (bytes scanned, line number there)
@@ -356,10 +520,13 @@ impl Context<'_> {
             counted = (b, line);
             line
         };
-        let mut rdr = csv::ReaderBuilder::new().has_headers(false).flexible(true).from_reader(&bytes[range.clone()]);
+        let mut rdr = csv::ReaderBuilder::new()
+            .has_headers(false)
+            .flexible(true)
+            .delimiter(self.delimiter)
+            .from_reader(&bytes[range.clone()]);
         let mut piece = Piece::default();
         let mut record = csv::StringRecord::new();
-        let mut r = [0.0; 16];
         loop {
             match rdr.read_record(&mut record) {
                 Ok(false) => break,
@@ -374,80 +541,7 @@ impl Context<'_> {
                 }
             }
             let row = record.position().map(|p| line_of(range.start + p.byte() as usize)).unwrap_or(0);
-            if record.len() != header.len() {
-                let message = format!("row has {} fields but the header has {}", record.len(), header.len());
-                return Err(self.err_at(Some(row), None, message));
-            }
-            let num = |c: usize| -> Result<f64, ReadError> {
-                let s = record.get(c).unwrap_or("").trim();
-                let fail = |message: String| self.err_at(Some(row), Some(c), message);
-                if s.is_empty() {
-                    return Err(fail("missing value".into()));
-                }
-                let v: f64 = s.parse().map_err(|_| fail(format!("'{s}' is not a number")))?;
-                if !v.is_finite() {
-                    return Err(fail(format!("'{s}' is not a finite number")));
-                }
-                if v.abs() > kinspline::MAX_MAGNITUDE {
-                    return Err(fail(format!(
-                        "'{s}' is too large (limit {:e}: its square must be finite)",
-                        kinspline::MAX_MAGNITUDE
-                    )));
-                }
-                Ok(v)
-            };
-            let t = num(cols.parameter)?;
-            for (k, &c) in cols.rotation.iter().enumerate() {
-                r[k] = num(c)?;
-            }
-            let rot_err = |m: String| self.err_at(Some(row), Some(cols.rotation[0]), m);
-            let (rotation, translation) = match cols.form {
-                RotationForm::Quaternion => {
-                    let q = Quaternion::new(r[0], r[1], r[2], r[3]);
-                    let n = q.norm();
-                    if n == 0.0 {
-                        return Err(rot_err("zero quaternion".into()));
-                    }
-                    if (n - 1.0).abs() > QUATERNION_NORM_TOLERANCE {
-                        return Err(rot_err(format!(
-                            "quaternion norm {n:.6} is not 1 (tolerance {QUATERNION_NORM_TOLERANCE:e})"
-                        )));
-                    }
-                    if (n - 1.0).abs() > 1e-12 {
-                        piece.normalised += 1;
-                    }
-                    (UnitQuaternion::new_normalize(q), None)
-                }
-                RotationForm::Matrix | RotationForm::Homogeneous => {
-                    let stride = if cols.form == RotationForm::Matrix { 3 } else { 4 };
-                    let m = Matrix3::from_fn(|i, j| r[i * stride + j]);
-                    let (rot, fixed) = nearest_rotation(&m).map_err(rot_err)?;
-                    if fixed {
-                        piece.orthonormalised += 1;
-                    }
-                    let d = if stride == 4 {
-                        let last = [r[12], r[13], r[14], r[15]];
-                        if (last[0].abs() + last[1].abs() + last[2].abs() + (last[3] - 1.0).abs())
-                            > HOMOGENEOUS_ROW_TOLERANCE
-                        {
-                            return Err(self.err_at(
-                                Some(row),
-                                Some(cols.rotation[12]),
-                                "the last row of a homogeneous matrix must be 0,0,0,1".into(),
-                            ));
-                        }
-                        Some(Vector3::new(r[3], r[7], r[11]))
-                    } else {
-                        None
-                    };
-                    (UnitQuaternion::from_rotation_matrix(&rot), d)
-                }
-            };
-            let d = match translation {
-                Some(d) => d,
-                None => Vector3::new(num(cols.translation[0])?, num(cols.translation[1])?, num(cols.translation[2])?),
-            };
-            let name = cols.body.map(|c| record.get(c).unwrap_or("").trim());
+            let name = self.cols.body.map(|c| record.get(c).unwrap_or("").trim());
             let idx = match piece.bodies.iter().position(|b| b.name.as_deref() == name) {
                 Some(i) => i,
                 None => {
@@ -456,26 +550,125 @@ impl Context<'_> {
                 }
             };
             let body = &mut piece.bodies[idx];
-            if let Some(&prev) = body.times.last() {
-                if t <= prev {
-                    let what = if t == prev { "repeats" } else { "is smaller than" };
-                    let whose = name.map(|n| format!(" of body '{n}'")).unwrap_or_default();
-                    return Err(self.err_at(
-                        Some(row),
-                        Some(cols.parameter),
-                        format!(
-                            "{} {t} {what} the previous row's {prev}{whose} (row {}): values must increase",
-                            self.parameter,
-                            body.rows.last().unwrap()
-                        ),
-                    ));
-                }
+            if body.error.is_some() {
+                continue; // A failed body's later rows are not read (per-body errors).
             }
-            body.times.push(t);
-            body.poses.push(Isometry3::from_parts(Translation3::from(d), rotation));
-            body.rows.push(row);
+            match self.key(&record, row).and_then(|k| self.check_order(body, k.t, row).map(|()| k)) {
+                Ok(k) => {
+                    piece.normalised += usize::from(k.normalised);
+                    piece.orthonormalised += usize::from(k.orthonormalised);
+                    body.times.push(k.t);
+                    body.poses.push(k.pose);
+                    body.rows.push(row);
+                    body.extra.push(k.extra);
+                }
+                Err(e) if self.per_body_errors => body.error = Some(e),
+                Err(e) => return Err(e),
+            }
         }
         Ok(piece)
+    }
+
+    /// The parameter must keep the direction of the body's first two rows, strictly.
+    fn check_order(&self, body: &BodyTrack, t: f64, row: usize) -> Result<(), ReadError> {
+        let Some(&prev) = body.times.last() else { return Ok(()) };
+        let whose = body.name.as_deref().map(|n| format!(" of body '{n}'")).unwrap_or_default();
+        let prev_row = body.rows.last().copied().unwrap_or(0);
+        let fail = |m: String| Err(self.err_at(Some(row), Some(self.cols.parameter), m));
+        if t == prev {
+            return fail(format!(
+                "{} {t} repeats the previous row's {prev}{whose} (row {prev_row}): values must strictly increase or strictly decrease",
+                self.parameter
+            ));
+        }
+        match increasing(&body.times) {
+            Some(up) if (t > prev) != up => fail(format!(
+                "{} {t} is {} than the previous row's {prev}{whose} (row {prev_row}), but the values {} from row {}: the parameter must be monotonic (strictly increasing or strictly decreasing)",
+                self.parameter,
+                if up { "smaller" } else { "larger" },
+                if up { "increase" } else { "decrease" },
+                body.rows[0]
+            )),
+            _ => Ok(()),
+        }
+    }
+
+    /// One row's key: parameter, pose and the extra columns' text.
+    fn key(&self, record: &csv::StringRecord, row: usize) -> Result<Key, ReadError> {
+        let (header, cols) = (self.header, self.cols);
+        if record.len() != header.len() {
+            let message = format!("row has {} fields but the header has {}", record.len(), header.len());
+            return Err(self.err_at(Some(row), None, message));
+        }
+        let num = |c: usize| -> Result<f64, ReadError> {
+            let s = record.get(c).unwrap_or("").trim();
+            let fail = |message: String| self.err_at(Some(row), Some(c), message);
+            if s.is_empty() {
+                return Err(fail("missing value".into()));
+            }
+            let v = parse_number(s, self.decimal_comma).ok_or_else(|| fail(format!("'{s}' is not a number")))?;
+            if !v.is_finite() {
+                return Err(fail(format!("'{s}' is not a finite number")));
+            }
+            if v.abs() > kinspline::MAX_MAGNITUDE {
+                return Err(fail(format!(
+                    "'{s}' is too large (limit {:e}: its square must be finite)",
+                    kinspline::MAX_MAGNITUDE
+                )));
+            }
+            Ok(v)
+        };
+        let t = num(cols.parameter)?;
+        let mut r = [0.0; 16];
+        for (k, &c) in cols.rotation.iter().enumerate() {
+            r[k] = num(c)?;
+        }
+        let (mut normalised, mut orthonormalised) = (false, false);
+        let rot_err = |m: String| self.err_at(Some(row), Some(cols.rotation[0]), m);
+        let (rotation, translation) = match cols.form {
+            RotationForm::Quaternion => {
+                let q = Quaternion::new(r[0], r[1], r[2], r[3]);
+                let n = q.norm();
+                if n == 0.0 {
+                    return Err(rot_err("zero quaternion".into()));
+                }
+                if (n - 1.0).abs() > QUATERNION_NORM_TOLERANCE {
+                    return Err(rot_err(format!(
+                        "quaternion norm {n:.6} is not 1 (tolerance {QUATERNION_NORM_TOLERANCE:e})"
+                    )));
+                }
+                normalised = (n - 1.0).abs() > 1e-12;
+                (UnitQuaternion::new_normalize(q), None)
+            }
+            RotationForm::Matrix | RotationForm::Homogeneous => {
+                let stride = if cols.form == RotationForm::Matrix { 3 } else { 4 };
+                let m = Matrix3::from_fn(|i, j| r[i * stride + j]);
+                let (rot, fixed) = nearest_rotation(&m).map_err(rot_err)?;
+                orthonormalised = fixed;
+                let d = if stride == 4 {
+                    let last = [r[12], r[13], r[14], r[15]];
+                    if (last[0].abs() + last[1].abs() + last[2].abs() + (last[3] - 1.0).abs())
+                        > HOMOGENEOUS_ROW_TOLERANCE
+                    {
+                        return Err(self.err_at(
+                            Some(row),
+                            Some(cols.rotation[12]),
+                            "the last row of a homogeneous matrix must be 0,0,0,1".into(),
+                        ));
+                    }
+                    Some(Vector3::new(r[3], r[7], r[11]))
+                } else {
+                    None
+                };
+                (UnitQuaternion::from_rotation_matrix(&rot), d)
+            }
+        };
+        let d = match translation {
+            Some(d) => d,
+            None => Vector3::new(num(cols.translation[0])?, num(cols.translation[1])?, num(cols.translation[2])?),
+        };
+        let extra = cols.extra.iter().map(|&(_, c)| record.get(c).unwrap_or("").trim().to_string()).collect();
+        Ok(Key { t, pose: Isometry3::from_parts(Translation3::from(d), rotation), extra, normalised, orthonormalised })
     }
 }
 
@@ -644,7 +837,8 @@ pub fn read_column(bytes: &[u8], file: &str, column: &str) -> Result<Vec<(f64, u
     let err_at = |row, column, message| ReadError { file: file.to_string(), row, column, message };
     let bytes = text_content(bytes)
         .ok_or_else(|| err_at(None, None, format!("empty file (expected a header with a '{column}' column)")))?;
-    let mut rdr = csv::ReaderBuilder::new().has_headers(true).flexible(true).from_reader(bytes);
+    let delimiter = detect_delimiter(bytes);
+    let mut rdr = csv::ReaderBuilder::new().has_headers(true).flexible(true).delimiter(delimiter).from_reader(bytes);
     let header = trimmed_header(&mut rdr).map_err(|m| err_at(Some(1), None, m))?;
     let c = header.iter().position(|h| h == column).ok_or_else(|| {
         err_at(Some(1), None, format!("missing column '{column}' (columns are: {})", header.join(",")))
@@ -660,7 +854,7 @@ pub fn read_column(bytes: &[u8], file: &str, column: &str) -> Result<Vec<(f64, u
         }
         let cell = || err_at(Some(row), Some((c + 1, column.to_string())), String::new());
         let s = record.get(c).unwrap_or("").trim();
-        let v: f64 = s.parse().map_err(|_| ReadError {
+        let v: f64 = parse_number(s, delimiter == b';').ok_or_else(|| ReadError {
             message: if s.is_empty() { "missing value".into() } else { format!("'{s}' is not a number") },
             ..cell()
         })?;
@@ -670,6 +864,25 @@ pub fn read_column(bytes: &[u8], file: &str, column: &str) -> Result<Vec<(f64, u
         out.push((v, row));
     }
     Ok(out)
+}
+
+/// The text of one column (by name) of a CSV file, one entry per record in the order
+/// [`read_column`] reads them; `None` when the file has no such column. Used for the optional
+/// `body` column of a query file.
+pub fn read_text_column(bytes: &[u8], column: &str) -> Option<Vec<String>> {
+    let bytes = text_content(bytes)?;
+    let mut rdr = csv::ReaderBuilder::new()
+        .has_headers(true)
+        .flexible(true)
+        .delimiter(detect_delimiter(bytes))
+        .from_reader(bytes);
+    let header = trimmed_header(&mut rdr).ok()?;
+    let c = header.iter().position(|h| h == column)?;
+    let mut out = Vec::new();
+    for record in rdr.records() {
+        out.push(record.ok()?.get(c).unwrap_or("").trim().to_string());
+    }
+    Some(out)
 }
 
 #[cfg(test)]
