@@ -9,6 +9,7 @@ use nalgebra::{Isometry3, Vector3};
 
 use crate::errors::{explain, write_error, CliError};
 use crate::gaps::short;
+use crate::query_grid::{decimals_of, round_to};
 use crate::spline_args::SplineArgs;
 
 const EXAMPLES: &str = "\
@@ -196,9 +197,11 @@ fn fill_body(a: &Args, file: &str, table: &PoseTable, b: &BodyTrack) -> Result<V
             continue;
         }
         let frames = frame_column.and_then(|c| frame_numbers(&b.extra[i][c], &b.extra[i + 1][c], missing));
+        // Filled times at the precision the neighbours were written with (frames join).
+        let decimals = decimals_of(t0).max(decimals_of(t1));
         let mut worst = (0.0, 0usize);
         for k in 1..=missing {
-            let t = t0 + k as f64 * (t1 - t0) / (missing + 1) as f64;
+            let t = round_to(t0 + k as f64 * (t1 - t0) / (missing + 1) as f64, decimals);
             let pose = spline.pose(t).map_err(|e| CliError::Data(e.to_string()))?;
             worst = larger(worst, outside_range(&range, &pose.translation.vector));
             let mut extra = vec![String::new(); table.extra_columns.len()];
