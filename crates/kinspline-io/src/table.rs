@@ -930,12 +930,42 @@ mod tests {
         let e = failure(pool.install(|| read(&bad)));
         assert_eq!(e, failure(one.install(|| read(&bad))));
         assert_eq!((e.row, e.column.as_ref().map(|c| c.0)), (Some(30_002), Some(3)), "{e}");
-        // A body whose parameter goes back across a piece boundary: 'c' at 5 in the first row,
-        // at 1 in the last.
-        let back = text.replacen("\r\n", "\r\n5,c,1,0,0,0,0,0,0\r\n", 1) + "1,c,1,0,0,0,0,0,0\r\n";
+        // A body whose parameter turns back across a piece boundary: 'c' at 5 and 6 in the
+        // first rows, at 1 in the last.
+        let back = text.replacen("\r\n", "\r\n5,c,1,0,0,0,0,0,0\r\n6,c,1,0,0,0,0,0,0\r\n", 1) + "1,c,1,0,0,0,0,0,0\r\n";
         let e = failure(pool.install(|| read(&back)));
         assert_eq!(e, failure(one.install(|| read(&back))));
-        assert_eq!(e.row, Some(40_003), "{e}");
+        assert_eq!(e.row, Some(40_004), "{e}");
+        // Decreasing throughout is a body like any other, read in parallel as in sequence.
+        let down = text.replacen("\r\n", "\r\n6,c,1,0,0,0,0,0,0\r\n", 1) + "1,c,1,0,0,0,0,0,0\r\n";
+        let (p, q) = (pool.install(|| read(&down)).unwrap(), one.install(|| read(&down)).unwrap());
+        let c = |t: &PoseTable| t.bodies.iter().find(|b| b.name.as_deref() == Some("c")).cloned().unwrap();
+        assert_eq!((c(&p).times, c(&p).rows, c(&p).reversed), (vec![1.0, 6.0], vec![40_003, 2], true));
+        assert_eq!((c(&q).times, c(&q).rows), (c(&p).times, c(&p).rows));
+    }
+
+    #[test]
+    fn delimiters_are_detected_and_decimal_commas_read() {
+        assert_eq!(detect_delimiter(b"time;qw;qx\n0,5;1;0\n"), b';');
+        assert_eq!(detect_delimiter(b"time\tqw\tqx\n"), b'\t');
+        assert_eq!(detect_delimiter(b"\"a;b\",time,qw\n"), b',');
+        assert_eq!(detect_delimiter(b"time\n"), b',');
+        let t = read("time;qw;qx;qy;qz;x;y;z\n0;1;0;0;0;0,5;0;0\n1,5;1;0;0;0;1;0;0\n").unwrap();
+        assert_eq!(t.delimiter, b';');
+        assert_eq!(t.bodies[0].times, vec![0.0, 1.5]);
+        assert_eq!(t.bodies[0].poses[0].translation.vector.x, 0.5);
+    }
+
+    #[test]
+    fn per_body_errors_fail_one_body_and_keep_the_others() {
+        let text = "body,time,qw,qx,qy,qz,x,y,z\na,0,1,0,0,0,0,0,0\nb,0,1,0,0,0,0,0,0\na,1,1,0,0,0,0,0,0\nb,0,1,0,0,0,0,0,0\nc,0,1,0,0,0,0,0,0\nb,2,1,0,0,0,x,0,0\n";
+        assert_eq!(failure(read(text)).row, Some(5));
+        let opts = TableOptions { per_body_errors: true, ..TableOptions::default() };
+        let t = read_pose_table(text.as_bytes(), "t.csv", &opts).unwrap();
+        let error = |n: &str| t.bodies.iter().find(|b| b.name.as_deref() == Some(n)).unwrap().error.clone();
+        assert_eq!(error("a"), None);
+        assert_eq!(error("b").unwrap().row, Some(5), "the first error of b, not the later bad number");
+        assert!(error("c").unwrap().message.contains("only one row"));
     }
 
     #[test]
