@@ -104,6 +104,7 @@ fn markers_from_trc_with_several_clusters() {
         positions: (0..20)
             .map(|f| (1..=6).map(|i| Some((motion(f as f64 / 50.0) * Point3::from(mk(i))).coords)).collect())
             .collect(),
+        ..Default::default()
     };
     let p = d.path().join("t.trc");
     std::fs::write(&p, kinspline_io::markers::write_trc(&trial, "t.trc")).unwrap();

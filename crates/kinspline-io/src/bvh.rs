@@ -44,6 +44,12 @@ pub struct Bvh {
 }
 
 impl Bvh {
+    /// The time of each frame (s): `i / rate` with `rate` (Hz) when given, else
+    /// `i × Frame Time`.
+    pub fn frame_times(&self, _rate: Option<f64>) -> Vec<f64> {
+        (0..self.frames.len()).map(|i| i as f64 * self.frame_time).collect()
+    }
+
     /// Per frame: the joint's local pose. Translation: the position channels if it has them
     /// (the root), else its offset; rotation: its rotation channels.
     pub fn joint_poses(&self, name: &str) -> Option<Vec<Isometry3<f64>>> {

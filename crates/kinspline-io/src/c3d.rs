@@ -21,6 +21,8 @@ use std::collections::HashMap;
 
 use nalgebra::Vector3;
 
+pub use crate::c3d_write::Storage;
+
 /// A C3D reading error (`file: message`).
 #[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
 #[error("{file}: {message}")]
@@ -45,21 +47,31 @@ pub enum Processor {
 /// 3-D point data of a C3D file.
 #[derive(Clone, Debug)]
 pub struct C3d {
-    /// Marker labels (`POINT:LABELS`, then `LABELS2`), trimmed.
+    /// Marker labels (`POINT:LABELS`, then `LABELS2`, `LABELS3`, …), trimmed of spaces and NUL.
     pub labels: Vec<String>,
+    /// Point descriptions (`POINT:DESCRIPTIONS`, `DESCRIPTIONS2`, …), trimmed; may be shorter
+    /// than `labels` (often empty).
+    pub descriptions: Vec<String>,
     /// Point frame rate (Hz): `POINT:RATE`, else the header's.
     pub rate: f64,
     /// `POINT:UNITS` (e.g. `mm`), trimmed; empty when absent.
     pub units: String,
-    /// Number of the first frame (header word 4).
+    /// Number of the first frame (`TRIAL:ACTUAL_START_FIELD` when the frame count came from
+    /// there, else header word 4).
     pub first_frame: usize,
     /// Number of frames.
     pub frames: usize,
     /// Processor type.
     pub processor: Processor,
+    /// Where the file's sources disagreed and which one the reader followed (each names both
+    /// values); for the user to see (`kinspline: warning: FILE: …`).
+    pub warnings: Vec<String>,
+    /// The file name it was read as (for errors of [`crate::c3d_write::replace_points`]).
+    pub(crate) file: String,
     /// Per frame, per point: `x, y, z, residual` (residual negative when the sample is invalid).
     data: Vec<[f64; 4]>,
     points: usize,
+    layout: Layout,
 }
 
 impl C3d {
@@ -85,6 +97,11 @@ impl C3d {
     /// Number of points per frame.
     pub fn point_count(&self) -> usize {
         self.points
+    }
+
+    /// Where the samples are in the file and how they are stored.
+    pub fn layout(&self) -> Layout {
+        self.layout
     }
 }
 
@@ -125,7 +142,7 @@ impl<'a> Bytes<'a> {
     }
 }
 
-fn decode_f32(p: Processor, s: [u8; 4]) -> f32 {
+pub(crate) fn decode_f32(p: Processor, s: [u8; 4]) -> f32 {
     match p {
         Processor::Intel => f32::from_le_bytes(s),
         Processor::Mips => f32::from_be_bytes(s),
@@ -134,6 +151,18 @@ fn decode_f32(p: Processor, s: [u8; 4]) -> f32 {
         Processor::Dec => {
             let v = f32::from_bits(u32::from_le_bytes([s[2], s[3], s[0], s[1]]));
             v / 4.0
+        }
+    }
+}
+
+/// The inverse of [`decode_f32`].
+pub(crate) fn encode_f32(p: Processor, v: f32) -> [u8; 4] {
+    match p {
+        Processor::Intel => v.to_le_bytes(),
+        Processor::Mips => v.to_be_bytes(),
+        Processor::Dec => {
+            let s = (v * 4.0).to_bits().to_le_bytes();
+            [s[2], s[3], s[0], s[1]]
         }
     }
 }
@@ -161,8 +190,31 @@ fn param_strings(p: &Param) -> Vec<String> {
     p.data.chunks(len).map(|c| String::from_utf8_lossy(c).trim().to_string()).collect()
 }
 
-/// Reads a C3D file's point data.
-pub fn read_c3d(bytes: &[u8], file: &str) -> Result<C3d, C3dError> {
+/// The header words the reader uses (block 1, in the processor's byte order).
+struct Header {
+    points: usize,
+    analog_per_frame: usize,
+    first: usize,
+    last: usize,
+    scale: f64,
+    data_start: usize,
+    rate: f64,
+}
+
+fn read_header(r: &Bytes) -> Result<Header, C3dError> {
+    Ok(Header {
+        points: r.u16(2, "header")? as usize,
+        analog_per_frame: r.u16(4, "header")? as usize,
+        first: r.u16(6, "header")? as usize,
+        last: r.u16(8, "header")? as usize,
+        scale: r.f32(12, "header")? as f64,
+        data_start: r.u16(16, "header")? as usize,
+        rate: r.f32(20, "header")? as f64,
+    })
+}
+
+/// The parameter section's start (byte) and the processor type it declares.
+fn parameter_start(bytes: &[u8], file: &str) -> Result<(usize, Processor), C3dError> {
     let err = |m: String| C3dError { file: file.to_string(), message: m };
     if bytes.len() < 512 {
         return Err(err(format!("too short for a C3D header ({} bytes, need 512)", bytes.len())));
@@ -189,188 +241,239 @@ pub fn read_c3d(bytes: &[u8], file: &str) -> Result<C3d, C3dError> {
             )))
         }
     };
-    let r = Bytes { b: bytes, proc_, file };
-    let nblocks = bytes[pstart + 2] as usize;
-    let pend = (pstart + nblocks.max(1) * 512).min(bytes.len());
-    // Parameters.
+    Ok((pstart, proc_))
+}
+
+/// The parameters by `(GROUP, NAME)`, upper case.
+struct Parameters<'a> {
+    map: HashMap<(String, String), Param<'a>>,
+    proc_: Processor,
+}
+
+impl<'a> Parameters<'a> {
+    fn get(&self, group: &str, name: &str) -> Option<&Param<'a>> {
+        self.map.get(&(group.to_string(), name.to_string()))
+    }
+
+    /// A numeric parameter's first value.
+    fn number(&self, group: &str, name: &str) -> Option<f64> {
+        self.get(group, name).and_then(|p| param_f64(p, self.proc_))
+    }
+
+    /// A 16-bit parameter's words as unsigned numbers (frame counts, block numbers: the C3D
+    /// guide allows them past 32 767).
+    fn words(&self, group: &str, name: &str) -> Option<Vec<u16>> {
+        let p = self.get(group, name).filter(|p| p.kind == 2)?;
+        Some(
+            p.data
+                .chunks_exact(2)
+                .map(|w| match self.proc_ {
+                    Processor::Mips => u16::from_be_bytes([w[0], w[1]]),
+                    _ => u16::from_le_bytes([w[0], w[1]]),
+                })
+                .collect(),
+        )
+    }
+}
+
+/// One parameter or group record at `pos`: its group id, name, parameter (none for a group
+/// record) and the offset to the next record (0: the last).
+type Record<'a> = (i8, String, Option<Param<'a>>, i16);
+
+fn read_record<'a>(r: &Bytes<'a>, pos: usize) -> Result<Record<'a>, C3dError> {
+    let n = (r.b[pos] as i8).unsigned_abs() as usize;
+    let gid = r.b[pos + 1] as i8;
+    let name = String::from_utf8_lossy(r.get(pos + 2, n, "parameter name")?).to_uppercase();
+    let off_pos = pos + 2 + n;
+    let offset = r.i16(off_pos, "parameter offset")?;
+    if gid <= 0 {
+        return Ok((gid, name, None, offset));
+    }
+    let kind = r.get(off_pos + 2, 1, "parameter type")?[0] as i8;
+    if ![-1, 1, 2, 4].contains(&kind) {
+        return Err(r.err(format!("parameter {name} at byte {pos}: unknown data type {kind}")));
+    }
+    let nd = r.get(off_pos + 3, 1, "parameter dimensions")?[0] as usize;
+    let dims: Vec<usize> = r.get(off_pos + 4, nd, "parameter dimensions")?.iter().map(|&d| d as usize).collect();
+    // The size is the product of all dimensions: an empty parameter ([80, 0]) has none.
+    let size = dims.iter().product::<usize>() * kind.unsigned_abs() as usize;
+    let data = r.get(off_pos + 4 + nd, size, &format!("data of parameter {name}"))?;
+    Ok((gid, name, Some(Param { kind, dims, data }), offset))
+}
+
+fn read_parameters<'a>(r: &Bytes<'a>, pstart: usize) -> Result<Parameters<'a>, C3dError> {
+    let nblocks = r.b[pstart + 2] as usize;
+    let pend = (pstart + nblocks.max(1) * 512).min(r.b.len());
     let mut groups: HashMap<u8, String> = HashMap::new();
     let mut raw: Vec<(u8, String, Param)> = Vec::new();
     let mut pos = pstart + 4;
-    while pos + 2 <= pend {
-        let nlen = bytes[pos] as i8;
-        let gid = bytes[pos + 1] as i8;
-        if nlen == 0 {
-            break;
-        }
-        let n = nlen.unsigned_abs() as usize;
-        let name = String::from_utf8_lossy(r.get(pos + 2, n, "parameter name")?).to_uppercase();
-        let off_pos = pos + 2 + n;
-        let offset = r.i16(off_pos, "parameter offset")?;
-        if gid < 0 {
+    while pos + 2 <= pend && r.b[pos] != 0 {
+        let (gid, name, param, offset) = read_record(r, pos)?;
+        match param {
             // unsigned_abs: a group id byte of 0x80 is −128, whose negation overflows i8.
-            groups.insert(gid.unsigned_abs(), name);
-        } else if gid > 0 {
-            let kind = r.get(off_pos + 2, 1, "parameter type")?[0] as i8;
-            if ![-1, 1, 2, 4].contains(&kind) {
-                return Err(err(format!("parameter {name} at byte {pos}: unknown data type {kind}")));
-            }
-            let nd = r.get(off_pos + 3, 1, "parameter dimensions")?[0] as usize;
-            let dims: Vec<usize> =
-                r.get(off_pos + 4, nd, "parameter dimensions")?.iter().map(|&d| d as usize).collect();
-            // The size is the product of all dimensions: an empty parameter ([80, 0]) has none.
-            let count: usize = dims.iter().product();
-            let size = count * kind.unsigned_abs() as usize;
-            let data = r.get(off_pos + 4 + nd, size, &format!("data of parameter {name}"))?;
-            raw.push((gid.unsigned_abs(), name, Param { kind, dims, data }));
+            None if gid < 0 => drop(groups.insert(gid.unsigned_abs(), name)),
+            None => {}
+            Some(p) => raw.push((gid.unsigned_abs(), name, p)),
         }
         if offset == 0 {
             break;
         }
-        let next = off_pos as i64 + offset as i64;
+        let next = (pos + 2 + (r.b[pos] as i8).unsigned_abs() as usize) as i64 + offset as i64;
         if next <= pos as i64 {
-            return Err(err(format!("parameter record at byte {pos} points backwards")));
+            return Err(r.err(format!("parameter record at byte {pos} points backwards")));
         }
         pos = next as usize;
     }
-    let params: HashMap<(String, String), Param> =
-        raw.into_iter().map(|(gid, name, p)| ((groups.get(&gid).cloned().unwrap_or_default(), name), p)).collect();
-    let get = |g: &str, n: &str| params.get(&(g.to_string(), n.to_string()));
-    // Header words (in the processor's byte order).
-    let points = r.u16(2, "header")? as usize;
-    let analog_per_frame = r.u16(4, "header")? as usize;
-    let first = r.u16(6, "header")? as usize;
-    let last = r.u16(8, "header")? as usize;
-    let scale = r.f32(12, "header")? as f64;
-    let data_start = r.u16(16, "header")? as usize;
-    let header_rate = r.f32(20, "header")? as f64;
-    if last < first {
-        return Err(err(format!("last frame {last} precedes first frame {first}")));
+    let map = raw.into_iter().map(|(gid, name, p)| ((groups.get(&gid).cloned().unwrap_or_default(), name), p)).collect();
+    Ok(Parameters { map, proc_: r.proc_ })
+}
+
+/// The first frame's number and the frame count.
+fn frame_range(h: &Header, _params: &Parameters, _warnings: &mut Vec<String>) -> Result<(usize, usize), String> {
+    if h.last < h.first {
+        return Err(format!("last frame {} precedes first frame {}", h.last, h.first));
     }
-    let frames = last - first + 1;
-    let rate = get("POINT", "RATE").and_then(|p| param_f64(p, proc_)).unwrap_or(header_rate);
+    Ok((h.first, h.last - h.first + 1))
+}
+
+/// Float or integer storage, and the scale.
+fn storage(h: &Header, _params: &Parameters, _warnings: &mut Vec<String>) -> Storage {
+    if h.scale < 0.0 {
+        Storage::Float { scale: h.scale.abs() as f32 }
+    } else {
+        Storage::Integer { scale: h.scale as f32 }
+    }
+}
+
+/// The block where point data starts.
+fn data_start(h: &Header, _params: &Parameters, _warnings: &mut Vec<String>) -> Result<usize, String> {
+    if h.data_start < 2 {
+        return Err(format!("data start block {} is invalid", h.data_start));
+    }
+    Ok(h.data_start)
+}
+
+/// The point rate: `POINT:RATE`, else the header's.
+fn point_rate(h: &Header, params: &Parameters) -> Result<f64, String> {
+    let rate = params.number("POINT", "RATE").unwrap_or(h.rate);
     if !(rate.is_finite() && rate > 0.0) {
-        return Err(err(format!("invalid point rate {rate}")));
+        return Err(format!("invalid point rate {rate}"));
     }
-    let mut labels: Vec<String> = get("POINT", "LABELS").map(param_strings).unwrap_or_default();
-    labels.extend(get("POINT", "LABELS2").map(param_strings).unwrap_or_default());
-    labels.truncate(points);
-    while labels.len() < points {
-        labels.push(format!("P{}", labels.len() + 1));
+    Ok(rate)
+}
+
+/// `LABELS`, `LABELS2`, … (or `DESCRIPTIONS`, …) in order, `points` entries; labels the file
+/// lacks are `P<n>`.
+fn point_strings(params: &Parameters, base: &str, points: usize, _warnings: &mut Vec<String>) -> Vec<String> {
+    let mut out: Vec<String> = params.get("POINT", base).map(param_strings).unwrap_or_default();
+    out.extend(params.get("POINT", &format!("{base}2")).map(param_strings).unwrap_or_default());
+    out.truncate(points);
+    out
+}
+
+/// Where the samples are in the file and how they are stored.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Layout {
+    /// Byte offset of frame 0.
+    pub data_offset: usize,
+    /// Bytes per frame (points and analog samples).
+    pub frame_size: usize,
+    /// Bytes per value: 4 (float) or 2 (integer).
+    pub word: usize,
+    /// Float or integer storage, with the scale.
+    pub storage: Storage,
+}
+
+impl Layout {
+    /// Byte offset of point `p` of frame `f`.
+    pub fn sample_offset(&self, f: usize, p: usize) -> usize {
+        self.data_offset + f * self.frame_size + p * 4 * self.word
     }
-    let units = get("POINT", "UNITS").map(param_strings).and_then(|v| v.into_iter().next()).unwrap_or_default();
-    let float = scale < 0.0;
-    let word = if float { 4 } else { 2 };
-    let frame_size = (points * 4 + analog_per_frame) * word;
-    if data_start < 2 {
-        return Err(err(format!("data start block {data_start} is invalid")));
-    }
-    let dstart = (data_start - 1) * 512;
-    let needed = dstart + frames * frame_size;
-    if needed > bytes.len() {
-        return Err(err(format!(
-            "{frames} frames of {frame_size} bytes from byte {dstart} need {needed} bytes, but the file has {} (truncated, or a wrong frame count)",
-            bytes.len()
+}
+
+fn layout(h: &Header, storage: Storage, data_start: usize) -> Layout {
+    let word = if matches!(storage, Storage::Float { .. }) { 4 } else { 2 };
+    Layout { data_offset: (data_start - 1) * 512, frame_size: (h.points * 4 + h.analog_per_frame) * word, word, storage }
+}
+
+/// Every point sample as `x, y, z, residual` (residual −1: invalid).
+fn read_samples(r: &Bytes, l: &Layout, frames: usize, points: usize) -> Result<Vec<[f64; 4]>, C3dError> {
+    let needed = l.data_offset + frames * l.frame_size;
+    if needed > r.b.len() {
+        return Err(r.err(format!(
+            "{frames} frames of {} bytes from byte {} need {needed} bytes, but the file has {} (truncated, or a wrong frame count)",
+            l.frame_size,
+            l.data_offset,
+            r.b.len()
         )));
     }
     let mut data = Vec::with_capacity(frames * points);
-    let s = scale.abs();
     for f in 0..frames {
-        let base = dstart + f * frame_size;
         for p in 0..points {
-            let at = base + p * 4 * word;
-            let sample = if float {
-                let v = |k: usize| -> Result<f64, C3dError> { Ok(r.f32(at + 4 * k, "point data")? as f64) };
-                let w = v(3)?;
-                // The fourth value is the residual word stored as a float; negative = invalid.
-                let word = if w.is_nan() { -1 } else { w as i32 };
-                let residual = if word < 0 { -1.0 } else { (word & 0xff) as f64 * s };
-                [v(0)?, v(1)?, v(2)?, residual]
-            } else {
-                let v = |k: usize| -> Result<i16, C3dError> { r.i16(at + 2 * k, "point data") };
-                let w = v(3)?;
-                let residual = if w < 0 { -1.0 } else { (w & 0xff) as f64 * s };
-                [v(0)? as f64 * s, v(1)? as f64 * s, v(2)? as f64 * s, residual]
-            };
-            data.push(sample);
+            data.push(read_sample(r, l, l.sample_offset(f, p))?);
         }
     }
-    Ok(C3d { labels, rate, units, first_frame: first, frames, processor: proc_, data, points })
+    Ok(data)
 }
 
-/// Writes a minimal C3D file (Intel processor, float data, no analog): header, a POINT group
-/// with USED, RATE, SCALE, UNITS, LABELS, FRAMES, DATA_START, and the point data. Missing samples
-/// (`None`) are written with residual −1 and zero coordinates. Used by the tests and for
-/// round-trips; `points[f][p]`.
-pub fn write_c3d(labels: &[&str], rate: f32, units: &str, points: &[Vec<Option<[f32; 3]>>]) -> Vec<u8> {
-    let n = labels.len();
-    let frames = points.len();
-    let mut params: Vec<u8> = vec![1, 0x50, 0, 84];
-    let group_id: i8 = 1;
-    // Group record.
-    let gname = b"POINT";
-    params.push(gname.len() as u8);
-    params.push((-group_id) as u8);
-    params.extend_from_slice(gname);
-    params.extend_from_slice(&3i16.to_le_bytes()); // offset: 2 (itself) + 1 (desc len)
-    params.push(0);
-    fn param(params: &mut Vec<u8>, group_id: i8, name: &str, kind: i8, dims: &[u8], data: &[u8]) {
-        params.push(name.len() as u8);
-        params.push(group_id as u8);
-        params.extend_from_slice(name.as_bytes());
-        let body = 2 + dims.len() + data.len() + 1;
-        params.extend_from_slice(&((body + 2) as i16).to_le_bytes());
-        params.push(kind as u8);
-        params.push(dims.len() as u8);
-        params.extend_from_slice(dims);
-        params.extend_from_slice(data);
-        params.push(0);
-    }
-    param(&mut params, group_id, "USED", 2, &[], &(n as i16).to_le_bytes());
-    param(&mut params, group_id, "RATE", 4, &[], &rate.to_le_bytes());
-    param(&mut params, group_id, "SCALE", 4, &[], &(-1.0f32).to_le_bytes());
-    param(&mut params, group_id, "UNITS", -1, &[units.len() as u8], units.as_bytes());
-    let width = labels.iter().map(|l| l.len()).max().unwrap_or(1).max(1);
-    let mut lab = Vec::new();
-    for l in labels {
-        let mut b = l.as_bytes().to_vec();
-        b.resize(width, b' ');
-        lab.extend(b);
-    }
-    param(&mut params, group_id, "LABELS", -1, &[width as u8, n as u8], &lab);
-    param(&mut params, group_id, "DESCRIPTIONS", -1, &[32, 0], &[]); // empty, as in Vicon.c3d
-    param(&mut params, group_id, "FRAMES", 2, &[], &(frames as i16).to_le_bytes());
-    // DATA_START's record is 2 + 10 + 2 + 2 + 2 + 1 = 19 bytes; then the end marker.
-    let pblocks = (params.len() + 19 + 1).div_ceil(512);
-    let data_start = 2 + pblocks;
-    param(&mut params, group_id, "DATA_START", 2, &[], &(data_start as i16).to_le_bytes());
-    params.push(0);
-    params[2] = pblocks as u8;
-    params.resize(pblocks * 512, 0);
-    let mut header = vec![0u8; 512];
-    header[0] = 2;
-    header[1] = 0x50;
-    header[2..4].copy_from_slice(&(n as u16).to_le_bytes());
-    header[6..8].copy_from_slice(&1u16.to_le_bytes());
-    header[8..10].copy_from_slice(&(frames as u16).to_le_bytes());
-    header[12..16].copy_from_slice(&(-1.0f32).to_le_bytes());
-    header[16..18].copy_from_slice(&(data_start as u16).to_le_bytes());
-    header[20..24].copy_from_slice(&rate.to_le_bytes());
-    let mut out = header;
-    out.extend(params);
-    for frame in points {
-        for p in frame {
-            let (xyz, res) = match p {
-                Some(v) => (*v, 0.5f32),
-                None => ([0.0; 3], -1.0),
-            };
-            for v in xyz.iter().chain([res].iter()) {
-                out.extend_from_slice(&v.to_le_bytes());
-            }
+fn read_sample(r: &Bytes, l: &Layout, at: usize) -> Result<[f64; 4], C3dError> {
+    Ok(match l.storage {
+        Storage::Float { scale } => {
+            let v = |k: usize| -> Result<f64, C3dError> { Ok(r.f32(at + 4 * k, "point data")? as f64) };
+            let w = v(3)?;
+            // The fourth value is the residual word stored as a float; negative = invalid.
+            let word = if w.is_nan() { -1 } else { w as i32 };
+            let residual = if word < 0 { -1.0 } else { (word & 0xff) as f64 * scale as f64 };
+            [v(0)?, v(1)?, v(2)?, residual]
         }
-    }
-    out.resize(out.len().div_ceil(512) * 512, 0);
-    out
+        Storage::Integer { scale } => {
+            let s = scale as f64;
+            let v = |k: usize| -> Result<i16, C3dError> { r.i16(at + 2 * k, "point data") };
+            let w = v(3)?;
+            let residual = if w < 0 { -1.0 } else { (w & 0xff) as f64 * s };
+            [v(0)? as f64 * s, v(1)? as f64 * s, v(2)? as f64 * s, residual]
+        }
+    })
 }
+
+/// Reads a C3D file's point data: the parameter section, then the header, the frame range,
+/// storage and data start (the parameters decide where they disagree with the header, with a
+/// warning in [`C3d::warnings`]), the labels, and the samples.
+pub fn read_c3d(bytes: &[u8], file: &str) -> Result<C3d, C3dError> {
+    let (pstart, proc_) = parameter_start(bytes, file)?;
+    let r = Bytes { b: bytes, proc_, file };
+    let params = read_parameters(&r, pstart)?;
+    let h = read_header(&r)?;
+    let mut warnings = Vec::new();
+    let (first_frame, frames) = frame_range(&h, &params, &mut warnings).map_err(|m| r.err(m))?;
+    let storage = storage(&h, &params, &mut warnings);
+    let data_start = data_start(&h, &params, &mut warnings).map_err(|m| r.err(m))?;
+    let rate = point_rate(&h, &params).map_err(|m| r.err(m))?;
+    let mut labels = point_strings(&params, "LABELS", h.points, &mut warnings);
+    while labels.len() < h.points {
+        labels.push(format!("P{}", labels.len() + 1));
+    }
+    let descriptions = point_strings(&params, "DESCRIPTIONS", h.points, &mut warnings);
+    let units = params.get("POINT", "UNITS").map(param_strings).and_then(|v| v.into_iter().next()).unwrap_or_default();
+    let layout = layout(&h, storage, data_start);
+    let data = read_samples(&r, &layout, frames, h.points)?;
+    Ok(C3d {
+        labels,
+        descriptions,
+        rate,
+        units,
+        first_frame,
+        frames,
+        processor: proc_,
+        warnings,
+        file: file.to_string(),
+        data,
+        points: h.points,
+        layout,
+    })
+}
+
+pub use crate::c3d_write::write_c3d;
 
 #[cfg(test)]
 mod tests {

@@ -7,6 +7,7 @@
 
 pub mod bvh;
 pub mod c3d;
+pub mod c3d_write;
 pub mod markers;
 pub mod output;
 pub mod table;

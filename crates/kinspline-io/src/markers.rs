@@ -6,7 +6,7 @@ use nalgebra::{Isometry3, Vector3};
 use crate::c3d::{read_c3d, C3d};
 
 /// Marker trajectories: per frame, per marker, a position or `None` (missing).
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, Default)]
 pub struct MarkerTrial {
     /// Marker labels.
     pub labels: Vec<String>,
@@ -18,6 +18,9 @@ pub struct MarkerTrial {
     pub times: Vec<f64>,
     /// `positions[frame][marker]`.
     pub positions: Vec<Vec<Option<Vector3<f64>>>>,
+    /// Where the file's sources disagreed and which one the reader followed; for the user to
+    /// see (`kinspline: warning: FILE: …`).
+    pub warnings: Vec<String>,
 }
 
 impl MarkerTrial {
@@ -31,6 +34,7 @@ impl MarkerTrial {
             units: c.units.clone(),
             times: (0..c.frames).map(|f| f as f64 / rate).collect(),
             positions,
+            warnings: c.warnings.clone(),
         }
     }
 
@@ -147,7 +151,7 @@ pub fn read_trc(bytes: &[u8], file: &str) -> Result<MarkerTrial, MarkerError> {
     if times.len() != nframes {
         return Err(err(Some(3), format!("the header says NumFrames {nframes} but the file has {} rows", times.len())));
     }
-    Ok(MarkerTrial { labels: names, rate, units, times, positions })
+    Ok(MarkerTrial { labels: names, rate, units, times, positions, warnings: Vec::new() })
 }
 
 /// Writes a TRC file (used by tests and for exchanging marker data with OpenSim).
@@ -181,6 +185,17 @@ pub fn write_trc(trial: &MarkerTrial, name: &str) -> String {
         s.push('\n');
     }
     s
+}
+
+/// Default body names for clusters given as marker labels: the first marker's label without
+/// its trailing digits.
+pub fn default_body_names(clusters: &[Vec<String>]) -> Result<Vec<String>, String> {
+    Ok(clusters
+        .iter()
+        .map(|labels| {
+            labels.first().map(|l| l.trim_end_matches(|ch: char| ch.is_ascii_digit()).to_string()).unwrap_or_default()
+        })
+        .collect())
 }
 
 /// Poses of one marker cluster.
@@ -287,6 +302,7 @@ mod tests {
                 vec![Some(Vector3::new(1.5, 2.0, 3.0)), Some(Vector3::new(0.1, 0.2, 0.3))],
                 vec![None, None],
             ],
+            ..Default::default()
         };
         let s = write_trc(&trial, "x.trc");
         let back = read_trc(s.as_bytes(), "x.trc").unwrap();

@@ -92,6 +92,7 @@ fn as_trc(pos: &[Vec<(Vector3<f64>, Option<Kind>)>]) -> String {
             .iter()
             .map(|row| row.iter().map(|(p, k)| if k.is_none() { Some(*p) } else { None }).collect())
             .collect(),
+        ..Default::default()
     };
     write_trc(&trial, "test.trc")
 }

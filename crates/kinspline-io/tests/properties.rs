@@ -69,6 +69,7 @@ proptest! {
             units: "mm".into(),
             times: (0..frames.len()).map(|f| f as f64 / 100.0).collect(),
             positions: frames.iter().map(|r| r.iter().map(|p| p.map(Vector3::from)).collect()).collect(),
+            ..Default::default()
         };
         let text = write_trc(&trial, "r.trc");
         let back = read_trc(text.as_bytes(), "r.trc").unwrap();
