@@ -2,7 +2,7 @@
 
 use std::io::Write;
 
-use kinspline_io::markers::{read_markers, track_cluster};
+use kinspline_io::markers::{default_body_names, read_markers, track_cluster, unique_body_names};
 use kinspline_io::table::{format_row, header_line};
 use kinspline_io::{Input, Output, RotationForm, WriteRow};
 
@@ -16,7 +16,12 @@ the reference frame with its origin at the cluster's centroid there. Frames wher
 marker is missing (NaN, negative residual, or exactly 0,0,0) are left out and counted. The
 `rms` column is the registration's RMS residual and `frame` the 0-based frame index; lengths
 are in the file's units (printed on standard error). Several --cluster groups give one long
-table with a `body` column.
+table with a `body` column. Default body names are the first marker's label without its
+number (`ArmR1` → `ArmR`), or the whole label where two clusters would share that name; they
+are unique within a run (else give --name). --rate re-times frames from their frame numbers
+(C3D frame index, TRC Frame# column): time = (frame − first frame) / rate. Where the file's
+own sources disagree (a C3D header against its parameters, TRC header counts against the rows),
+the reader says which it followed in a warning on standard error.
 
 Examples:
   kinspline markers trial.c3d --cluster ArmR1,ArmR2,ArmR3 --name ArmR -o arm.csv
@@ -31,13 +36,15 @@ pub struct Args {
     /// Marker labels of one cluster, comma-separated (repeat for several bodies).
     #[arg(long, required = true, value_delimiter = ';')]
     pub cluster: Vec<String>,
-    /// Body names, one per --cluster (default: the first marker's label without its number).
+    /// Body names, one per --cluster (default: the first marker's label without its number,
+    /// unique within the run).
     #[arg(long)]
     pub name: Vec<String>,
     /// Reference frame (0-based) instead of the first complete one.
     #[arg(long)]
     pub reference_frame: Option<usize>,
-    /// Frame rate (Hz) instead of the file's (e.g. 70 for Optotrak files whose C3D says 69.9926).
+    /// Frame rate (Hz) instead of the file's (e.g. 70 for Optotrak files whose C3D says 69.9926):
+    /// C3D and TRC frames are re-timed from their frame numbers.
     #[arg(long)]
     pub rate: Option<f64>,
     /// Output file (`-` for standard output).
@@ -60,14 +67,24 @@ pub fn run(a: Args) -> Result<(), CliError> {
     }
     let input = Input::parse(&a.trial);
     let file = input.display_name();
+    let clusters: Vec<Vec<String>> = a
+        .cluster
+        .iter()
+        .map(|c| c.split(',').map(|s| s.trim().to_string()).filter(|s| !s.is_empty()).collect())
+        .collect();
+    let names = if a.name.is_empty() {
+        default_body_names(&clusters)
+    } else {
+        unique_body_names(&a.name).map(|_| a.name.clone())
+    }
+    .map_err(CliError::Usage)?;
     let trial = read_markers(&input.read_all()?, &file, a.rate).map_err(|e| CliError::Data(e.to_string()))?;
+    for w in &trial.warnings {
+        eprintln!("kinspline: warning: {file}: {w}");
+    }
     let mut tracks = Vec::new();
-    for (k, c) in a.cluster.iter().enumerate() {
-        let labels: Vec<String> = c.split(',').map(|s| s.trim().to_string()).filter(|s| !s.is_empty()).collect();
-        let name = a.name.get(k).cloned().unwrap_or_else(|| {
-            labels.first().map(|l| l.trim_end_matches(|ch: char| ch.is_ascii_digit()).to_string()).unwrap_or_default()
-        });
-        let t = track_cluster(&trial, &labels, a.reference_frame)
+    for (labels, name) in clusters.iter().zip(names) {
+        let t = track_cluster(&trial, labels, a.reference_frame)
             .map_err(|e| CliError::Data(format!("{file}: cluster {name}: {e}")))?;
         eprintln!(
             "kinspline: {file}: {name}: {} poses, {} frames left out (a marker missing), reference frame {}, units {}",

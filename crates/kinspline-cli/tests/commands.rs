@@ -149,3 +149,61 @@ fn bvh_root_and_joint() {
         .code(1)
         .stderr(predicate::str::contains("no joint 'Elbow'"));
 }
+
+fn repro(name: &str) -> String {
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../kinspline-io/tests/data").join(name).display().to_string()
+}
+
+/// Issue 19 item 6: `--rate` re-times TRC frames from their Frame# numbers.
+#[test]
+fn markers_rate_retimes_trc_frames() {
+    let times = |extra: &[&str]| -> Vec<f64> {
+        let mut args = vec!["markers", "--cluster", "A,B,C"];
+        let file = repro("plain.trc");
+        args.insert(1, &file);
+        args.extend_from_slice(extra);
+        stdout(&args).lines().skip(1).map(|l| l.split(',').next().unwrap().parse().unwrap()).collect()
+    };
+    assert_eq!(times(&[]), [0.0, 0.01, 0.03]);
+    assert_eq!(times(&["--rate", "50"]), [0.0, 0.02, 0.06]);
+}
+
+/// Issue 19 items 1 and 7: the reader's warnings reach the user; default body names do not
+/// collide, so `fill` reads the output back.
+#[test]
+fn markers_warn_and_name_bodies_uniquely() {
+    kinspline().args(["markers", &repro("hdr_more.c3d"), "--cluster", "A,B,C"]).assert().success().stderr(
+        predicate::str::contains("kinspline: warning: ").and(predicate::str::contains("frame count: reading 5 frames")),
+    );
+    let d = tempfile::tempdir().unwrap();
+    let c3d = c3d_trial(d.path(), 40..44);
+    let poses = d.path().join("poses.csv");
+    kinspline()
+        .args(["markers", c3d.to_str().unwrap(), "--cluster", "A1,A2,A3", "--cluster", "A2,A3,A1"])
+        .args(["-o", poses.to_str().unwrap()])
+        .assert()
+        .success();
+    let text = std::fs::read_to_string(&poses).unwrap();
+    assert!(
+        text.lines().nth(1).unwrap().starts_with("A1,") && text.lines().last().unwrap().starts_with("A2,"),
+        "{text}"
+    );
+    kinspline().args(["fill", poses.to_str().unwrap()]).assert().success();
+}
+
+/// Issue 19 item 9: `bvh --rate` times frames exactly.
+#[test]
+fn bvh_rate_gives_exact_times() {
+    let d = tempfile::tempdir().unwrap();
+    let p = d.path().join("r.bvh");
+    let body = "0 0 0\n".repeat(994);
+    std::fs::write(&p, format!("HIERARCHY\nROOT R\n{{\n OFFSET 0 0 0\n CHANNELS 3 Xposition Yposition Zposition\n}}\nMOTION\nFrames: 994\nFrame Time: .0083333\n{body}")).unwrap();
+    let last = |extra: &[&str]| -> f64 {
+        let mut args = vec!["bvh", p.to_str().unwrap()];
+        args.extend_from_slice(extra);
+        stdout(&args).lines().last().unwrap().split(',').next().unwrap().parse().unwrap()
+    };
+    assert_eq!(last(&["--rate", "120"]), 993.0 / 120.0);
+    assert!((last(&[]) - 993.0 * 0.0083333).abs() < 1e-12);
+    kinspline().args(["bvh", p.to_str().unwrap(), "--rate", "0"]).assert().code(2);
+}

@@ -37,6 +37,14 @@ fn c3d() -> Vec<u8> {
     kinspline_io::c3d::write_c3d(&["A1", "A2", "A3"], 100.0, "mm", &frames)
 }
 
+/// Sets both frame counts of the C3D file `c3d()` writes: the header's last frame and
+/// POINT:FRAMES (the reader follows the parameter; the header alone gives only a warning).
+fn set_frames(b: &mut [u8], n: u16) {
+    b[8..10].copy_from_slice(&n.to_le_bytes());
+    let at = b.windows(6).position(|w| w == b"FRAMES").unwrap() + 10; // name, offset, type, 0 dims
+    b[at..at + 2].copy_from_slice(&n.to_le_bytes());
+}
+
 fn trc(frames_in_header: usize) -> String {
     format!("PathFileType\t4\t(X/Y/Z)\tt.trc\nDataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\tOrigDataRate\tOrigDataStartFrame\tOrigNumFrames\n100\t100\t{frames_in_header}\t3\tmm\t100\t1\t2\nFrame#\tTime\tA1\t\t\tA2\t\t\tA3\t\t\n\t\tX1\tY1\tZ1\tX2\tY2\tZ2\tX3\tY3\tZ3\n\n1\t0\t0\t0\t0\t1\t0\t0\t0\t1\t0\n2\t0.01\t0\t0\t0\t1\t0\t0\t0\t1\t1\n")
 }
@@ -91,7 +99,7 @@ fn cases() -> Vec<Case> {
         Case { class: "C3D: wrong parameter block pointer", input: Input::C3d(|b| b[0] = 200), code: 1, message: "trial.c3d: parameter block pointer 200 points past the end of the file" },
         Case {
             class: "C3D: frame count past the end of the file",
-            input: Input::C3d(|b| b[8..10].copy_from_slice(&900u16.to_le_bytes())),
+            input: Input::C3d(|b| set_frames(b, 900)),
             code: 1,
             message: "trial.c3d: 900 frames of 48 bytes from byte 1024 need 44224 bytes, but the file has 1536 (truncated, or a wrong frame count)",
         },
@@ -102,7 +110,8 @@ fn cases() -> Vec<Case> {
             message: "trial.c3d: unknown processor type 7 at byte 515 (expected 84 Intel, 85 DEC or 86 MIPS); is the parameter block pointer (2) right?",
         },
         Case { class: "C3D: truncated", input: Input::C3d(|b| b.truncate(100)), code: 1, message: "trial.c3d: too short for a C3D header (100 bytes, need 512)" },
-        Case { class: "TRC: header disagrees with the rows", input: Input::Trc(trc(5)), code: 1, message: "trial.trc:3: the header says NumFrames 5 but the file has 2 rows" },
+        Case { class: "TRC: a row with more values than the markers", input: Input::Trc(trc(2).replace("\t1\t0\n2\t", "\t1\t0\t5\n2\t")), code: 1, message: "trial.trc:7: row has 12 fields; 3 markers need 11" },
+        Case { class: "two clusters with one body name", input: Input::Special("dupname"), code: 2, message: "clusters 1 and 2 would both be body 'a': give each cluster its own --name" },
         Case {
             class: "BVH: bad channel count",
             input: Input::Bvh("HIERARCHY\nROOT Hips\n{\n OFFSET 0 0 0\n CHANNELS 7 Xposition Yposition Zposition Zrotation Yrotation Xrotation Xrotation\n}\nMOTION\nFrames: 1\nFrame Time: 0.01\n0 0 0 0 0 0 0\n".into()),
@@ -164,6 +173,17 @@ fn run(case: &Case) -> (i32, String, Vec<String>) {
                 "overwrite" => cmd.args(["interpolate", "keys.csv", "--step", "0.1", "-o", "./keys.csv"]),
                 "nodir" => cmd.args(["interpolate", "keys.csv", "--step", "0.1", "-o", "no/such/out.csv"]),
                 "usage" => cmd.args(["interpolate", "keys.csv", "--frobnicate"]),
+                "dupname" => {
+                    std::fs::write(d.path().join("trial.c3d"), c3d()).unwrap();
+                    cmd.args(["markers", "trial.c3d", "--cluster", "A1,A2,A3", "--name", "a"]).args([
+                        "--cluster",
+                        "A2,A3,A1",
+                        "--name",
+                        "a",
+                        "-o",
+                        "out.csv",
+                    ])
+                }
                 "efbig" => {
                     // A 1-block (512-byte) file size limit with SIGXFSZ ignored: the write fails
                     // with EFBIG mid-way through the output.
@@ -218,6 +238,7 @@ fn catalogue() {
     for case in cases() {
         let (code, stderr, _) = run(&case);
         let cmd = match case.input {
+            Input::Special("dupname") => "markers",
             Input::Keys(_) | Input::Special(_) => "interpolate",
             Input::Queries(_) => "interpolate --at",
             Input::C3d(_) | Input::Trc(_) => "markers",

@@ -46,12 +46,18 @@ pub struct Bvh {
 impl Bvh {
     /// The time of each frame (s): `i / rate` with `rate` (Hz) when given, else
     /// `i × Frame Time`.
-    pub fn frame_times(&self, _rate: Option<f64>) -> Vec<f64> {
-        (0..self.frames.len()).map(|i| i as f64 * self.frame_time).collect()
+    /// A file's Frame Time is often printed rounded (`0.0083333` for 120 Hz: frame 993 is then
+    /// 0.33 ms early); the rate, when known, gives exact times.
+    pub fn frame_times(&self, rate: Option<f64>) -> Vec<f64> {
+        (0..self.frames.len()).map(|i| rate.map_or(i as f64 * self.frame_time, |r| i as f64 / r)).collect()
     }
 
-    /// Per frame: the joint's local pose. Translation: the position channels if it has them
-    /// (the root), else its offset; rotation: its rotation channels.
+    /// Per frame: the joint's local pose. Translation: its OFFSET plus its position channels
+    /// (when it has them, usually only the root); rotation: its rotation channels. Readers
+    /// differ here: bvh11 adds the offset, as kinspline does; bvhio 1.5.4 replaces each offset
+    /// component by its position channel (on `tests/data/multi.bvh` it puts root A at
+    /// (10, 20, 30) where kinspline gives (11, 22, 33)). They agree wherever the root OFFSET is
+    /// zero, as in most files (the CMU ones included).
     pub fn joint_poses(&self, name: &str) -> Option<Vec<Isometry3<f64>>> {
         let j = self.joints.iter().find(|j| j.name == name)?;
         Some(
@@ -60,7 +66,6 @@ impl Bvh {
                 .map(|row| {
                     let mut q = UnitQuaternion::identity();
                     let mut d = j.offset;
-                    let mut has_position = false;
                     for (k, c) in j.channels.iter().enumerate() {
                         let v = row[j.first_channel + k];
                         let axis = match c.as_str() {
@@ -72,14 +77,10 @@ impl Bvh {
                         if let Some(a) = axis {
                             q *= UnitQuaternion::from_axis_angle(&a, v.to_radians());
                         } else {
-                            if !has_position {
-                                d = Vector3::zeros();
-                                has_position = true;
-                            }
                             match c.as_str() {
-                                "Xposition" => d.x = v,
-                                "Yposition" => d.y = v,
-                                _ => d.z = v,
+                                "Xposition" => d.x += v,
+                                "Yposition" => d.y += v,
+                                _ => d.z += v,
                             }
                         }
                     }

@@ -179,15 +179,25 @@ fn param_f64(p: &Param, proc_: Processor) -> Option<f64> {
     }
 }
 
-fn param_strings(p: &Param) -> Vec<String> {
-    if p.kind != -1 || p.dims.is_empty() {
+/// A string parameter's entries, trimmed of spaces and NUL (the padding writers use). An entry
+/// that is not valid UTF-8 is decoded as Windows-1252 (which includes Latin-1's letters), with
+/// a warning naming it.
+fn param_strings(p: &Param, what: &str, warnings: &mut Vec<String>) -> Vec<String> {
+    if p.kind != -1 || p.dims.is_empty() || p.dims[0] == 0 {
         return Vec::new();
     }
-    let len = p.dims[0];
-    if len == 0 {
-        return Vec::new();
-    }
-    p.data.chunks(len).map(|c| String::from_utf8_lossy(c).trim().to_string()).collect()
+    let trim = |s: &str| s.trim_matches(|c: char| c == '\0' || c.is_whitespace()).to_string();
+    p.data
+        .chunks(p.dims[0])
+        .map(|c| match std::str::from_utf8(c) {
+            Ok(s) => trim(s),
+            Err(_) => {
+                let s = trim(&encoding_rs::WINDOWS_1252.decode_without_bom_handling(c).0);
+                warnings.push(format!("{what}: '{s}' is not UTF-8; decoded as Windows-1252"));
+                s
+            }
+        })
+        .collect()
 }
 
 /// The header words the reader uses (block 1, in the processor's byte order).
@@ -324,33 +334,129 @@ fn read_parameters<'a>(r: &Bytes<'a>, pstart: usize) -> Result<Parameters<'a>, C
         }
         pos = next as usize;
     }
-    let map = raw.into_iter().map(|(gid, name, p)| ((groups.get(&gid).cloned().unwrap_or_default(), name), p)).collect();
+    let map =
+        raw.into_iter().map(|(gid, name, p)| ((groups.get(&gid).cloned().unwrap_or_default(), name), p)).collect();
     Ok(Parameters { map, proc_: r.proc_ })
 }
 
-/// The first frame's number and the frame count.
-fn frame_range(h: &Header, _params: &Parameters, _warnings: &mut Vec<String>) -> Result<(usize, usize), String> {
-    if h.last < h.first {
-        return Err(format!("last frame {} precedes first frame {}", h.last, h.first));
-    }
-    Ok((h.first, h.last - h.first + 1))
+/// The largest value a 16-bit frame word holds: a count there that equals it may be cut short.
+const SIXTEEN_BIT_LIMIT: usize = 65_535;
+
+/// A frame range as one source states it.
+struct FrameSource {
+    first: usize,
+    frames: usize,
+    what: String,
 }
 
-/// Float or integer storage, and the scale.
-fn storage(h: &Header, _params: &Parameters, _warnings: &mut Vec<String>) -> Storage {
-    if h.scale < 0.0 {
-        Storage::Float { scale: h.scale.abs() as f32 }
+/// `TRIAL:ACTUAL_START_FIELD` / `ACTUAL_END_FIELD`: two 16-bit words each, low word first (as
+/// Vicon writes them, and BTK and ezc3d read them).
+fn trial_range(params: &Parameters) -> Option<FrameSource> {
+    let field = |name: &str| -> Option<usize> {
+        let w = params.words("TRIAL", name)?;
+        Some(*w.first()? as usize + ((*w.get(1).unwrap_or(&0) as usize) << 16))
+    };
+    let (start, end) = (field("ACTUAL_START_FIELD")?, field("ACTUAL_END_FIELD")?);
+    (end >= start).then(|| FrameSource {
+        first: start,
+        frames: end - start + 1,
+        what: format!("TRIAL:ACTUAL_START_FIELD/ACTUAL_END_FIELD {start}..{end} ({} frames)", end - start + 1),
+    })
+}
+
+/// A frame count parameter: unsigned 16-bit, or a float where a writer stored it so.
+fn frame_count_param(params: &Parameters, name: &str, first: usize) -> Option<FrameSource> {
+    let p = params.get("POINT", name)?;
+    let n = match p.kind {
+        2 => *params.words("POINT", name)?.first()? as usize,
+        _ => params.number("POINT", name).filter(|v| v.is_finite() && *v >= 0.0 && v.fract() == 0.0)? as usize,
+    };
+    Some(FrameSource { first, frames: n, what: format!("POINT:{name} {n}") })
+}
+
+/// The first frame's number and the frame count, by the C3D guide's authorities (c3d.org,
+/// "Reading the frame count"): `TRIAL:ACTUAL_START_FIELD/ACTUAL_END_FIELD` when present, else
+/// `POINT:LONG_FRAMES`, else `POINT:FRAMES`, else the header's range (words 4–5). Every other
+/// source that disagrees is named in a warning.
+fn frame_range(h: &Header, params: &Parameters, warnings: &mut Vec<String>) -> Result<(usize, usize), String> {
+    let header = (h.last >= h.first).then(|| FrameSource {
+        first: h.first,
+        frames: h.last - h.first + 1,
+        what: format!("the header's frame range {}..{} ({} frames)", h.first, h.last, h.last - h.first + 1),
+    });
+    let sources: Vec<FrameSource> = [
+        trial_range(params),
+        frame_count_param(params, "LONG_FRAMES", h.first),
+        frame_count_param(params, "FRAMES", h.first),
+        header,
+    ]
+    .into_iter()
+    .flatten()
+    .collect();
+    let Some(chosen) = sources.first() else {
+        return Err(format!("last frame {} precedes first frame {} (and no POINT:FRAMES)", h.last, h.first));
+    };
+    for other in sources.iter().skip(1).filter(|o| o.frames != chosen.frames) {
+        let cut = if other.frames == SIXTEEN_BIT_LIMIT { " (a 16-bit word holds no more)" } else { "" };
+        warnings.push(format!(
+            "frame count: reading {} frames as {} says; {} disagrees{cut}",
+            chosen.frames, chosen.what, other.what
+        ));
+    }
+    Ok((chosen.first, chosen.frames))
+}
+
+/// Float or integer storage, and the scale: `POINT:SCALE` decides (the C3D guide; ezc3d does
+/// the same), the header's scale word (word 7) only when the parameter is absent or zero.
+fn storage(h: &Header, params: &Parameters, warnings: &mut Vec<String>) -> Storage {
+    let kind = |s: f64| if s < 0.0 { "float" } else { "integer" };
+    let scale = match params.number("POINT", "SCALE").filter(|s| s.is_finite() && *s != 0.0) {
+        Some(p) => {
+            if p as f32 != h.scale as f32 {
+                warnings.push(format!(
+                    "storage: POINT:SCALE {} ({} data) decides; the header's scale word {} ({}) disagrees",
+                    p as f32,
+                    kind(p),
+                    h.scale as f32,
+                    kind(h.scale)
+                ));
+            }
+            p
+        }
+        None => h.scale,
+    };
+    if scale < 0.0 {
+        Storage::Float { scale: scale.abs() as f32 }
     } else {
-        Storage::Integer { scale: h.scale as f32 }
+        Storage::Integer { scale: scale as f32 }
     }
 }
 
-/// The block where point data starts.
-fn data_start(h: &Header, _params: &Parameters, _warnings: &mut Vec<String>) -> Result<usize, String> {
-    if h.data_start < 2 {
-        return Err(format!("data start block {} is invalid", h.data_start));
+/// The block where point data starts: the header's word 9, or `POINT:DATA_START` when the
+/// header's is not a valid block (0 or 1). Both valid and different: the header's, with a
+/// warning.
+fn data_start(h: &Header, params: &Parameters, warnings: &mut Vec<String>) -> Result<usize, String> {
+    let param = params.words("POINT", "DATA_START").and_then(|w| w.first().map(|&b| b as usize));
+    match param {
+        Some(p) if h.data_start < 2 && p >= 2 => {
+            warnings.push(format!(
+                "data start: reading from block {p} as POINT:DATA_START {p} says; the header's data start block {} is invalid",
+                h.data_start
+            ));
+            Ok(p)
+        }
+        Some(p) if h.data_start >= 2 && p != h.data_start => {
+            warnings.push(format!(
+                "data start: reading from block {} as the header says; POINT:DATA_START {p} disagrees",
+                h.data_start
+            ));
+            Ok(h.data_start)
+        }
+        _ if h.data_start < 2 => {
+            Err(format!("data start block {} is invalid (and no valid POINT:DATA_START)", h.data_start))
+        }
+        _ => Ok(h.data_start),
     }
-    Ok(h.data_start)
 }
 
 /// The point rate: `POINT:RATE`, else the header's.
@@ -362,11 +468,15 @@ fn point_rate(h: &Header, params: &Parameters) -> Result<f64, String> {
     Ok(rate)
 }
 
-/// `LABELS`, `LABELS2`, … (or `DESCRIPTIONS`, …) in order, `points` entries; labels the file
-/// lacks are `P<n>`.
-fn point_strings(params: &Parameters, base: &str, points: usize, _warnings: &mut Vec<String>) -> Vec<String> {
-    let mut out: Vec<String> = params.get("POINT", base).map(param_strings).unwrap_or_default();
-    out.extend(params.get("POINT", &format!("{base}2")).map(param_strings).unwrap_or_default());
+/// `LABELS`, `LABELS2`, `LABELS3`, … (or `DESCRIPTIONS`, …) in order, at most `points`
+/// entries.
+fn point_strings(params: &Parameters, base: &str, points: usize, warnings: &mut Vec<String>) -> Vec<String> {
+    let mut out = Vec::new();
+    let mut k = 1;
+    while let Some(p) = params.get("POINT", &if k == 1 { base.to_string() } else { format!("{base}{k}") }) {
+        out.extend(param_strings(p, &format!("POINT:{base}"), warnings));
+        k += 1;
+    }
     out.truncate(points);
     out
 }
@@ -393,7 +503,12 @@ impl Layout {
 
 fn layout(h: &Header, storage: Storage, data_start: usize) -> Layout {
     let word = if matches!(storage, Storage::Float { .. }) { 4 } else { 2 };
-    Layout { data_offset: (data_start - 1) * 512, frame_size: (h.points * 4 + h.analog_per_frame) * word, word, storage }
+    Layout {
+        data_offset: (data_start - 1) * 512,
+        frame_size: (h.points * 4 + h.analog_per_frame) * word,
+        word,
+        storage,
+    }
 }
 
 /// Every point sample as `x, y, z, residual` (residual −1: invalid).
@@ -454,7 +569,11 @@ pub fn read_c3d(bytes: &[u8], file: &str) -> Result<C3d, C3dError> {
         labels.push(format!("P{}", labels.len() + 1));
     }
     let descriptions = point_strings(&params, "DESCRIPTIONS", h.points, &mut warnings);
-    let units = params.get("POINT", "UNITS").map(param_strings).and_then(|v| v.into_iter().next()).unwrap_or_default();
+    let units = params
+        .get("POINT", "UNITS")
+        .map(|p| param_strings(p, "POINT:UNITS", &mut warnings))
+        .and_then(|v| v.into_iter().next())
+        .unwrap_or_default();
     let layout = layout(&h, storage, data_start);
     let data = read_samples(&r, &layout, frames, h.points)?;
     Ok(C3d {
@@ -515,6 +634,8 @@ mod tests {
         assert!(read_c3d(&b, "x").unwrap_err().message.contains("unknown processor type 99"));
         let mut b = good.clone();
         b[8..10].copy_from_slice(&5000u16.to_le_bytes());
+        let at = b.windows(6).position(|w| w == b"FRAMES").unwrap() + 10; // POINT:FRAMES's value
+        b[at..at + 2].copy_from_slice(&5000u16.to_le_bytes());
         assert!(read_c3d(&b, "x").unwrap_err().message.contains("5000 frames"));
         assert!(read_c3d(&good[..300], "x").unwrap_err().message.contains("too short"));
     }

@@ -285,7 +285,10 @@ fn encode_sample(
             for (k, v) in xyz.iter().enumerate() {
                 let q = (v / scale).round();
                 if !(q.abs() <= i16::MAX as f64) {
-                    return Err(format!("coordinate {v} is beyond what scale {scale} integers can hold (±{})", i16::MAX as f64 * scale));
+                    return Err(format!(
+                        "coordinate {v} is beyond what scale {scale} integers can hold (±{})",
+                        i16::MAX as f64 * scale
+                    ));
                 }
                 out[2 * k..2 * k + 2].copy_from_slice(&encode_i16(proc_, q as i16));
             }

@@ -56,27 +56,74 @@ pub struct MarkerError {
     pub message: String,
 }
 
-/// Reads a C3D (by content: byte 2 is 0x50) or a TRC file.
+/// Reads a C3D (by content: byte 2 is 0x50) or a TRC file. With `rate`, frames are re-timed
+/// from their frame numbers, `(number − first number) / rate`: the C3D frame index, the TRC
+/// `Frame#` column.
 pub fn read_markers(bytes: &[u8], file: &str, rate: Option<f64>) -> Result<MarkerTrial, MarkerError> {
     let is_c3d = bytes.len() >= 2 && bytes[1] == 0x50 && !bytes.starts_with(b"PathFileType");
     if is_c3d || file.to_ascii_lowercase().ends_with(".c3d") {
         let c = read_c3d(bytes, file).map_err(|e| MarkerError { file: e.file, line: None, message: e.message })?;
         return Ok(MarkerTrial::from_c3d(&c, rate));
     }
-    let mut t = read_trc(bytes, file)?;
+    let (mut t, numbers) = parse_trc(bytes, file)?;
     if let Some(r) = rate {
+        t.times = retime(&numbers, r).map_err(|(line, message)| MarkerError { file: file.into(), line, message })?;
         t.rate = r;
     }
     Ok(t)
 }
 
+/// Times `(n − n₀) / rate` from frame numbers (with their lines), or the line lacking one.
+fn retime(numbers: &[(usize, Option<f64>)], rate: f64) -> Result<Vec<f64>, (Option<usize>, String)> {
+    let n0 = numbers.first().and_then(|n| n.1).unwrap_or(0.0);
+    numbers
+        .iter()
+        .map(|&(line, n)| {
+            n.map(|n| (n - n0) / rate).ok_or((
+                Some(line),
+                "--rate re-times frames from the Frame# column, and this row has no frame number".to_string(),
+            ))
+        })
+        .collect()
+}
+
+/// TRC text: UTF-8, or else Windows-1252 (with a warning).
+fn trc_text<'a>(bytes: &'a [u8], warnings: &mut Vec<String>) -> std::borrow::Cow<'a, str> {
+    match std::str::from_utf8(bytes) {
+        Ok(s) => s.into(),
+        Err(e) => {
+            warnings.push(format!("not UTF-8 (byte {}); decoded as Windows-1252", e.valid_up_to()));
+            encoding_rs::WINDOWS_1252.decode_without_bom_handling(bytes).0
+        }
+    }
+}
+
+/// The header counts `NumFrames` and `NumMarkers` (line 3), checked for form only: the rows
+/// and the names of line 4 decide, a disagreeing count is a warning.
+fn header_count(field: Result<&str, MarkerError>, name: &str, line: usize, file: &str) -> Result<usize, MarkerError> {
+    field?.parse().map_err(|_| MarkerError {
+        file: file.into(),
+        line: Some(line),
+        message: format!("{name} is not a whole number"),
+    })
+}
+
 /// Reads an OpenSim TRC file: two header lines of metadata (`DataRate … NumFrames NumMarkers
 /// Units …`), a line of marker names, a line of `X1 Y1 Z1 …`, then tab-separated rows
-/// `Frame# Time x y z …`. Empty or `NaN` fields are missing samples.
+/// `Frame# Time x y z …`. Empty or `NaN` fields are missing samples; empty fields past the
+/// last marker (a trailing tab) are ignored. Times come from the `Time` column; the names of
+/// line 4 and the rows decide the counts, a `NumMarkers` or `NumFrames` that disagrees is a
+/// warning.
 pub fn read_trc(bytes: &[u8], file: &str) -> Result<MarkerTrial, MarkerError> {
+    Ok(parse_trc(bytes, file)?.0)
+}
+
+/// [`read_trc`], with each row's line and `Frame#` (when it is a number).
+fn parse_trc(bytes: &[u8], file: &str) -> Result<(MarkerTrial, Vec<(usize, Option<f64>)>), MarkerError> {
     let err = |line: Option<usize>, message: String| MarkerError { file: file.to_string(), line, message };
-    let text = std::str::from_utf8(bytes).map_err(|e| err(None, format!("not UTF-8 text: {e}")))?;
-    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    let mut warnings = Vec::new();
+    let text = trc_text(bytes, &mut warnings);
+    let text = text.strip_prefix('\u{feff}').unwrap_or(&text);
     let lines: Vec<&str> = text.lines().map(|l| l.trim_end_matches('\r')).collect();
     if lines.len() < 5 || !lines[0].starts_with("PathFileType") {
         return Err(err(Some(1), "not a TRC file (expected 'PathFileType' and four header lines)".into()));
@@ -91,67 +138,77 @@ pub fn read_trc(bytes: &[u8], file: &str) -> Result<MarkerTrial, MarkerError> {
         vals.get(i).copied().ok_or_else(|| err(Some(3), format!("no value for header field '{name}'")))
     };
     let rate: f64 = field("DataRate")?.parse().map_err(|_| err(Some(3), "DataRate is not a number".into()))?;
-    let nframes: usize =
-        field("NumFrames")?.parse().map_err(|_| err(Some(3), "NumFrames is not a whole number".into()))?;
-    let nmarkers: usize =
-        field("NumMarkers")?.parse().map_err(|_| err(Some(3), "NumMarkers is not a whole number".into()))?;
+    let nframes = header_count(field("NumFrames"), "NumFrames", 3, file)?;
+    let nmarkers = header_count(field("NumMarkers"), "NumMarkers", 3, file)?;
     let units = field("Units")?.to_string();
     if !(rate.is_finite() && rate > 0.0) {
         return Err(err(Some(3), format!("DataRate {rate} must be positive")));
     }
-    // Each marker needs at least a name on line 4: a larger count is a corrupt header (and
-    // would overflow the field-count arithmetic below).
-    if nmarkers > text.len() {
-        return Err(err(Some(3), format!("NumMarkers {nmarkers} cannot fit in a file of {} bytes", text.len())));
-    }
     let names: Vec<String> =
         lines[3].split('\t').skip(2).map(str::trim).filter(|s| !s.is_empty()).map(String::from).collect();
+    if names.is_empty() {
+        return Err(err(Some(4), "line 4 names no markers (expected Frame#, Time and the marker names)".into()));
+    }
     if names.len() != nmarkers {
-        return Err(err(
-            Some(4),
-            format!("the header says NumMarkers {nmarkers} but line 4 names {} markers", names.len()),
+        warnings.push(format!(
+            "reading the {} markers line 4 names; the header's NumMarkers {nmarkers} disagrees",
+            names.len()
         ));
     }
     let mut times = Vec::new();
     let mut positions = Vec::new();
+    let mut numbers = Vec::new();
     for (k, line) in lines.iter().enumerate().skip(5) {
         if line.trim().is_empty() {
             continue;
         }
-        let no = k + 1;
-        let cells: Vec<&str> = line.split('\t').collect();
-        if cells.len() > 2 + 3 * nmarkers || cells.len() < 2 {
-            return Err(err(
-                Some(no),
-                format!("row has {} fields; {} markers need {}", cells.len(), nmarkers, 2 + 3 * nmarkers),
-            ));
-        }
-        let t: f64 = cells[1]
-            .trim()
-            .parse()
-            .map_err(|_| err(Some(no), format!("time '{}' is not a number", cells[1].trim())))?;
-        let mut row = Vec::with_capacity(nmarkers);
-        for (m, marker) in names.iter().enumerate() {
-            let mut v = [f64::NAN; 3];
-            for (c, slot) in v.iter_mut().enumerate() {
-                let s = cells.get(2 + 3 * m + c).map(|s| s.trim()).unwrap_or("");
-                if !s.is_empty() {
-                    *slot = s.parse().map_err(|_| {
-                        err(Some(no), format!("marker {marker} {}: '{s}' is not a number", ["X", "Y", "Z"][c]))
-                    })?;
-                }
-            }
-            let p = Vector3::from(v);
-            let missing = p.iter().any(|x| !x.is_finite()) || p == Vector3::zeros();
-            row.push((!missing).then_some(p));
-        }
+        let (number, t, row) = trc_row(line, k + 1, &names, file)?;
+        numbers.push((k + 1, number));
         times.push(t);
         positions.push(row);
     }
     if times.len() != nframes {
-        return Err(err(Some(3), format!("the header says NumFrames {nframes} but the file has {} rows", times.len())));
+        warnings
+            .push(format!("reading the {} rows the file has; the header's NumFrames {nframes} disagrees", times.len()));
     }
-    Ok(MarkerTrial { labels: names, rate, units, times, positions, warnings: Vec::new() })
+    Ok((MarkerTrial { labels: names, rate, units, times, positions, warnings }, numbers))
+}
+
+/// One data row: its `Frame#` (when a number), time and marker positions.
+#[allow(clippy::type_complexity)]
+fn trc_row(
+    line: &str,
+    no: usize,
+    names: &[String],
+    file: &str,
+) -> Result<(Option<f64>, f64, Vec<Option<Vector3<f64>>>), MarkerError> {
+    let err = |message: String| MarkerError { file: file.to_string(), line: Some(no), message };
+    let need = 2 + 3 * names.len();
+    let mut cells: Vec<&str> = line.split('\t').collect();
+    // Empty fields past the last marker: a trailing tab, as OpenSim's own example data end rows.
+    while cells.len() > need && cells.last().is_some_and(|c| c.trim().is_empty()) {
+        cells.pop();
+    }
+    if cells.len() > need || cells.len() < 2 {
+        return Err(err(format!("row has {} fields; {} markers need {need}", cells.len(), names.len())));
+    }
+    let t: f64 = cells[1].trim().parse().map_err(|_| err(format!("time '{}' is not a number", cells[1].trim())))?;
+    let mut row = Vec::with_capacity(names.len());
+    for (m, marker) in names.iter().enumerate() {
+        let mut v = [f64::NAN; 3];
+        for (c, slot) in v.iter_mut().enumerate() {
+            let s = cells.get(2 + 3 * m + c).map(|s| s.trim()).unwrap_or("");
+            if !s.is_empty() {
+                *slot = s
+                    .parse()
+                    .map_err(|_| err(format!("marker {marker} {}: '{s}' is not a number", ["X", "Y", "Z"][c])))?;
+            }
+        }
+        let p = Vector3::from(v);
+        let missing = p.iter().any(|x| !x.is_finite()) || p == Vector3::zeros();
+        row.push((!missing).then_some(p));
+    }
+    Ok((cells[0].trim().parse().ok(), t, row))
 }
 
 /// Writes a TRC file (used by tests and for exchanging marker data with OpenSim).
@@ -187,15 +244,36 @@ pub fn write_trc(trial: &MarkerTrial, name: &str) -> String {
     s
 }
 
-/// Default body names for clusters given as marker labels: the first marker's label without
-/// its trailing digits.
+/// Default body names for clusters given as marker labels, unique within the run: the first
+/// marker's label without its trailing digits (`ArmR1` → `ArmR`); where that name would be
+/// shared by several clusters (or is empty), the first marker's full label (`ArmR1`, `ArmR2`).
+/// Clusters that even so cannot be told apart (the same first marker) are an error asking for
+/// `--name`.
 pub fn default_body_names(clusters: &[Vec<String>]) -> Result<Vec<String>, String> {
-    Ok(clusters
+    let first = |c: &Vec<String>| c.first().cloned().unwrap_or_default();
+    let short: Vec<String> =
+        clusters.iter().map(|c| first(c).trim_end_matches(|ch: char| ch.is_ascii_digit()).to_string()).collect();
+    let names: Vec<String> = clusters
         .iter()
-        .map(|labels| {
-            labels.first().map(|l| l.trim_end_matches(|ch: char| ch.is_ascii_digit()).to_string()).unwrap_or_default()
-        })
-        .collect())
+        .zip(&short)
+        .map(|(c, s)| if s.is_empty() || short.iter().filter(|o| *o == s).count() > 1 { first(c) } else { s.clone() })
+        .collect();
+    unique_body_names(&names)?;
+    Ok(names)
+}
+
+/// Checks that body names are unique (several bodies of one name would merge into one track).
+pub fn unique_body_names(names: &[String]) -> Result<(), String> {
+    for (i, n) in names.iter().enumerate() {
+        if let Some(j) = names[..i].iter().position(|o| o == n) {
+            return Err(format!(
+                "clusters {} and {} would both be body '{n}': give each cluster its own --name",
+                j + 1,
+                i + 1
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// Poses of one marker cluster.
@@ -309,10 +387,14 @@ mod tests {
         assert_eq!(back.labels, trial.labels);
         assert_eq!(back.positions, trial.positions);
         assert_eq!(back.times, trial.times);
+        // Absurd or disagreeing header counts: the names and rows decide (no overflow), warned.
         let huge = s.replacen("\t3\t2\tmm", "\t3\t18446744073709551615\tmm", 1);
-        assert!(read_trc(huge.as_bytes(), "x.trc").unwrap_err().to_string().contains("cannot fit"));
+        let t = read_trc(huge.as_bytes(), "x.trc").unwrap();
+        assert_eq!(t.labels.len(), 2);
+        assert!(t.warnings[0].contains("NumMarkers 18446744073709551615"), "{:?}", t.warnings);
         let bad = s.replacen("\t3\t2\tmm", "\t4\t2\tmm", 1);
-        let e = read_trc(bad.as_bytes(), "x.trc").unwrap_err();
-        assert!(e.to_string().contains("NumFrames 4 but the file has 3 rows"), "{e}");
+        let t = read_trc(bad.as_bytes(), "x.trc").unwrap();
+        assert_eq!(t.times.len(), 3);
+        assert!(t.warnings[0].contains("3 rows the file has; the header's NumFrames 4"), "{:?}", t.warnings);
     }
 }

@@ -652,10 +652,22 @@ pub fn read_column(bytes: &[u8], file: &str, column: &str) -> Result<Vec<(f64, u
     let mut out = Vec::new();
     let mut record = csv::StringRecord::new();
     let mut row = 1;
+    // Rows as in a text editor: each record's line from its byte offset (blank lines count).
+    let mut counted = (0usize, 1usize); // (bytes scanned, line number there)
+    let mut line_at = |mut b: usize| {
+        // An offset may point at the line end before the record: skip line ends.
+        while b < bytes.len() && matches!(bytes[b], b'\n' | b'\r') {
+            b += 1;
+        }
+        let (from, line) = counted;
+        let line = line + bytes[from..b.max(from)].iter().filter(|&&c| c == b'\n').count();
+        counted = (b.max(from), line);
+        line
+    };
     loop {
         match rdr.read_record(&mut record) {
             Ok(false) => break,
-            Ok(true) => row += 1,
+            Ok(true) => row = record.position().map_or(row + 1, |p| line_at(p.byte() as usize)),
             Err(e) => return Err(err_at(Some(row + 1), None, format!("{e}"))),
         }
         let cell = || err_at(Some(row), Some((c + 1, column.to_string())), String::new());

@@ -31,9 +31,11 @@ fn assert_reference_points(c: &C3d, tolerance: f64) {
     assert_eq!(c.frames, want.len());
     for (f, row) in want.iter().enumerate() {
         for (p, w) in row.iter().enumerate() {
-            match (c.point(f, p), w) {
-                (Some(a), Some(b)) => assert!((a - b).norm() <= tolerance, "frame {f} point {p}: {a} vs {b}"),
-                (a, b) => assert_eq!(a.is_some(), b.is_some(), "frame {f} point {p}"),
+            // The files differ only in which samples are flagged missing (nul_pad.c3d has a
+            // gap in B); every sample both hold must agree.
+            let a = c.point(f, p).unwrap_or_else(|| panic!("frame {f} point {p} missing"));
+            if let Some(b) = w {
+                assert!((a - b).norm() <= tolerance, "frame {f} point {p}: {a} vs {b}");
             }
         }
     }
@@ -157,7 +159,8 @@ fn six_hundred_points_are_named_from_labels_labels2_and_labels3() {
 fn descriptions_continue_in_descriptions2() {
     let names: Vec<String> = (1..=300).map(|i| format!("M{i:03}")).collect();
     let descriptions: Vec<String> = (1..=300).map(|i| format!("marker number {i}")).collect();
-    let (n, d): (Vec<&str>, Vec<&str>) = (names.iter().map(|s| s.as_str()).collect(), descriptions.iter().map(|s| s.as_str()).collect());
+    let (n, d): (Vec<&str>, Vec<&str>) =
+        (names.iter().map(|s| s.as_str()).collect(), descriptions.iter().map(|s| s.as_str()).collect());
     let frames: Vec<Vec<Option<[f32; 3]>>> = vec![(0..300).map(|_| Some([1.0, 1.0, 1.0])).collect()];
     let spec = NewC3d { labels: &n, descriptions: &d, ..NewC3d::float(&n, 100.0, "mm") };
     let b = write_new_c3d(&spec, &frames).unwrap();
@@ -238,8 +241,9 @@ fn bvh_frame_times_from_a_given_rate() {
         .to_string()
         + &"0 0 0\n".repeat(994);
     let b = read_bvh(text.as_bytes(), "r.bvh").unwrap();
-    // From the rounded Frame Time, frame 993 is 0.33 ms early against 120 Hz.
-    assert!((b.frame_times(None)[993] - 993.0 / 120.0).abs() > 3e-4);
+    // From the rounded Frame Time, frame 993 is 0.033 ms early against 120 Hz.
+    let early = 993.0 / 120.0 - b.frame_times(None)[993];
+    assert!((early - 3.31e-5).abs() < 1e-7, "{early}");
     assert_eq!(b.frame_times(Some(120.0))[993], 993.0 / 120.0);
 }
 

@@ -7,7 +7,11 @@ use kinspline_io::shared_data_dir;
 fn load(rel: &str) -> Option<kinspline_io::c3d::C3d> {
     let dir = shared_data_dir()?;
     let p = dir.join(rel);
-    Some(read_c3d(&std::fs::read(&p).unwrap(), &p.display().to_string()).unwrap())
+    let c = read_c3d(&std::fs::read(&p).unwrap(), &p.display().to_string()).unwrap();
+    // Their header, POINT and TRIAL parameters agree (frame range, scale, data start): the
+    // reader's choices between sources must not show on files where there is nothing to choose.
+    assert!(c.warnings.is_empty(), "{rel}: {:?}", c.warnings);
+    Some(c)
 }
 
 fn valid(c: &kinspline_io::c3d::C3d) -> usize {
