@@ -16,6 +16,14 @@
 //! parameter records. Point data: per frame, per point `x, y, z, residual word` as scaled
 //! 16-bit integers (scale > 0) or 32-bit floats (scale < 0); a negative residual word marks the
 //! sample invalid.
+//!
+//! Where the header and the parameters disagree, the parameters decide, as the guide makes
+//! them the authority (c3d.org, "Reading the frame count"): the frame count comes from
+//! `TRIAL:ACTUAL_START_FIELD/ACTUAL_END_FIELD`, else `POINT:LONG_FRAMES`, else `POINT:FRAMES`,
+//! else the header; float or integer storage from `POINT:SCALE`; the data start from the header,
+//! else `POINT:DATA_START`. Each choice between disagreeing sources is a warning in
+//! [`C3d::warnings`] naming both values (`docs/errors.md`). The writer, [`crate::c3d_write`],
+//! follows the same rules.
 
 use std::collections::HashMap;
 
@@ -513,7 +521,8 @@ fn layout(h: &Header, storage: Storage, data_start: usize) -> Layout {
 
 /// Every point sample as `x, y, z, residual` (residual −1: invalid).
 fn read_samples(r: &Bytes, l: &Layout, frames: usize, points: usize) -> Result<Vec<[f64; 4]>, C3dError> {
-    let needed = l.data_offset + frames * l.frame_size;
+    // Saturating: a corrupt frame count (POINT:LONG_FRAMES 1e30) must give this error.
+    let needed = frames.saturating_mul(l.frame_size).saturating_add(l.data_offset);
     if needed > r.b.len() {
         return Err(r.err(format!(
             "{frames} frames of {} bytes from byte {} need {needed} bytes, but the file has {} (truncated, or a wrong frame count)",

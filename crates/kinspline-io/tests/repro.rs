@@ -6,7 +6,7 @@ use std::path::Path;
 
 use kinspline_io::bvh::read_bvh;
 use kinspline_io::c3d::{read_c3d, C3d, Storage};
-use kinspline_io::c3d_write::{write_new_c3d, NewC3d};
+use kinspline_io::c3d_write::{replace_points, write_new_c3d, NewC3d, PointSample};
 use kinspline_io::markers::{default_body_names, read_markers, read_trc, track_cluster};
 use kinspline_io::read_column;
 use nalgebra::Vector3;
@@ -84,6 +84,12 @@ fn a_long_trial_keeps_every_frame_from_the_trial_group() {
     assert_eq!(c.point(69_999, 0), Some(Vector3::new(69_999.0, 1.0, 2.0)));
     assert_eq!(c.point(65_535, 1), Some(Vector3::new(0.0, 535.0, 3.0)));
     warned(&c, &["TRIAL:ACTUAL_START_FIELD", "70000", "65535"]);
+    // Rewriting samples (what a gap filler does) keeps the file's frame range and every frame.
+    let s = PointSample { frame: 69_998, point: 1, value: Some([5.0, 6.0, 7.0]), residual: 0.0 };
+    let rewritten = read_c3d(&replace_points(&b, &c, &[s]).unwrap(), "long.c3d").unwrap();
+    assert_eq!(rewritten.frames, 70_000);
+    assert_eq!(rewritten.point(69_998, 1), Some(Vector3::new(5.0, 6.0, 7.0)));
+    assert_eq!(rewritten.point(69_999, 0), c.point(69_999, 0));
     // And so the poses: none left out.
     let t = read_markers(&b, "long.c3d", None).unwrap();
     assert_eq!(t.times.len(), 70_000);
