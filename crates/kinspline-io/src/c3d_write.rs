@@ -284,7 +284,7 @@ fn encode_sample(
         Storage::Integer { .. } => {
             for (k, v) in xyz.iter().enumerate() {
                 let q = (v / scale).round();
-                if !(q.abs() <= i16::MAX as f64) {
+                if q.is_nan() || q.abs() > i16::MAX as f64 {
                     return Err(format!(
                         "coordinate {v} is beyond what scale {scale} integers can hold (±{})",
                         i16::MAX as f64 * scale

@@ -73,8 +73,14 @@ pub fn read_markers(bytes: &[u8], file: &str, rate: Option<f64>) -> Result<Marke
     Ok(t)
 }
 
+/// Each TRC row's line and its `Frame#` (`None` when it is not a number).
+type FrameNumbers = Vec<(usize, Option<f64>)>;
+
+/// One TRC data row: its `Frame#` (when a number), time and marker positions.
+type TrcRow = (Option<f64>, f64, Vec<Option<Vector3<f64>>>);
+
 /// Times `(n − n₀) / rate` from frame numbers (with their lines), or the line lacking one.
-fn retime(numbers: &[(usize, Option<f64>)], rate: f64) -> Result<Vec<f64>, (Option<usize>, String)> {
+fn retime(numbers: &FrameNumbers, rate: f64) -> Result<Vec<f64>, (Option<usize>, String)> {
     let n0 = numbers.first().and_then(|n| n.1).unwrap_or(0.0);
     numbers
         .iter()
@@ -119,7 +125,7 @@ pub fn read_trc(bytes: &[u8], file: &str) -> Result<MarkerTrial, MarkerError> {
 }
 
 /// [`read_trc`], with each row's line and `Frame#` (when it is a number).
-fn parse_trc(bytes: &[u8], file: &str) -> Result<(MarkerTrial, Vec<(usize, Option<f64>)>), MarkerError> {
+fn parse_trc(bytes: &[u8], file: &str) -> Result<(MarkerTrial, FrameNumbers), MarkerError> {
     let err = |line: Option<usize>, message: String| MarkerError { file: file.to_string(), line, message };
     let mut warnings = Vec::new();
     let text = trc_text(bytes, &mut warnings);
@@ -174,14 +180,8 @@ fn parse_trc(bytes: &[u8], file: &str) -> Result<(MarkerTrial, Vec<(usize, Optio
     Ok((MarkerTrial { labels: names, rate, units, times, positions, warnings }, numbers))
 }
 
-/// One data row: its `Frame#` (when a number), time and marker positions.
-#[allow(clippy::type_complexity)]
-fn trc_row(
-    line: &str,
-    no: usize,
-    names: &[String],
-    file: &str,
-) -> Result<(Option<f64>, f64, Vec<Option<Vector3<f64>>>), MarkerError> {
+/// One data row (see [`TrcRow`]).
+fn trc_row(line: &str, no: usize, names: &[String], file: &str) -> Result<TrcRow, MarkerError> {
     let err = |message: String| MarkerError { file: file.to_string(), line: Some(no), message };
     let need = 2 + 3 * names.len();
     let mut cells: Vec<&str> = line.split('\t').collect();
