@@ -314,7 +314,11 @@ fn read_record<'a>(r: &Bytes<'a>, pos: usize) -> Result<Record<'a>, C3dError> {
     let nd = r.get(off_pos + 3, 1, "parameter dimensions")?[0] as usize;
     let dims: Vec<usize> = r.get(off_pos + 4, nd, "parameter dimensions")?.iter().map(|&d| d as usize).collect();
     // The size is the product of all dimensions: an empty parameter ([80, 0]) has none.
-    let size = dims.iter().product::<usize>() * kind.unsigned_abs() as usize;
+    // Checked: up to 255 dimensions of up to 255 overflow any integer (a corrupt record).
+    let size = dims
+        .iter()
+        .try_fold(kind.unsigned_abs() as usize, |n, &d| n.checked_mul(d))
+        .ok_or_else(|| r.err(format!("parameter {name} at byte {pos}: dimensions {dims:?} are too large")))?;
     let data = r.get(off_pos + 4 + nd, size, &format!("data of parameter {name}"))?;
     Ok((gid, name, Some(Param { kind, dims, data }), offset))
 }
@@ -619,6 +623,20 @@ mod tests {
         assert_eq!(c.point(4, 0), Some(Vector3::new(4.0, 1.0, 2.0)));
         assert_eq!(c.point(3, 1), None);
         assert!(c.point(5, 1).is_some());
+    }
+
+    /// Regression (found by the property test `corrupt_c3d`): the product of a corrupt
+    /// record's dimensions overflowed.
+    #[test]
+    fn a_parameter_with_absurd_dimensions_is_an_error_not_an_overflow() {
+        let frames: Vec<Vec<Option<[f32; 3]>>> = (0..3).map(|_| vec![Some([1.0, 1.0, 2.0])]).collect();
+        let mut b = write_c3d(&["A"], 100.0, "mm", &frames);
+        // POINT:LABELS (the fifth record) gets 40 dimensions of 255, read from its own bytes.
+        let at = b.windows(6).position(|w| w == b"LABELS").unwrap() + 6 + 2 + 1;
+        b[at] = 40;
+        b[at + 1..at + 41].fill(255);
+        let e = read_c3d(&b, "x").unwrap_err();
+        assert!(e.message.contains("are too large"), "{e}");
     }
 
     /// Regression (found by the property test `corrupt_c3d`): a group id byte of 0x80 (−128)
