@@ -5,7 +5,7 @@ use std::io::{IsTerminal, Write};
 use clap::{ArgGroup, ValueEnum};
 use kinspline::KinematicSpline;
 use kinspline_io::table::{append_row, header_line};
-use kinspline_io::{read_column, read_pose_table, Input, Output, RotationForm, TableOptions, WriteRow};
+use kinspline_io::{read_column, read_pose_table, Input, Output, PoseTable, RotationForm, TableOptions, WriteRow};
 use rayon::prelude::*;
 
 use crate::errors::{explain, write_error, CliError};
@@ -87,20 +87,7 @@ pub fn run(a: Args) -> Result<(), CliError> {
     a.spline.options()?;
     let keys_in = Input::parse(&a.keys);
     let file = keys_in.display_name();
-    let table = read_pose_table(&keys_in.read_all()?, &file, &TableOptions { parameter: a.by.clone() })?;
-    if table.normalised > 0 {
-        eprintln!(
-            "kinspline: warning: {file}: {} quaternion(s) normalised (norm within {:e} of 1)",
-            table.normalised,
-            kinspline_io::table::QUATERNION_NORM_TOLERANCE
-        );
-    }
-    if table.orthonormalised > 0 {
-        eprintln!(
-            "kinspline: warning: {file}: {} rotation matrix(es) replaced by the nearest rotation",
-            table.orthonormalised
-        );
-    }
+    let table = read_keys(&keys_in, &a.by)?;
     for (name, v) in [("--rate", a.rate), ("--step", a.step)] {
         if let Some(v) = v {
             if !(v.is_finite() && v > 0.0) {
@@ -127,53 +114,7 @@ pub fn run(a: Args) -> Result<(), CliError> {
         Form::Matrix => RotationForm::Matrix,
         Form::Homogeneous => RotationForm::Homogeneous,
     };
-    // Build every spline first, on all threads: a bad body fails before anything is written,
-    // and every bad body is reported, not only the first (messages in the table's order).
-    let built: Vec<Result<(KinematicSpline, Option<String>), kinspline::Error>> = table
-        .bodies
-        .par_iter()
-        .map(|b| {
-            let (options, choice) = a.spline.resolve(&b.times, &b.poses)?;
-            Ok((KinematicSpline::new(&b.times, &b.poses, &options)?, choice))
-        })
-        .collect();
-    let mut splines = Vec::with_capacity(table.bodies.len());
-    let mut failures = Vec::new();
-    for (b, result) in table.bodies.iter().zip(built) {
-        match result {
-            Ok((s, choice)) => {
-                if let Some(c) = choice.filter(|_| std::io::stderr().is_terminal()) {
-                    eprintln!(
-                        "kinspline: {file}{}: configuration chosen by cross-validation: {c}",
-                        b.name.as_deref().map(|n| format!(" body {n}")).unwrap_or_default()
-                    );
-                }
-                splines.push(Some(s));
-            }
-            Err(e) => {
-                failures.push(explain(&e, &file, b.name.as_deref(), &b.rows));
-                splines.push(None);
-            }
-        }
-    }
-    if failures.len() == 1 && splines.len() == 1 {
-        return Err(failures.remove(0));
-    }
-    if !failures.is_empty() {
-        let ok = splines.iter().filter(|s| s.is_some()).count();
-        let summary = format!(
-            "{} of {} bodies failed:\n  {}",
-            failures.len(),
-            splines.len(),
-            failures.iter().map(ToString::to_string).collect::<Vec<_>>().join("\n  ")
-        );
-        if !a.keep_going || ok == 0 {
-            let hint =
-                if ok > 0 { format!("\n(the other {ok} are fine: --keep-going writes them)") } else { String::new() };
-            return Err(CliError::Data(format!("{summary}{hint}")));
-        }
-        eprintln!("kinspline: {summary}\n(--keep-going: writing the other {ok})");
-    }
+    let (splines, failures) = build_splines(&table, &file, &a.spline, a.keep_going)?;
     let bodies: Vec<(&kinspline_io::BodyTrack, KinematicSpline)> =
         table.bodies.iter().zip(splines).filter_map(|(b, s)| s.map(|s| (b, s))).collect();
     let queries: Vec<Vec<f64>> = bodies
@@ -247,6 +188,85 @@ pub fn run(a: Args) -> Result<(), CliError> {
     Ok(())
 }
 
+/// Reads a key table: the reader's errors (file, row, column), and a warning on standard error
+/// for rotations that were normalised or orthonormalised. Shared with `kinspline view`.
+pub(crate) fn read_keys(keys_in: &Input, by: &str) -> Result<PoseTable, CliError> {
+    let file = keys_in.display_name();
+    let table = read_pose_table(&keys_in.read_all()?, &file, &TableOptions { parameter: by.to_string() })?;
+    if table.normalised > 0 {
+        eprintln!(
+            "kinspline: warning: {file}: {} quaternion(s) normalised (norm within {:e} of 1)",
+            table.normalised,
+            kinspline_io::table::QUATERNION_NORM_TOLERANCE
+        );
+    }
+    if table.orthonormalised > 0 {
+        eprintln!(
+            "kinspline: warning: {file}: {} rotation matrix(es) replaced by the nearest rotation",
+            table.orthonormalised
+        );
+    }
+    Ok(table)
+}
+
+/// Builds every body's spline on all threads: a bad body fails before anything is written, and
+/// every bad body is reported, not only the first (messages in the table's order). Returns the
+/// splines (`None` for a failed body, kept only with `keep_going`) and the failures, or the
+/// error that ends the command. Shared with `kinspline view`.
+pub(crate) fn build_splines(
+    table: &PoseTable,
+    file: &str,
+    spline_args: &SplineArgs,
+    keep_going: bool,
+) -> Result<(Vec<Option<KinematicSpline>>, Vec<CliError>), CliError> {
+    let built: Vec<Result<(KinematicSpline, Option<String>), kinspline::Error>> = table
+        .bodies
+        .par_iter()
+        .map(|b| {
+            let (options, choice) = spline_args.resolve(&b.times, &b.poses)?;
+            Ok((KinematicSpline::new(&b.times, &b.poses, &options)?, choice))
+        })
+        .collect();
+    let mut splines = Vec::with_capacity(table.bodies.len());
+    let mut failures = Vec::new();
+    for (b, result) in table.bodies.iter().zip(built) {
+        match result {
+            Ok((s, choice)) => {
+                if let Some(c) = choice.filter(|_| std::io::stderr().is_terminal()) {
+                    eprintln!(
+                        "kinspline: {file}{}: configuration chosen by cross-validation: {c}",
+                        b.name.as_deref().map(|n| format!(" body {n}")).unwrap_or_default()
+                    );
+                }
+                splines.push(Some(s));
+            }
+            Err(e) => {
+                failures.push(explain(&e, file, b.name.as_deref(), &b.rows));
+                splines.push(None);
+            }
+        }
+    }
+    if failures.len() == 1 && splines.len() == 1 {
+        return Err(failures.remove(0));
+    }
+    if !failures.is_empty() {
+        let ok = splines.iter().filter(|s| s.is_some()).count();
+        let summary = format!(
+            "{} of {} bodies failed:\n  {}",
+            failures.len(),
+            splines.len(),
+            failures.iter().map(ToString::to_string).collect::<Vec<_>>().join("\n  ")
+        );
+        if !keep_going || ok == 0 {
+            let hint =
+                if ok > 0 { format!("\n(the other {ok} are fine: --keep-going writes them)") } else { String::new() };
+            return Err(CliError::Data(format!("{summary}{hint}")));
+        }
+        eprintln!("kinspline: {summary}\n(--keep-going: writing the other {ok})");
+    }
+    Ok((splines, failures))
+}
+
 /// The rows of `chunk` evaluated and formatted on all threads, as texts in order.
 fn format_chunk(
     spline: &KinematicSpline,
@@ -278,15 +298,20 @@ fn format_chunk(
 
 /// The query grid of `--rate`, `--step` or `--per-segment`.
 fn grid(s: &KinematicSpline, a: &Args) -> Vec<f64> {
-    if let Some(n) = a.per_segment {
+    query_grid(s, a.per_segment, a.step.or(a.rate.map(|r| 1.0 / r)))
+}
+
+/// `n` equal steps in every segment (the keys included) when `per_segment` is given, else a
+/// constant `step` from the first key (one of the two is given). Shared with `kinspline view`.
+pub(crate) fn query_grid(s: &KinematicSpline, per_segment: Option<usize>, step: Option<f64>) -> Vec<f64> {
+    if let Some(n) = per_segment {
         let k = s.knots();
         let mut g: Vec<f64> =
             k.windows(2).flat_map(|w| (0..n).map(move |j| w[0] + (w[1] - w[0]) * j as f64 / n as f64)).collect();
         g.push(k[k.len() - 1]);
         return g;
     }
-    let step = a.step.or(a.rate.map(|r| 1.0 / r)).expect("clap requires one query option");
-    s.uniform_parameters(step)
+    s.uniform_parameters(step.expect("clap requires one query option"))
 }
 
 /// A query error in terms of the `--at` file (`at`: its values and rows): the first row with

@@ -13,8 +13,10 @@ mod cmd_interpolate;
 mod cmd_markers;
 mod cmd_plot;
 mod cmd_validate;
+mod cmd_view;
 mod errors;
 mod spline_args;
+mod view_page;
 
 use errors::CliError;
 
@@ -59,6 +61,8 @@ enum Command {
     Fill(cmd_fill::Args),
     /// Figures (SVG or PNG): helical-axis curves, Fig. 2-style paths, angular velocities.
     Plot(cmd_plot::Args),
+    /// One self-contained HTML page that plays the interpolation in 3-D (keys, motion, helical axes).
+    View(cmd_view::Args),
 }
 
 fn main() {
@@ -79,6 +83,7 @@ fn main() {
         Command::Bvh(a) => cmd_bvh::run(a),
         Command::Fill(a) => cmd_fill::run(a),
         Command::Plot(a) => cmd_plot::run(a),
+        Command::View(a) => cmd_view::run(a),
     };
     match result {
         Ok(()) | Err(CliError::BrokenPipe) => {}

@@ -1,0 +1,365 @@
+//! `kinspline view`: one self-contained HTML page that plays the interpolation in 3-D (the
+//! player itself is the workspace's `viewer/` folder; this file only gathers the data).
+
+use std::path::PathBuf;
+
+use clap::ValueEnum;
+use kinspline::{HamReference, KinematicSpline};
+use kinspline_io::markers::{read_markers, MarkerTrial};
+use kinspline_io::output::write_atomically;
+use kinspline_io::{read_pose_table, BodyTrack, Input, TableOptions};
+use nalgebra::Isometry3;
+use serde_json::{json, Value};
+
+use crate::cmd_interpolate::{build_splines, query_grid, read_keys};
+use crate::errors::{explain, CliError};
+use crate::spline_args::SplineArgs;
+use crate::view_page::{base64_len, f32_base64, f64_base64, page, shell_bytes, MAX_PAGE_BYTES};
+
+const EXAMPLES: &str = "\
+The page needs no network and no server: open it by double-click. Keys are coloured triads
+(x red, y green, z blue, as the paper's Fig. 2), the interpolation a grey triad, the helical
+axis of the current pose relative to the reference a segment through Q_L along n (φ and t_ham
+in the readout, as `kinspline ham` of the interpolated poses). Space plays, arrows step,
+the mouse orbits (left), pans (right or shift) and zooms (wheel).
+
+Examples:
+  kinspline demo --output demo-out && kinspline view demo-out/keys.csv --gold demo-out/gold.csv -o demo.html
+  kinspline view carpals.csv --by flexion_deg --per-segment 20 --preset paper -o carpals.html
+  kinspline view keys.csv --rate 70 --markers trial.c3d --cluster ArmR1,ArmR2,ArmR3 --up z -o arm.html";
+
+/// The up axis of the data (the standard views are taken about it).
+#[derive(Clone, Copy, Debug, ValueEnum)]
+pub enum Up {
+    /// Y up (e.g. BVH, OpenSim).
+    Y,
+    /// Z up (e.g. most C3D laboratories).
+    Z,
+}
+
+#[derive(clap::Args)]
+#[command(after_help = EXAMPLES)]
+pub struct Args {
+    /// Pose table with the keys (`-` for standard input).
+    pub keys: String,
+    /// Interpolated frames at this rate (per parameter unit) from each body's first key.
+    #[arg(long, conflicts_with = "per_segment")]
+    pub rate: Option<f64>,
+    /// This many interpolated frames in every segment (default 10 when --rate is not given).
+    #[arg(long)]
+    pub per_segment: Option<usize>,
+    /// Name of the parameter column (e.g. flexion_deg): the player's timeline shows it.
+    #[arg(long, default_value = "time")]
+    pub by: String,
+    /// Only these bodies (comma-separated names), e.g. to stay inside the page's size budget.
+    #[arg(long, value_delimiter = ',')]
+    pub bodies: Vec<String>,
+    /// A gold-standard pose table shown dashed and translucent (bodies matched by name).
+    #[arg(long)]
+    pub gold: Option<String>,
+    /// A C3D or TRC trial whose cluster markers are shown (placed by time).
+    #[arg(long, requires = "cluster")]
+    pub markers: Option<String>,
+    /// Marker labels of one cluster, comma-separated (repeat for several), joined by lines.
+    #[arg(long, value_delimiter = ';', requires = "markers")]
+    pub cluster: Vec<String>,
+    /// Frame rate (Hz) of the marker trial instead of the file's.
+    #[arg(long, requires = "markers")]
+    pub markers_rate: Option<f64>,
+    /// The data's up axis.
+    #[arg(long, value_enum, default_value = "y")]
+    pub up: Up,
+    /// Length of the triad arms (default: 6 % of the scene's extent).
+    #[arg(long)]
+    pub triad: Option<f64>,
+    /// Length unit shown in the readout (the table's own unit; nothing is converted).
+    #[arg(long, default_value = "")]
+    pub unit: String,
+    /// Output HTML file.
+    #[arg(short, long)]
+    pub output: PathBuf,
+    #[command(flatten)]
+    pub spline: SplineArgs,
+}
+
+/// Interpolated frames per segment when neither --rate nor --per-segment is given.
+const DEFAULT_PER_SEGMENT: usize = 10;
+
+/// Floats per interpolated frame: t − t₀, d (3), n (3), φ, Q_L (3); the rotation is
+/// R(n, φ)·R_ref (the helical axis is of T·T_ref⁻¹), so it needs no floats of its own.
+const FRAME_FLOATS: usize = 11;
+/// Floats per key: x, y, z, qw, qx, qy, qz.
+const KEY_FLOATS: usize = 7;
+/// Floats per gold pose: t − t₀, x, y, z, qw, qx, qy, qz.
+const GOLD_FLOATS: usize = 8;
+
+pub fn run(a: Args) -> Result<(), CliError> {
+    a.spline.options()?;
+    check_options(&a)?;
+    let keys_in = Input::parse(&a.keys);
+    let file = keys_in.display_name();
+    let mut table = read_keys(&keys_in, &a.by)?;
+    select_bodies(&mut table.bodies, &a.bodies, &file)?;
+    let (splines, _) = build_splines(&table, &file, &a.spline, false)?;
+    let splines: Vec<KinematicSpline> = splines.into_iter().map(|s| s.expect("no failure without keep-going")).collect();
+    let grids: Vec<Vec<f64>> = splines
+        .iter()
+        .map(|s| query_grid(s, a.per_segment.or(a.rate.is_none().then_some(DEFAULT_PER_SEGMENT)), a.rate.map(|r| 1.0 / r)))
+        .collect();
+    let gold_in = a.gold.as_deref().map(Input::parse);
+    let gold = match &gold_in {
+        Some(g) => Some(read_gold(g, &a.by, &table.bodies)?),
+        None => None,
+    };
+    let markers_in = a.markers.as_deref().map(Input::parse);
+    let markers = match &markers_in {
+        Some(m) => Some(read_clusters(m, &a.cluster, a.markers_rate)?),
+        None => None,
+    };
+    check_budget(&file, &table.bodies, &grids, gold.as_deref(), markers.as_ref())?;
+    let mut bodies = Vec::with_capacity(splines.len());
+    for (k, (body, spline)) in table.bodies.iter().zip(&splines).enumerate() {
+        let gold_track = gold.as_ref().and_then(|g| g[k].as_ref());
+        bodies.push(body_data(&file, body, spline, &grids[k], gold_track)?);
+    }
+    let data = json!({
+        "version": 1,
+        "title": file,
+        "parameter": table.parameter,
+        "unit": a.unit,
+        "configuration": format!("{:?}", a.spline.preset).to_lowercase(),
+        "up": match a.up { Up::Y => "y", Up::Z => "z" },
+        "triad": a.triad,
+        "axisMinAngle": splines[0].options().axis_min_angle,
+        "gold": gold_in.as_ref().map(Input::display_name),
+        "bodies": bodies,
+        "markers": markers.as_ref().map(|m| markers_data(m, markers_in.as_ref().expect("read above"))),
+    });
+    let html = page(&data);
+    let mut inputs = vec![&keys_in];
+    inputs.extend(gold_in.iter());
+    inputs.extend(markers_in.iter());
+    write_atomically(&a.output, &inputs, html.as_bytes())?;
+    Ok(())
+}
+
+fn check_options(a: &Args) -> Result<(), CliError> {
+    if let Some(r) = a.rate {
+        if !(r.is_finite() && r > 0.0) {
+            return Err(CliError::Usage(format!("--rate {r} must be a positive number")));
+        }
+    }
+    if a.per_segment == Some(0) {
+        return Err(CliError::Usage("--per-segment must be at least 1".into()));
+    }
+    if let Some(t) = a.triad {
+        if !(t.is_finite() && t > 0.0) {
+            return Err(CliError::Usage(format!("--triad {t} must be a positive length")));
+        }
+    }
+    if let Some(r) = a.markers_rate {
+        if !(r.is_finite() && r > 0.0) {
+            return Err(CliError::Usage(format!("--markers-rate {r} must be positive")));
+        }
+    }
+    Ok(())
+}
+
+/// Keeps the bodies named by `--bodies` (all when none is named), in the table's order.
+fn select_bodies(bodies: &mut Vec<BodyTrack>, names: &[String], file: &str) -> Result<(), CliError> {
+    if names.is_empty() {
+        return Ok(());
+    }
+    for n in names {
+        if !bodies.iter().any(|b| b.name.as_deref() == Some(n.as_str())) {
+            let known: Vec<&str> = bodies.iter().filter_map(|b| b.name.as_deref()).collect();
+            return Err(CliError::Usage(format!(
+                "--bodies: {file} has no body '{n}' (bodies: {})",
+                if known.is_empty() { "none named: the table has no body column".into() } else { known.join(",") }
+            )));
+        }
+    }
+    bodies.retain(|b| b.name.as_deref().is_some_and(|n| names.iter().any(|m| m == n)));
+    Ok(())
+}
+
+/// The gold standard's track of every body (by name; a table without bodies matches the first).
+fn read_gold(input: &Input, by: &str, bodies: &[BodyTrack]) -> Result<Vec<Option<BodyTrack>>, CliError> {
+    let name = input.display_name();
+    let table = read_pose_table(&input.read_all()?, &name, &TableOptions { parameter: by.to_string() })?;
+    let tracks: Vec<Option<BodyTrack>> = bodies
+        .iter()
+        .map(|b| match &b.name {
+            Some(n) if table.has_body => table.bodies.iter().find(|g| g.name.as_ref() == Some(n)).cloned(),
+            _ => table.bodies.first().cloned(),
+        })
+        .collect();
+    if tracks.iter().all(Option::is_none) {
+        return Err(CliError::Data(format!("{name}: no body of the gold standard matches a body of the keys")));
+    }
+    Ok(tracks)
+}
+
+/// The clusters of a marker trial: their names and marker indices in the trial.
+struct Clusters {
+    trial: MarkerTrial,
+    clusters: Vec<(String, Vec<usize>)>,
+}
+
+fn read_clusters(input: &Input, groups: &[String], rate: Option<f64>) -> Result<Clusters, CliError> {
+    let file = input.display_name();
+    let trial = read_markers(&input.read_all()?, &file, rate).map_err(|e| CliError::Data(e.to_string()))?;
+    let mut clusters = Vec::new();
+    for group in groups {
+        let labels: Vec<&str> = group.split(',').map(str::trim).filter(|s| !s.is_empty()).collect();
+        let name = labels.first().map(|l| l.trim_end_matches(|c: char| c.is_ascii_digit())).unwrap_or_default();
+        let indices = labels
+            .iter()
+            .map(|l| {
+                trial.index_of(l).ok_or_else(|| {
+                    CliError::Data(format!(
+                        "{file}: cluster {name}: marker '{l}' is not in the file (markers: {})",
+                        trial.labels.join(",")
+                    ))
+                })
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        clusters.push((name.to_string(), indices));
+    }
+    Ok(Clusters { trial, clusters })
+}
+
+/// Fails before any evaluation when the page would exceed [`MAX_PAGE_BYTES`].
+fn check_budget(
+    file: &str,
+    bodies: &[BodyTrack],
+    grids: &[Vec<f64>],
+    gold: Option<&[Option<BodyTrack>]>,
+    markers: Option<&Clusters>,
+) -> Result<(), CliError> {
+    let frames: usize = grids.iter().map(Vec::len).sum();
+    let keys: usize = bodies.iter().map(|b| b.times.len()).sum();
+    let gold_poses: usize = gold.map_or(0, |g| g.iter().flatten().map(|b| b.times.len()).sum());
+    let marker_floats = markers.map_or(0, |m| {
+        let count: usize = m.clusters.iter().map(|c| c.1.len()).sum();
+        m.trial.times.len() * (1 + 3 * count)
+    });
+    let names: usize = bodies.iter().map(|b| b.name.as_ref().map_or(0, String::len) * 6 + 200).sum();
+    let bytes = shell_bytes()
+        + names
+        + base64_len(4 * frames * FRAME_FLOATS)
+        + base64_len(4 * keys * KEY_FLOATS + 8 * keys)
+        + base64_len(4 * gold_poses * GOLD_FLOATS)
+        + base64_len(4 * marker_floats);
+    if bytes > MAX_PAGE_BYTES {
+        let mb = |b: usize| b as f64 / (1024.0 * 1024.0);
+        return Err(CliError::Usage(format!(
+            "{file}: the page would be {:.1} MB ({} bodies, {frames} interpolated frames), over the {:.0} MB budget \
+             of `kinspline view` (a page must open quickly in a browser): lower --rate or --per-segment, or choose \
+             bodies with --bodies NAME,NAME",
+            mb(bytes),
+            bodies.len(),
+            mb(MAX_PAGE_BYTES)
+        )));
+    }
+    Ok(())
+}
+
+/// The pose the helical axes are measured from (the spline's `--reference`).
+fn reference_pose(reference: &HamReference, poses: &[Isometry3<f64>]) -> Isometry3<f64> {
+    match reference {
+        HamReference::FirstKey => poses[0],
+        HamReference::Key(k) => poses.get(*k).copied().unwrap_or(poses[0]),
+        HamReference::Identity => Isometry3::identity(),
+        HamReference::Pose(p) => *p,
+    }
+}
+
+fn pose_floats(p: &Isometry3<f64>, out: &mut Vec<f64>) {
+    let (d, q) = (p.translation.vector, p.rotation.into_inner());
+    out.extend_from_slice(&[d.x, d.y, d.z, q.w, q.i, q.j, q.k]);
+}
+
+/// One body's keys, interpolated frames with their helical axes (as `kinspline ham` computes
+/// them for the interpolated poses) and gold standard.
+fn body_data(
+    file: &str,
+    body: &BodyTrack,
+    spline: &KinematicSpline,
+    grid: &[f64],
+    gold: Option<&BodyTrack>,
+) -> Result<Value, CliError> {
+    let data = |e: kinspline::Error| match e {
+        kinspline::Error::OutOfRange { .. } => CliError::Data(format!("{file}: {e}")),
+        e => explain(&e, file, body.name.as_deref(), &body.rows),
+    };
+    let poses = spline.poses(grid).map_err(data)?;
+    let reference = reference_pose(&spline.options().reference, &body.poses);
+    let axes = kinspline::helical_axes(grid, &poses, &HamReference::Pose(reference), spline.options().axis_min_angle)
+        .map_err(data)?;
+    let t0 = body.times[0];
+    let mut frames = Vec::with_capacity(grid.len() * FRAME_FLOATS);
+    for ((t, p), k) in grid.iter().zip(&poses).zip(&axes) {
+        let (d, n, q) = (p.translation.vector, k.axis.direction, k.axis.location);
+        frames.extend_from_slice(&[t - t0, d.x, d.y, d.z, n.x, n.y, n.z, k.axis.angle, q.x, q.y, q.z]);
+    }
+    let mut keys = Vec::with_capacity(body.poses.len() * KEY_FLOATS);
+    body.poses.iter().for_each(|p| pose_floats(p, &mut keys));
+    let mut reference_floats = Vec::with_capacity(KEY_FLOATS);
+    pose_floats(&reference, &mut reference_floats);
+    let gold = gold.map(|g| {
+        let mut f = Vec::with_capacity(g.times.len() * GOLD_FLOATS);
+        for (t, p) in g.times.iter().zip(&g.poses) {
+            f.push(t - t0);
+            pose_floats(p, &mut f);
+        }
+        json!({ "count": g.times.len(), "frames": f32_base64(&f) })
+    });
+    Ok(json!({
+        "name": body.name,
+        "t0": t0,
+        "keyCount": body.times.len(),
+        "keyTimes": f64_base64(&body.times),
+        "keys": f32_base64(&keys),
+        "reference": reference_floats,
+        "frameCount": grid.len(),
+        "frames": f32_base64(&frames),
+        "gold": gold,
+    }))
+}
+
+/// The cluster markers' positions, every frame (NaN where a marker is missing).
+fn markers_data(m: &Clusters, input: &Input) -> Value {
+    let t0 = m.trial.times.first().copied().unwrap_or(0.0);
+    let used: Vec<usize> = m.clusters.iter().flat_map(|c| c.1.iter().copied()).collect();
+    let mut positions = Vec::with_capacity(m.trial.times.len() * used.len() * 3);
+    for frame in &m.trial.positions {
+        for &i in &used {
+            match frame.get(i).copied().flatten() {
+                Some(p) => positions.extend_from_slice(&[p.x, p.y, p.z]),
+                None => positions.extend_from_slice(&[f64::NAN; 3]),
+            }
+        }
+    }
+    let mut next = 0;
+    let clusters: Vec<Value> = m
+        .clusters
+        .iter()
+        .map(|(name, idx)| {
+            let columns: Vec<usize> = (next..next + idx.len()).collect();
+            next += idx.len();
+            json!({ "name": name, "markers": columns })
+        })
+        .collect();
+    let times: Vec<f64> = m.trial.times.iter().map(|t| t - t0).collect();
+    json!({
+        "file": input.display_name(),
+        "units": m.trial.units,
+        "labels": used.iter().map(|&i| m.trial.labels[i].clone()).collect::<Vec<_>>(),
+        "t0": t0,
+        "frameCount": m.trial.times.len(),
+        "times": f32_base64(&times),
+        "clusters": clusters,
+        "positions": f32_base64(&positions),
+    })
+}

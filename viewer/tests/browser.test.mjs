@@ -1,0 +1,281 @@
+// Browser tests of `kinspline view`: generated pages opened from file:// in headless Chromium.
+//   npm ci && npm test          (in viewer/tests, after `cargo build -p kinspline-cli`)
+import { after, before, describe, test } from 'node:test';
+import assert from 'node:assert/strict';
+import { readFileSync } from 'node:fs';
+import { join } from 'node:path';
+import { pathToFileURL } from 'node:url';
+import {
+  XSS_NAME, carpalPage, demoPage, distinctColumn, kinspline, launch, markerPage, open, pixels, seek, setLayer, sharedData,
+  workDir, xssPage,
+} from './harness.mjs';
+
+const dir = workDir();
+let browser;
+before(async () => { browser = await launch(); });
+after(async () => { await browser?.close(); });
+
+/** Layers that change with the parameter; the others (keys, path) must not. */
+const MOVING_LAYERS = ['interpolation', 'axes', 'gold', 'markers', 'trail'];
+
+const BACKGROUND = [255, 255, 255];
+function nonBackground(img) {
+  let n = 0;
+  for (let i = 0; i < img.data.length; i += 4) {
+    if (img.data[i] !== BACKGROUND[0] || img.data[i + 1] !== BACKGROUND[1] || img.data[i + 2] !== BACKGROUND[2]) n++;
+  }
+  return n;
+}
+function colours(img) {
+  const s = new Set();
+  for (let i = 0; i < img.data.length; i += 4) s.add((img.data[i] << 16) | (img.data[i + 1] << 8) | img.data[i + 2]);
+  return s.size;
+}
+/** Per-pixel mask where two images differ. */
+function differ(a, b) {
+  assert.equal(a.data.length, b.data.length);
+  const m = new Uint8Array(a.width * a.height);
+  for (let p = 0; p < m.length; p++) {
+    const i = 4 * p;
+    if (a.data[i] !== b.data[i] || a.data[i + 1] !== b.data[i + 1] || a.data[i + 2] !== b.data[i + 2]) m[p] = 1;
+  }
+  return m;
+}
+const count = (m) => m.reduce((s, v) => s + v, 0);
+/** The mask grown by `r` pixels (antialiased edges of a line reach one pixel beyond it). */
+function dilate(m, w, h, r) {
+  const out = new Uint8Array(m.length);
+  for (let y = 0; y < h; y++) for (let x = 0; x < w; x++) {
+    if (!m[y * w + x]) continue;
+    for (let dy = -r; dy <= r; dy++) for (let dx = -r; dx <= r; dx++) {
+      const yy = y + dy, xx = x + dx;
+      if (yy >= 0 && yy < h && xx >= 0 && xx < w) out[yy * w + xx] = 1;
+    }
+  }
+  return out;
+}
+/** Centroid of the pixels of one exact colour (the interpolation's grey). */
+function centroidOf(img, rgb) {
+  let sx = 0, sy = 0, n = 0;
+  for (let p = 0; p < img.width * img.height; p++) {
+    const i = 4 * p;
+    if (img.data[i] === rgb[0] && img.data[i + 1] === rgb[1] && img.data[i + 2] === rgb[2]) { sx += p % img.width; sy += Math.floor(p / img.width); n++; }
+  }
+  return n ? { x: sx / n, y: sy / n, n } : null;
+}
+const GREY = [160, 160, 160];
+
+async function setLayers(page, ids, on) { for (const id of ids) if (await page.locator(`#layer-list input[data-layer="${id}"]`).count()) await setLayer(page, id, on); }
+
+/** The checks every page must pass. */
+async function commonChecks(made, expected) {
+  const { page, log, context } = await open(browser, made.page);
+  try {
+    const img = await pixels(page);
+    assert.ok(nonBackground(img) > 0.002 * img.width * img.height, `the canvas is blank (${nonBackground(img)} drawn pixels)`);
+    assert.ok(colours(img) >= 4, 'the canvas has fewer than four colours');
+    // The timeline marks every key parameter value of the table.
+    const marks = await page.locator('#marks .mark').count();
+    assert.equal(marks, distinctColumn(made.keys, made.parameter), 'timeline marks vs distinct key values');
+    assert.equal(await page.locator('#body-list input[data-body]').count(), expected.bodies, 'one legend toggle per body');
+    assert.match(await page.locator('#parameter').textContent(), new RegExp(`^${made.parameter} = `));
+    // Nothing but the page itself is fetched (no network, no server).
+    const foreign = log.requests.filter((u) => u !== pathToFileURL(made.page).href && !u.startsWith('blob:') && !u.startsWith('data:'));
+    assert.deepEqual(foreign, [], 'requests other than the page');
+    assert.deepEqual(log.errors, [], 'console errors');
+  } finally {
+    await context.close();
+  }
+}
+
+/**
+ * Seeks to two parameter values: the canvas must change, only inside the footprint of the
+ * layers that move (their pixels at either value, found by switching them off), and the
+ * layers that do not move (keys, paths) must be identical at both values.
+ */
+async function motionIsLocal(made, p1, p2) {
+  const { page, log, context } = await open(browser, made.page);
+  try {
+    const shot = async (p, moving) => { await setLayers(page, MOVING_LAYERS, moving); await seek(page, p); return pixels(page); };
+    await setLayer(page, 'trail', false);
+    const a1 = await shot(p1, true), s1 = await shot(p1, false);
+    const a2 = await shot(p2, true), s2 = await shot(p2, false);
+    await setLayers(page, ['interpolation', 'axes', 'gold', 'markers'], true);
+    const still = differ(s1, s2);
+    assert.equal(count(still), 0, `the layers that do not move changed in ${count(still)} pixels`);
+    const changed = differ(a1, a2);
+    const w = a1.width, h = a1.height;
+    assert.ok(count(changed) > 200, `seeking from ${p1} to ${p2} changed only ${count(changed)} pixels`);
+    const footprint = dilate(differ(a1, s1).map((v, i) => v | differ(a2, s2)[i]), w, h, 1);
+    let outside = 0;
+    for (let i = 0; i < changed.length; i++) if (changed[i] && !footprint[i]) outside++;
+    assert.equal(outside, 0, `${outside} changed pixels lie outside the moving layers' footprint`);
+    // The footprint is a small part of the picture: the change is local, not a redraw of everything.
+    assert.ok(count(footprint) < 0.25 * w * h, 'the moving layers cover a quarter of the canvas');
+    // The grey triads themselves moved on the screen.
+    const c1 = centroidOf(a1, GREY), c2 = centroidOf(a2, GREY);
+    assert.ok(c1 && c2, 'no grey (interpolated) triad drawn');
+    assert.ok(Math.hypot(c1.x - c2.x, c1.y - c2.y) > 2, 'the interpolated triads did not move on the screen');
+    assert.deepEqual(log.errors, []);
+  } finally {
+    await context.close();
+  }
+}
+
+describe('the demo page', () => {
+  const made = demoPage(dir);
+  test('draws, marks the 37 keys, and fetches nothing', async () => { await commonChecks(made, { bodies: 1 }); });
+  test('seeking changes the picture where the body moved and nowhere else', async () => { await motionIsLocal(made, 0.9, 2.3); });
+
+  test('keyboard: space plays and pauses, arrows step one frame', async () => {
+    const { page, log, context } = await open(browser, made.page);
+    try {
+      const frames = await page.evaluate(() => window.kinsplineView.bodies[0].frames);
+      await seek(page, frames[5]);
+      await page.keyboard.press('ArrowRight');
+      assert.equal(await page.evaluate(() => window.kinsplineView.parameter), frames[6]);
+      await page.keyboard.press('ArrowLeft');
+      await page.keyboard.press('ArrowLeft');
+      assert.equal(await page.evaluate(() => window.kinsplineView.parameter), frames[4]);
+      const start = await page.evaluate(() => window.kinsplineView.parameter);
+      await page.keyboard.press(' ');
+      await page.waitForFunction((s) => window.kinsplineView.parameter > s + 0.05, start, { timeout: 5000 });
+      await page.keyboard.press(' ');
+      const paused = await page.evaluate(() => window.kinsplineView.parameter);
+      await page.waitForTimeout(300);
+      assert.equal(await page.evaluate(() => window.kinsplineView.parameter), paused, 'still moving after pause');
+      assert.deepEqual(log.errors, []);
+    } finally {
+      await context.close();
+    }
+  });
+
+  test('the readout at a key agrees with `kinspline ham` (φ and t_ham)', async () => {
+    const ham = kinspline(['ham', made.keys]).trim().split('\n');
+    const header = ham[0].split(',');
+    const row = ham[12].split(',');
+    const value = (name) => Number(row[header.indexOf(name)]);
+    const { page, context } = await open(browser, made.page);
+    try {
+      await seek(page, value('time'));
+      const text = await page.locator('#pose').textContent();
+      const phi = Number(/phi = (-?[\d.]+) deg/.exec(text)[1]);
+      const tHam = Number(/t_ham = (-?[\d.]+)/.exec(text)[1]);
+      const phiName = header.find((h) => h.startsWith('phi'));
+      const phiDeg = phiName.includes('deg') ? value(phiName) : value(phiName) * 180 / Math.PI;
+      // Float32 data and three decimals in the readout.
+      assert.ok(Math.abs(phi - phiDeg) < 2e-3, `φ ${phi} vs ham ${phiDeg}`);
+      assert.ok(Math.abs(tHam - value('t_ham')) < 2e-3, `t_ham ${tHam} vs ham ${value('t_ham')}`);
+    } finally {
+      await context.close();
+    }
+  });
+
+  test('PNG export downloads a PNG of the canvas', async () => {
+    const { page, log, context } = await open(browser, made.page);
+    try {
+      const [download] = await Promise.all([page.waitForEvent('download'), page.click('#png')]);
+      const file = join(dir, 'export.png');
+      await download.saveAs(file);
+      const png = readFileSync(file);
+      assert.deepEqual([...png.subarray(0, 8)], [137, 80, 78, 71, 13, 10, 26, 10], 'PNG signature');
+      const size = await page.evaluate(() => [document.getElementById('scene').width, document.getElementById('scene').height]);
+      assert.deepEqual([png.readUInt32BE(16), png.readUInt32BE(20)], size, 'PNG size = canvas size');
+      assert.ok(png.length > 5000, 'the PNG is too small to hold the picture');
+      assert.match(download.suggestedFilename(), /^kinspline-view-time-.*\.png$/);
+      assert.deepEqual(log.errors, []);
+    } finally {
+      await context.close();
+    }
+  });
+});
+
+describe('a multi-body CT-like table (eight carpal bones, by flexion angle)', () => {
+  const made = carpalPage(dir);
+  test('draws, marks the ten scans, one toggle per bone', async () => { await commonChecks(made, { bodies: 8 }); });
+  test('seeking changes the picture where the bones moved and nowhere else', async () => { await motionIsLocal(made, -40, 35); });
+
+  test('toggling a body hides it', async () => {
+    const { page, log, context } = await open(browser, made.page);
+    try {
+      await seek(page, 12);
+      const all = await pixels(page);
+      const toggles = page.locator('#body-list input[data-body]');
+      await toggles.nth(2).setChecked(false);
+      const without = await pixels(page);
+      assert.ok(count(differ(all, without)) > 100, 'hiding a bone changed nothing');
+      await toggles.nth(2).setChecked(true);
+      assert.equal(count(differ(all, await pixels(page))), 0, 'showing it again does not restore the picture');
+      for (let i = 0; i < 8; i++) await toggles.nth(i).setChecked(false);
+      assert.equal(nonBackground(await pixels(page)), 0, 'with every bone hidden the canvas is not empty');
+      await toggles.nth(2).setChecked(true);
+      const one = await pixels(page);
+      assert.ok(nonBackground(one) > 100, 'one bone shown draws nothing');
+      assert.ok(nonBackground(one) < nonBackground(all), 'one bone draws as much as eight');
+      assert.deepEqual(log.errors, []);
+    } finally {
+      await context.close();
+    }
+  });
+
+  test('views, up axis and projection change the picture', async () => {
+    const { page, log, context } = await open(browser, made.page);
+    try {
+      const before = await pixels(page);
+      const shots = [];
+      for (const v of ['front', 'side', 'top']) { await page.click(`[data-view="${v}"]`); shots.push(await pixels(page)); }
+      await page.selectOption('#up', 'z');
+      shots.push(await pixels(page));
+      await page.click('#projection');
+      shots.push(await pixels(page));
+      for (const s of shots) assert.ok(nonBackground(s) > 100);
+      let prev = before;
+      for (const s of shots) { assert.ok(count(differ(prev, s)) > 100, 'a view control changed nothing'); prev = s; }
+      assert.deepEqual(log.errors, []);
+    } finally {
+      await context.close();
+    }
+  });
+});
+
+describe('a hostile body name', () => {
+  const made = xssPage(dir);
+  test('shows as text and runs nothing', async () => {
+    const html = readFileSync(made.page, 'utf8');
+    assert.ok(!html.includes('<img'), 'the page source holds an <img> tag');
+    const { page, log, context } = await open(browser, made.page);
+    try {
+      await page.waitForTimeout(300);
+      assert.deepEqual(log.dialogs, [], 'a dialog was opened');
+      assert.equal(await page.locator('img').count(), 0, 'an element was injected');
+      assert.equal(await page.locator('#body-list .name').first().textContent(), XSS_NAME);
+      assert.equal(await page.locator('#body-select option').first().textContent(), XSS_NAME);
+      assert.deepEqual(log.errors, []);
+    } finally {
+      await context.close();
+    }
+  });
+});
+
+describe('a marker trial of the shared recordings', () => {
+  const data = sharedData();
+  if (!data) {
+    test('skipped: ../shared/data is absent (set KINSPLINE_REQUIRE_SHARED_DATA=1 to fail instead)', { skip: true }, () => {});
+    return;
+  }
+  const made = markerPage(dir, data);
+  test('draws the arm clusters, their markers and the gold standard', async () => {
+    await commonChecks(made, { bodies: 2 });
+    const { page, context } = await open(browser, made.page);
+    try {
+      assert.equal(await page.locator('#body-list input[data-cluster]').count(), 2, 'one toggle per cluster');
+      await seek(page, 4.3);
+      const on = await pixels(page);
+      await setLayer(page, 'markers', false);
+      assert.ok(count(differ(on, await pixels(page))) > 20, 'the markers layer draws nothing');
+    } finally {
+      await context.close();
+    }
+  });
+  test('seeking changes the picture where the arm moved and nowhere else', async () => { await motionIsLocal(made, 2.0, 5.5); });
+});

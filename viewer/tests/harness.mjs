@@ -1,0 +1,191 @@
+// Shared by the browser tests, the screenshot script and the load benchmark: the kinspline
+// binary, the pages made from the project's own data, and headless Chromium.
+import { execFileSync } from 'node:child_process';
+import { existsSync, mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { dirname, join, resolve } from 'node:path';
+import { fileURLToPath, pathToFileURL } from 'node:url';
+import { chromium } from 'playwright-core';
+
+export const HERE = dirname(fileURLToPath(import.meta.url));
+export const REPO = resolve(HERE, '..', '..');
+
+/** The kinspline binary: $KINSPLINE_BIN, else the workspace's debug build. */
+export function kinsplineBin() {
+  const bin = process.env.KINSPLINE_BIN || join(REPO, 'target', 'debug', 'kinspline');
+  if (!existsSync(bin)) throw new Error(`${bin} does not exist: run \`cargo build -p kinspline-cli\` first (or set KINSPLINE_BIN)`);
+  return bin;
+}
+
+/** Runs kinspline; returns its standard output. Throws with its standard error on failure. */
+export function kinspline(args, options = {}) {
+  return execFileSync(kinsplineBin(), args, { encoding: 'utf8', stdio: ['ignore', 'pipe', 'pipe'], ...options });
+}
+
+export function workDir() {
+  return mkdtempSync(join(tmpdir(), 'kinspline-view-'));
+}
+
+/** Distinct values of a CSV column (the number of key marks the timeline must show). */
+export function distinctColumn(csvPath, column) {
+  const lines = readFileSync(csvPath, 'utf8').trim().split(/\r?\n/);
+  const header = lines[0].split(',');
+  const c = header.indexOf(column);
+  if (c < 0) throw new Error(`${csvPath}: no column ${column}`);
+  return new Set(lines.slice(1).map((l) => Number(l.split(',')[c]))).size;
+}
+
+// ------------------------------------------------------------------ the project's own data
+/** The embedded demo: keys (6 Hz) and the 30 Hz gold standard. */
+export function demoPage(dir) {
+  kinspline(['demo', '--output', join(dir, 'demo')]);
+  const keys = join(dir, 'demo', 'keys.csv');
+  const page = join(dir, 'demo.html');
+  kinspline(['view', keys, '--gold', join(dir, 'demo', 'gold.csv'), '--per-segment', '10', '--unit', 'mm', '-o', page]);
+  return { page, keys, parameter: 'time' };
+}
+
+const CARPALS = ['scaphoid', 'lunate', 'triquetrum', 'pisiform', 'trapezium', 'trapezoid', 'capitate', 'hamate'];
+/** Wrist flexion angles (deg) of the ten scans: uneven, as CT positions are. */
+const FLEXION = [-60, -45, -30, -15, 0, 10, 25, 40, 50, 60];
+
+/**
+ * A CT-like multi-body table: eight carpal bones scanned at ten wrist flexion angles, each bone
+ * turning by its own fraction of the flexion about its own (tilted) axis through a common wrist
+ * centre, with a little deviation coupling. Quaternions scalar first, millimetres.
+ */
+export function carpalTable(names = CARPALS) {
+  const rows = ['body,flexion_deg,qw,qx,qy,qz,x,y,z'];
+  names.forEach((name, b) => {
+    const base = [12 * (b % 4) - 18, 9 * Math.floor(b / 4) - 4, 3 * Math.sin(b)];
+    const share = 0.35 + 0.08 * b; // the bone's share of the wrist's flexion
+    const tilt = 0.15 * (b - 3.5);
+    const axis = [Math.sin(tilt), 0.2 * Math.cos(b), Math.cos(tilt)];
+    const len = Math.hypot(...axis);
+    const n = axis.map((v) => v / len);
+    for (const f of FLEXION) {
+      const phi = (share * f + 4 * Math.sin(f / 25 + b)) * Math.PI / 180;
+      const q = [Math.cos(phi / 2), ...n.map((v) => v * Math.sin(phi / 2))];
+      // x_g = R (p - c) + c with the wrist centre c 30 mm proximal.
+      const c = [0, -30, 0];
+      const p = base.map((v, i) => v - c[i]);
+      const r = rotate(q, p).map((v, i) => v + c[i] + 0.02 * f * (i === 2 ? 1 : 0));
+      rows.push([name, f, ...q.map((v) => v.toFixed(9)), ...r.map((v) => v.toFixed(6))].join(','));
+    }
+  });
+  return rows.join('\n') + '\n';
+}
+
+function rotate(q, v) {
+  const [w, x, y, z] = q;
+  const t = [2 * (y * v[2] - z * v[1]), 2 * (z * v[0] - x * v[2]), 2 * (x * v[1] - y * v[0])];
+  return [v[0] + w * t[0] + y * t[2] - z * t[1], v[1] + w * t[1] + z * t[0] - x * t[2], v[2] + w * t[2] + x * t[1] - y * t[0]];
+}
+
+export function carpalPage(dir) {
+  const keys = join(dir, 'carpals.csv');
+  writeFileSync(keys, carpalTable());
+  const page = join(dir, 'carpals.html');
+  kinspline(['view', keys, '--by', 'flexion_deg', '--per-segment', '12', '--unit', 'mm', '-o', page]);
+  return { page, keys, parameter: 'flexion_deg' };
+}
+
+export const XSS_NAME = '</script><img src=x onerror=alert(1)>';
+export function xssPage(dir) {
+  const keys = join(dir, 'xss.csv');
+  writeFileSync(keys, carpalTable([XSS_NAME, 'lunate']));
+  const page = join(dir, 'xss.html');
+  kinspline(['view', keys, '--by', 'flexion_deg', '-o', page]);
+  return { page, keys, parameter: 'flexion_deg' };
+}
+
+/** ../shared/data from the repository root, or null (with the reason) when it is absent. */
+export function sharedData() {
+  const root = resolve(REPO, '..', 'shared', 'data');
+  if (existsSync(root)) return root;
+  if (process.env.KINSPLINE_REQUIRE_SHARED_DATA === '1') throw new Error(`KINSPLINE_REQUIRE_SHARED_DATA=1 but ${root} does not exist`);
+  return null;
+}
+
+/**
+ * A marker trial of the shared recordings: the Optotrak wheelchair-racing trial, the right arm
+ * and forearm clusters tracked at 70 Hz by `kinspline markers`, every 10th pose kept as keys,
+ * the full 70 Hz track as the gold standard and the markers themselves shown.
+ */
+export function markerPage(dir, data) {
+  const trial = join(data, 'kineticstoolkit', 'kinematics_racing_propulsion.c3d');
+  const clusters = ['ArmR1,ArmR2,ArmR3', 'ForearmR1,ForearmR2,ForearmR3'];
+  const full = join(dir, 'arm-70hz.csv');
+  kinspline(['markers', trial, '--cluster', clusters[0], '--name', 'ArmR', '--cluster', clusters[1], '--name', 'ForearmR', '--rate', '70', '-o', full]);
+  const lines = readFileSync(full, 'utf8').trim().split('\n');
+  const perBody = new Map();
+  const kept = [lines[0]];
+  for (const l of lines.slice(1)) {
+    const body = l.split(',')[0];
+    const k = perBody.get(body) || 0;
+    if (k % 10 === 0) kept.push(l);
+    perBody.set(body, k + 1);
+  }
+  const keys = join(dir, 'arm-keys.csv');
+  writeFileSync(keys, kept.join('\n') + '\n');
+  const page = join(dir, 'arm.html');
+  kinspline(['view', keys, '--rate', '70', '--gold', full, '--markers', trial, '--markers-rate', '70',
+    '--cluster', clusters[0], '--cluster', clusters[1], '--up', 'z', '--unit', 'm', '-o', page]);
+  return { page, keys, parameter: 'time' };
+}
+
+// ------------------------------------------------------------------ the browser
+/** Debian's Chromium, headless, with the flags this machine's closed network needs. */
+export async function launch() {
+  return chromium.launch({
+    executablePath: process.env.CHROMIUM || '/usr/bin/chromium',
+    headless: true,
+    args: ['--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run', '--disable-background-networking',
+      '--disable-component-update', '--disable-sync', '--enable-unsafe-swiftshader', '--use-angle=swiftshader'],
+  });
+}
+
+/**
+ * Opens a page file; collects console errors, page errors, dialogs and every request made.
+ * Resolves when the viewer says it is ready.
+ */
+export async function open(browser, file, viewport = { width: 1280, height: 800 }) {
+  const context = await browser.newContext({ viewport, deviceScaleFactor: 1, acceptDownloads: true });
+  const page = await context.newPage();
+  const log = { errors: [], dialogs: [], requests: [] };
+  page.on('console', (m) => { if (m.type() === 'error') log.errors.push(m.text()); });
+  page.on('pageerror', (e) => log.errors.push(String(e)));
+  page.on('dialog', async (d) => { log.dialogs.push(d.message()); await d.dismiss(); });
+  page.on('request', (r) => log.requests.push(r.url()));
+  await page.goto(pathToFileURL(file).href);
+  await page.waitForFunction(() => window.kinsplineView && window.kinsplineView.ready, null, { timeout: 20000 });
+  return { page, context, log };
+}
+
+/** The WebGL canvas's pixels (RGBA, row by row) as drawn, without the HTML panels over it. */
+export async function pixels(page) {
+  const { width, height, data } = await page.evaluate(() => {
+    const c = document.getElementById('scene');
+    const copy = document.createElement('canvas');
+    copy.width = c.width;
+    copy.height = c.height;
+    const ctx = copy.getContext('2d');
+    ctx.drawImage(c, 0, 0);
+    const img = ctx.getImageData(0, 0, c.width, c.height);
+    let bin = '';
+    const u = img.data;
+    for (let i = 0; i < u.length; i += 0x8000) bin += String.fromCharCode.apply(null, u.subarray(i, i + 0x8000));
+    return { width: c.width, height: c.height, data: btoa(bin) };
+  });
+  return { width, height, data: Buffer.from(data, 'base64') };
+}
+
+/** Sets the parameter through the timeline slider, as a person dragging it would. */
+export async function seek(page, value) {
+  await page.locator('#time').evaluate((el, v) => { el.value = String(v); el.dispatchEvent(new Event('input', { bubbles: true })); }, value);
+}
+
+/** Sets a layer's legend checkbox. */
+export async function setLayer(page, id, on) {
+  await page.locator(`#layer-list input[data-layer="${id}"]`).setChecked(on);
+}
