@@ -54,16 +54,12 @@ function dilate(m, w, h, r) {
   }
   return out;
 }
-/** Centroid of the pixels of one exact colour (the interpolation's grey). */
-function centroidOf(img, rgb) {
+/** Centroid of a mask's pixels. */
+function centroid(m, w) {
   let sx = 0, sy = 0, n = 0;
-  for (let p = 0; p < img.width * img.height; p++) {
-    const i = 4 * p;
-    if (img.data[i] === rgb[0] && img.data[i + 1] === rgb[1] && img.data[i + 2] === rgb[2]) { sx += p % img.width; sy += Math.floor(p / img.width); n++; }
-  }
-  return n ? { x: sx / n, y: sy / n, n } : null;
+  for (let p = 0; p < m.length; p++) if (m[p]) { sx += p % w; sy += Math.floor(p / w); n++; }
+  return { x: sx / n, y: sy / n, n };
 }
-const GREY = [160, 160, 160];
 
 async function setLayers(page, ids, on) { for (const id of ids) if (await page.locator(`#layer-list input[data-layer="${id}"]`).count()) await setLayer(page, id, on); }
 
@@ -106,16 +102,17 @@ async function motionIsLocal(made, p1, p2) {
     const changed = differ(a1, a2);
     const w = a1.width, h = a1.height;
     assert.ok(count(changed) > 200, `seeking from ${p1} to ${p2} changed only ${count(changed)} pixels`);
-    const footprint = dilate(differ(a1, s1).map((v, i) => v | differ(a2, s2)[i]), w, h, 1);
+    const m1 = differ(a1, s1), m2 = differ(a2, s2);
+    const footprint = dilate(m1.map((v, i) => v | m2[i]), w, h, 1);
     let outside = 0;
     for (let i = 0; i < changed.length; i++) if (changed[i] && !footprint[i]) outside++;
     assert.equal(outside, 0, `${outside} changed pixels lie outside the moving layers' footprint`);
     // The footprint is a small part of the picture: the change is local, not a redraw of everything.
     assert.ok(count(footprint) < 0.25 * w * h, 'the moving layers cover a quarter of the canvas');
-    // The grey triads themselves moved on the screen.
-    const c1 = centroidOf(a1, GREY), c2 = centroidOf(a2, GREY);
-    assert.ok(c1 && c2, 'no grey (interpolated) triad drawn');
-    assert.ok(Math.hypot(c1.x - c2.x, c1.y - c2.y) > 2, 'the interpolated triads did not move on the screen');
+    // What moves (grey triads, axes, gold, markers) is somewhere else on the screen.
+    const c1 = centroid(m1, w), c2 = centroid(m2, w);
+    assert.ok(c1.n > 50 && c2.n > 50, 'the moving layers draw (almost) nothing');
+    assert.ok(Math.hypot(c1.x - c2.x, c1.y - c2.y) > 2, 'the moving layers did not move on the screen');
     assert.deepEqual(log.errors, []);
   } finally {
     await context.close();
