@@ -1,5 +1,5 @@
 // kinspline view: the player of one self-contained page (see viewer/README.md).
-// The data arrive as JSON in <script type="application/json" id="kinspline-data">; every text
+// The data arrive as JSON in the page's application/json script element #kinspline-data; every text
 // from the input reaches the page through textContent or <option> text, never as markup.
 (function () {
   'use strict';

@@ -11,7 +11,7 @@ const dir = workDir();
 const browser = await launch();
 try {
   const shots = [
-    { made: demoPage(dir), file: 'demo.png', at: 2.1, view: 'front', trail: true },
+    { made: demoPage(dir), file: 'demo.png', at: 2.1, view: 'iso', trail: true },
     { made: carpalPage(dir), file: 'carpals.png', at: 22, view: 'iso', trail: false },
   ];
   for (const s of shots) {

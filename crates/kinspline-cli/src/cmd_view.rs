@@ -101,10 +101,13 @@ pub fn run(a: Args) -> Result<(), CliError> {
     let mut table = read_keys(&keys_in, &a.by)?;
     select_bodies(&mut table.bodies, &a.bodies, &file)?;
     let (splines, _) = build_splines(&table, &file, &a.spline, false)?;
-    let splines: Vec<KinematicSpline> = splines.into_iter().map(|s| s.expect("no failure without keep-going")).collect();
+    let splines: Vec<KinematicSpline> =
+        splines.into_iter().map(|s| s.expect("no failure without keep-going")).collect();
     let grids: Vec<Vec<f64>> = splines
         .iter()
-        .map(|s| query_grid(s, a.per_segment.or(a.rate.is_none().then_some(DEFAULT_PER_SEGMENT)), a.rate.map(|r| 1.0 / r)))
+        .map(|s| {
+            query_grid(s, a.per_segment.or(a.rate.is_none().then_some(DEFAULT_PER_SEGMENT)), a.rate.map(|r| 1.0 / r))
+        })
         .collect();
     let gold_in = a.gold.as_deref().map(Input::parse);
     let gold = match &gold_in {
@@ -124,7 +127,7 @@ pub fn run(a: Args) -> Result<(), CliError> {
     }
     let data = json!({
         "version": 1,
-        "title": file,
+        "title": std::path::Path::new(&file).file_name().map_or(file.clone(), |n| n.to_string_lossy().into_owned()),
         "parameter": table.parameter,
         "unit": a.unit,
         "configuration": format!("{:?}", a.spline.preset).to_lowercase(),

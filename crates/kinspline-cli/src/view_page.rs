@@ -86,7 +86,10 @@ mod tests {
     #[test]
     fn script_and_style_cannot_end_their_element_early() {
         // The inlined sources must not contain the end tag of the element they are put in.
-        assert!(!JS.to_ascii_lowercase().contains("</script"), "viewer.js contains </script");
+        // `<!--` and `<script` inside a script element switch the HTML parser's script states.
+        for bad in ["</script", "<!--", "<script"] {
+            assert!(!JS.to_ascii_lowercase().contains(bad), "viewer.js contains {bad}");
+        }
         assert!(!CSS.to_ascii_lowercase().contains("</style"), "viewer.css contains </style");
     }
 

@@ -120,7 +120,7 @@ fn option_errors_name_what_is_wrong() {
     let unknown = run(&["--bodies", "bone7"]);
     assert_eq!(unknown.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&unknown.stderr).contains("no body 'bone7' (bodies: bone0,bone1)"));
-    let rate = run(&["--rate", "-3"]);
+    let rate = run(&["--rate=-3"]);
     assert_eq!(rate.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&rate.stderr).contains("--rate -3 must be a positive number"));
     let markers = run(&["--markers", "missing.c3d", "--cluster", "A,B,C"]);
