@@ -5,6 +5,7 @@
   'use strict';
 
   // ---------------------------------------------------------------- data
+  const timings = { start: performance.now() };
   const DATA = JSON.parse(document.getElementById('kinspline-data').textContent);
 
   if (new Uint8Array(new Uint16Array([1]).buffer)[0] !== 1) {
@@ -61,6 +62,7 @@
     };
   });
 
+  timings.decoded = performance.now();
   const markers = DATA.markers ? {
     labels: DATA.markers.labels,
     clusters: DATA.markers.clusters.map((c, i) => ({ name: String(c.name), markers: c.markers, colour: PALETTE[(i + 3) % PALETTE.length], visible: true })),
@@ -254,6 +256,34 @@
     in vec4 vColour; out vec4 outColour;
     void main() { if (length(gl_PointCoord - 0.5) > 0.5) discard; outColour = vColour; }`);
 
+  // Polylines (origin paths) and dashes (gold paths): one vertex per point, one pixel wide;
+  // cheap even for 10^4 frames x 50 bodies under a software renderer.
+  const stripProgram = program(`#version 300 es
+    in vec3 a;
+    uniform mat4 viewProj;
+    void main() { gl_Position = viewProj * vec4(a, 1.0); }`, `#version 300 es
+    precision mediump float;
+    uniform vec4 colour; out vec4 outColour;
+    void main() { outColour = colour; }`);
+
+  /** Points on the GPU drawn as one line strip (mode LINE_STRIP) or as dashes (mode LINES). */
+  class Polyline {
+    constructor(points, colour, mode) {
+      this.colour = colour;
+      this.mode = mode;
+      this.count = points.length / 3;
+      this.vao = gl.createVertexArray();
+      gl.bindVertexArray(this.vao);
+      const buffer = gl.createBuffer();
+      gl.bindBuffer(gl.ARRAY_BUFFER, buffer);
+      gl.bufferData(gl.ARRAY_BUFFER, points, gl.STATIC_DRAW);
+      const loc = gl.getAttribLocation(stripProgram, 'a');
+      gl.enableVertexAttribArray(loc);
+      gl.vertexAttribPointer(loc, 3, gl.FLOAT, false, 0, 0);
+      gl.bindVertexArray(null);
+    }
+  }
+
   const cornerBuffer = gl.createBuffer();
   gl.bindBuffer(gl.ARRAY_BUFFER, cornerBuffer);
   gl.bufferData(gl.ARRAY_BUFFER, new Float32Array([0, -1, 1, -1, 0, 1, 1, 1]), gl.STATIC_DRAW);
@@ -298,30 +328,34 @@
 
   // Static geometry per body and layer, built once.
   const TRAIL_MAX = 60; // ghost triads per body at most, so that the trail stays readable
+  // Points of a drawn origin path at most: finer than a screen's pixels along any path, and it
+  // keeps 50 bodies x 10^4 frames quick to draw even for a software renderer (headless Chromium).
+  const PATH_MAX = 2000;
   for (const b of bodies) {
-    const keysOut = [], pathOut = [], trailOut = [], goldOut = [];
+    const keysOut = [], trailOut = [];
     const keyColours = XYZ.map((c) => rgba(c));
     for (let k = 0; k < b.keyCount; k++) triad(keysOut, keyPose(b, k), TRIAD, keyColours);
-    const pathColour = rgba(b.colour);
-    for (let i = 1; i < b.times.length; i++) {
-      const o = i * FRAME;
-      segment(pathOut, [b.frames[o - FRAME + 1], b.frames[o - FRAME + 2], b.frames[o - FRAME + 3]], [b.frames[o + 1], b.frames[o + 2], b.frames[o + 3]], pathColour);
-    }
+    // The origin path through every k-th frame and the last (PATH_MAX points at most).
+    const k = Math.max(1, Math.ceil((b.times.length - 1) / (PATH_MAX - 1)));
+    const along = [];
+    for (let i = 0; i < b.times.length; i += k) along.push(i);
+    if (along[along.length - 1] !== b.times.length - 1) along.push(b.times.length - 1);
+    const path = new Float32Array(3 * along.length);
+    along.forEach((i, j) => { for (let c = 0; c < 3; c++) path[3 * j + c] = b.frames[i * FRAME + 1 + c]; });
     const every = Math.max(1, Math.ceil(b.times.length / TRAIL_MAX));
     const trailColours = [0, 1, 2].map(() => rgba(TRAIL));
     for (let i = 0; i < b.times.length; i += every) triad(trailOut, frameOf(b, i), 0.6 * TRIAD, trailColours);
-    if (b.gold) {
-      // Dashed: every other segment of the gold path.
-      const g = rgba(GOLD_COLOUR, 0.75);
-      for (let i = 1; i < b.gold.count; i += 2) segment(goldOut, goldPose(b, i - 1).d, goldPose(b, i).d, g);
-    }
+    // The gold path dashed: its poses in pairs, drawn as separate segments.
+    const dashes = new Float32Array(b.gold ? 3 * 2 * Math.floor(b.gold.count / 2) : 0);
+    for (let i = 0; i < dashes.length / 3; i++) for (let c = 0; c < 3; c++) dashes[3 * i + c] = b.gold.frames[i * GOLD + 1 + c];
     b.static = {
       keys: new Batch('lines').upload(keysOut),
-      path: new Batch('lines').upload(pathOut),
+      path: new Polyline(path, rgba(b.colour), gl.LINE_STRIP),
       trail: new Batch('lines').upload(trailOut),
-      gold: new Batch('lines').upload(goldOut),
+      gold: new Polyline(dashes, rgba(GOLD_COLOUR, 0.75), gl.LINES),
     };
   }
+  timings.built = performance.now();
   const dynamicLines = new Batch('lines');
   const dynamicPoints = new Batch('points');
   const goldLines = new Batch('lines');
@@ -406,6 +440,14 @@
     gl.bindVertexArray(batch.vao);
     gl.drawArraysInstanced(gl.TRIANGLE_STRIP, 0, 4, batch.count);
   }
+  function drawPolyline(line, vp) {
+    if (!line.count) return;
+    gl.useProgram(stripProgram);
+    gl.uniformMatrix4fv(gl.getUniformLocation(stripProgram, 'viewProj'), false, vp);
+    gl.uniform4fv(gl.getUniformLocation(stripProgram, 'colour'), line.colour);
+    gl.bindVertexArray(line.vao);
+    gl.drawArrays(line.mode, 0, line.count);
+  }
   function drawPoints(batch, vp, size) {
     if (!batch.count) return;
     gl.useProgram(pointProgram);
@@ -426,7 +468,7 @@
     const vp = viewProjection();
     for (const b of bodies) {
       if (!b.visible) continue;
-      if (layerOn.path) drawLines(b.static.path, vp, 1.5);
+      if (layerOn.path) drawPolyline(b.static.path, vp);
       if (layerOn.trail) drawLines(b.static.trail, vp, 1);
       if (layerOn.keys) drawLines(b.static.keys, vp, 3);
     }
@@ -437,7 +479,7 @@
     gl.enable(gl.BLEND);
     gl.blendFunc(gl.SRC_ALPHA, gl.ONE_MINUS_SRC_ALPHA);
     gl.depthMask(false);
-    if (layerOn.gold) for (const b of bodies) if (b.visible) drawLines(b.static.gold, vp, 2);
+    if (layerOn.gold) for (const b of bodies) if (b.visible) drawPolyline(b.static.gold, vp);
     drawLines(goldLines.upload(dyn.gold, gl.DYNAMIC_DRAW), vp, 3);
     gl.depthMask(true);
     updateReadout();
@@ -615,10 +657,14 @@
   fit();
   setView('iso');
   seek(tMin);
+  gl.finish();
+  timings.drawn = performance.now();
 
   // For tests and scripting: the same operations as the controls.
   window.kinsplineView = {
     ready: true,
+    /** performance.now() at the script's start, after decoding, after building the geometry, after the first frame. */
+    timings,
     get parameter() { return parameter; },
     range: [tMin, tMax],
     keyTimes,

@@ -33,9 +33,11 @@ try {
     const errors = [];
     p.on('pageerror', (e) => errors.push(String(e)));
     t = performance.now();
-    await p.goto(pathToFileURL(page).href);
+    await p.goto(pathToFileURL(page).href, { timeout: 180000 });
     await p.waitForFunction(() => window.kinsplineView && window.kinsplineView.ready, null, { timeout: 60000, polling: 10 });
     times.push(performance.now() - t);
+    const tm = await p.evaluate(() => window.kinsplineView.timings);
+    console.log(`run ${r + 1}: ${((performance.now() - t) / 1000).toFixed(2)} s in all; in the page: decode ${((tm.decoded - tm.start) / 1000).toFixed(2)} s, geometry ${((tm.built - tm.decoded) / 1000).toFixed(2)} s, first frame ${((tm.drawn - tm.built) / 1000).toFixed(2)} s`);
     if (errors.length) throw new Error(errors.join('; '));
     await context.close();
   }

@@ -11,6 +11,8 @@ import {
 } from './harness.mjs';
 
 const dir = workDir();
+/** A suite that hangs fails after this long (ms): a shared two-core machine runs one in 10–60 s. */
+const SUITE_TIMEOUT = 300000;
 let browser;
 before(async () => { browser = await launch(); });
 after(async () => { await browser?.close(); });
@@ -119,7 +121,7 @@ async function motionIsLocal(made, p1, p2) {
   }
 }
 
-describe('the demo page', () => {
+describe('the demo page', { timeout: SUITE_TIMEOUT }, () => {
   const made = demoPage(dir);
   test('draws, marks the 37 keys, and fetches nothing', async () => { await commonChecks(made, { bodies: 1 }); });
   test('seeking changes the picture where the body moved and nowhere else', async () => { await motionIsLocal(made, 0.9, 2.3); });
@@ -187,7 +189,7 @@ describe('the demo page', () => {
   });
 });
 
-describe('a multi-body CT-like table (eight carpal bones, by flexion angle)', () => {
+describe('a multi-body CT-like table (eight carpal bones, by flexion angle)', { timeout: SUITE_TIMEOUT }, () => {
   const made = carpalPage(dir);
   test('draws, marks the ten scans, one toggle per bone', async () => { await commonChecks(made, { bodies: 8 }); });
   test('seeking changes the picture where the bones moved and nowhere else', async () => { await motionIsLocal(made, -40, 35); });
@@ -235,7 +237,7 @@ describe('a multi-body CT-like table (eight carpal bones, by flexion angle)', ()
   });
 });
 
-describe('a hostile body name', () => {
+describe('a hostile body name', { timeout: SUITE_TIMEOUT }, () => {
   const made = xssPage(dir);
   test('shows as text and runs nothing', async () => {
     const html = readFileSync(made.page, 'utf8');
@@ -254,7 +256,7 @@ describe('a hostile body name', () => {
   });
 });
 
-describe('a marker trial of the shared recordings', () => {
+describe('a marker trial of the shared recordings', { timeout: SUITE_TIMEOUT }, () => {
   const data = sharedData();
   if (!data) {
     test('skipped: ../shared/data is absent (set KINSPLINE_REQUIRE_SHARED_DATA=1 to fail instead)', { skip: true }, () => {});
