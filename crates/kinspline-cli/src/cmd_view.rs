@@ -257,7 +257,7 @@ fn check_budget(
     if bytes > MAX_PAGE_BYTES {
         let mb = |b: usize| b as f64 / (1024.0 * 1024.0);
         return Err(CliError::Usage(format!(
-            "{file}: the page would be {:.1} MB ({} bodies, {frames} interpolated frames), over the {:.0} MB budget \
+            "{file}: the page would be {:.1} MiB ({} bodies, {frames} interpolated frames), over the {:.0} MiB budget \
              of `kinspline view` (a page must open quickly in a browser): lower --rate or --per-segment, or choose \
              bodies with --bodies NAME,NAME",
             mb(bytes),
