@@ -130,7 +130,7 @@ struct Plan<'a> {
 }
 
 /// A body that failed, by its index in the table.
-type Failure = (usize, CliError);
+pub(crate) type Failure = (usize, CliError);
 
 pub fn run(a: Args) -> Result<(), CliError> {
     check_arguments(&a)?;
@@ -143,9 +143,9 @@ pub fn run(a: Args) -> Result<(), CliError> {
         inputs.push(&q.input);
     }
     let out = Output::create(&a.output, &inputs)?;
-    let (splines, mut failures) = build_splines(&a, &table, &file);
+    let (splines, mut failures) = build_splines(&a.spline, &table, &file);
     let plans = plan_bodies(&a, &table, splines, queries.as_ref(), &mut failures);
-    report_failures(&a, failures, table.bodies.len())?;
+    report_failures(a.keep_going, failures, table.bodies.len())?;
     let failed = table.bodies.len() - plans.len();
     for p in &plans {
         warn_gaps(&a, &file, p);
@@ -176,8 +176,13 @@ fn check_arguments(a: &Args) -> Result<(), CliError> {
 /// The key table, each body's reading errors kept with the body (so that --keep-going can
 /// write the others), with its warnings printed.
 fn read_keys(a: &Args, input: &Input, file: &str) -> Result<PoseTable, CliError> {
-    let options = kinspline_io::TableOptions { per_body_errors: true, ..a.table.options(&a.by)? };
-    let table = read_pose_table(&input.read_all()?, file, &options)?;
+    read_table(input, file, &kinspline_io::TableOptions { per_body_errors: true, ..a.table.options(&a.by)? })
+}
+
+/// Reads a pose table with the reader's errors (file, row, column) and its warnings on standard
+/// error. Shared with `kinspline view`.
+pub(crate) fn read_table(input: &Input, file: &str, options: &kinspline_io::TableOptions) -> Result<PoseTable, CliError> {
+    let table = read_pose_table(&input.read_all()?, file, options)?;
     crate::table_warnings::warn(&table, file);
     Ok(table)
 }
@@ -209,7 +214,11 @@ fn read_queries(a: &Args, table: &PoseTable, keys: &str) -> Result<Option<Querie
 
 /// Every body's spline, built on all threads (every bad body is reported, not only the
 /// first), or the body's failure.
-fn build_splines(a: &Args, table: &PoseTable, file: &str) -> (Vec<Option<KinematicSpline>>, Vec<Failure>) {
+pub(crate) fn build_splines(
+    spline: &SplineArgs,
+    table: &PoseTable,
+    file: &str,
+) -> (Vec<Option<KinematicSpline>>, Vec<Failure>) {
     let built: Vec<Result<(KinematicSpline, Option<String>), CliError>> = table
         .bodies
         .par_iter()
@@ -218,7 +227,7 @@ fn build_splines(a: &Args, table: &PoseTable, file: &str) -> (Vec<Option<Kinemat
                 return Err(CliError::Data(e.to_string()));
             }
             let fail = |e: kinspline::Error| explain(&e, file, b.name.as_deref(), &b.rows);
-            let (options, choice) = a.spline.resolve(&b.times, &b.poses).map_err(fail)?;
+            let (options, choice) = spline.resolve(&b.times, &b.poses).map_err(fail)?;
             Ok((KinematicSpline::new(&b.times, &b.poses, &options).map_err(fail)?, choice))
         })
         .collect();
@@ -300,7 +309,7 @@ fn body_queries(q: &Queries, body: Option<&str>) -> Vec<f64> {
 
 /// Fails unless every body worked, or --keep-going and some did (then lists the failed ones,
 /// in the table's order).
-fn report_failures(a: &Args, mut failures: Vec<Failure>, bodies: usize) -> Result<(), CliError> {
+pub(crate) fn report_failures(keep_going: bool, mut failures: Vec<Failure>, bodies: usize) -> Result<(), CliError> {
     let count = failures.len();
     if count == 0 {
         return Ok(());
@@ -315,7 +324,7 @@ fn report_failures(a: &Args, mut failures: Vec<Failure>, bodies: usize) -> Resul
         "{count} of {bodies} bodies failed:\n  {}",
         failures.iter().map(ToString::to_string).collect::<Vec<_>>().join("\n  ")
     );
-    if !a.keep_going || ok == 0 {
+    if !keep_going || ok == 0 {
         let hint =
             if ok > 0 { format!("\n(the other {ok} are fine: --keep-going writes them)") } else { String::new() };
         return Err(CliError::Data(format!("{summary}{hint}")));

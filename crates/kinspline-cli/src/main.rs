@@ -13,6 +13,7 @@ mod cmd_interpolate;
 mod cmd_markers;
 mod cmd_plot;
 mod cmd_validate;
+mod cmd_view;
 mod errors;
 mod file_names;
 mod gaps;
@@ -20,6 +21,7 @@ mod query_grid;
 mod spline_args;
 mod table_args;
 mod table_warnings;
+mod view_page;
 
 use errors::CliError;
 
@@ -64,6 +66,8 @@ enum Command {
     Fill(cmd_fill::Args),
     /// Figures (SVG or PNG): helical-axis curves, Fig. 2-style paths, angular velocities.
     Plot(cmd_plot::Args),
+    /// One self-contained HTML page that plays the interpolation in 3-D (keys, motion, helical axes).
+    View(cmd_view::Args),
 }
 
 fn main() {
@@ -84,6 +88,7 @@ fn main() {
         Command::Bvh(a) => cmd_bvh::run(a),
         Command::Fill(a) => cmd_fill::run(a),
         Command::Plot(a) => cmd_plot::run(a),
+        Command::View(a) => cmd_view::run(a),
     };
     match result {
         Ok(()) | Err(CliError::BrokenPipe) => {}
