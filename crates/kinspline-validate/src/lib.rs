@@ -5,6 +5,8 @@
 
 #![warn(missing_docs)]
 
+pub mod families;
+pub mod ledger;
 pub mod study;
 pub mod synthetic;
 

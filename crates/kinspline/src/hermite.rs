@@ -12,7 +12,7 @@
 use nalgebra::SVector;
 
 use crate::banded::{self, Row, System};
-use crate::tangents::{catmull_rom_velocities, EndCondition};
+use crate::tangents::{velocities_with, EndCondition, Tangents};
 use crate::Error;
 
 /// Two consecutive points closer than this, relative to the larger of 1 and their magnitude,
@@ -21,10 +21,10 @@ use crate::Error;
 pub(crate) const STATIONARY_RELATIVE_DISTANCE: f64 = 1e-13;
 
 /// The order of a vector curve.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) enum Order {
-    /// C¹ Catmull–Rom (uniform or non-uniform by the spacing).
-    CatmullRom,
+    /// C¹ Catmull–Rom (uniform or non-uniform by the spacing), with the given tangent estimate.
+    CatmullRom(Tangents),
     /// C² cubic spline (global solve).
     Cubic,
 }
@@ -39,6 +39,9 @@ pub(crate) struct VectorCurve<const D: usize> {
     /// `m = v h` (units per unit segment parameter). Stored per key rather than as tangent pairs
     /// per segment: half the memory.
     h: Vec<f64>,
+    /// [`crate::TangentRule::Chord`]: each segment's tangents are its own chord at both ends,
+    /// which makes the Hermite cubic the straight line (piecewise linear, C⁰).
+    chord: bool,
 }
 
 /// Value, first and second derivative in the segment parameter.
@@ -65,8 +68,8 @@ impl<const D: usize> VectorCurve<D> {
             })
             .collect();
         let v = match order {
-            Order::CatmullRom => {
-                let mut v = catmull_rom_velocities(chord, h, closed, &stationary, SVector::zeros());
+            Order::CatmullRom(tangents) => {
+                let mut v = velocities_with(chord, h, closed, &stationary, SVector::zeros(), tangents);
                 if !closed && ends == EndCondition::Natural && n >= 2 {
                     // Zero second derivative: v₀ = 3d₀/2 − v₁/2 (and mirrored).
                     if !stationary[0] {
@@ -80,14 +83,26 @@ impl<const D: usize> VectorCurve<D> {
             }
             Order::Cubic => cubic_velocities(&x, h, ends, closed, &stationary)?,
         };
-        Ok(VectorCurve { x, v, h: h.to_vec() })
+        let chord = matches!(order, Order::CatmullRom(t) if t.rule == crate::TangentRule::Chord);
+        Ok(VectorCurve { x, v, h: h.to_vec(), chord })
+    }
+
+    /// The Hermite tangents `(m0, m1)` of segment `i` (units per unit segment parameter).
+    #[inline(always)]
+    fn tangents(&self, i: usize) -> (SVector<f64, D>, SVector<f64, D>) {
+        if self.chord {
+            let c = self.x[i + 1] - self.x[i];
+            (c, c)
+        } else {
+            (self.v[i] * self.h[i], self.v[i + 1] * self.h[i])
+        }
     }
 
     /// Value of segment `i` at `u` (the same arithmetic as the value of [`VectorCurve::eval`]).
     #[inline(always)]
     pub fn value(&self, i: usize, u: f64) -> SVector<f64, D> {
         let (x0, x1) = (self.x[i], self.x[i + 1]);
-        let (m0, m1) = (self.v[i] * self.h[i], self.v[i + 1] * self.h[i]);
+        let (m0, m1) = self.tangents(i);
         let u2 = u * u;
         let u3 = u2 * u;
         x0 * (2.0 * u3 - 3.0 * u2 + 1.0) + m0 * (u3 - 2.0 * u2 + u) + x1 * (3.0 * u2 - 2.0 * u3) + m1 * (u3 - u2)
@@ -98,7 +113,7 @@ impl<const D: usize> VectorCurve<D> {
     #[inline(always)]
     pub fn value_lanes<const L: usize>(&self, i: usize, u: &[f64; L]) -> [[f64; L]; D] {
         let (x0, x1) = (self.x[i], self.x[i + 1]);
-        let (m0, m1) = (self.v[i] * self.h[i], self.v[i + 1] * self.h[i]);
+        let (m0, m1) = self.tangents(i);
         let mut out = [[0.0; L]; D];
         for (l, &u) in u.iter().enumerate() {
             let u2 = u * u;
@@ -115,7 +130,7 @@ impl<const D: usize> VectorCurve<D> {
     #[inline]
     pub fn eval(&self, i: usize, u: f64) -> Hermite3<D> {
         let (x0, x1) = (self.x[i], self.x[i + 1]);
-        let (m0, m1) = (self.v[i] * self.h[i], self.v[i + 1] * self.h[i]);
+        let (m0, m1) = self.tangents(i);
         let u2 = u * u;
         let u3 = u2 * u;
         let value =
@@ -349,7 +364,7 @@ mod tests {
     #[test]
     fn catmull_rom_natural_end_has_zero_curvature() {
         let t = [0.0, 1.0, 2.0, 3.0];
-        let c = curve(Order::CatmullRom, EndCondition::Natural, &t, |s| s * s);
+        let c = curve(Order::CatmullRom(Tangents::CATMULL_ROM), EndCondition::Natural, &t, |s| s * s);
         assert!(c.eval(0, 0.0).2.x.abs() < 1e-12);
         assert!(c.eval(2, 1.0).2.x.abs() < 1e-12);
     }

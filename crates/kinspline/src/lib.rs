@@ -127,7 +127,7 @@ pub use spline::{
     Acceleration, KinematicSpline, Sample, CLOSING_TOLERANCE, HALF_TURN_TOLERANCE, MAX_MAGNITUDE, STATIONARY_ANGLE,
     UNIT_NORM_TOLERANCE,
 };
-pub use tangents::EndCondition;
+pub use tangents::{EndCondition, TangentRule, Tangents};
 
 /// The helical axes of `poses` relative to `reference`, by the paper's rule (see
 /// [`helical_series`]); the function behind the `kinspline ham` command.

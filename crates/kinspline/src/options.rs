@@ -1,7 +1,7 @@
 //! Spline options and presets.
 
 use crate::helical_axis::{HamReference, AXIS_MIN_ANGLE};
-use crate::tangents::EndCondition;
+use crate::tangents::{EndCondition, Tangents};
 
 /// How the rotation is interpolated.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -117,6 +117,12 @@ pub struct SplineOptions {
     pub axis_min_angle: f64,
     /// Queries outside the range.
     pub outside: OutOfRange,
+    /// Tangent estimate of a [`RotationMode::TimeAware`] rotation (ignored by the other
+    /// rotation modes and by [`TranslationMode::Screw`]).
+    pub rotation_tangents: Tangents,
+    /// Tangent estimate of a Catmull–Rom translation curve (ignored by the cubic spline and
+    /// by [`TranslationMode::Screw`]).
+    pub translation_tangents: Tangents,
 }
 
 impl SplineOptions {
@@ -133,6 +139,8 @@ impl SplineOptions {
             reference: HamReference::FirstKey,
             axis_min_angle: AXIS_MIN_ANGLE,
             outside: OutOfRange::Error,
+            rotation_tangents: Tangents::CATMULL_ROM,
+            translation_tangents: Tangents::CATMULL_ROM,
         }
     }
 

@@ -1,6 +1,8 @@
 //! Automatic choice of a configuration by cross-validation on the keys themselves: each
-//! candidate predicts keys it was not given (leave one out), and the candidate with the
-//! smallest combined error is chosen. No gold standard is needed.
+//! candidate predicts keys it was not given (leave one out), and the rotation and the
+//! translation are each taken from the best candidate. No gold standard is needed. With few
+//! keys a leave-one-out mean is itself noisy, so the spacing-robust family is preferred and a
+//! candidate outside it is taken only when it wins clearly ([`CLEAR_WIN`]).
 //!
 //! To stay O(N) the left-out keys are at most [`CV_FOLDS`], evenly spread over the interior,
 //! and each prediction uses the [`CV_WINDOW`] keys on either side of the left-out one.
@@ -48,17 +50,69 @@ pub fn time_aware_cubic() -> SplineOptions {
     }
 }
 
-/// The parts the automatic choice picks from: rotation C¹ time-aware or C², translation of the
-/// body origin by Catmull–Rom or the cubic spline; not-a-knot ends for the C² parts. All of
-/// them are direction-independent and invariant to the global frame, so the choice is too.
+/// Tensions of the robust candidates besides zero (Kochanek & Bartels 1984): 0.3 and 0.6
+/// bracket the values that help on noisy dense capture (0.6 recovers plain interpolation's
+/// accuracy on a noisy thigh cluster, issue 12) while the cross-validation picks between them.
+pub const ROBUST_TENSIONS: [f64; 2] = [0.3, 0.6];
+
+/// A candidate outside the robust family replaces the robust choice only if its mean
+/// leave-one-out error is lower by more than this many standard errors of the paired per-fold
+/// differences. One standard error is a one-sided ~84 % confidence for a normal difference:
+/// with many folds a real gain of a few per cent passes easily, with 2–5 folds (3–7 keys)
+/// a win that one lucky fold makes does not.
+pub const CLEAR_WIN: f64 = 1.0;
+
+/// The robust candidate: time-aware C¹ rotation with the spacing-robust tangents
+/// ([`TangentRule::Span`](crate::TangentRule::Span)) and tension `tension`, and the body origin
+/// by the same rule (C¹ Catmull–Rom), reflected ends. With even spacing and no tension it is the
+/// paper's uniform Catmull–Rom / Shoemake construction (in the tangent space); with near-repeated
+/// parameter values its velocities stay bounded by the neighbouring displacements.
+pub fn robust(tension: f64) -> SplineOptions {
+    let t = crate::Tangents::span(tension);
+    SplineOptions { rotation_tangents: t, translation_tangents: t, ..SplineOptions::time_aware() }
+}
+
+/// Piecewise slerp of the rotation and linear interpolation of the body origin
+/// ([`TangentRule::Chord`](crate::TangentRule::Chord)): C⁰.
+pub fn linear() -> SplineOptions {
+    let t = crate::Tangents::CHORD;
+    SplineOptions { rotation_tangents: t, translation_tangents: t, ..SplineOptions::time_aware() }
+}
+
+/// The candidates of the automatic choice, the robust family first. Which guards against what:
+///
+/// | candidate | continuity | guards against |
+/// |---|---|---|
+/// | `robust` | C¹ | near-repeated parameter values (measured independent variable), few keys |
+/// | `robust-t0.3`, `robust-t0.6` | C¹ | marker noise that the spline's overshoot amplifies |
+/// | `linear` | C⁰ (piecewise slerp + linear) | keys whose scatter (marker noise, a posture the parameter does not fix) dominates the motion between them |
+/// | `time-aware` | C¹ | uneven but smooth sampling (timing jitter, gaps): exact for quadratics |
+/// | `time-aware+cubic` | C¹ rotation, C² translation | smooth translation with a sharp rotation |
+/// | `c2+catmull-rom` | C² rotation, C¹ translation | smooth rotation, gappy translation |
+/// | `c2` | C² | smooth, densely sampled motion |
+///
+/// All of them are direction-independent and invariant to the global frame, so the choice is
+/// too; every one but `linear` is at least C¹ in the real parameter. `linear` is the floor of
+/// issue 12 made a candidate: the default is C⁰ only where the cross-validation finds plain
+/// interpolation the better predictor.
 pub fn auto_candidates() -> Vec<(&'static str, SplineOptions)> {
-    let c1 = SplineOptions::time_aware();
     vec![
-        ("time-aware", c1),
+        ("robust", robust(0.0)),
+        ("robust-t0.3", robust(ROBUST_TENSIONS[0])),
+        ("robust-t0.6", robust(ROBUST_TENSIONS[1])),
+        ("linear", linear()),
+        ("time-aware", SplineOptions::time_aware()),
         ("time-aware+cubic", time_aware_cubic()),
         ("c2+catmull-rom", SplineOptions { translation_spline: TranslationSpline::CatmullRom, ..SplineOptions::c2() }),
         ("c2", SplineOptions::c2()),
     ]
+}
+
+/// Whether a candidate of [`auto_candidates`] belongs to the robust family (preferred unless
+/// another wins clearly): the spacing-robust tangents with their tensions, and plain
+/// interpolation, the least sensitive to scattered keys.
+fn is_robust(name: &str) -> bool {
+    name.starts_with("robust") || name == "linear"
 }
 
 /// The cross-validation score of one candidate.
@@ -72,6 +126,10 @@ pub struct Score {
     pub translation: f64,
     /// Combined score: each error divided by the best candidate's, summed (lower is better).
     pub combined: f64,
+    /// Per left-out key: the rotation error (rad).
+    pub rotation_folds: Vec<f64>,
+    /// Per left-out key: the translation error.
+    pub translation_folds: Vec<f64>,
 }
 
 /// The left-out keys: every interior key, or [`CV_FOLDS`] of them spread symmetrically (the
@@ -104,9 +162,9 @@ pub fn cross_validate(
         return Err(Error::TooFewKeys { found: n });
     }
     let folds = folds(n);
-    let mut raw: Vec<(&'static str, f64, f64)> = Vec::new();
+    let mut raw: Vec<(&'static str, Vec<f64>, Vec<f64>)> = Vec::new();
     'candidates: for (name, o) in candidates {
-        let (mut er, mut et) = (0.0, 0.0);
+        let (mut er, mut et) = (Vec::with_capacity(folds.len()), Vec::with_capacity(folds.len()));
         for &j in &folds {
             let lo = j.saturating_sub(CV_WINDOW);
             let hi = (j + CV_WINDOW + 1).min(n);
@@ -114,26 +172,85 @@ pub fn cross_validate(
                 (lo..hi).filter(|&i| i != j).map(|i| (times[i], poses[i])).unzip();
             let Ok(s) = KinematicSpline::new(&t, &p, o) else { continue 'candidates };
             let q = s.pose(times[j])?;
-            er += angle_between(&q.rotation, &poses[j].rotation);
-            et += (q.translation.vector - poses[j].translation.vector).norm();
+            er.push(angle_between(&q.rotation, &poses[j].rotation));
+            et.push((q.translation.vector - poses[j].translation.vector).norm());
         }
-        let k = folds.len() as f64;
-        raw.push((name, er / k, et / k));
+        raw.push((name, er, et));
     }
-    let best_r = raw.iter().map(|r| r.1).fold(f64::INFINITY, f64::min).max(f64::MIN_POSITIVE);
-    let best_t = raw.iter().map(|r| r.2).fold(f64::INFINITY, f64::min).max(f64::MIN_POSITIVE);
+    let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
+    let best_r = raw.iter().map(|r| mean(&r.1)).fold(f64::INFINITY, f64::min).max(f64::MIN_POSITIVE);
+    let best_t = raw.iter().map(|r| mean(&r.2)).fold(f64::INFINITY, f64::min).max(f64::MIN_POSITIVE);
     let mut scores: Vec<Score> = raw
         .into_iter()
-        .map(|(name, r, t)| Score { name, rotation: r, translation: t, combined: r / best_r + t / best_t })
+        .map(|(name, er, et)| {
+            let (r, t) = (mean(&er), mean(&et));
+            Score {
+                name,
+                rotation: r,
+                translation: t,
+                combined: r / best_r + t / best_t,
+                rotation_folds: er,
+                translation_folds: et,
+            }
+        })
         .collect();
     scores.sort_by(|a, b| a.combined.total_cmp(&b.combined));
     Ok(scores)
 }
 
-/// The automatic choice: the rotation of the [`auto_candidates`] entry with the smallest
-/// cross-validated rotation error, combined with the translation of the one with the smallest
-/// translation error (the parts are independent: the body origin's curve does not depend on
-/// the rotation). With fewer than four keys: [`SplineOptions::default`].
+/// Whether `a`'s per-fold errors are lower than `b`'s by more than [`CLEAR_WIN`] standard errors
+/// of the paired differences (a paired one-sided test).
+fn wins_clearly(a: &[f64], b: &[f64]) -> bool {
+    let k = a.len();
+    if k == 0 || k != b.len() {
+        return false;
+    }
+    let d: Vec<f64> = a.iter().zip(b).map(|(x, y)| x - y).collect();
+    let mean = d.iter().sum::<f64>() / k as f64;
+    let var = if k > 1 { d.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (k - 1) as f64 } else { 0.0 };
+    mean < 0.0 && -mean > CLEAR_WIN * (var / k as f64).sqrt()
+}
+
+/// The rule of one part (rotation or translation): the robust family's best mean, unless a
+/// candidate outside the family beats it clearly ([`wins_clearly`]); among those, the best mean.
+fn pick(scores: &[Score], part: fn(&Score) -> (f64, &[f64])) -> Option<&Score> {
+    let by_mean = |a: &&Score, b: &&Score| part(a).0.total_cmp(&part(b).0);
+    let base = scores.iter().filter(|s| is_robust(s.name)).min_by(by_mean);
+    let Some(base) = base else { return scores.iter().min_by(by_mean) };
+    scores
+        .iter()
+        .filter(|s| !is_robust(s.name) && wins_clearly(part(s).1, part(base).1))
+        .min_by(by_mean)
+        .or(Some(base))
+}
+
+/// The automatic choice with its evidence: the options, a name, the cross-validation table.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Choice {
+    /// Name of the choice: `rotation part + translation part` (e.g. `robust+cubic`), or the
+    /// fixed fallback's name.
+    pub name: String,
+    /// The options chosen.
+    pub options: SplineOptions,
+    /// The candidate the rotation was taken from (empty without cross-validation).
+    pub rotation_from: &'static str,
+    /// The candidate the translation was taken from.
+    pub translation_from: &'static str,
+    /// The cross-validation table (empty with fewer than four keys or a closed curve).
+    pub scores: Vec<Score>,
+    /// Number of left-out keys.
+    pub folds: usize,
+}
+
+impl Choice {
+    fn fixed(name: &str, options: SplineOptions) -> Self {
+        Choice { name: name.into(), options, rotation_from: "", translation_from: "", scores: Vec::new(), folds: 0 }
+    }
+}
+
+/// The automatic choice ([`choose_explained`] for an open motion): the name and the options.
+/// With fewer than four keys: [`SplineOptions::default`] (the C² spline, natural ends on three
+/// keys: the most accurate rotation of the few-keys family with three keys).
 pub fn choose(times: &[f64], poses: &[Isometry3<f64>]) -> Result<(String, SplineOptions), Error> {
     choose_for(times, poses, crate::Closure::Open)
 }
@@ -145,17 +262,33 @@ pub fn choose_for(
     poses: &[Isometry3<f64>],
     closure: crate::Closure,
 ) -> Result<(String, SplineOptions), Error> {
+    let c = choose_explained(times, poses, closure)?;
+    Ok((c.name, c.options))
+}
+
+/// The automatic choice and its cross-validation table. Each [`auto_candidates`] entry predicts
+/// left-out keys ([`cross_validate`]); the rotation and the translation are chosen separately
+/// (the body origin's curve does not depend on the rotation), each by [`pick`]: the robust
+/// family's best unless another candidate wins clearly. The chosen parts are combined into one
+/// configuration (not-a-knot ends for its C² parts).
+pub fn choose_explained(
+    times: &[f64],
+    poses: &[Isometry3<f64>],
+    closure: crate::Closure,
+) -> Result<Choice, Error> {
     if closure != crate::Closure::Open {
-        return Ok(("time-aware (closed curve)".into(), SplineOptions { closure, ..SplineOptions::time_aware() }));
+        return Ok(Choice::fixed("time-aware (closed curve)", SplineOptions { closure, ..SplineOptions::time_aware() }));
     }
     if times.len() < 4 {
-        return Ok(("default".into(), SplineOptions::default()));
+        return Ok(Choice::fixed("c2 (too few keys to cross-validate)", SplineOptions::default()));
     }
     let c = auto_candidates();
     let scores = cross_validate(times, poses, &c)?;
-    let by = |f: fn(&Score) -> f64| scores.iter().min_by(|a, b| f(a).total_cmp(&f(b))).map(|s| s.name);
-    let (Some(r), Some(t)) = (by(|s| s.rotation), by(|s| s.translation)) else {
-        return Ok(("default".into(), SplineOptions::default()));
+    let folds = scores.first().map_or(0, |s| s.rotation_folds.len());
+    let r = pick(&scores, |s| (s.rotation, &s.rotation_folds)).map(|s| s.name);
+    let t = pick(&scores, |s| (s.translation, &s.translation_folds)).map(|s| s.name);
+    let (Some(r), Some(t)) = (r, t) else {
+        return Ok(Choice::fixed("robust (no candidate built)", robust(0.0)));
     };
     let get = |n: &str| c.iter().find(|x| x.0 == n).map(|x| x.1).expect("a scored candidate");
     let (ro, to) = (get(r), get(t));
@@ -164,16 +297,27 @@ pub fn choose_for(
         || (to.translation_spline == TranslationSpline::Matching && to.rotation == crate::RotationMode::C2);
     let options = SplineOptions {
         rotation: ro.rotation,
+        rotation_tangents: ro.rotation_tangents,
         translation_spline: if translation_cubic { TranslationSpline::Cubic } else { TranslationSpline::CatmullRom },
+        translation_tangents: to.translation_tangents,
         ends: if rotation_c2 || translation_cubic { EndCondition::NotAKnot } else { EndCondition::Reflect },
         ..SplineOptions::time_aware()
     };
-    let name = format!(
-        "{}+{}",
-        if rotation_c2 { "c2" } else { "time-aware" },
-        if translation_cubic { "cubic" } else { "catmull-rom" }
-    );
-    Ok((name, options))
+    let rotation_part = match r {
+        _ if rotation_c2 => "c2",
+        "linear" => "slerp",
+        _ if is_robust(r) => r,
+        _ => "time-aware",
+    };
+    let translation_part = if translation_cubic { "cubic" } else if is_robust(t) { t } else { "catmull-rom" };
+    Ok(Choice {
+        name: format!("{rotation_part}+{translation_part}"),
+        options,
+        rotation_from: r,
+        translation_from: t,
+        scores,
+        folds,
+    })
 }
 
 #[cfg(test)]
@@ -194,6 +338,7 @@ mod tests {
             })
             .collect();
         let s = cross_validate(&times, &poses, &auto_candidates()).unwrap();
+        assert!(s.iter().all(|x| x.rotation_folds.len() == 28));
         assert_eq!(s.len(), auto_candidates().len());
         assert!(s.iter().all(|x| x.rotation.is_finite() && x.translation.is_finite()));
         let (name, o) = choose(&times, &poses).unwrap();
@@ -213,6 +358,37 @@ mod tests {
         let (name, o) = choose_for(&times, &poses, closure).unwrap();
         assert!(name.contains("closed") && o.closure == closure && o.rotation == crate::RotationMode::TimeAware);
         assert!(KinematicSpline::new(&times, &poses, &o).is_ok());
+    }
+
+    #[test]
+    fn a_candidate_must_win_clearly_over_the_robust_one() {
+        // Lower on average but only by luck of one fold: not clear.
+        assert!(!wins_clearly(&[1.0, 1.0, 0.1], &[0.9, 0.9, 0.9]));
+        // Lower on every fold: clear.
+        assert!(wins_clearly(&[0.5, 0.6, 0.55], &[0.9, 0.9, 0.9]));
+        assert!(!wins_clearly(&[0.9, 0.9], &[0.9, 0.9]), "a tie is no win");
+    }
+
+    #[test]
+    fn near_repeated_parameters_keep_the_robust_rotation() {
+        // Static positions against a measured parameter: two pairs of keys almost on top of each
+        // other in the parameter but 10° apart in the other rotation components.
+        let times = [-25.1, -23.9, -20.1, 0.0, 25.4, 35.0, 35.6];
+        let off = [0.0, 10.0, -4.0, 3.0, -2.0, 8.0, -9.0f64];
+        let poses: Vec<_> = times
+            .iter()
+            .zip(off)
+            .map(|(&t, o): (&f64, f64)| {
+                Isometry3::new(
+                    Vector3::new(0.3 * t, 0.1 * o, 0.0),
+                    Vector3::new(0.6 * t.to_radians(), o.to_radians(), 0.3 * o.to_radians()),
+                )
+            })
+            .collect();
+        let c = choose_explained(&times, &poses, crate::Closure::Open).unwrap();
+        assert!(c.rotation_from.starts_with("robust"), "{c:?}");
+        assert_eq!(c.scores.len(), auto_candidates().len());
+        assert_eq!(c.folds, 5);
     }
 
     #[test]

@@ -205,7 +205,7 @@ impl KinematicSpline {
         drop(angles);
         let order = match options.translation_spline {
             TranslationSpline::Matching if options.rotation == RotationMode::C2 => Order::Cubic,
-            TranslationSpline::Matching | TranslationSpline::CatmullRom => Order::CatmullRom,
+            TranslationSpline::Matching | TranslationSpline::CatmullRom => Order::CatmullRom(options.translation_tangents),
             TranslationSpline::Cubic => Order::Cubic,
         };
         let has_c2_part = options.rotation == RotationMode::C2
@@ -235,7 +235,7 @@ impl KinematicSpline {
                     let mut c = if options.rotation == RotationMode::Shoemake {
                         shoemake_controls(&quats, closed, &still_rotation)?
                     } else {
-                        time_aware_controls(&quats, &dt, closed, &still_rotation)
+                        time_aware_controls(&quats, &dt, closed, &still_rotation, options.rotation_tangents)
                     };
                     if rotation_ends == EndCondition::Natural && !closed {
                         natural_end_controls(&quats, &mut c);
@@ -968,14 +968,31 @@ fn helical_translation_lanes<const L: usize>(
 
 /// Time-aware (non-uniform Catmull–Rom) quaternion controls, notes §1.4: `aᵢ = exp(Δᵢ ω̃ᵢ/3) qᵢ`,
 /// `bᵢ = exp(−Δᵢ₋₁ ω̃ᵢ/3) qᵢ`, with `ω̃ᵢ` the spacing-weighted mean of the space-frame chord rates
-/// `log(qᵢ₊₁ qᵢ⁻¹)/Δᵢ`. Returned per key as `(aᵢ, bᵢ)`, as [`shoemake_controls`] does (`b₀` and
-/// `a_N` are not used and are the keys).
-fn time_aware_controls(q: &[UnitQuaternion<f64>], dt: &[f64], closed: bool, still: &[bool]) -> KeyControls {
+/// `log(qᵢ₊₁ qᵢ⁻¹)/Δᵢ` (or the spacing-robust rule and a tension, [`crate::tangents::Tangents`]).
+/// Returned per key as `(aᵢ, bᵢ)`, as [`shoemake_controls`] does (`b₀` and `a_N` are not used
+/// and are the keys).
+fn time_aware_controls(
+    q: &[UnitQuaternion<f64>],
+    dt: &[f64],
+    closed: bool,
+    still: &[bool],
+    tangents: crate::tangents::Tangents,
+) -> KeyControls {
     let n = dt.len();
     let chords: Vec<Vector3<f64>> = (0..n)
         .map(|i| rotvec(&same_hemisphere(&(q[i + 1] * q[i].inverse()), &UnitQuaternion::identity())) / dt[i])
         .collect();
-    let v = catmull_rom_velocities(|i| chords[i], dt, closed, still, Vector3::zeros());
+    if tangents.rule == crate::TangentRule::Chord {
+        // Controls at a third and two thirds of each geodesic: the Bézier curve is the slerp.
+        return (0..=n)
+            .map(|i| {
+                let a = if i < n { from_rotvec(&(chords[i] * (dt[i] / 3.0))) * q[i] } else { q[i] };
+                let b = if i > 0 { from_rotvec(&(chords[i - 1] * (-dt[i - 1] / 3.0))) * q[i] } else { q[i] };
+                (a, b)
+            })
+            .collect();
+    }
+    let v = crate::tangents::velocities_with(|i| chords[i], dt, closed, still, Vector3::zeros(), tangents);
     (0..=n)
         .map(|i| {
             let a = if i < n { from_rotvec(&(v[i] * (dt[i] / 3.0))) * q[i] } else { q[i] };

@@ -12,6 +12,11 @@
 //!   the same rule as numpy-quaternion's squad); natural ends, whose end control point is the
 //!   midpoint of the key and the neighbouring control point (zero second derivative); cyclic
 //!   wrap-around.
+//! * Spacing-robust tangents ([`TangentRule::Span`]): the chord over the two neighbouring
+//!   intervals, `v_i = (log(x_{i+1} x_i⁻¹) + log(x_i x_{i−1}⁻¹))/(Δ_{i−1} + Δ_i)` (the
+//!   finite-difference tangent of Catmull & Rom's family, Kochanek & Bartels 1984 Eq. 5 with
+//!   their parameter adjustment), and a Kochanek–Bartels tension `τ` scaling every velocity by
+//!   `1 − τ` (Kochanek & Bartels 1984, Eq. 8–9 with continuity and bias zero).
 
 use std::ops::{Add, Mul};
 
@@ -36,6 +41,58 @@ pub enum EndCondition {
     NotAKnot,
 }
 
+/// How the knot velocities of the C¹ (Catmull–Rom-type) curves are estimated from the chords.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum TangentRule {
+    /// Non-uniform Catmull–Rom: each chord rate weighted by the *other* interval,
+    /// `v_i = (Δ_i d_{i−1} + Δ_{i−1} d_i)/(Δ_{i−1} + Δ_i)`. Exact for quadratics at any spacing,
+    /// but a short interval's rate dominates: two keys close in the parameter with different
+    /// poses give a huge velocity that the long neighbouring segments then carry.
+    #[default]
+    Weighted,
+    /// Spacing-robust: each chord rate weighted by its *own* interval,
+    /// `v_i = (Δ_{i−1} d_{i−1} + Δ_i d_i)/(Δ_{i−1} + Δ_i)`, i.e. the displacement over the two
+    /// intervals divided by their length. Bounded by the neighbouring displacements whatever the
+    /// spacing (the control points stay within a third of the chords, as with the paper's
+    /// uniform tangents), and C¹ in the real parameter.
+    Span,
+    /// Each segment takes its own chord at both ends: piecewise slerp for a rotation, piecewise
+    /// linear for a vector curve. Only C⁰ (the velocity jumps at the keys), but the least
+    /// amplification of noise in the keys of any interpolant: the floor the other candidates
+    /// are held to (issue 12). The curves handle it themselves (one velocity per key cannot
+    /// express it); [`velocities_with`] treats it as [`TangentRule::Span`].
+    Chord,
+}
+
+/// The tangent estimate of the C¹ curves: a rule and a Kochanek–Bartels tension.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Tangents {
+    /// How the chords are combined.
+    pub rule: TangentRule,
+    /// Kochanek–Bartels tension `τ ∈ [0, 1]`: every velocity is scaled by `1 − τ` (`τ = 1` rests
+    /// at every key). Shrinking the tangents damps the overshoot that noisy keys cause.
+    pub tension: f64,
+}
+
+impl Tangents {
+    /// Non-uniform Catmull–Rom without tension (the time-aware tangents).
+    pub const CATMULL_ROM: Tangents = Tangents { rule: TangentRule::Weighted, tension: 0.0 };
+
+    /// Piecewise slerp / linear interpolation ([`TangentRule::Chord`]).
+    pub const CHORD: Tangents = Tangents { rule: TangentRule::Chord, tension: 0.0 };
+
+    /// Spacing-robust tangents with the given tension.
+    pub const fn span(tension: f64) -> Tangents {
+        Tangents { rule: TangentRule::Span, tension }
+    }
+}
+
+impl Default for Tangents {
+    fn default() -> Self {
+        Self::CATMULL_ROM
+    }
+}
+
 /// Velocities at the knots from the chord rates `chord(i) = log(x_{i+1} x_i⁻¹)/h_i` of the
 /// `h.len()` segments (a function, so that no array of them need be stored).
 ///
@@ -53,9 +110,28 @@ pub(crate) fn catmull_rom_velocities<T>(
 where
     T: Copy + Add<Output = T> + Mul<f64, Output = T>,
 {
+    velocities_with(chord, h, closed, stationary, zero, Tangents::CATMULL_ROM)
+}
+
+/// [`catmull_rom_velocities`] with the given [`Tangents`] (rule and tension).
+pub(crate) fn velocities_with<T>(
+    chord: impl Fn(usize) -> T,
+    h: &[f64],
+    closed: bool,
+    stationary: &[bool],
+    zero: T,
+    tangents: Tangents,
+) -> Vec<T>
+where
+    T: Copy + Add<Output = T> + Mul<f64, Output = T>,
+{
     let n = h.len(); // segments; knots 0..=n
     let mut v = Vec::with_capacity(n + 1);
-    let weighted = |dl: T, hl: f64, dr: T, hr: f64| (dl * hr + dr * hl) * (1.0 / (hl + hr));
+    let scale = 1.0 - tangents.tension;
+    let weighted = |dl: T, hl: f64, dr: T, hr: f64| match tangents.rule {
+        TangentRule::Weighted => (dl * hr + dr * hl) * (scale / (hl + hr)),
+        TangentRule::Span | TangentRule::Chord => (dl * hl + dr * hr) * (scale / (hl + hr)),
+    };
     // Each chord is needed by two knots: carried from one to the next.
     let mut left = chord(0);
     for i in 0..=n {
@@ -69,7 +145,7 @@ where
         } else {
             // The first (last) chord's rate: `left` is chord 0 at the first knot and chord
             // n − 1 at the last.
-            left
+            left * scale
         };
         v.push(vi);
     }
@@ -184,6 +260,23 @@ mod tests {
         let chords = [1.0f64, (9.0 - 1.0) / 2.0];
         let v = catmull_rom_velocities(|i| chords[i], &[1.0, 2.0], false, &[false, false], 0.0);
         assert!((v[1] - 2.0).abs() < 1e-15);
+    }
+
+    #[test]
+    fn span_tangents_stay_bounded_at_a_near_repeated_key() {
+        // Keys at 0, 0.01, 1 with displacements 1 and 1: the short interval's rate is 100.
+        let chords = [100.0f64, 1.0 / 0.99];
+        let h = [0.01, 0.99];
+        let still = [false, false];
+        let weighted = catmull_rom_velocities(|i| chords[i], &h, false, &still, 0.0);
+        let span = velocities_with(|i| chords[i], &h, false, &still, 0.0, Tangents::span(0.0));
+        assert!(weighted[1] > 98.0, "the weighted rule takes the short interval's rate");
+        assert!((span[1] - 2.0).abs() < 1e-12, "displacement 2 over length 1");
+        // Tension scales every velocity, the ends included.
+        let tense = velocities_with(|i| chords[i], &h, false, &still, 0.0, Tangents::span(0.6));
+        for (a, b) in tense.iter().zip(&span) {
+            assert!((a - 0.4 * b).abs() < 1e-12);
+        }
     }
 
     #[test]
