@@ -164,9 +164,8 @@ pub fn fixed_configurations() -> Vec<Configuration> {
 /// tenth of the mean spacing (`NEAR_REPEAT`).
 fn measured_parameter(n: usize, pairs: usize, rng: &mut ChaCha8Rng) -> Vec<f64> {
     let singles = n - pairs;
-    let mut v: Vec<f64> = (0..singles)
-        .map(|i| -40.0 + 80.0 * (i as f64 + rng.gen_range(0.2..0.8)) / singles as f64)
-        .collect();
+    let mut v: Vec<f64> =
+        (0..singles).map(|i| -40.0 + 80.0 * (i as f64 + rng.gen_range(0.2..0.8)) / singles as f64).collect();
     let mean_spacing = 80.0 / (n - 1) as f64;
     // Pairs at distinct interior positions.
     let mut at: Vec<usize> = Vec::new();

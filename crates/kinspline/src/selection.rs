@@ -1,8 +1,9 @@
 //! Automatic choice of a configuration by cross-validation on the keys themselves: each
 //! candidate predicts keys it was not given (leave one out), and the rotation and the
 //! translation are each taken from the best candidate. No gold standard is needed. With few
-//! keys a leave-one-out mean is itself noisy, so the spacing-robust family is preferred and a
-//! candidate outside it is taken only when it wins clearly ([`CLEAR_WIN`]).
+//! keys (fewer than [`FEW_FOLDS`] left out) a leave-one-out mean is itself noisy, so the robust
+//! family is preferred and a candidate outside it is taken only when it wins clearly
+//! ([`CLEAR_WIN`]).
 //!
 //! To stay O(N) the left-out keys are at most [`CV_FOLDS`], evenly spread over the interior,
 //! and each prediction uses the [`CV_WINDOW`] keys on either side of the left-out one.
@@ -50,26 +51,36 @@ pub fn time_aware_cubic() -> SplineOptions {
     }
 }
 
-/// Tensions of the robust candidates besides zero (Kochanek & Bartels 1984): 0.3 and 0.6
-/// bracket the values that help on noisy dense capture (0.6 recovers plain interpolation's
-/// accuracy on a noisy thigh cluster, issue 12) while the cross-validation picks between them.
-pub const ROBUST_TENSIONS: [f64; 2] = [0.3, 0.6];
+/// Below this many left-out keys the leave-one-out means are too uncertain to be compared
+/// directly (one fold sways the mean: with ten folds its standard error is already a third of
+/// the per-fold spread), so the robust family is preferred unless another candidate wins
+/// clearly ([`CLEAR_WIN`]); from this many on, the best mean is taken.
+pub const FEW_FOLDS: usize = 10;
 
-/// A candidate outside the robust family replaces the robust choice only if its mean
-/// leave-one-out error is lower by more than this many standard errors of the paired per-fold
-/// differences. One standard error is a one-sided ~84 % confidence for a normal difference:
-/// with many folds a real gain of a few per cent passes easily, with 2–5 folds (3–7 keys)
-/// a win that one lucky fold makes does not.
-pub const CLEAR_WIN: f64 = 1.0;
+/// With fewer than [`FEW_FOLDS`] left-out keys, a candidate outside the robust family replaces
+/// the robust choice only if its mean leave-one-out error is lower by more than this many
+/// standard errors of the paired per-fold differences (a one-sided ~69 % confidence for a
+/// normal difference): a candidate better on every fold passes, a win that one lucky fold
+/// makes against the others does not.
+pub const CLEAR_WIN: f64 = 0.5;
 
-/// The robust candidate: time-aware C¹ rotation with the spacing-robust tangents
-/// ([`TangentRule::Span`](crate::TangentRule::Span)) and tension `tension`, and the body origin
-/// by the same rule (C¹ Catmull–Rom), reflected ends. With even spacing and no tension it is the
-/// paper's uniform Catmull–Rom / Shoemake construction (in the tangent space); with near-repeated
-/// parameter values its velocities stay bounded by the neighbouring displacements.
+/// The robust candidate: time-aware C¹ rotation with the guarded tangents
+/// ([`TangentRule::Guarded`](crate::TangentRule::Guarded)) and tension `tension`, and the body
+/// origin by C¹ Catmull–Rom, reflected ends. With even spacing and no tension it
+/// is the paper's uniform Catmull–Rom construction (in the tangent space), with moderately
+/// uneven spacing the time-aware one; at near-repeated parameter values its velocities stay
+/// bounded by the neighbouring displacements.
+///
+/// The body origin takes the pure spacing-robust rule ([`TangentRule::Span`](crate::TangentRule::Span)):
+/// on gappy capture the guarded rule's translation scored better on the keys than it predicted
+/// the held-out frames (OptiTrack ArmL, 16 % worse than the cubic spline it displaced), while
+/// the cubic and time-aware candidates already cover smooth uneven translation.
 pub fn robust(tension: f64) -> SplineOptions {
-    let t = crate::Tangents::span(tension);
-    SplineOptions { rotation_tangents: t, translation_tangents: t, ..SplineOptions::time_aware() }
+    SplineOptions {
+        rotation_tangents: crate::Tangents::guarded(tension),
+        translation_tangents: crate::Tangents::span(tension),
+        ..SplineOptions::time_aware()
+    }
 }
 
 /// Piecewise slerp of the rotation and linear interpolation of the body origin
@@ -84,7 +95,6 @@ pub fn linear() -> SplineOptions {
 /// | candidate | continuity | guards against |
 /// |---|---|---|
 /// | `robust` | C¹ | near-repeated parameter values (measured independent variable), few keys |
-/// | `robust-t0.3`, `robust-t0.6` | C¹ | marker noise that the spline's overshoot amplifies |
 /// | `linear` | C⁰ (piecewise slerp + linear) | keys whose scatter (marker noise, a posture the parameter does not fix) dominates the motion between them |
 /// | `time-aware` | C¹ | uneven but smooth sampling (timing jitter, gaps): exact for quadratics |
 /// | `time-aware+cubic` | C¹ rotation, C² translation | smooth translation with a sharp rotation |
@@ -98,8 +108,6 @@ pub fn linear() -> SplineOptions {
 pub fn auto_candidates() -> Vec<(&'static str, SplineOptions)> {
     vec![
         ("robust", robust(0.0)),
-        ("robust-t0.3", robust(ROBUST_TENSIONS[0])),
-        ("robust-t0.6", robust(ROBUST_TENSIONS[1])),
         ("linear", linear()),
         ("time-aware", SplineOptions::time_aware()),
         ("time-aware+cubic", time_aware_cubic()),
@@ -211,17 +219,18 @@ fn wins_clearly(a: &[f64], b: &[f64]) -> bool {
     mean < 0.0 && -mean > CLEAR_WIN * (var / k as f64).sqrt()
 }
 
-/// The rule of one part (rotation or translation): the robust family's best mean, unless a
-/// candidate outside the family beats it clearly ([`wins_clearly`]); among those, the best mean.
+/// The rule of one part (rotation or translation): the best mean; with fewer than
+/// [`FEW_FOLDS`] folds, the robust family's best mean unless a candidate outside the family beats
+/// it clearly ([`wins_clearly`]), and among those the best mean.
 fn pick(scores: &[Score], part: fn(&Score) -> (f64, &[f64])) -> Option<&Score> {
     let by_mean = |a: &&Score, b: &&Score| part(a).0.total_cmp(&part(b).0);
+    let few = scores.first().is_some_and(|s| s.rotation_folds.len() < FEW_FOLDS);
+    if !few {
+        return scores.iter().min_by(by_mean);
+    }
     let base = scores.iter().filter(|s| is_robust(s.name)).min_by(by_mean);
     let Some(base) = base else { return scores.iter().min_by(by_mean) };
-    scores
-        .iter()
-        .filter(|s| !is_robust(s.name) && wins_clearly(part(s).1, part(base).1))
-        .min_by(by_mean)
-        .or(Some(base))
+    scores.iter().filter(|s| !is_robust(s.name) && wins_clearly(part(s).1, part(base).1)).min_by(by_mean).or(Some(base))
 }
 
 /// The automatic choice with its evidence: the options, a name, the cross-validation table.
@@ -271,13 +280,12 @@ pub fn choose_for(
 /// (the body origin's curve does not depend on the rotation), each by [`pick`]: the robust
 /// family's best unless another candidate wins clearly. The chosen parts are combined into one
 /// configuration (not-a-knot ends for its C² parts).
-pub fn choose_explained(
-    times: &[f64],
-    poses: &[Isometry3<f64>],
-    closure: crate::Closure,
-) -> Result<Choice, Error> {
+pub fn choose_explained(times: &[f64], poses: &[Isometry3<f64>], closure: crate::Closure) -> Result<Choice, Error> {
     if closure != crate::Closure::Open {
-        return Ok(Choice::fixed("time-aware (closed curve)", SplineOptions { closure, ..SplineOptions::time_aware() }));
+        return Ok(Choice::fixed(
+            "time-aware (closed curve)",
+            SplineOptions { closure, ..SplineOptions::time_aware() },
+        ));
     }
     if times.len() < 4 {
         return Ok(Choice::fixed("c2 (too few keys to cross-validate)", SplineOptions::default()));
@@ -309,7 +317,13 @@ pub fn choose_explained(
         _ if is_robust(r) => r,
         _ => "time-aware",
     };
-    let translation_part = if translation_cubic { "cubic" } else if is_robust(t) { t } else { "catmull-rom" };
+    let translation_part = if translation_cubic {
+        "cubic"
+    } else if is_robust(t) {
+        t
+    } else {
+        "catmull-rom"
+    };
     Ok(Choice {
         name: format!("{rotation_part}+{translation_part}"),
         options,

@@ -205,7 +205,9 @@ impl KinematicSpline {
         drop(angles);
         let order = match options.translation_spline {
             TranslationSpline::Matching if options.rotation == RotationMode::C2 => Order::Cubic,
-            TranslationSpline::Matching | TranslationSpline::CatmullRom => Order::CatmullRom(options.translation_tangents),
+            TranslationSpline::Matching | TranslationSpline::CatmullRom => {
+                Order::CatmullRom(options.translation_tangents)
+            }
             TranslationSpline::Cubic => Order::Cubic,
         };
         let has_c2_part = options.rotation == RotationMode::C2

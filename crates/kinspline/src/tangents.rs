@@ -56,6 +56,13 @@ pub enum TangentRule {
     /// spacing (the control points stay within a third of the chords, as with the paper's
     /// uniform tangents), and C¹ in the real parameter.
     Span,
+    /// [`TangentRule::Weighted`] while the two intervals' ratio `r = max/min` is at most
+    /// [`SPACING_GUARD`] (uneven but smooth sampling: a missing frame, timing jitter), blended
+    /// towards [`TangentRule::Span`] beyond: `v = b·v_weighted + (1 − b)·v_span` with
+    /// `b = min(1, SPACING_GUARD/r)`. The weighted part then contributes at most
+    /// `SPACING_GUARD · Δ_short / Δt_long`, so the velocity stays bounded by the neighbouring
+    /// displacements at near-repeated parameter values, and is continuous in the data.
+    Guarded,
     /// Each segment takes its own chord at both ends: piecewise slerp for a rotation, piecewise
     /// linear for a vector curve. Only C⁰ (the velocity jumps at the keys), but the least
     /// amplification of noise in the keys of any interpolant: the floor the other candidates
@@ -63,6 +70,11 @@ pub enum TangentRule {
     /// express it); [`velocities_with`] treats it as [`TangentRule::Span`].
     Chord,
 }
+
+/// Spacing ratio up to which [`TangentRule::Guarded`] is the exact-for-quadratics weighted rule:
+/// three covers one or two missing frames between regular ones; a pair of keys three times
+/// closer than its neighbour's interval is treated as near-repeated.
+pub const SPACING_GUARD: f64 = 3.0;
 
 /// The tangent estimate of the C¹ curves: a rule and a Kochanek–Bartels tension.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -84,6 +96,11 @@ impl Tangents {
     /// Spacing-robust tangents with the given tension.
     pub const fn span(tension: f64) -> Tangents {
         Tangents { rule: TangentRule::Span, tension }
+    }
+
+    /// Guarded tangents ([`TangentRule::Guarded`]) with the given tension.
+    pub const fn guarded(tension: f64) -> Tangents {
+        Tangents { rule: TangentRule::Guarded, tension }
     }
 }
 
@@ -131,6 +148,10 @@ where
     let weighted = |dl: T, hl: f64, dr: T, hr: f64| match tangents.rule {
         TangentRule::Weighted => (dl * hr + dr * hl) * (scale / (hl + hr)),
         TangentRule::Span | TangentRule::Chord => (dl * hl + dr * hr) * (scale / (hl + hr)),
+        TangentRule::Guarded => {
+            let b = (SPACING_GUARD * hl.min(hr) / hl.max(hr)).min(1.0);
+            (dl * (b * hr + (1.0 - b) * hl) + dr * (b * hl + (1.0 - b) * hr)) * (scale / (hl + hr))
+        }
     };
     // Each chord is needed by two knots: carried from one to the next.
     let mut left = chord(0);
@@ -272,6 +293,13 @@ mod tests {
         let span = velocities_with(|i| chords[i], &h, false, &still, 0.0, Tangents::span(0.0));
         assert!(weighted[1] > 98.0, "the weighted rule takes the short interval's rate");
         assert!((span[1] - 2.0).abs() < 1e-12, "displacement 2 over length 1");
+        // Guarded: the weighted rule at a modest ratio, bounded at a near-repeated key.
+        let guarded = velocities_with(|i| chords[i], &h, false, &still, 0.0, Tangents::guarded(0.0));
+        assert!(guarded[1] < 2.0 + SPACING_GUARD * 1.0 / 0.99 * 1.01, "{}", guarded[1]);
+        let even = [1.0f64, 4.0 / 2.0];
+        let g = velocities_with(|i| even[i], &[1.0, 2.0], false, &still, 0.0, Tangents::guarded(0.0));
+        let w = catmull_rom_velocities(|i| even[i], &[1.0, 2.0], false, &still, 0.0);
+        assert_eq!(g, w);
         // Tension scales every velocity, the ends included.
         let tense = velocities_with(|i| chords[i], &h, false, &still, 0.0, Tangents::span(0.6));
         for (a, b) in tense.iter().zip(&span) {
