@@ -66,6 +66,13 @@ pub struct Args {
     /// With a multi-body table, write the bodies that work when others fail (exit code 1 still).
     #[arg(long)]
     pub keep_going: bool,
+    /// Do not print the automatic choice (one line per body on standard error).
+    #[arg(long, short = 'q')]
+    pub quiet: bool,
+    /// Print the automatic choice's cross-validation table per body on standard error
+    /// (candidate, mean rotation and translation error at the left-out keys, folds).
+    #[arg(long, conflicts_with = "quiet")]
+    pub explain: bool,
     #[command(flatten)]
     pub spline: SplineArgs,
 }
@@ -129,11 +136,12 @@ pub fn run(a: Args) -> Result<(), CliError> {
     };
     // Build every spline first, on all threads: a bad body fails before anything is written,
     // and every bad body is reported, not only the first (messages in the table's order).
-    let built: Vec<Result<(KinematicSpline, Option<String>), kinspline::Error>> = table
+    type Built = (KinematicSpline, Option<kinspline::selection::Choice>);
+    let built: Vec<Result<Built, kinspline::Error>> = table
         .bodies
         .par_iter()
         .map(|b| {
-            let (options, choice) = a.spline.resolve(&b.times, &b.poses)?;
+            let (options, choice) = a.spline.resolve_explained(&b.times, &b.poses)?;
             Ok((KinematicSpline::new(&b.times, &b.poses, &options)?, choice))
         })
         .collect();
@@ -142,11 +150,12 @@ pub fn run(a: Args) -> Result<(), CliError> {
     for (b, result) in table.bodies.iter().zip(built) {
         match result {
             Ok((s, choice)) => {
-                if let Some(c) = choice.filter(|_| std::io::stderr().is_terminal()) {
-                    eprintln!(
-                        "kinspline: {file}{}: configuration chosen by cross-validation: {c}",
-                        b.name.as_deref().map(|n| format!(" body {n}")).unwrap_or_default()
-                    );
+                if let Some(c) = choice.filter(|_| !a.quiet) {
+                    let body = b.name.as_deref().map(|n| format!(" body {n}")).unwrap_or_default();
+                    eprintln!("kinspline: {file}{body}: configuration chosen by cross-validation: {}", c.name);
+                    if a.explain {
+                        eprint!("{}", explain_table(&c));
+                    }
                 }
                 splines.push(Some(s));
             }
@@ -306,4 +315,25 @@ fn query_error(
         ));
     }
     CliError::Data(format!("{e}{whose}"))
+}
+
+/// The cross-validation table of an automatic choice: candidate, mean rotation error (°) and
+/// translation error at the left-out keys, and which parts were taken.
+fn explain_table(c: &kinspline::selection::Choice) -> String {
+    if c.scores.is_empty() {
+        return "  (no cross-validation: fixed choice)\n".into();
+    }
+    let mut s =
+        format!("  {} left-out keys\n  {:<18} {:>14} {:>14}\n", c.folds, "candidate", "rotation (°)", "translation");
+    for sc in &c.scores {
+        let mut mark = String::new();
+        if sc.name == c.rotation_from {
+            mark.push_str("  ← rotation");
+        }
+        if sc.name == c.translation_from {
+            mark.push_str("  ← translation");
+        }
+        s.push_str(&format!("  {:<18} {:>14.6} {:>14.6e}{mark}\n", sc.name, sc.rotation.to_degrees(), sc.translation));
+    }
+    s
 }

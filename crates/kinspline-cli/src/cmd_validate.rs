@@ -143,8 +143,12 @@ pub fn run(a: Args) -> Result<(), CliError> {
             }
         }
         println!();
+        // The default's choice on these keys (issue 12: recorded with the results).
+        let kt: Vec<f64> = d.keys.iter().map(|&i| body.times[i]).collect();
+        let kp: Vec<_> = d.keys.iter().map(|&i| body.poses[i]).collect();
+        let choice = kinspline::selection::choose(&kt, &kp).map(|c| json_string(&c.0)).unwrap_or("null".into());
         json.push_str(&format!(
-            "    {{\"body\": {}, \"poses\": {}, \"keys\": {}, \"held_out\": {}, \"configurations\": [\n",
+            "    {{\"body\": {}, \"poses\": {}, \"keys\": {}, \"held_out\": {}, \"default_choice\": {choice}, \"configurations\": [\n",
             body.name.as_deref().map(json_string).unwrap_or("null".into()),
             body.times.len(),
             d.keys.len(),

@@ -123,11 +123,21 @@ impl SplineArgs {
         times: &[f64],
         poses: &[nalgebra::Isometry3<f64>],
     ) -> Result<(SplineOptions, Option<String>), kinspline::Error> {
+        let (o, c) = self.resolve_explained(times, poses)?;
+        Ok((o, c.map(|c| c.name)))
+    }
+
+    /// [`SplineArgs::resolve`] with the automatic choice's cross-validation table.
+    pub fn resolve_explained(
+        &self,
+        times: &[f64],
+        poses: &[nalgebra::Isometry3<f64>],
+    ) -> Result<(SplineOptions, Option<kinspline::selection::Choice>), kinspline::Error> {
         match self.preset {
             Preset::Default | Preset::Auto => {
                 let closure = if self.closed { Closure::Closed { period: self.period } } else { Closure::Open };
-                let (name, base) = kinspline::selection::choose_for(times, poses, closure)?;
-                Ok((self.apply(base), Some(name)))
+                let choice = kinspline::selection::choose_explained(times, poses, closure)?;
+                Ok((self.apply(choice.options), Some(choice)))
             }
             _ => Ok((self.apply(self.base()), None)),
         }

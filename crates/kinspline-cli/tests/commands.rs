@@ -84,6 +84,22 @@ fn markers_then_fill_then_validate_and_continuity() {
     }
     let j = std::fs::read_to_string(&json).unwrap();
     assert!(j.contains("\"rotation_deg\"") && j.contains("\"axis_location\""));
+    // The default's choice on the decimated keys is recorded per body.
+    assert!(j.contains("\"default_choice\": \""), "{j}");
+    // interpolate says what it chose, on standard error even when it is not a terminal;
+    // --explain adds the cross-validation table; --quiet silences it.
+    let p = poses.to_str().unwrap();
+    kinspline()
+        .args(["interpolate", p, "--rate", "50", "-o", "-"])
+        .assert()
+        .success()
+        .stderr(predicate::str::contains("configuration chosen by cross-validation: ").count(1));
+    kinspline()
+        .args(["interpolate", p, "--rate", "50", "-o", "-", "--explain"])
+        .assert()
+        .success()
+        .stderr(predicate::str::contains("left-out keys").and(predicate::str::contains("← rotation")));
+    kinspline().args(["interpolate", p, "--rate", "50", "-o", "-", "--quiet"]).assert().success().stderr("");
     // Continuity verdicts.
     kinspline()
         .args(["continuity", poses.to_str().unwrap(), "-o", "-"])

@@ -11,6 +11,7 @@
 use kinspline::SplineOptions;
 use kinspline_io::markers::{read_markers, track_cluster};
 use kinspline_io::shared_data_dir;
+use kinspline_validate::families::slerp_linear;
 use kinspline_validate::study::{compare, STUDY_MIN_ANGLE};
 use kinspline_validate::{decimate, Comparison, Configuration};
 use nalgebra::Isometry3;
@@ -29,6 +30,21 @@ struct Ledger {
 fn study(times: &[f64], poses: &[Isometry3<f64>], config: &Configuration) -> Comparison {
     let d = decimate(times.len(), 5);
     compare(config, times, poses, &d, &poses[0], STUDY_MIN_ANGLE).unwrap()
+}
+
+/// Slerp + linear at the held-out frames: mean rotation error (°) and translation error.
+fn slerp_linear_study(times: &[f64], poses: &[Isometry3<f64>]) -> (f64, f64) {
+    let d = decimate(times.len(), 5);
+    let kt: Vec<f64> = d.keys.iter().map(|&i| times[i]).collect();
+    let kp: Vec<Isometry3<f64>> = d.keys.iter().map(|&i| poses[i]).collect();
+    let (mut r, mut t) = (0.0, 0.0);
+    for &i in &d.held_out {
+        let p = slerp_linear(&kt, &kp, times[i]);
+        r += kinspline::slerp::angle_between(&p.rotation, &poses[i].rotation).to_degrees();
+        t += (p.translation.vector - poses[i].translation.vector).norm();
+    }
+    let n = d.held_out.len() as f64;
+    (r / n, t / n)
 }
 
 fn check(l: &Ledger, times: &[f64], poses: &[Isometry3<f64>]) {
@@ -53,6 +69,15 @@ fn check(l: &Ledger, times: &[f64], poses: &[Isometry3<f64>]) {
         "{}: regression: {r} {t} vs measured {:?}",
         l.name,
         l.measured
+    );
+    // Issue 12's floor: never more than 2 % worse than slerp + linear, nor than the paper
+    // preset's rotation.
+    let floor = slerp_linear_study(times, poses);
+    let paper_rotation = study(times, poses, &Configuration::fixed("paper", SplineOptions::paper())).rotation_deg.mean;
+    assert!(
+        r <= 1.02 * floor.0 && t <= 1.02 * floor.1 && r <= 1.02 * paper_rotation,
+        "{}: floor: default {r} / {t}, slerp + linear {floor:?}, paper rotation {paper_rotation}",
+        l.name
     );
     // Ledger of a known weakness, so it cannot go stale: the paper's helical translation is
     // less accurate than the direct one on every real recording (axis location amplified at
