@@ -400,9 +400,33 @@ mod tests {
             })
             .collect();
         let c = choose_explained(&times, &poses, crate::Closure::Open).unwrap();
-        assert!(c.rotation_from.starts_with("robust"), "{c:?}");
+        assert!(is_robust(c.rotation_from), "{c:?}");
         assert_eq!(c.scores.len(), auto_candidates().len());
         assert_eq!(c.folds, 5);
+    }
+
+    #[test]
+    fn the_linear_candidate_is_slerp_and_linear_and_robust_is_c1() {
+        let times = [0.0, 0.3, 1.0, 1.2, 2.0];
+        let poses: Vec<_> = times
+            .iter()
+            .map(|&t: &f64| Isometry3::new(Vector3::new(t * t, t.sin(), 1.0), Vector3::new(0.4 * t, 0.1 * t * t, 0.0)))
+            .collect();
+        let s = KinematicSpline::new(&times, &poses, &linear()).unwrap();
+        let u = 0.37;
+        let t = times[1] + u * (times[2] - times[1]);
+        let p = s.pose(t).unwrap();
+        let want_r = crate::slerp::slerp(&poses[1].rotation, &poses[2].rotation, u);
+        let want_d = poses[1].translation.vector * (1.0 - u) + poses[2].translation.vector * u;
+        assert!(angle_between(&p.rotation, &want_r) < 1e-12);
+        assert!((p.translation.vector - want_d).norm() < 1e-12);
+        // The robust candidate's velocities agree on both sides of every knot.
+        let r = KinematicSpline::new(&times, &poses, &robust(0.0)).unwrap();
+        for &k in &times[1..4] {
+            let (a, b) = (r.sample(k - 1e-7).unwrap(), r.sample(k + 1e-7).unwrap());
+            assert!((a.angular_velocity - b.angular_velocity).norm() < 1e-5, "{k}");
+            assert!((a.linear_velocity - b.linear_velocity).norm() < 1e-5, "{k}");
+        }
     }
 
     #[test]
