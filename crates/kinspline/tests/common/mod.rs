@@ -28,6 +28,9 @@ pub fn open_modes() -> Vec<(&'static str, SplineOptions)> {
     let ta = SplineOptions::time_aware();
     let cum = Synchronisation::CumulativeArc { time_weight: DEFAULT_TIME_WEIGHT };
     vec![
+        ("robust", kinspline::selection::robust(0.0)),
+        ("robust-tension", kinspline::selection::robust(0.5)),
+        ("linear", kinspline::selection::linear()),
         ("paper", SplineOptions::paper()),
         ("paper-natural", SplineOptions { ends: EndCondition::Natural, ..SplineOptions::paper() }),
         (
@@ -96,7 +99,9 @@ pub fn closed_modes(period: f64) -> Vec<(&'static str, SplineOptions)> {
 
 /// Whether a mode is, by construction, C¹ in the real parameter on unevenly spaced keys.
 pub fn c1_in_time(o: &SplineOptions) -> bool {
-    o.rotation != RotationMode::Shoemake && o.synchronisation != Synchronisation::ArcFraction
+    o.rotation != RotationMode::Shoemake
+        && o.synchronisation != Synchronisation::ArcFraction
+        && o.rotation_tangents.rule != kinspline::TangentRule::Chord
 }
 
 pub fn build(times: &[f64], keys: &[Isometry3<f64>], o: &SplineOptions) -> KinematicSpline {
