@@ -377,7 +377,7 @@ mod tests {
     #[test]
     fn a_candidate_must_win_clearly_over_the_robust_one() {
         // Lower on average but only by luck of one fold: not clear.
-        assert!(!wins_clearly(&[1.0, 1.0, 0.1], &[0.9, 0.9, 0.9]));
+        assert!(!wins_clearly(&[1.0, 1.0, 1.0, 1.0, 0.1], &[0.9; 5]));
         // Lower on every fold: clear.
         assert!(wins_clearly(&[0.5, 0.6, 0.55], &[0.9, 0.9, 0.9]));
         assert!(!wins_clearly(&[0.9, 0.9], &[0.9, 0.9]), "a tie is no win");

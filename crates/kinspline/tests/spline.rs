@@ -360,6 +360,9 @@ fn two_keys_give_a_constant_rate_screw_motion() {
         if o.reference == kinspline::HamReference::Key(3) {
             continue; // needs more than two keys
         }
+        if o.rotation_tangents.tension > 0.0 {
+            continue; // a Kochanek–Bartels tension slows the ends down by design
+        }
         let s = build(&[0.0, 2.0], &[a, b], &o);
         let w0 = s.sample(0.0).unwrap().angular_velocity;
         for j in 0..=10 {
@@ -521,6 +524,9 @@ fn the_accuracy_on_a_smooth_motion_is_what_a_cubic_gives() {
     let times: Vec<f64> = (0..=30).map(|i| i as f64 * 0.1).collect();
     let keys = keys(&times);
     for (name, o) in open_modes() {
+        if o.rotation_tangents.rule == kinspline::TangentRule::Chord || o.rotation_tangents.tension > 0.0 {
+            continue; // piecewise linear and tensed tangents are not cubic-accurate by design
+        }
         let s = build(&times, &keys, &o);
         let mut worst: (f64, f64) = (0.0, 0.0);
         for j in 0..300 {
