@@ -6,7 +6,7 @@
 //! (`cargo run -p kinspline-validate --example families`).
 
 use kinspline::slerp::{angle_between, slerp};
-use kinspline::{Error, KinematicSpline, SplineOptions};
+use kinspline::{Error, KinematicSpline};
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -376,11 +376,6 @@ pub fn to_csv(family: &Family) -> String {
         }
     }
     s
-}
-
-/// The default configuration's options on keys (re-exported for the tests' convenience).
-pub fn default_options(times: &[f64], poses: &[Isometry3<f64>]) -> Result<SplineOptions, Error> {
-    Ok(kinspline::selection::choose(times, poses)?.1)
 }
 
 #[cfg(test)]
