@@ -97,6 +97,13 @@ pub struct Args {
     pub gap_column: bool,
     #[command(flatten)]
     pub table: TableArgs,
+    /// Do not print the automatic choice (one line per body on standard error).
+    #[arg(long, short = 'q')]
+    pub quiet: bool,
+    /// Print the automatic choice's cross-validation table per body on standard error
+    /// (candidate, mean rotation and translation error at the left-out keys, folds).
+    #[arg(long, conflicts_with = "quiet")]
+    pub explain: bool,
     #[command(flatten)]
     pub spline: SplineArgs,
 }
@@ -143,7 +150,8 @@ pub fn run(a: Args) -> Result<(), CliError> {
         inputs.push(&q.input);
     }
     let out = Output::create(&a.output, &inputs)?;
-    let (splines, mut failures) = build_splines(&a.spline, &table, &file);
+    let report = ChoiceReport { quiet: a.quiet, explain: a.explain };
+    let (splines, mut failures) = build_splines(&a.spline, &table, &file, report);
     let plans = plan_bodies(&a, &table, splines, queries.as_ref(), &mut failures);
     report_failures(a.keep_going, failures, table.bodies.len())?;
     let failed = table.bodies.len() - plans.len();
@@ -218,8 +226,10 @@ pub(crate) fn build_splines(
     spline: &SplineArgs,
     table: &PoseTable,
     file: &str,
+    report: ChoiceReport,
 ) -> (Vec<Option<KinematicSpline>>, Vec<Failure>) {
-    let built: Vec<Result<(KinematicSpline, Option<String>), CliError>> = table
+    type Built = (KinematicSpline, Option<kinspline::selection::Choice>);
+    let built: Vec<Result<Built, CliError>> = table
         .bodies
         .par_iter()
         .map(|b| {
@@ -227,7 +237,7 @@ pub(crate) fn build_splines(
                 return Err(CliError::Data(e.to_string()));
             }
             let fail = |e: kinspline::Error| explain(&e, file, b.name.as_deref(), &b.rows);
-            let (options, choice) = spline.resolve(&b.times, &b.poses).map_err(fail)?;
+            let (options, choice) = spline.resolve_explained(&b.times, &b.poses).map_err(fail)?;
             Ok((KinematicSpline::new(&b.times, &b.poses, &options).map_err(fail)?, choice))
         })
         .collect();
@@ -239,7 +249,7 @@ pub(crate) fn build_splines(
         .enumerate()
         .map(|(i, (b, result))| match result {
             Ok((s, choice)) => {
-                report_choice(file, b, choice);
+                report_choice(file, b, choice, report);
                 Some(s)
             }
             Err(e) => {
@@ -251,13 +261,22 @@ pub(crate) fn build_splines(
     (splines, failures)
 }
 
-/// The configuration the default chose for a body.
-fn report_choice(file: &str, b: &BodyTrack, choice: Option<String>) {
-    if let Some(c) = choice.filter(|_| std::io::stderr().is_terminal()) {
-        eprintln!(
-            "kinspline: {file}{}: configuration chosen by cross-validation: {c}",
-            b.name.as_deref().map(|n| format!(" body {n}")).unwrap_or_default()
-        );
+/// Whether to print the default's choice per body, and its cross-validation table.
+#[derive(Clone, Copy)]
+pub(crate) struct ChoiceReport {
+    pub quiet: bool,
+    pub explain: bool,
+}
+
+/// The configuration the default chose for a body: one line on standard error unless quiet (so
+/// it reaches batch logs), with `--explain` its cross-validation table.
+fn report_choice(file: &str, b: &BodyTrack, choice: Option<kinspline::selection::Choice>, report: ChoiceReport) {
+    if let Some(c) = choice.filter(|_| !report.quiet) {
+        let body = b.name.as_deref().map(|n| format!(" body {n}")).unwrap_or_default();
+        eprintln!("kinspline: {file}{body}: configuration chosen by cross-validation: {}", c.name);
+        if report.explain {
+            eprint!("{}", explain_table(&c));
+        }
     }
 }
 
@@ -504,4 +523,25 @@ fn query_error(e: &kinspline::Error, queries: Option<&Queries>, body: Option<&st
         ));
     }
     CliError::Data(format!("{e}{whose}"))
+}
+
+/// The cross-validation table of an automatic choice: candidate, mean rotation error (°) and
+/// translation error at the left-out keys, and which parts were taken.
+fn explain_table(c: &kinspline::selection::Choice) -> String {
+    if c.scores.is_empty() {
+        return "  (no cross-validation: fixed choice)\n".into();
+    }
+    let mut s =
+        format!("  {} left-out keys\n  {:<18} {:>14} {:>14}\n", c.folds, "candidate", "rotation (°)", "translation");
+    for sc in &c.scores {
+        let mut mark = String::new();
+        if sc.name == c.rotation_from {
+            mark.push_str("  ← rotation");
+        }
+        if sc.name == c.translation_from {
+            mark.push_str("  ← translation");
+        }
+        s.push_str(&format!("  {:<18} {:>14.6} {:>14.6e}{mark}\n", sc.name, sc.rotation.to_degrees(), sc.translation));
+    }
+    s
 }

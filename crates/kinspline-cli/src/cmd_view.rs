@@ -11,7 +11,7 @@ use kinspline_io::{read_pose_table, BodyTrack, Input, TableOptions};
 use nalgebra::Isometry3;
 use serde_json::{json, Value};
 
-use crate::cmd_interpolate::{build_splines, read_table, report_failures};
+use crate::cmd_interpolate::{build_splines, read_table, report_failures, ChoiceReport};
 use crate::query_grid::{per_segment, rate_grid};
 use crate::errors::{explain, CliError};
 use crate::spline_args::SplineArgs;
@@ -101,7 +101,8 @@ pub fn run(a: Args) -> Result<(), CliError> {
     let file = keys_in.display_name();
     let mut table = read_table(&keys_in, &file, &TableOptions { parameter: a.by.clone(), ..TableOptions::default() })?;
     select_bodies(&mut table.bodies, &a.bodies, &file)?;
-    let (splines, failures) = build_splines(&a.spline, &table, &file);
+    let report = ChoiceReport { quiet: false, explain: false };
+    let (splines, failures) = build_splines(&a.spline, &table, &file, report);
     report_failures(false, failures, table.bodies.len())?;
     let splines: Vec<KinematicSpline> =
         splines.into_iter().map(|s| s.expect("no failure without keep-going")).collect();
