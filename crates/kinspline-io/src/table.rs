@@ -187,7 +187,7 @@ fn find_columns(
 
 /// The nearest rotation to `m` (the orthogonal polar factor, by SVD), if `m` is within
 /// tolerance of one; the error says why not.
-fn nearest_rotation(m: &Matrix3<f64>) -> Result<(Rotation3<f64>, bool), String> {
+pub fn nearest_rotation(m: &Matrix3<f64>) -> Result<(Rotation3<f64>, bool), String> {
     let det = m.determinant();
     if det <= 0.0 {
         return Err(format!("rotation matrix has determinant {det:.6} ≤ 0 (a reflection or degenerate)"));

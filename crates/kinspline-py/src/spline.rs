@@ -1,0 +1,356 @@
+//! `kinspline.Spline`: one built spline, evaluated at scalars or arrays of any shape, with the
+//! GIL released while it builds and evaluates (several Python threads may evaluate one spline
+//! at once: it is immutable).
+
+use kinspline::{KinematicSpline, RotationMode};
+use nalgebra::Isometry3;
+use numpy::{PyArrayDyn, PyUntypedArrayMethods};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyFloat, PyInt, PyTuple};
+
+use crate::arrays::{f64_array, output, with_last, with_values, Keys};
+use crate::errors::{input_error, to_py, UnsupportedError};
+use crate::options::{describe, SplineKeywords};
+
+/// A smooth rigid-body motion through key poses (Coburn & Crisco's method and its fixes).
+///
+/// Parameters
+/// ----------
+/// times : array_like, shape (N,)
+///     Strictly increasing parameter values (time, or e.g. a flexion angle).
+/// rotations : array_like or scipy.spatial.transform.Rotation
+///     Key rotations: an (N, 4) array of unit quaternions **scalar first** (w, x, y, z; the
+///     sign is free), an (N, 3, 3) array of rotation matrices, or a scipy ``Rotation`` of N
+///     rotations. Quaternions within 1e-3 of unit norm are normalised and matrices within 1e-3
+///     of orthonormal replaced by the nearest rotation, as the command line's reader does.
+/// translations : array_like, shape (N, 3)
+///     Key positions of the body origin: ``x_global = R x_body + d``.
+/// preset : str, default "default"
+///     ``"default"`` (chosen per data set by cross-validation on the keys), ``"paper"`` (the
+///     paper's method exactly), ``"time-aware"``, ``"c2"`` or ``"screw"``.
+/// **options
+///     The command line's spline options by the same names: ``rotation`` ("shoemake",
+///     "time-aware", "c2"), ``translation`` ("helical", "direct", "screw"), ``ends``
+///     ("reflect", "natural", "not-a-knot"), ``closed`` (bool), ``period`` (float),
+///     ``sync`` ("off", "eq6", "cumulative"), ``time_weight`` (float), ``reference``
+///     ("first", "identity", "index:N" or an int), ``axis_min_angle`` (degrees),
+///     ``clamp`` (bool: queries outside the range get the nearest end instead of an error).
+///
+/// Raises
+/// ------
+/// KinsplineError
+///     A subclass per kind of error (e.g. ``NotIncreasingError``), each a ``ValueError`` with
+///     the library's message and the offending key's ``index``.
+///
+/// Examples
+/// --------
+/// >>> import numpy as np, kinspline
+/// >>> t = np.array([0.0, 0.4, 1.0, 1.5])
+/// >>> q = np.array([[np.cos(0.4 * x), 0, 0, np.sin(0.4 * x)] for x in t])
+/// >>> d = np.stack([10 * t, 2 * t * t, 0 * t], axis=1)
+/// >>> s = kinspline.Spline(t, q, d)
+/// >>> quat, trans = s(np.linspace(0, 1.5, 7))
+/// >>> quat.shape, trans.shape
+/// ((7, 4), (7, 3))
+#[pyclass(frozen, module = "kinspline._kinspline")]
+pub struct Spline {
+    inner: KinematicSpline,
+    choice: Option<String>,
+    keys: Keys,
+    preset: String,
+    keywords: Py<PyDict>,
+}
+
+/// Quaternions `(w, x, y, z)` (or `(x, y, z, w)` for scipy) and translations of `poses`.
+fn scatter(poses: &[Isometry3<f64>], scalar_last: bool) -> (Vec<f64>, Vec<f64>) {
+    let mut q = Vec::with_capacity(4 * poses.len());
+    let mut d = Vec::with_capacity(3 * poses.len());
+    for p in poses {
+        let r = &p.rotation;
+        if scalar_last {
+            q.extend_from_slice(&[r.i, r.j, r.k, r.w]);
+        } else {
+            q.extend_from_slice(&[r.w, r.i, r.j, r.k]);
+        }
+        d.extend_from_slice(p.translation.vector.as_slice());
+    }
+    (q, d)
+}
+
+/// The query parameters of `t` with their shape: a Python number is a 0-d query.
+fn queries<'py>(t: &Bound<'py, PyAny>) -> PyResult<(Vec<usize>, Option<f64>, Option<Bound<'py, PyArrayDyn<f64>>>)> {
+    if t.is_instance_of::<PyFloat>() || t.is_instance_of::<PyInt>() {
+        return Ok((Vec::new(), Some(t.extract()?), None));
+    }
+    let a = f64_array(t)?;
+    Ok((a.shape().to_vec(), None, Some(a)))
+}
+
+impl Spline {
+    /// Runs `f` on the queries of `t` without the GIL and returns its values with their shape.
+    fn eval<R: Send>(
+        &self,
+        py: Python<'_>,
+        t: &Bound<'_, PyAny>,
+        f: impl Fn(&KinematicSpline, &[f64]) -> Result<R, kinspline::Error> + Send + Sync,
+    ) -> PyResult<(Vec<usize>, R)> {
+        let (shape, scalar, array) = queries(t)?;
+        let r = match (scalar, array) {
+            (Some(x), _) => f(&self.inner, &[x]),
+            (None, Some(a)) => with_values(&a, |ts| py.allow_threads(|| f(&self.inner, ts)))?,
+            (None, None) => unreachable!("queries gives a scalar or an array"),
+        };
+        Ok((shape, r.map_err(to_py)?))
+    }
+
+    fn poses_of(
+        &self,
+        py: Python<'_>,
+        t: &Bound<'_, PyAny>,
+        parallel: bool,
+    ) -> PyResult<(Vec<usize>, Vec<Isometry3<f64>>)> {
+        self.eval(py, t, |s, ts| if parallel { s.poses_par(ts) } else { s.poses(ts) })
+    }
+}
+
+#[pymethods]
+impl Spline {
+    #[new]
+    #[pyo3(signature = (times, rotations, translations, preset = "default", **options))]
+    fn new(
+        py: Python<'_>,
+        times: &Bound<'_, PyAny>,
+        rotations: &Bound<'_, PyAny>,
+        translations: &Bound<'_, PyAny>,
+        preset: &str,
+        options: Option<&Bound<'_, PyDict>>,
+    ) -> PyResult<Self> {
+        let keys = Keys::from_args(times, rotations, translations)?;
+        let keywords = SplineKeywords::parse(preset, options)?;
+        let (inner, choice) = py.allow_threads(|| keywords.build(&keys.times, &keys.poses)).map_err(to_py)?;
+        let keywords = match options {
+            Some(o) => o.copy()?.unbind(),
+            None => PyDict::new(py).unbind(),
+        };
+        Ok(Spline { inner, choice, keys, preset: preset.to_string(), keywords })
+    }
+
+    /// Poses at `t`.
+    ///
+    /// Parameters
+    /// ----------
+    /// t : float or array_like of any shape
+    ///     Query parameters (sorted queries are walked without a search per query).
+    /// parallel : bool, default False
+    ///     Evaluate on all cores (same results, in the same order).
+    ///
+    /// Returns
+    /// -------
+    /// quaternions : ndarray, shape t.shape + (4,)
+    ///     Unit quaternions, scalar first (w, x, y, z).
+    /// translations : ndarray, shape t.shape + (3,)
+    #[pyo3(signature = (t, parallel = false))]
+    fn __call__<'py>(
+        &self,
+        py: Python<'py>,
+        t: &Bound<'py, PyAny>,
+        parallel: bool,
+    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
+        let (shape, poses) = self.poses_of(py, t, parallel)?;
+        let (q, d) = py.allow_threads(|| scatter(&poses, false));
+        Ok((output(py, with_last(&shape, &[4]), q), output(py, with_last(&shape, &[3]), d)))
+    }
+
+    /// The orientations at `t` as a ``scipy.spatial.transform.Rotation`` (imports scipy).
+    ///
+    /// Parameters
+    /// ----------
+    /// t : float or array_like, at most one-dimensional
+    ///
+    /// Returns
+    /// -------
+    /// scipy.spatial.transform.Rotation
+    ///     A single rotation for a scalar ``t``.
+    fn rotation<'py>(&self, py: Python<'py>, t: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+        let (shape, poses) = self.poses_of(py, t, false)?;
+        if shape.len() > 1 {
+            return Err(input_error::<crate::errors::ShapeError>(
+                format!("rotation(t) takes a scalar or a one-dimensional t (a scipy Rotation is a flat sequence), got shape {shape:?}"),
+                None,
+                "Shape",
+            ));
+        }
+        let (q, _) = scatter(&poses, true);
+        let rotation = py.import("scipy.spatial.transform")?.getattr("Rotation")?;
+        rotation.call_method1("from_quat", (output(py, with_last(&shape, &[4]), q),))
+    }
+
+    /// Angular and linear velocities at `t` (analytic, per unit of the parameter).
+    ///
+    /// Parameters
+    /// ----------
+    /// t : float or array_like of any shape
+    ///
+    /// Returns
+    /// -------
+    /// angular : ndarray, shape t.shape + (3,)
+    ///     Angular velocity in the global (space) frame, ``ω = 2 q̇ q⁻¹`` (rad per unit).
+    /// body_angular : ndarray, shape t.shape + (3,)
+    ///     The same in the body frame, ``Rᵀ ω``.
+    /// linear : ndarray, shape t.shape + (3,)
+    ///     Velocity of the body origin.
+    fn velocities<'py>(&self, py: Python<'py>, t: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyTuple>> {
+        let (shape, samples) = self.eval(py, t, |s, ts| s.samples(ts))?;
+        let shape3 = with_last(&shape, &[3]);
+        let mut parts: [Vec<f64>; 3] = std::array::from_fn(|_| Vec::with_capacity(3 * samples.len()));
+        for s in &samples {
+            parts[0].extend_from_slice(s.angular_velocity.as_slice());
+            parts[1].extend_from_slice(s.body_angular_velocity.as_slice());
+            parts[2].extend_from_slice(s.linear_velocity.as_slice());
+        }
+        let [w, wb, v] = parts;
+        PyTuple::new(py, [output(py, shape3.clone(), w), output(py, shape3.clone(), wb), output(py, shape3, v)])
+    }
+
+    /// Angular and linear accelerations at `t`, where the configuration has them analytically.
+    ///
+    /// Defined for the C² rotation (``rotation="c2"``); the linear acceleration also needs the
+    /// C² cubic translation of the body origin without re-timing.
+    ///
+    /// Returns
+    /// -------
+    /// angular : ndarray, shape t.shape + (3,)
+    ///     Angular acceleration in the global frame.
+    /// linear : ndarray, shape t.shape + (3,), or None
+    ///     Acceleration of the body origin, None where not defined.
+    ///
+    /// Raises
+    /// ------
+    /// UnsupportedError
+    ///     For a C¹ rotation (no analytic second derivative).
+    fn accelerations<'py>(
+        &self,
+        py: Python<'py>,
+        t: &Bound<'py, PyAny>,
+    ) -> PyResult<(Bound<'py, PyAny>, Option<Bound<'py, PyAny>>)> {
+        if self.inner.options().rotation != RotationMode::C2 {
+            return Err(input_error::<UnsupportedError>(
+                "accelerations are defined for the C² rotation only (rotation='c2'); this spline's rotation is C¹"
+                    .into(),
+                None,
+                "Unsupported",
+            ));
+        }
+        let (shape, acc) =
+            self.eval(py, t, |s, ts| ts.iter().map(|&x| s.acceleration(x)).collect::<Result<Vec<_>, _>>())?;
+        let mut angular = Vec::with_capacity(3 * acc.len());
+        let mut linear = Vec::with_capacity(3 * acc.len());
+        let mut has_linear = true;
+        for a in acc.iter().flatten() {
+            angular.extend_from_slice(a.angular.as_slice());
+            match a.linear {
+                Some(l) => linear.extend_from_slice(l.as_slice()),
+                None => has_linear = false,
+            }
+        }
+        let shape3 = with_last(&shape, &[3]);
+        Ok((output(py, shape3.clone(), angular), has_linear.then(|| output(py, shape3, linear))))
+    }
+
+    /// What the configuration is: for ``preset="default"`` the automatic choice's name and its
+    /// cross-validation table (mean rotation error in rad, mean translation error, and the
+    /// combined score, best first, one row per candidate); for a fixed preset the preset's name
+    /// and ``table`` None.
+    #[getter]
+    fn choice<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        d.set_item("name", self.choice.clone().unwrap_or_else(|| self.preset.clone()))?;
+        d.set_item("options", describe(py, self.inner.options())?)?;
+        let table = if self.choice.is_some() && self.keys.times.len() >= 4 {
+            let c = kinspline::selection::auto_candidates();
+            let scores = py
+                .allow_threads(|| kinspline::selection::cross_validate(&self.keys.times, &self.keys.poses, &c))
+                .map_err(to_py)?;
+            let rows = scores
+                .iter()
+                .map(|s| {
+                    let r = PyDict::new(py);
+                    r.set_item("name", s.name)?;
+                    r.set_item("rotation_error", s.rotation)?;
+                    r.set_item("translation_error", s.translation)?;
+                    r.set_item("combined", s.combined)?;
+                    Ok(r)
+                })
+                .collect::<PyResult<Vec<_>>>()?;
+            Some(rows)
+        } else {
+            None
+        };
+        d.set_item("table", table)?;
+        Ok(d)
+    }
+
+    /// The resolved options (every keyword's value, after the preset and the choice).
+    #[getter]
+    fn options<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        describe(py, self.inner.options())
+    }
+
+    /// The knot parameters, shape (K,) (a closed curve with a period has its closing knot).
+    #[getter]
+    fn knots<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
+        let k = self.inner.knots().to_vec();
+        output(py, vec![k.len()], k)
+    }
+
+    /// The parameter range ``(t_first, t_last)``.
+    #[getter]
+    fn range(&self) -> (f64, f64) {
+        self.inner.range()
+    }
+
+    /// The number of keys.
+    fn __len__(&self) -> usize {
+        self.keys.times.len()
+    }
+
+    fn __repr__(&self) -> String {
+        let (a, b) = self.inner.range();
+        format!(
+            "kinspline.Spline({} keys on [{a}, {b}], {})",
+            self.keys.times.len(),
+            self.choice.clone().unwrap_or_else(|| self.preset.clone())
+        )
+    }
+
+    /// Pickles as the keys, the preset and the keywords; unpickling rebuilds the same spline.
+    fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)> {
+        let rebuild = py.import("kinspline._kinspline")?.getattr("_rebuild_spline")?;
+        let n = self.keys.times.len();
+        let args = PyTuple::new(
+            py,
+            [
+                output(py, vec![n], self.keys.times.clone()),
+                output(py, vec![n, 4], self.keys.flat_quats()),
+                output(py, vec![n, 3], self.keys.translations.clone()),
+                self.preset.clone().into_pyobject(py)?.into_any(),
+                self.keywords.bind(py).clone().into_any(),
+            ],
+        )?;
+        Ok((rebuild, args))
+    }
+}
+
+/// Unpickling: `Spline(times, rotations, translations, preset, **keywords)`.
+#[pyfunction]
+#[pyo3(name = "_rebuild_spline")]
+pub fn rebuild_spline(
+    py: Python<'_>,
+    times: &Bound<'_, PyAny>,
+    rotations: &Bound<'_, PyAny>,
+    translations: &Bound<'_, PyAny>,
+    preset: &str,
+    keywords: &Bound<'_, PyDict>,
+) -> PyResult<Spline> {
+    Spline::new(py, times, rotations, translations, preset, Some(keywords))
+}

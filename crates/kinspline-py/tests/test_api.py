@@ -1,0 +1,246 @@
+"""The Python API: input forms, shapes, derivatives, the choice, pickling, threads."""
+
+from __future__ import annotations
+
+import pickle
+import threading
+
+import numpy as np
+import pytest
+
+import kinspline
+from conftest import quat_to_matrix, random_keys
+
+
+@pytest.fixture
+def keys():
+    return random_keys(20, seed=11)
+
+
+def test_quaternions_matrices_and_scipy_rotations_give_the_same_spline(keys):
+    from scipy.spatial.transform import Rotation
+
+    times, q, d = keys
+    t = np.linspace(times[0], times[-1], 57)
+    a = kinspline.Spline(times, q, d)(t)
+    b = kinspline.Spline(times, quat_to_matrix(q), d)(t)
+    c = kinspline.Spline(times, Rotation.from_quat(q[:, [1, 2, 3, 0]]), d)(t)
+    e = kinspline.Spline(list(times), q.tolist(), d.tolist())(t)  # plain lists
+    for other in (b, c, e):
+        # Same rotations up to the sign of the quaternion and rounding of the conversions.
+        dots = np.abs(np.sum(a[0] * other[0], axis=-1))
+        assert np.all(dots > 1 - 1e-14)
+        np.testing.assert_allclose(other[1], a[1], rtol=0, atol=1e-9)
+    assert np.array_equal(a[0], e[0]) and np.array_equal(a[1], e[1])
+
+
+def test_sign_flipped_and_nearly_unit_quaternions_are_accepted(keys):
+    times, q, d = keys
+    flipped = q.copy()
+    flipped[::3] *= -1
+    t = np.linspace(times[0], times[-1], 33)
+    a, _ = kinspline.Spline(times, q, d, preset="c2")(t)
+    b, _ = kinspline.Spline(times, flipped * (1 + 1e-5), d, preset="c2")(t)
+    np.testing.assert_allclose(np.abs(np.sum(a * b, -1)), 1.0, atol=1e-12)
+
+
+def test_evaluation_keeps_the_query_shape(keys):
+    times, q, d = keys
+    s = kinspline.Spline(times, q, d)
+    quat, trans = s(0.5)
+    assert quat.shape == (4,) and trans.shape == (3,)
+    quat0, _ = s(np.float64(0.5))
+    assert quat0.shape == (4,) and np.array_equal(quat0, quat)
+    grid = np.linspace(times[0], times[-1], 30).reshape(2, 3, 5)
+    quat, trans = s(grid)
+    assert quat.shape == (2, 3, 5, 4) and trans.shape == (2, 3, 5, 3)
+    flat_q, flat_d = s(grid.ravel())
+    assert np.array_equal(quat.reshape(-1, 4), flat_q) and np.array_equal(trans.reshape(-1, 3), flat_d)
+    # A non-contiguous view and float32 queries give the same numbers as contiguous float64.
+    wide = np.linspace(times[0], times[-1], 61)
+    assert np.array_equal(s(wide[::2])[0], s(np.ascontiguousarray(wide[::2]))[0])
+    f32 = wide.astype(np.float32)
+    assert np.array_equal(s(f32)[0], s(f32.astype(np.float64))[0])
+    w, wb, v = s.velocities(grid)
+    assert w.shape == wb.shape == v.shape == (2, 3, 5, 3)
+    assert np.array_equal(s(wide, parallel=True)[0], s(wide)[0])
+
+
+def test_the_spline_passes_through_its_keys(keys):
+    times, q, d = keys
+    for preset in ("default", "paper", "time-aware", "c2", "screw"):
+        quat, trans = kinspline.Spline(times, q, d, preset=preset)(times)
+        np.testing.assert_allclose(np.abs(np.sum(quat * q, -1)), 1.0, atol=1e-12)
+        np.testing.assert_allclose(trans, d, atol=1e-9)
+
+
+def test_velocities_are_the_derivatives_of_the_poses(keys):
+    times, q, d = keys
+    s = kinspline.Spline(times, q, d, preset="c2")
+    t = np.linspace(times[1] + 0.01, times[-2] - 0.01, 40)
+    h = 1e-6
+    w, wb, v = s.velocities(t)
+    (qp, dp), (qm, dm) = s(t + h), s(t - h)
+    np.testing.assert_allclose(v, (dp - dm) / (2 * h), rtol=1e-5, atol=1e-5)
+    # ω = 2 q̇ q⁻¹ (vector part), space frame.
+    qd = (qp - qm) / (2 * h)
+    quat, _ = s(t)
+    conj = quat * np.array([1, -1, -1, -1])
+    from conftest import quat_mul
+
+    omega = np.array([2 * quat_mul(a, b)[1:] for a, b in zip(qd, conj)])
+    np.testing.assert_allclose(w, omega, rtol=1e-5, atol=1e-6)
+    rot = s.rotation(t)
+    np.testing.assert_allclose(rot.inv().apply(w), wb, atol=1e-12)
+
+
+def test_accelerations_where_defined(keys):
+    times, q, d = keys
+    s = kinspline.Spline(times, q, d, preset="c2")
+    t = np.linspace(times[1] + 0.01, times[-2] - 0.01, 25)
+    h = 1e-5
+    alpha, a = s.accelerations(t)
+    wp, _, vp = s.velocities(t + h)
+    wm, _, vm = s.velocities(t - h)
+    np.testing.assert_allclose(alpha, (wp - wm) / (2 * h), rtol=1e-4, atol=1e-4)
+    np.testing.assert_allclose(a, (vp - vm) / (2 * h), rtol=1e-4, atol=1e-3)
+    with pytest.raises(kinspline.UnsupportedError):
+        kinspline.Spline(times, q, d, preset="time-aware").accelerations(t)
+    alpha_h, linear = kinspline.Spline(times, q, d, preset="c2", translation="helical").accelerations(t)
+    assert linear is None and alpha_h.shape == (25, 3)
+
+
+def test_rotation_returns_scipy_rotations(keys):
+    from scipy.spatial.transform import Rotation
+
+    times, q, d = keys
+    s = kinspline.Spline(times, q, d)
+    r = s.rotation(np.array([0.1, 0.2]))
+    assert isinstance(r, Rotation) and len(r) == 2
+    quat, _ = s(np.array([0.1, 0.2]))
+    np.testing.assert_allclose(np.abs(np.sum(r.as_quat()[:, [3, 0, 1, 2]] * quat, -1)), 1.0, atol=1e-14)
+    assert r.as_quat().shape == (2, 4) and s.rotation(0.1).single
+
+
+def test_choice_knots_range_len_and_options(keys):
+    times, q, d = keys
+    s = kinspline.Spline(times, q, d)
+    c = s.choice
+    assert c["name"] in {"c2+cubic", "c2+catmull-rom", "time-aware+cubic", "time-aware+catmull-rom"}
+    names = {row["name"] for row in c["table"]}
+    assert names == {"time-aware", "time-aware+cubic", "c2+catmull-rom", "c2"}
+    combined = [row["combined"] for row in c["table"]]
+    assert combined == sorted(combined)
+    assert s.options["rotation"] == ("c2" if c["name"].startswith("c2") else "time-aware")
+    paper = kinspline.Spline(times, q, d, preset="paper")
+    assert paper.choice["name"] == "paper" and paper.choice["table"] is None
+    assert paper.options["sync"] == "eq6" and paper.options["translation"] == "helical"
+    assert np.array_equal(s.knots, times)
+    assert s.range == (times[0], times[-1])
+    assert len(s) == len(times)
+    closed = kinspline.Spline(times, q, d, preset="time-aware", closed=True, period=times[-1] + 0.5)
+    assert len(closed.knots) == len(times) + 1 and closed.range[1] == times[-1] + 0.5
+    assert "20 keys" in repr(s)
+
+
+@pytest.mark.parametrize("keywords", [{}, {"preset": "paper", "sync": "cumulative"}, {"preset": "c2", "clamp": True}])
+def test_pickling_rebuilds_the_same_spline(keys, keywords):
+    times, q, d = keys
+    s = kinspline.Spline(times, quat_to_matrix(q), d, **keywords)
+    r = pickle.loads(pickle.dumps(s))
+    t = np.linspace(times[0], times[-1], 99)
+    assert np.array_equal(s(t)[0], r(t)[0]) and np.array_equal(s(t)[1], r(t)[1])
+    assert np.array_equal(s.velocities(t)[0], r.velocities(t)[0])
+    assert s.options == r.options and s.choice["name"] == r.choice["name"]
+
+
+def test_threads_evaluating_one_spline_get_the_serial_results(keys):
+    times, q, d = keys
+    s = kinspline.Spline(times, q, d)
+    queries = [np.random.default_rng(k).uniform(times[0], times[-1], 20000) for k in range(8)]
+    serial = [s(t) for t in queries]
+    results = [None] * len(queries)
+
+    def work(k):
+        for _ in range(3):
+            results[k] = s(queries[k])
+
+    threads = [threading.Thread(target=work, args=(k,)) for k in range(len(queries))]
+    for th in threads:
+        th.start()
+    for th in threads:
+        th.join()
+    for (a, b), (c, e) in zip(serial, results):
+        assert np.array_equal(a, c) and np.array_equal(b, e)
+
+
+def test_the_gil_is_released_while_evaluating(keys):
+    """Another Python thread runs while one thread evaluates a long batch."""
+    times, q, d = keys
+    s = kinspline.Spline(times, q, d)
+    t = np.linspace(times[0], times[-1], 3_000_000)
+    ticks = []
+    done = threading.Event()
+
+    def ticker():
+        while not done.is_set():
+            ticks.append(1)
+            done.wait(0.001)
+
+    th = threading.Thread(target=ticker)
+    th.start()
+    before = len(ticks)
+    s(t)
+    during = len(ticks) - before
+    done.set()
+    th.join()
+    assert during >= 3, f"the other thread ran {during} times during the evaluation"
+
+
+def test_helical_axes(keys):
+    times, q, d = keys
+    h = kinspline.helical_axes(times, q, d)
+    assert set(h) == {"phi", "n", "t_ham", "q_l", "well_conditioned", "residual"}
+    assert h["phi"][0] == 0.0 and h["n"].shape == (20, 3)
+    np.testing.assert_allclose(np.linalg.norm(h["n"], axis=1), 1.0)
+    # The first key is the identity here, so "identity" is the first key's reference.
+    ident = kinspline.helical_axes(times, q, d, reference="identity")
+    assert np.array_equal(ident["phi"], h["phi"])
+    third = kinspline.helical_axes(times, q, d, reference=3)
+    assert third["phi"][3] == 0.0 and h["phi"][3] != 0.0
+    assert np.array_equal(kinspline.helical_axes(times, q, d, reference=3)["phi"],
+                          kinspline.helical_axes(times, q, d, reference="index:3")["phi"])
+
+
+def test_validate_gives_a_dict_and_a_frame():
+    times, q, d = random_keys(61, seed=5, uneven=False, step_angle=0.1)
+    study = kinspline.validate(times, q, d, decimate=5)
+    assert {"paper", "time-aware", "c2", "screw"} <= set(study)
+    assert any(name.startswith("auto:") for name in study)
+    paper = study["paper"]
+    assert paper["rotation_deg"]["n"] == 61 - 13 and paper["rotation_deg"]["mean"] > 0
+    frame = study.frame
+    assert frame.loc["paper", ("rotation_deg", "mean")] == paper["rotation_deg"]["mean"]
+    only = kinspline.validate(times, q, d, decimate=5, only=["paper"])
+    assert list(only) == ["paper"] and only["paper"] == paper
+    with pytest.raises(kinspline.OptionError):
+        kinspline.validate(times, q, d, only=["nope"])
+
+
+def test_tables_round_trip(tmp_path, keys):
+    times, q, d = keys
+    path = tmp_path / "poses.csv"
+    s = kinspline.Spline(times, q, d)
+    w, _, v = s.velocities(times)
+    kinspline.write_table(path, times, q, d, velocities=(w, v))
+    (track,) = kinspline.read_table(path)
+    assert track["body"] is None and np.array_equal(track["times"], times)
+    assert np.array_equal(track["translations"], d)
+    np.testing.assert_allclose(track["rotations"], q, atol=1e-15)
+    assert list(track["rows"][:2]) == [2, 3]
+    header = path.read_text().splitlines()[0]
+    assert header == "time,qw,qx,qy,qz,x,y,z,wx,wy,wz,vx,vy,vz"
+    kinspline.write_table(path, times, q, d, form="matrix", by="angle")
+    assert path.read_text().startswith("angle,r11")
+    (m,) = kinspline.read_table(path, by="angle")
+    np.testing.assert_allclose(np.abs(np.sum(m["rotations"] * q, -1)), 1.0, atol=1e-14)

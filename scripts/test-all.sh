@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# All of the project's tests, in sections: the README's test command.
+#   1. Rust: unit, integration and doc tests of the whole workspace.
+#   2. Python: the kinspline package (crates/kinspline-py) built into a virtual environment
+#      inside the clone (.venv-ci, pinned packages) and its pytest suite.
+# Usage: scripts/test-all.sh            (KINSPLINE_VENV=DIR to use another virtual environment)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+# ---- 1. Rust ---------------------------------------------------------------------------
+cargo test --workspace
+
+# ---- 2. Python (kinspline-py) ----------------------------------------------------------
+VENV="${KINSPLINE_VENV:-.venv-ci}"
+PY="${PYTHON:-python3}"
+if [ ! -x "$VENV/bin/python" ]; then
+  "$PY" -m venv "$VENV"
+fi
+VENV="$(cd "$VENV" && pwd)"
+# Pinned requirements; pip skips what is already installed at the pinned version.
+"$VENV/bin/python" -m pip install -q --disable-pip-version-check -r crates/kinspline-py/requirements-ci.txt
+# Build and install the package from this tree (maturin from the venv: its bin/ first on PATH).
+export PATH="$VENV/bin:$PATH"
+"$VENV/bin/python" -m pip install -q --disable-pip-version-check --force-reinstall --no-deps --no-build-isolation ./crates/kinspline-py
+# The bit-for-bit tests compare with the command line at the extension's optimisation level.
+cargo build --release -q -p kinspline-cli
+KINSPLINE_BIN="${KINSPLINE_BIN:-$PWD/target/release/kinspline}" \
+  "$VENV/bin/python" -m pytest -q crates/kinspline-py/tests
