@@ -19,10 +19,12 @@ fi
 VENV="$(cd "$VENV" && pwd)"
 # Pinned requirements; pip skips what is already installed at the pinned version.
 "$VENV/bin/python" -m pip install -q --disable-pip-version-check -r crates/kinspline-py/requirements-ci.txt
-# Build and install the package from this tree (maturin from the venv: its bin/ first on PATH).
-export PATH="$VENV/bin:$PATH"
-"$VENV/bin/python" -m pip install -q --disable-pip-version-check --force-reinstall --no-deps --no-build-isolation ./crates/kinspline-py
 # The bit-for-bit tests compare with the command line at the extension's optimisation level.
 cargo build --release -q -p kinspline-cli
+# Build and install the package from this tree (maturin from the venv: its bin/ first on PATH),
+# in the workspace's target directory so that it reuses the release build of kinspline above.
+export PATH="$VENV/bin:$PATH"
+CARGO_TARGET_DIR="$PWD/target" \
+  "$VENV/bin/python" -m pip install -q --disable-pip-version-check --force-reinstall --no-deps --no-build-isolation ./crates/kinspline-py
 KINSPLINE_BIN="${KINSPLINE_BIN:-$PWD/target/release/kinspline}" \
   "$VENV/bin/python" -m pytest -q crates/kinspline-py/tests

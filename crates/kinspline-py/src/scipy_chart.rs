@@ -169,14 +169,13 @@ impl StartChartSpline {
     }
 }
 
+/// The rates at the segments' starts and the rotation-vector derivatives at their ends.
+type RatesAndDots = (Vec<Vector3<f64>>, Vec<Vector3<f64>>);
+
 /// scipy's `_solve_for_angular_rates`: returns the rates at the segments' starts and the
 /// rotation-vector derivatives at their ends. `rates[k]` holds the current `ω_{k+1}`; its last
 /// entry is the fixed end rate.
-fn solve_rates(
-    dt: &[f64],
-    rates: &mut [Vector3<f64>],
-    rho: &[Vector3<f64>],
-) -> Result<(Vec<Vector3<f64>>, Vec<Vector3<f64>>), ChartError> {
+fn solve_rates(dt: &[f64], rates: &mut [Vector3<f64>], rho: &[Vector3<f64>]) -> Result<RatesAndDots, ChartError> {
     let segments = dt.len();
     let m = segments - 1; // interior keys
     let first = rates[0];

@@ -77,13 +77,21 @@ fn scatter(poses: &[Isometry3<f64>], scalar_last: bool) -> (Vec<f64>, Vec<f64>) 
     (q, d)
 }
 
-/// The query parameters of `t` with their shape: a Python number is a 0-d query.
-fn queries<'py>(t: &Bound<'py, PyAny>) -> PyResult<(Vec<usize>, Option<f64>, Option<Bound<'py, PyArrayDyn<f64>>>)> {
+/// The query parameters of a call.
+enum Queries<'py> {
+    /// A Python number (a 0-d query, without a numpy array).
+    Scalar(f64),
+    /// An array of any shape.
+    Array(Bound<'py, PyArrayDyn<f64>>),
+}
+
+/// The query parameters of `t` with their shape.
+fn queries<'py>(t: &Bound<'py, PyAny>) -> PyResult<(Vec<usize>, Queries<'py>)> {
     if t.is_instance_of::<PyFloat>() || t.is_instance_of::<PyInt>() {
-        return Ok((Vec::new(), Some(t.extract()?), None));
+        return Ok((Vec::new(), Queries::Scalar(t.extract()?)));
     }
     let a = f64_array(t)?;
-    Ok((a.shape().to_vec(), None, Some(a)))
+    Ok((a.shape().to_vec(), Queries::Array(a)))
 }
 
 impl Spline {
@@ -94,11 +102,10 @@ impl Spline {
         t: &Bound<'_, PyAny>,
         f: impl Fn(&KinematicSpline, &[f64]) -> Result<R, kinspline::Error> + Send + Sync,
     ) -> PyResult<(Vec<usize>, R)> {
-        let (shape, scalar, array) = queries(t)?;
-        let r = match (scalar, array) {
-            (Some(x), _) => f(&self.inner, &[x]),
-            (None, Some(a)) => with_values(&a, |ts| py.allow_threads(|| f(&self.inner, ts)))?,
-            (None, None) => unreachable!("queries gives a scalar or an array"),
+        let (shape, q) = queries(t)?;
+        let r = match q {
+            Queries::Scalar(x) => f(&self.inner, &[x]),
+            Queries::Array(a) => with_values(&a, |ts| py.allow_threads(|| f(&self.inner, ts)))?,
         };
         Ok((shape, r.map_err(to_py)?))
     }

@@ -68,3 +68,17 @@ def test_a_real_c3d_trial_to_a_dense_spline():
     assert quat.shape == (len(grid), 4) and np.all(np.isfinite(w)) and np.all(np.isfinite(v))
     # Through the keys (the recording's own frames).
     np.testing.assert_allclose(s(f["times"])[1], f["translations"], atol=1e-12)
+
+
+def test_the_worked_example_of_the_docs_runs(tmp_path):
+    """docs/python.md's example, as the script it is printed from."""
+    import subprocess
+    import sys
+
+    pytest.importorskip("matplotlib")
+    path = shared_c3d()
+    out = tmp_path / "example.png"
+    run = subprocess.run([sys.executable, str(REPO / "scripts" / "py_example_c3d.py"), str(path), str(out)],
+                         check=True, capture_output=True, text=True)
+    assert out.stat().st_size > 10_000
+    assert "350 keys, 998 samples at 100 Hz" in run.stdout
