@@ -3,8 +3,9 @@
 
     RAYON_NUM_THREADS=1 python scripts/py_bench.py            # prints a Markdown table
 
-Times (best of REPEATS runs, wall clock, one thread: kinspline's pool is limited to one
-thread before it starts, and numpy/scipy run single-threaded code here):
+Times (best of REPEATS runs of the process's CPU time, `time.process_time`, so that other
+load on a shared machine does not count; one thread: kinspline's pool is limited to one thread
+before it starts, and numpy/scipy run single-threaded code here):
 
 * 10^4 keys -> 10^6 sorted queries: kinspline's default and C2 (poses: quaternion + translation)
   against scipy's RotationSpline + CubicSpline (rotation + translation); the drop-in
@@ -41,9 +42,9 @@ SMALL_CALLS = 20_000
 def best(fn, repeats=REPEATS):
     times = []
     for _ in range(repeats):
-        t0 = time.perf_counter()
+        t0 = time.process_time()
         fn()
-        times.append(time.perf_counter() - t0)
+        times.append(time.process_time() - t0)
     return min(times)
 
 
@@ -100,7 +101,7 @@ def main():
 
     print(f"python {platform.python_version()}, numpy {np.__version__}, scipy {scipy.__version__}, "
           f"kinspline {kinspline.__version__}, RAYON_NUM_THREADS={os.environ['RAYON_NUM_THREADS']}, "
-          f"best of {REPEATS}\n")
+          f"best of {REPEATS}, process CPU time\n")
     print("| task | implementation | time | speed-up vs scipy |")
     print("|---|---|---|---|")
     for task, name, t, ratio in rows:

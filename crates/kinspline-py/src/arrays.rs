@@ -44,10 +44,18 @@ pub fn with_last(shape: &[usize], last: &[usize]) -> Vec<usize> {
     shape.iter().chain(last).copied().collect()
 }
 
-/// The key quaternions `(w, x, y, z)` from any accepted rotation form: an `(N, 4)` scalar-first
-/// quaternion array, an `(N, 3, 3)` matrix array, or a `scipy.spatial.transform.Rotation`
-/// (recognised by its module, so scipy is never imported here).
-pub fn key_quaternions(rotations: &Bound<'_, PyAny>) -> PyResult<Vec<[f64; 4]>> {
+/// Key rotations as given: quaternions still to be checked and normalised, or unit quaternions
+/// already derived from matrices (normalising those again would change their last bits, and
+/// the pose-table reader does not).
+pub enum KeyRotations {
+    Quaternions(Vec<[f64; 4]>),
+    FromMatrices(Vec<[f64; 4]>),
+}
+
+/// The key rotations from any accepted form: an `(N, 4)` scalar-first quaternion array, an
+/// `(N, 3, 3)` matrix array, or a `scipy.spatial.transform.Rotation` (recognised by its module,
+/// so scipy is never imported here).
+pub fn key_rotations(rotations: &Bound<'_, PyAny>) -> PyResult<KeyRotations> {
     if is_scipy_rotation(rotations)? {
         let (shape, v) = values(&rotations.call_method0("as_quat")?)?;
         if shape.len() != 2 {
@@ -58,14 +66,17 @@ pub fn key_quaternions(rotations: &Bound<'_, PyAny>) -> PyResult<Vec<[f64; 4]>> 
             ));
         }
         // scipy's quaternions are scalar last.
-        return Ok(v.chunks_exact(4).map(|q| [q[3], q[0], q[1], q[2]]).collect());
+        return Ok(KeyRotations::Quaternions(v.chunks_exact(4).map(|q| [q[3], q[0], q[1], q[2]]).collect()));
     }
     let (shape, v) = values(rotations)?;
     match shape.as_slice() {
-        [_, 4] => Ok(v.chunks_exact(4).map(|q| [q[0], q[1], q[2], q[3]]).collect()),
-        [_, 3, 3] => {
-            v.chunks_exact(9).enumerate().map(|(i, m)| matrix_quaternion(i, &Matrix3::from_row_slice(m))).collect()
-        }
+        [_, 4] => Ok(KeyRotations::Quaternions(v.chunks_exact(4).map(|q| [q[0], q[1], q[2], q[3]]).collect())),
+        [_, 3, 3] => Ok(KeyRotations::FromMatrices(
+            v.chunks_exact(9)
+                .enumerate()
+                .map(|(i, m)| matrix_quaternion(i, &Matrix3::from_row_slice(m)))
+                .collect::<PyResult<_>>()?,
+        )),
         _ => Err(input_error::<ShapeError>(
             format!("rotations must have shape (N, 4) (quaternions w, x, y, z) or (N, 3, 3) (matrices), got {shape:?}"),
             None,
@@ -95,7 +106,9 @@ fn matrix_quaternion(i: usize, m: &Matrix3<f64>) -> PyResult<[f64; 4]> {
 /// The keys as the library takes them. Quaternions within kinspline-io's
 /// `QUATERNION_NORM_TOLERANCE` of unit norm are normalised (as the pose-table reader does, so
 /// the same numbers give the same spline); anything else is the library's error for that key.
-pub fn poses(times: &[f64], quats: &[[f64; 4]], translations: &[f64]) -> PyResult<Vec<Isometry3<f64>>> {
+/// `unit`: the quaternions are unit already (from matrices, or a spline's own keys) and are taken
+/// as they are.
+pub fn poses(times: &[f64], quats: &[[f64; 4]], translations: &[f64], unit: bool) -> PyResult<Vec<Isometry3<f64>>> {
     if quats.len() != times.len() {
         return Err(to_py(kinspline::Error::LengthMismatch { times: times.len(), poses: quats.len() }));
     }
@@ -123,15 +136,15 @@ pub fn poses(times: &[f64], quats: &[[f64; 4]], translations: &[f64]) -> PyResul
                 return Err(to_py(kinspline::Error::NotUnitQuaternion { index: i, norm: n }));
             }
             let t = Translation3::from(Vector3::new(d[0], d[1], d[2]));
-            Ok(Isometry3::from_parts(t, UnitQuaternion::new_normalize(q)))
+            let r = if unit { UnitQuaternion::new_unchecked(q) } else { UnitQuaternion::new_normalize(q) };
+            Ok(Isometry3::from_parts(t, r))
         })
         .collect()
 }
 
-/// Times, key quaternions (as given, scalar first) and translations from the three arguments.
+/// Times, key poses and translations from the three arguments.
 pub struct Keys {
     pub times: Vec<f64>,
-    pub quats: Vec<[f64; 4]>,
     pub translations: Vec<f64>,
     pub poses: Vec<Isometry3<f64>>,
 }
@@ -150,7 +163,7 @@ impl Keys {
                 "Shape",
             ));
         }
-        let quats = key_quaternions(rotations)?;
+        let rotations = key_rotations(rotations)?;
         let (dshape, translations) = values(translations)?;
         if dshape.len() != 2 || dshape[1] != 3 {
             return Err(input_error::<ShapeError>(
@@ -159,12 +172,22 @@ impl Keys {
                 "Shape",
             ));
         }
-        let poses = poses(&times, &quats, &translations)?;
-        Ok(Keys { times, quats, translations, poses })
+        let poses = match &rotations {
+            KeyRotations::Quaternions(q) => poses(&times, q, &translations, false)?,
+            KeyRotations::FromMatrices(q) => poses(&times, q, &translations, true)?,
+        };
+        Ok(Keys { times, translations, poses })
     }
 
-    /// The quaternions as a flat `(N, 4)` array's values.
+    /// Keys whose quaternions are the unit quaternions of earlier keys (unpickling).
+    pub fn from_unit(times: Vec<f64>, quats: &[f64], translations: Vec<f64>) -> PyResult<Self> {
+        let q: Vec<[f64; 4]> = quats.chunks_exact(4).map(|q| [q[0], q[1], q[2], q[3]]).collect();
+        let poses = poses(&times, &q, &translations, true)?;
+        Ok(Keys { times, translations, poses })
+    }
+
+    /// The key quaternions (as the spline took them) as a flat `(N, 4)` array's values.
     pub fn flat_quats(&self) -> Vec<f64> {
-        self.quats.iter().flatten().copied().collect()
+        self.poses.iter().flat_map(|p| [p.rotation.w, p.rotation.i, p.rotation.j, p.rotation.k]).collect()
     }
 }

@@ -8,7 +8,7 @@ use numpy::{PyArrayDyn, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyFloat, PyInt, PyTuple};
 
-use crate::arrays::{f64_array, output, with_last, with_values, Keys};
+use crate::arrays::{f64_array, output, values, with_last, with_values, Keys};
 use crate::errors::{input_error, to_py, UnsupportedError};
 use crate::options::{describe, SplineKeywords};
 
@@ -77,6 +77,10 @@ fn scatter(poses: &[Isometry3<f64>], scalar_last: bool) -> (Vec<f64>, Vec<f64>) 
     (q, d)
 }
 
+/// Below this many queries the evaluation keeps the GIL: releasing and re-taking it costs about
+/// as much as evaluating a hundred poses, and no other thread could do much in that time.
+const GIL_RELEASE_MIN: usize = 128;
+
 /// The query parameters of a call.
 enum Queries<'py> {
     /// A Python number (a 0-d query, without a numpy array).
@@ -95,6 +99,17 @@ fn queries<'py>(t: &Bound<'py, PyAny>) -> PyResult<(Vec<usize>, Queries<'py>)> {
 }
 
 impl Spline {
+    /// Resolves the options for the keys and builds, without the GIL.
+    fn build(py: Python<'_>, keys: Keys, preset: &str, options: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
+        let keywords = SplineKeywords::parse(preset, options)?;
+        let (inner, choice) = py.allow_threads(|| keywords.build(&keys.times, &keys.poses)).map_err(to_py)?;
+        let keywords = match options {
+            Some(o) => o.copy()?.unbind(),
+            None => PyDict::new(py).unbind(),
+        };
+        Ok(Spline { inner, choice, keys, preset: preset.to_string(), keywords })
+    }
+
     /// Runs `f` on the queries of `t` without the GIL and returns its values with their shape.
     fn eval<R: Send>(
         &self,
@@ -105,7 +120,13 @@ impl Spline {
         let (shape, q) = queries(t)?;
         let r = match q {
             Queries::Scalar(x) => f(&self.inner, &[x]),
-            Queries::Array(a) => with_values(&a, |ts| py.allow_threads(|| f(&self.inner, ts)))?,
+            Queries::Array(a) => with_values(&a, |ts| {
+                if ts.len() < GIL_RELEASE_MIN {
+                    f(&self.inner, ts)
+                } else {
+                    py.allow_threads(|| f(&self.inner, ts))
+                }
+            })?,
         };
         Ok((shape, r.map_err(to_py)?))
     }
@@ -132,14 +153,7 @@ impl Spline {
         preset: &str,
         options: Option<&Bound<'_, PyDict>>,
     ) -> PyResult<Self> {
-        let keys = Keys::from_args(times, rotations, translations)?;
-        let keywords = SplineKeywords::parse(preset, options)?;
-        let (inner, choice) = py.allow_threads(|| keywords.build(&keys.times, &keys.poses)).map_err(to_py)?;
-        let keywords = match options {
-            Some(o) => o.copy()?.unbind(),
-            None => PyDict::new(py).unbind(),
-        };
-        Ok(Spline { inner, choice, keys, preset: preset.to_string(), keywords })
+        Spline::build(py, Keys::from_args(times, rotations, translations)?, preset, options)
     }
 
     /// Poses at `t`.
@@ -164,7 +178,11 @@ impl Spline {
         parallel: bool,
     ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
         let (shape, poses) = self.poses_of(py, t, parallel)?;
-        let (q, d) = py.allow_threads(|| scatter(&poses, false));
+        let (q, d) = if poses.len() < GIL_RELEASE_MIN {
+            scatter(&poses, false)
+        } else {
+            py.allow_threads(|| scatter(&poses, false))
+        };
         Ok((output(py, with_last(&shape, &[4]), q), output(py, with_last(&shape, &[3]), d)))
     }
 
@@ -348,16 +366,18 @@ impl Spline {
     }
 }
 
-/// Unpickling: `Spline(times, rotations, translations, preset, **keywords)`.
+/// Unpickling: the spline of these keys (their unit quaternions taken as they are, so that the
+/// rebuilt spline is the same to the last bit), the preset and the keywords.
 #[pyfunction]
 #[pyo3(name = "_rebuild_spline")]
 pub fn rebuild_spline(
     py: Python<'_>,
     times: &Bound<'_, PyAny>,
-    rotations: &Bound<'_, PyAny>,
+    quats: &Bound<'_, PyAny>,
     translations: &Bound<'_, PyAny>,
     preset: &str,
     keywords: &Bound<'_, PyDict>,
 ) -> PyResult<Spline> {
-    Spline::new(py, times, rotations, translations, preset, Some(keywords))
+    let keys = Keys::from_unit(values(times)?.1, &values(quats)?.1, values(translations)?.1)?;
+    Spline::build(py, keys, preset, Some(keywords))
 }
