@@ -189,7 +189,11 @@ fn read_keys(a: &Args, input: &Input, file: &str) -> Result<PoseTable, CliError>
 
 /// Reads a pose table with the reader's errors (file, row, column) and its warnings on standard
 /// error. Shared with `kinspline view`.
-pub(crate) fn read_table(input: &Input, file: &str, options: &kinspline_io::TableOptions) -> Result<PoseTable, CliError> {
+pub(crate) fn read_table(
+    input: &Input,
+    file: &str,
+    options: &kinspline_io::TableOptions,
+) -> Result<PoseTable, CliError> {
     let table = read_pose_table(&input.read_all()?, file, options)?;
     crate::table_warnings::warn(&table, file);
     Ok(table)

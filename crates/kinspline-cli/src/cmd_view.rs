@@ -12,8 +12,8 @@ use nalgebra::Isometry3;
 use serde_json::{json, Value};
 
 use crate::cmd_interpolate::{build_splines, read_table, report_failures, ChoiceReport};
-use crate::query_grid::{per_segment, rate_grid};
 use crate::errors::{explain, CliError};
+use crate::query_grid::{per_segment, rate_grid};
 use crate::spline_args::SplineArgs;
 use crate::view_page::{base64_len, f32_base64, f64_base64, page, shell_bytes, MAX_PAGE_BYTES};
 
@@ -196,7 +196,11 @@ fn select_bodies(bodies: &mut Vec<BodyTrack>, names: &[String], file: &str) -> R
 /// The gold standard's track of every body (by name; a table without bodies matches the first).
 fn read_gold(input: &Input, by: &str, bodies: &[BodyTrack]) -> Result<Vec<Option<BodyTrack>>, CliError> {
     let name = input.display_name();
-    let table = read_pose_table(&input.read_all()?, &name, &TableOptions { parameter: by.to_string(), ..TableOptions::default() })?;
+    let table = read_pose_table(
+        &input.read_all()?,
+        &name,
+        &TableOptions { parameter: by.to_string(), ..TableOptions::default() },
+    )?;
     let tracks: Vec<Option<BodyTrack>> = bodies
         .iter()
         .map(|b| match &b.name {

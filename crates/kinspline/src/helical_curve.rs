@@ -32,6 +32,7 @@
 //! * it does not (the interpolated axis swings by more than 90° far from the reference, where the
 //!   paper's rule put a jump of `2 t_ham n` mid-segment): the later key's axis is re-signed to
 //!   agree with the interpolated quaternion, and the rule goes on from there.
+//!
 //! `v` vanishes only at the reference orientation (angular distance 0), which the blend below
 //! keeps out of the helical form.
 //!
