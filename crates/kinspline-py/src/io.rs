@@ -55,7 +55,9 @@ pub fn read_table<'py>(py: Python<'py>, path: std::path::PathBuf, by: &str) -> P
     let name = path.display().to_string();
     let bytes = read_file(&name)?;
     let table = py
-        .allow_threads(|| read_pose_table(&bytes, &name, &TableOptions { parameter: by.to_string() }))
+        .allow_threads(|| {
+            read_pose_table(&bytes, &name, &TableOptions { parameter: by.to_string(), ..TableOptions::default() })
+        })
         .map_err(|e| read_error(&e.file, e.row, e.column.as_ref().map(|c| c.1.clone()), e.to_string()))?;
     let list = PyList::empty(py);
     for b in &table.bodies {
