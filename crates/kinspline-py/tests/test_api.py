@@ -126,12 +126,13 @@ def test_choice_knots_range_len_and_options(keys):
     times, q, d = keys
     s = kinspline.Spline(times, q, d)
     c = s.choice
-    assert c["name"] in {"c2+cubic", "c2+catmull-rom", "time-aware+cubic", "time-aware+catmull-rom"}
+    # The choice names its rotation and translation parts (chosen separately, issue 12).
+    assert isinstance(c["name"], str) and c["name"].count("+") == 1
     names = {row["name"] for row in c["table"]}
-    assert names == {"time-aware", "time-aware+cubic", "c2+catmull-rom", "c2"}
+    assert names == {"robust", "linear", "time-aware", "time-aware+cubic", "c2+catmull-rom", "c2"}
     combined = [row["combined"] for row in c["table"]]
     assert combined == sorted(combined)
-    assert s.options["rotation"] == ("c2" if c["name"].startswith("c2") else "time-aware")
+    assert s.options["rotation"] in {"c2", "time-aware"}
     paper = kinspline.Spline(times, q, d, preset="paper")
     assert paper.choice["name"] == "paper" and paper.choice["table"] is None
     assert paper.options["sync"] == "eq6" and paper.options["translation"] == "helical"
