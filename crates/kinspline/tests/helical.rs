@@ -278,3 +278,25 @@ fn the_paper_construction_is_unchanged_where_it_is_well_defined() {
         assert!(now.rotation.angle_to(&p.rotation) < 1e-9, "t = {t}");
     }
 }
+
+#[test]
+fn a_tiny_wobble_far_from_the_origin_still_reproduces_every_key() {
+    // A 1e-11 rad wobble at 1e6 mm (the review measured the old curve missing the last key of
+    // its set by 1.0–1.9 mm): far below θ₀, only the direct form is used.
+    let times: Vec<f64> = (0..8).map(|i| i as f64 * 0.5).collect();
+    let poses: Vec<_> = times
+        .iter()
+        .map(|&t| {
+            let r = Vector3::new(1e-11 * (3.0 * t).sin(), 1e-11 * (2.0 * t).cos(), 0.0);
+            let p = Vector3::new(1e6 + 100.0 * t, -2e5 + 30.0 * t * t, 5e5);
+            Isometry3::from_parts(Translation3::from(p), UnitQuaternion::from_scaled_axis(r))
+        })
+        .collect();
+    for (name, o) in helical_modes() {
+        let s = KinematicSpline::new(&times, &poses, &o).unwrap();
+        for (t, p) in times.iter().zip(&poses) {
+            let err = (s.pose(*t).unwrap().translation.vector - p.translation.vector).norm();
+            assert!(err < 1e-6, "{name} t = {t}: {err} mm");
+        }
+    }
+}
