@@ -159,6 +159,9 @@ impl HelicalCurve {
         let (mut axes, good) = series_axes(&mut motions, knots, min_angle);
         let key = |i: usize| if layout.closed && i == n { 0 } else { i };
         let v_at = |i: usize, s: f64| (rotation(i, s) * reference.rotation.inverse()).imag();
+        // The curve passes through the keys with their signs, so its ends are the keys'.
+        let v_key: Vec<Vector3<f64>> =
+            keys.iter().map(|k| (k.rotation * reference.rotation.inverse()).imag()).collect();
         // The sign of each key's axis against its own quaternion's vector part (0: no rotation
         // from the reference, any sign fits).
         let side = |v: Vector3<f64>, n: &Vector3<f64>| {
@@ -170,8 +173,8 @@ impl HelicalCurve {
         };
         let mut signs = Vec::with_capacity(n);
         for i in 0..n {
-            let start = side(v_at(i, 0.0), &axes[key(i)].direction);
-            let mut end = side(v_at(i, 1.0), &axes[key(i + 1)].direction);
+            let start = side(v_key[i], &axes[key(i)].direction);
+            let mut end = side(v_key[i + 1], &axes[key(i + 1)].direction);
             // Keys without a rotation from the reference take the sign of the other end (both
             // without one: the segment's own, +1).
             let free = |x: f64, other: f64| {

@@ -1023,6 +1023,18 @@ mod tests {
         (times, poses)
     }
 
+    /// The cumulative integral of `speed` over `[0, 1]` by composite Simpson with `panels` panels:
+    /// entry `k` is the integral up to `k / panels`.
+    fn simpson_cumulative(speed: impl Fn(f64) -> f64, panels: usize) -> Vec<f64> {
+        let h = 1.0 / panels as f64;
+        let mut cumulative = vec![0.0; panels + 1];
+        for k in 0..panels {
+            let a = k as f64 * h;
+            cumulative[k + 1] = cumulative[k] + h / 6.0 * (speed(a) + 4.0 * speed(a + 0.5 * h) + speed(a + h));
+        }
+        cumulative
+    }
+
     /// Eq. 6 on segments whose rotation reverses inside them (|ω| has a kink where ω passes
     /// through zero): the fraction still agrees with a fine Simpson integration (200 000 panels
     /// per segment) to the promised accuracy (measured: ≤ 2.7e-12 here and on 40 random reversing
@@ -1044,14 +1056,9 @@ mod tests {
             let s =
                 KinematicSpline::new(&times, &poses, &SplineOptions { rotation, ..SplineOptions::paper() }).unwrap();
             for i in 0..s.segments() {
-                let speed = |x: f64| s.rotation_jet(i, x).1.norm();
                 let panels = 200_000;
                 let h = 1.0 / panels as f64;
-                let mut cumulative = vec![0.0; panels + 1];
-                for k in 0..panels {
-                    let a = k as f64 * h;
-                    cumulative[k + 1] = cumulative[k] + h / 6.0 * (speed(a) + 4.0 * speed(a + 0.5 * h) + speed(a + h));
-                }
+                let cumulative = simpson_cumulative(|x| s.rotation_jet(i, x).1.norm(), panels);
                 let total = cumulative[panels];
                 for k in (0..=panels).step_by(50) {
                     worst = worst.max((s.retime(i, k as f64 * h).0 - cumulative[k] / total).abs());
@@ -1072,14 +1079,9 @@ mod tests {
                 KinematicSpline::new(&times, &poses, &SplineOptions { rotation, ..SplineOptions::paper() }).unwrap();
             let r = s.retiming.as_ref().unwrap();
             for i in 0..s.segments() {
-                let speed = |x: f64| s.rotation_jet(i, x).1.norm();
                 let panels = 20_000;
                 let h = 1.0 / panels as f64;
-                let mut cumulative = vec![0.0; panels + 1];
-                for k in 0..panels {
-                    let a = k as f64 * h;
-                    cumulative[k + 1] = cumulative[k] + h / 6.0 * (speed(a) + 4.0 * speed(a + 0.5 * h) + speed(a + h));
-                }
+                let cumulative = simpson_cumulative(|x| s.rotation_jet(i, x).1.norm(), panels);
                 let total = cumulative[panels];
                 assert!((r.tables.total(i) - total).abs() < 1e-11 * total.max(1.0));
                 let mut worst: f64 = 0.0;
