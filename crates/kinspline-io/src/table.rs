@@ -541,7 +541,10 @@ impl Context<'_> {
                 }
             }
             let row = record.position().map(|p| line_of(range.start + p.byte() as usize)).unwrap_or(0);
-            let name = self.cols.body.map(|c| record.get(c).unwrap_or("").trim());
+            let at = record.position().map_or(range.end, |p| range.start + p.byte() as usize);
+            let raw_record = &bytes[at.min(range.end)..range.end];
+            let raw_record = raw_record.strip_prefix(b"\n").unwrap_or(raw_record); // CRLF: see `line_of`
+            let name = self.cols.body.map(|c| body_name(&record, c, raw_record, self.delimiter));
             let idx = match piece.bodies.iter().position(|b| b.name.as_deref() == name) {
                 Some(i) => i,
                 None => {
@@ -672,6 +675,48 @@ impl Context<'_> {
     }
 }
 
+/// The body name in field `col`: trimmed, unless the field was quoted, whose spaces are the
+/// name's own (`"a "` and `"a"` are two bodies; `a ` and `a` one).
+fn body_name<'r>(record: &'r csv::StringRecord, col: usize, raw_record: &[u8], delimiter: u8) -> &'r str {
+    let value = record.get(col).unwrap_or("");
+    if value.trim().len() == value.len() || field_opens_with_quote(raw_record, col, delimiter) {
+        value
+    } else {
+        value.trim()
+    }
+}
+
+/// Whether field `col` of the record whose raw text starts `raw` opens with a quote: the csv
+/// crate's rule, under which a quote makes a field quoted only as the field's first byte.
+fn field_opens_with_quote(raw: &[u8], col: usize, delimiter: u8) -> bool {
+    let (mut field, mut at_start, mut quoted, mut i) = (0, true, false, 0);
+    while let Some(&b) = raw.get(i) {
+        i += 1;
+        if at_start {
+            if field == col {
+                return b == b'"';
+            }
+            at_start = false;
+            if b == b'"' {
+                quoted = true;
+                continue;
+            }
+        }
+        if quoted {
+            if b == b'"' && raw.get(i) == Some(&b'"') {
+                i += 1; // an escaped quote inside the field
+            } else if b == b'"' {
+                quoted = false;
+            }
+        } else if b == delimiter {
+            (field, at_start) = (field + 1, true);
+        } else if b == b'\n' || b == b'\r' {
+            return false;
+        }
+    }
+    false
+}
+
 /// One output row.
 pub struct WriteRow<'a> {
     /// Body label (written when the table has a body column).
@@ -768,7 +813,7 @@ pub fn format_row(line: &mut Vec<u8>, form: RotationForm, row: &WriteRow<'_>) {
 pub fn append_row(out: &mut Vec<u8>, form: RotationForm, row: &WriteRow<'_>) {
     use std::io::Write as _;
     if let Some(b) = row.body {
-        if b.contains([',', '"', '\n', '\r']) {
+        if b.contains([',', '"', '\n', '\r']) || b.trim().len() != b.len() {
             let _ = write!(out, "\"{}\",", b.replace('"', "\"\""));
         } else {
             out.extend_from_slice(b.as_bytes());

@@ -307,3 +307,35 @@ fn trc_names_are_trusted_over_a_disagreeing_marker_count() {
     assert_eq!(t.labels, ["A", "B", "C"]);
     assert!(t.warnings.iter().any(|w| w.contains("NumMarkers 4") && w.contains("3")), "{:?}", t.warnings);
 }
+
+// Item 9: quoted body names keep their spaces; unquoted ones are trimmed.
+
+#[test]
+fn quoted_body_names_keep_their_spaces() {
+    use kinspline_io::{read_pose_table, TableOptions};
+    let rows = "body,time,qw,qx,qy,qz,x,y,z\n\
+                \"a\",0,1,0,0,0,0,0,0\n\"a \",0,1,0,0,0,1,0,0\n a ,1,1,0,0,0,2,0,0\n\
+                \"a \",1,1,0,0,0,3,0,0\r\n\"x,\"\" b \",0,1,0,0,0,4,0,0\n";
+    let table = read_pose_table(rows.as_bytes(), "quoted.csv", &TableOptions::default()).unwrap();
+    let names: Vec<_> = table.bodies.iter().map(|b| b.name.clone().unwrap()).collect();
+    assert_eq!(names, ["a", "a ", "x,\" b "]);
+    assert_eq!(table.bodies[0].times, [0.0, 1.0]); // `"a"` and the unquoted ` a ` are one body
+    assert_eq!(table.bodies[1].times, [0.0, 1.0]);
+}
+
+#[test]
+fn body_names_with_edge_spaces_survive_a_write_and_a_read() {
+    use kinspline_io::table::format_row;
+    use kinspline_io::{read_pose_table, RotationForm, TableOptions, WriteRow};
+    use nalgebra::Isometry3;
+    let mut text = String::from("body,time,qw,qx,qy,qz,x,y,z\n");
+    for (name, t) in [(" a", 0.0), ("a", 0.0), (" a", 1.0), ("a", 1.0)] {
+        let pose = Isometry3::identity();
+        let mut line = Vec::new();
+        format_row(&mut line, RotationForm::Quaternion, &WriteRow { body: Some(name), t, pose: &pose, velocity: None });
+        text.push_str(std::str::from_utf8(&line).unwrap());
+    }
+    let table = read_pose_table(text.as_bytes(), "written.csv", &TableOptions::default()).unwrap();
+    let names: Vec<_> = table.bodies.iter().map(|b| b.name.clone().unwrap()).collect();
+    assert_eq!(names, [" a", "a"]);
+}

@@ -12,6 +12,7 @@
 use nalgebra::SVector;
 
 use crate::banded::{self, Row, System};
+use crate::rounded::{corner, corner_extents, place, Extent, Place};
 use crate::tangents::{velocities_with, EndCondition, Tangents};
 use crate::Error;
 
@@ -42,6 +43,11 @@ pub(crate) struct VectorCurve<const D: usize> {
     /// [`crate::TangentRule::Chord`]: each segment's tangents are its own chord at both ends,
     /// which makes the Hermite cubic the straight line (piecewise linear, C⁰).
     chord: bool,
+    /// [`crate::TangentRule::Rounded`]: the extents of the rounded corners per key
+    /// ([`crate::rounded`]); the curve is the chords between them.
+    corners: Option<Vec<Extent>>,
+    /// Whether the curve wraps around (the corner at the last key then spans the first segment).
+    closed: bool,
 }
 
 /// Value, first and second derivative in the segment parameter.
@@ -83,8 +89,38 @@ impl<const D: usize> VectorCurve<D> {
             }
             Order::Cubic => cubic_velocities(&x, h, ends, closed, &stationary)?,
         };
-        let chord = matches!(order, Order::CatmullRom(t) if t.rule == crate::TangentRule::Chord);
-        Ok(VectorCurve { x, v, h: h.to_vec(), chord })
+        let rule = match order {
+            Order::CatmullRom(t) => Some(t.rule),
+            Order::Cubic => None,
+        };
+        let chord = rule == Some(crate::TangentRule::Chord);
+        let corners = (rule == Some(crate::TangentRule::Rounded)).then(|| corner_extents(h, closed, &stationary));
+        Ok(VectorCurve { x, v, h: h.to_vec(), chord, corners, closed })
+    }
+
+    /// The chord rate `(xⱼ₊₁ − xⱼ)/hⱼ` of segment `j`.
+    #[inline]
+    fn rate(&self, j: usize) -> SVector<f64, D> {
+        (self.x[j + 1] - self.x[j]) / self.h[j]
+    }
+
+    /// Value and derivatives of segment `i` at `u` for [`crate::TangentRule::Rounded`]: the
+    /// chord, or the corner of the nearer key ([`crate::rounded::corner`]).
+    fn rounded(&self, i: usize, u: f64, extents: &[Extent]) -> Hermite3<D> {
+        let (n, h) = (self.h.len(), self.h[i]);
+        let (k, tau) = match place(u, h, extents[i].1, extents[i + 1].0) {
+            Place::Chord { from_end, tau } => {
+                let w = self.rate(i);
+                return (self.x[i + usize::from(from_end)] + w * tau, w * h, SVector::zeros());
+            }
+            Place::Start(tau) => (i, tau),
+            Place::End(tau) => (i + 1, tau),
+        };
+        debug_assert!(self.closed || (k > 0 && k < n));
+        let w_in = self.rate(if k == 0 { n - 1 } else { k - 1 });
+        let w_out = self.rate(if k == n { 0 } else { k });
+        let (r, r1, r2) = corner(tau, extents[k], &w_in, &w_out);
+        (self.x[k] + r, r1 * h, r2 * (h * h))
     }
 
     /// The Hermite tangents `(m0, m1)` of segment `i` (units per unit segment parameter).
@@ -101,6 +137,9 @@ impl<const D: usize> VectorCurve<D> {
     /// Value of segment `i` at `u` (the same arithmetic as the value of [`VectorCurve::eval`]).
     #[inline(always)]
     pub fn value(&self, i: usize, u: f64) -> SVector<f64, D> {
+        if let Some(half) = &self.corners {
+            return self.rounded(i, u, half).0;
+        }
         let (x0, x1) = (self.x[i], self.x[i + 1]);
         let (m0, m1) = self.tangents(i);
         let u2 = u * u;
@@ -112,6 +151,16 @@ impl<const D: usize> VectorCurve<D> {
     /// each lane with the arithmetic of [`VectorCurve::value`].
     #[inline(always)]
     pub fn value_lanes<const L: usize>(&self, i: usize, u: &[f64; L]) -> [[f64; L]; D] {
+        if self.corners.is_some() {
+            let mut out = [[0.0; L]; D];
+            for (l, &u) in u.iter().enumerate() {
+                let x = self.value(i, u);
+                for d in 0..D {
+                    out[d][l] = x[d];
+                }
+            }
+            return out;
+        }
         let (x0, x1) = (self.x[i], self.x[i + 1]);
         let (m0, m1) = self.tangents(i);
         let mut out = [[0.0; L]; D];
@@ -129,6 +178,9 @@ impl<const D: usize> VectorCurve<D> {
     /// Value and derivatives of segment `i` at `u`.
     #[inline]
     pub fn eval(&self, i: usize, u: f64) -> Hermite3<D> {
+        if let Some(half) = &self.corners {
+            return self.rounded(i, u, half);
+        }
         let (x0, x1) = (self.x[i], self.x[i + 1]);
         let (m0, m1) = self.tangents(i);
         let u2 = u * u;

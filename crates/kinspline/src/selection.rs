@@ -84,9 +84,19 @@ pub fn robust(tension: f64) -> SplineOptions {
 }
 
 /// Piecewise slerp of the rotation and linear interpolation of the body origin
-/// ([`TangentRule::Chord`](crate::TangentRule::Chord)): C⁰.
+/// ([`TangentRule::Chord`](crate::TangentRule::Chord)): C⁰. Not a candidate of the automatic
+/// choice (which stays C¹); it is the floor the choice is measured against, and [`rounded`]
+/// is its C¹ stand-in.
 pub fn linear() -> SplineOptions {
     let t = crate::Tangents::CHORD;
+    SplineOptions { rotation_tangents: t, translation_tangents: t, ..SplineOptions::time_aware() }
+}
+
+/// [`linear`] with the corner at every interior key rounded ([`crate::rounded`],
+/// [`TangentRule::Rounded`](crate::TangentRule::Rounded)): C¹, and plain interpolation over
+/// the middle half of every segment.
+pub fn rounded() -> SplineOptions {
+    let t = crate::Tangents::ROUNDED;
     SplineOptions { rotation_tangents: t, translation_tangents: t, ..SplineOptions::time_aware() }
 }
 
@@ -95,20 +105,21 @@ pub fn linear() -> SplineOptions {
 /// | candidate | continuity | guards against |
 /// |---|---|---|
 /// | `robust` | C¹ | near-repeated parameter values (measured independent variable), few keys |
-/// | `linear` | C⁰ (piecewise slerp + linear) | keys whose scatter (marker noise, a posture the parameter does not fix) dominates the motion between them |
+/// | `rounded` | C¹ (piecewise slerp + linear with rounded corners) | keys whose scatter (marker noise, a posture the parameter does not fix) dominates the motion between them |
 /// | `time-aware` | C¹ | uneven but smooth sampling (timing jitter, gaps): exact for quadratics |
 /// | `time-aware+cubic` | C¹ rotation, C² translation | smooth translation with a sharp rotation |
 /// | `c2+catmull-rom` | C² rotation, C¹ translation | smooth rotation, gappy translation |
 /// | `c2` | C² | smooth, densely sampled motion |
 ///
 /// All of them are direction-independent and invariant to the global frame, so the choice is
-/// too; every one but `linear` is at least C¹ in the real parameter. `linear` is the floor of
-/// issue 12 made a candidate: the default is C⁰ only where the cross-validation finds plain
-/// interpolation the better predictor.
+/// too, and every one is at least C¹ in the real parameter, so the default is. `rounded` is the
+/// floor of issue 12 (plain slerp + linear, [`linear`]) made a C¹ candidate: where the
+/// cross-validation finds plain interpolation the better predictor, the default follows it
+/// except within a quarter interval of the keys.
 pub fn auto_candidates() -> Vec<(&'static str, SplineOptions)> {
     vec![
         ("robust", robust(0.0)),
-        ("linear", linear()),
+        ("rounded", rounded()),
         ("time-aware", SplineOptions::time_aware()),
         ("time-aware+cubic", time_aware_cubic()),
         ("c2+catmull-rom", SplineOptions { translation_spline: TranslationSpline::CatmullRom, ..SplineOptions::c2() }),
@@ -118,9 +129,9 @@ pub fn auto_candidates() -> Vec<(&'static str, SplineOptions)> {
 
 /// Whether a candidate of [`auto_candidates`] belongs to the robust family (preferred unless
 /// another wins clearly): the spacing-robust tangents with their tensions, and plain
-/// interpolation, the least sensitive to scattered keys.
+/// interpolation with rounded corners, the least sensitive to scattered keys.
 fn is_robust(name: &str) -> bool {
-    name.starts_with("robust") || name == "linear"
+    name.starts_with("robust") || name == "rounded"
 }
 
 /// The cross-validation score of one candidate.
@@ -313,12 +324,14 @@ pub fn choose_explained(times: &[f64], poses: &[Isometry3<f64>], closure: crate:
     };
     let rotation_part = match r {
         _ if rotation_c2 => "c2",
-        "linear" => "slerp",
+        "rounded" => "rounded-slerp",
         _ if is_robust(r) => r,
         _ => "time-aware",
     };
     let translation_part = if translation_cubic {
         "cubic"
+    } else if t == "rounded" {
+        "rounded-linear"
     } else if is_robust(t) {
         t
     } else {
@@ -406,7 +419,7 @@ mod tests {
     }
 
     #[test]
-    fn the_linear_candidate_is_slerp_and_linear_and_robust_is_c1() {
+    fn linear_is_slerp_and_linear_and_the_candidates_are_c1() {
         let times = [0.0, 0.3, 1.0, 1.2, 2.0];
         let poses: Vec<_> = times
             .iter()
@@ -420,13 +433,22 @@ mod tests {
         let want_d = poses[1].translation.vector * (1.0 - u) + poses[2].translation.vector * u;
         assert!(angle_between(&p.rotation, &want_r) < 1e-12);
         assert!((p.translation.vector - want_d).norm() < 1e-12);
-        // The robust candidate's velocities agree on both sides of every knot.
-        let r = KinematicSpline::new(&times, &poses, &robust(0.0)).unwrap();
-        for &k in &times[1..4] {
-            let (a, b) = (r.sample(k - 1e-7).unwrap(), r.sample(k + 1e-7).unwrap());
-            assert!((a.angular_velocity - b.angular_velocity).norm() < 1e-5, "{k}");
-            assert!((a.linear_velocity - b.linear_velocity).norm() < 1e-5, "{k}");
+        // The robust and the rounded candidates' velocities agree on both sides of every knot;
+        // the rounded one is the slerp and the straight line in the middle of every segment.
+        for o in [robust(0.0), rounded()] {
+            let r = KinematicSpline::new(&times, &poses, &o).unwrap();
+            for &k in &times[1..4] {
+                let (a, b) = (r.sample(k - 1e-7).unwrap(), r.sample(k + 1e-7).unwrap());
+                assert!((a.angular_velocity - b.angular_velocity).norm() < 1e-5, "{k}");
+                assert!((a.linear_velocity - b.linear_velocity).norm() < 1e-5, "{k}");
+            }
         }
+        let r = KinematicSpline::new(&times, &poses, &rounded()).unwrap();
+        let p = r.pose(t).unwrap();
+        assert!(angle_between(&p.rotation, &want_r) < 1e-12);
+        assert!((p.translation.vector - want_d).norm() < 1e-12);
+        let (a, b) = (r.sample(times[1] - 1e-7).unwrap(), s.sample(times[1] - 1e-7).unwrap());
+        assert!((a.linear_velocity - b.linear_velocity).norm() > 1e-3, "rounded at the key, not linear");
     }
 
     #[test]

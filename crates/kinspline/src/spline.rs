@@ -70,6 +70,8 @@ pub struct Acceleration {
 #[derive(Clone, Debug)]
 enum RotationCurve {
     Bezier(Vec<bezier::BezierSegment>),
+    /// Piecewise slerp with rounded corners ([`crate::TangentRule::Rounded`]).
+    Rounded(crate::rounded::RoundedRotation),
     Cubic(Vec<CubicSegment>),
     Screw(Vec<[Isometry3<f64>; 4]>),
 }
@@ -227,6 +229,9 @@ impl KinematicSpline {
                 }
                 (TranslationMode::Screw, _) => {
                     RotationCurve::Screw(screw_controls(&keys, spacing, rotation_ends, closed, &still_rotation))
+                }
+                (_, RotationMode::TimeAware) if options.rotation_tangents.rule == crate::TangentRule::Rounded => {
+                    RotationCurve::Rounded(crate::rounded::RoundedRotation::new(&quats, &dt, closed, &still_rotation))
                 }
                 (_, RotationMode::Shoemake | RotationMode::TimeAware) => {
                     let mut c = if options.rotation == RotationMode::Shoemake {
@@ -412,6 +417,7 @@ impl KinematicSpline {
     fn rotation_jet(&self, i: usize, s: f64) -> (UnitQuaternion<f64>, Vector3<f64>) {
         match &self.rotation {
             RotationCurve::Bezier(c) => c[i].rotation_jet(s),
+            RotationCurve::Rounded(c) => c.jet(i, s),
             RotationCurve::Cubic(c) => {
                 let j = c[i].jet(s);
                 (j.q, j.w)
@@ -520,6 +526,7 @@ impl KinematicSpline {
     fn poses_on_segment<const L: usize>(&self, i: usize, s: &[f64; L], out: &mut [Isometry3<f64>]) {
         let q = match &self.rotation {
             RotationCurve::Bezier(c) => c[i].value_lanes(s),
+            RotationCurve::Rounded(c) => c.value_lanes(i, s),
             RotationCurve::Cubic(c) => c[i].value_lanes(s),
             RotationCurve::Screw(c) => {
                 for (o, &sl) in out.iter_mut().zip(s) {
@@ -985,6 +992,7 @@ impl KinematicSpline {
                 let [c0, c1, c2] = c[i].c;
                 bezier::rotation_value(&[c0, c1, c2, self.keys[i + 1].rotation], s)
             }
+            RotationCurve::Rounded(c) => c.value(i, s),
             RotationCurve::Cubic(c) => c[i].value_reference(s),
             RotationCurve::Screw(c) => return Ok(bezier::screw_value(&c[i], s)),
         };

@@ -69,6 +69,10 @@ pub enum TangentRule {
     /// are held to (issue 12). The curves handle it themselves (one velocity per key cannot
     /// express it); [`velocities_with`] treats it as [`TangentRule::Span`].
     Chord,
+    /// [`TangentRule::Chord`] with the corner at every interior key rounded over a quarter of
+    /// the shorter neighbouring interval ([`crate::rounded`]): C¹ through every key, and plain
+    /// interpolation elsewhere. Like [`TangentRule::Chord`] the curves handle it themselves.
+    Rounded,
 }
 
 /// Spacing ratio up to which [`TangentRule::Guarded`] is the exact-for-quadratics weighted rule:
@@ -92,6 +96,9 @@ impl Tangents {
 
     /// Piecewise slerp / linear interpolation ([`TangentRule::Chord`]).
     pub const CHORD: Tangents = Tangents { rule: TangentRule::Chord, tension: 0.0 };
+
+    /// Piecewise slerp / linear interpolation with rounded corners ([`TangentRule::Rounded`]).
+    pub const ROUNDED: Tangents = Tangents { rule: TangentRule::Rounded, tension: 0.0 };
 
     /// Spacing-robust tangents with the given tension.
     pub const fn span(tension: f64) -> Tangents {
@@ -147,7 +154,7 @@ where
     let scale = 1.0 - tangents.tension;
     let weighted = |dl: T, hl: f64, dr: T, hr: f64| match tangents.rule {
         TangentRule::Weighted => (dl * hr + dr * hl) * (scale / (hl + hr)),
-        TangentRule::Span | TangentRule::Chord => (dl * hl + dr * hr) * (scale / (hl + hr)),
+        TangentRule::Span | TangentRule::Chord | TangentRule::Rounded => (dl * hl + dr * hr) * (scale / (hl + hr)),
         TangentRule::Guarded => {
             let b = (SPACING_GUARD * hl.min(hr) / hl.max(hr)).min(1.0);
             (dl * (b * hr + (1.0 - b) * hl) + dr * (b * hl + (1.0 - b) * hr)) * (scale / (hl + hr))

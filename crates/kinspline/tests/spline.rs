@@ -572,7 +572,9 @@ fn the_accuracy_on_a_smooth_motion_is_what_a_cubic_gives() {
     let times: Vec<f64> = (0..=30).map(|i| i as f64 * 0.1).collect();
     let keys = keys(&times);
     for (name, o) in open_modes() {
-        if o.rotation_tangents.rule == kinspline::TangentRule::Chord || o.rotation_tangents.tension > 0.0 {
+        if matches!(o.rotation_tangents.rule, kinspline::TangentRule::Chord | kinspline::TangentRule::Rounded)
+            || o.rotation_tangents.tension > 0.0
+        {
             continue; // piecewise linear and tensed tangents are not cubic-accurate by design
         }
         let s = build(&times, &keys, &o);

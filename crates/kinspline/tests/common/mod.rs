@@ -31,6 +31,7 @@ pub fn open_modes() -> Vec<(&'static str, SplineOptions)> {
         ("robust", kinspline::selection::robust(0.0)),
         ("robust-tension", kinspline::selection::robust(0.5)),
         ("linear", kinspline::selection::linear()),
+        ("rounded", kinspline::selection::rounded()),
         ("paper", SplineOptions::paper()),
         ("paper-natural", SplineOptions { ends: EndCondition::Natural, ..SplineOptions::paper() }),
         (
