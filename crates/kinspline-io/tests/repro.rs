@@ -315,7 +315,7 @@ fn quoted_body_names_keep_their_spaces() {
     use kinspline_io::{read_pose_table, TableOptions};
     let rows = "body,time,qw,qx,qy,qz,x,y,z\n\
                 \"a\",0,1,0,0,0,0,0,0\n\"a \",0,1,0,0,0,1,0,0\n a ,1,1,0,0,0,2,0,0\n\
-                \"a \",1,1,0,0,0,3,0,0\r\n\"x,\"\" b \",0,1,0,0,0,4,0,0\n";
+                \"a \",1,1,0,0,0,3,0,0\r\n\"x,\"\" b \",0,1,0,0,0,4,0,0\n\"x,\"\" b \",1,1,0,0,0,5,0,0\n";
     let table = read_pose_table(rows.as_bytes(), "quoted.csv", &TableOptions::default()).unwrap();
     let names: Vec<_> = table.bodies.iter().map(|b| b.name.clone().unwrap()).collect();
     assert_eq!(names, ["a", "a ", "x,\" b "]);

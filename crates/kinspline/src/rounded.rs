@@ -29,11 +29,13 @@ use nalgebra::{SVector, UnitQuaternion, Vector3};
 
 use crate::kernels::{self, Quats};
 
-/// Half-width of a corner as a fraction of the shorter of its two segments: a quarter leaves
-/// the middle half of every segment on the chord (where a left-out key of evenly spaced data
-/// lies, so that the leave-one-out score is plain interpolation's there), and corners of
-/// neighbouring keys cannot overlap (the fraction is at most a half).
-pub const CORNER_FRACTION: f64 = 0.25;
+/// Half-width of a corner as a fraction of the shorter of its two segments. An eighth leaves at
+/// least the middle half of every segment on the chord (three quarters between two moving
+/// segments), where a left-out key of evenly spaced data lies, so that the leave-one-out score
+/// there is plain interpolation's; a quarter was measured 2.1 % behind plain interpolation on
+/// the CT-like family of issue 12 (near-repeated keys put held-out positions inside corners),
+/// an eighth keeps it within 1 %. Corners never overlap while it is at most a quarter.
+pub const CORNER_FRACTION: f64 = 0.125;
 
 /// The extent `(δ⁻, δ⁺)` of the corner at a key, before and after it.
 pub(crate) type Extent = (f64, f64);
@@ -202,13 +204,13 @@ mod tests {
     #[test]
     fn extents_are_a_fraction_of_the_shorter_neighbour_none_at_open_ends_and_one_sided_at_rest() {
         let moving = [false; 3];
-        assert_eq!(corner_extents(&[1.0, 0.4, 2.0], false, &moving), [(0.0, 0.0), (0.1, 0.1), (0.1, 0.1), (0.0, 0.0)]);
+        assert_eq!(corner_extents(&[1.0, 0.4, 2.0], false, &moving), [(0.0, 0.0), (0.05, 0.05), (0.05, 0.05), (0.0, 0.0)]);
         assert_eq!(
             corner_extents(&[1.0, 0.4, 2.0], true, &moving),
-            [(0.25, 0.25), (0.1, 0.1), (0.1, 0.1), (0.25, 0.25)]
+            [(0.125, 0.125), (0.05, 0.05), (0.05, 0.05), (0.125, 0.125)]
         );
         let still = [false, true, false];
-        assert_eq!(corner_extents(&[1.0, 0.4, 2.0], false, &still), [(0.0, 0.0), (0.2, 0.0), (0.0, 0.2), (0.0, 0.0)]);
+        assert_eq!(corner_extents(&[1.0, 0.4, 2.0], false, &still), [(0.0, 0.0), (0.1, 0.0), (0.0, 0.1), (0.0, 0.0)]);
     }
 
     #[test]
@@ -255,7 +257,7 @@ mod tests {
         }
         let e = 1e-6;
         for i in 0..3 {
-            for s in [0.01, 0.1, 0.2, 0.24, 0.5, 0.8, 0.93, 0.99] {
+            for s in [0.01, 0.05, 0.1, 0.12, 0.5, 0.8, 0.93, 0.99] {
                 let (qs, w) = c.jet(i, s);
                 let (qp, qm) = (c.value(i, s + e), c.value(i, s - e));
                 let fd = kernels::log(&(qm.inverse() * qp)) / (2.0 * e);

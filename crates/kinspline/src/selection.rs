@@ -94,7 +94,7 @@ pub fn linear() -> SplineOptions {
 
 /// [`linear`] with the corner at every interior key rounded ([`crate::rounded`],
 /// [`TangentRule::Rounded`](crate::TangentRule::Rounded)): C¹, and plain interpolation over
-/// the middle half of every segment.
+/// at least the middle half of every segment.
 pub fn rounded() -> SplineOptions {
     let t = crate::Tangents::ROUNDED;
     SplineOptions { rotation_tangents: t, translation_tangents: t, ..SplineOptions::time_aware() }
@@ -115,7 +115,7 @@ pub fn rounded() -> SplineOptions {
 /// too, and every one is at least C¹ in the real parameter, so the default is. `rounded` is the
 /// floor of issue 12 (plain slerp + linear, [`linear`]) made a C¹ candidate: where the
 /// cross-validation finds plain interpolation the better predictor, the default follows it
-/// except within a quarter interval of the keys.
+/// except within an eighth interval of the keys.
 pub fn auto_candidates() -> Vec<(&'static str, SplineOptions)> {
     vec![
         ("robust", robust(0.0)),

@@ -69,7 +69,7 @@ pub enum TangentRule {
     /// are held to (issue 12). The curves handle it themselves (one velocity per key cannot
     /// express it); [`velocities_with`] treats it as [`TangentRule::Span`].
     Chord,
-    /// [`TangentRule::Chord`] with the corner at every interior key rounded over a quarter of
+    /// [`TangentRule::Chord`] with the corner at every interior key rounded over an eighth of
     /// the shorter neighbouring interval ([`crate::rounded`]): C¹ through every key, and plain
     /// interpolation elsewhere. Like [`TangentRule::Chord`] the curves handle it themselves.
     Rounded,
