@@ -132,7 +132,7 @@ impl ArcTables {
         speed: impl Fn(usize, f64) -> f64 + Sync + Send,
         ends: impl Fn(usize) -> (f64, f64) + Sync + Send,
     ) -> Self {
-        let blocks = crate::map_blocks(segments.div_ceil(BLOCK), 2, |k| {
+        let blocks = crate::parallel::map_blocks(segments.div_ceil(BLOCK), 2, |k| {
             ArcBlock::tabulate(k * BLOCK..segments.min((k + 1) * BLOCK), &speeds, &pairs, &speed, &ends)
         });
         ArcTables { blocks }

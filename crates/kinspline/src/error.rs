@@ -1,5 +1,11 @@
 //! The library's error type.
 
+/// Largest accepted magnitude of any input value (parameter, quaternion component,
+/// translation): squares and products of two such values stay finite (1e300 < f64::MAX ≈
+/// 1.8e308), so norms, determinants and spline coefficients cannot overflow. Beyond it a key is
+/// refused with [`Error::TooLarge`].
+pub const MAX_MAGNITUDE: f64 = 1e150;
+
 /// Everything that can go wrong building or evaluating a [`crate::KinematicSpline`]. Indices are
 /// zero-based key (or query) indices as passed in.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -26,8 +32,8 @@ pub enum Error {
         /// Which value (`"parameter"`, `"rotation"`, `"translation"`).
         what: &'static str,
     },
-    /// A value exceeds [`crate::MAX_MAGNITUDE`] (its square would overflow).
-    #[error("key {index}: a value exceeds {:e} in magnitude", crate::MAX_MAGNITUDE)]
+    /// A value exceeds [`MAX_MAGNITUDE`] (its square would overflow).
+    #[error("key {index}: a value exceeds {:e} in magnitude", MAX_MAGNITUDE)]
     TooLarge {
         /// Key index.
         index: usize,

@@ -25,6 +25,10 @@
 
 use nalgebra::{Isometry3, Matrix3, Translation3, Unit, UnitQuaternion, Vector3};
 
+use crate::parallel::map_indices;
+use crate::slerp::same_hemisphere;
+use crate::Error;
+
 /// Default threshold below which a key's axis location is treated as ill-conditioned: 1°, the
 /// value used by Ancillao's `calcFHA` (finite helical axis) code and in the notes §1.6; at 1° a
 /// pose error of 1 mm already moves the axis by ~57 mm.
@@ -155,6 +159,36 @@ pub enum HamReference {
     Pose(Isometry3<f64>),
 }
 
+impl HamReference {
+    /// The reference pose for the keys `poses`.
+    pub(crate) fn pose_among(&self, poses: &[Isometry3<f64>]) -> Result<Isometry3<f64>, Error> {
+        match self {
+            HamReference::FirstKey => poses.first().copied().ok_or(Error::TooFewKeys { found: 0 }),
+            HamReference::Key(k) => {
+                poses.get(*k).copied().ok_or(Error::ReferenceOutOfRange { index: *k, keys: poses.len() })
+            }
+            HamReference::Identity => Ok(Isometry3::identity()),
+            HamReference::Pose(p) => Ok(*p),
+        }
+    }
+}
+
+/// The helical axes of `poses` relative to `reference`, by the paper's rule (see
+/// [`helical_series`]); the function behind the `kinspline ham` command.
+pub fn helical_axes(
+    times: &[f64],
+    poses: &[Isometry3<f64>],
+    reference: &HamReference,
+    min_angle: f64,
+) -> Result<Vec<KeyAxis>, Error> {
+    if times.len() != poses.len() {
+        return Err(Error::LengthMismatch { times: times.len(), poses: poses.len() });
+    }
+    let r = reference.pose_among(poses)?;
+    let motions: Vec<_> = poses.iter().map(|p| relative_motion(p, &r)).collect();
+    Ok(helical_series(&motions, times, min_angle))
+}
+
 /// The helical axis of one key of a series, relative to the reference.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct KeyAxis {
@@ -181,7 +215,7 @@ pub struct KeyAxis {
 pub fn helical_series(motions: &[Isometry3<f64>], times: &[f64], min_angle: f64) -> Vec<KeyAxis> {
     let mut motions = motions.to_vec();
     let (axes, good) = series_axes(&mut motions, times, min_angle);
-    crate::map_indices(axes.len(), |i| KeyAxis {
+    map_indices(axes.len(), |i| KeyAxis {
         axis: axes[i],
         well_conditioned: good[i],
         residual: residual(&axes[i], good[i], &motions[i]),
@@ -213,7 +247,7 @@ pub(crate) fn series_axes(
     let defined = |m: &Isometry3<f64>| 2.0 * m.rotation.imag().norm() > AXIS_DIRECTION_MIN_ANGLE;
     for i in 1..motions.len() {
         let prev = motions[i - 1].rotation;
-        motions[i].rotation = crate::slerp::same_hemisphere(&motions[i].rotation, &prev);
+        motions[i].rotation = same_hemisphere(&motions[i].rotation, &prev);
     }
     if let Some(first) = motions.iter().find(|m| defined(m)) {
         if first.rotation.w < 0.0 {
@@ -221,7 +255,7 @@ pub(crate) fn series_axes(
         }
     }
     let motions = &*motions;
-    let mut axes: Vec<HelicalAxis> = crate::map_indices(motions.len(), |i| HelicalAxis::of_motion(&motions[i]));
+    let mut axes: Vec<HelicalAxis> = map_indices(motions.len(), |i| HelicalAxis::of_motion(&motions[i]));
     // (1) Sign continuity, starting from the first key with a defined axis.
     if let Some(first) = motions.iter().position(defined) {
         let mut prev = axes[first].direction;

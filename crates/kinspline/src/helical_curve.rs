@@ -155,7 +155,7 @@ impl HelicalCurve {
     ) -> Result<Self, Error> {
         let n = keys.len() - 1;
         let blend = Blend::new(min_angle);
-        let mut motions = crate::map_indices(keys.len(), |i| relative_motion(&keys[i], &reference));
+        let mut motions = crate::parallel::map_indices(keys.len(), |i| relative_motion(&keys[i], &reference));
         let (mut axes, good) = series_axes(&mut motions, knots, min_angle);
         let key = |i: usize| if layout.closed && i == n { 0 } else { i };
         let v_at = |i: usize, s: f64| (rotation(i, s) * reference.rotation.inverse()).imag();
@@ -204,7 +204,7 @@ impl HelicalCurve {
                 ));
             }
         }
-        let x: Vec<SVector<f64, DIM>> = crate::map_indices(keys.len(), |i| {
+        let x: Vec<SVector<f64, DIM>> = crate::parallel::map_indices(keys.len(), |i| {
             let (a, g) = (&axes[key(i)], good[key(i)]);
             let (l, r) = (a.location, residual(a, g, &motions[key(i)]));
             let d = keys[key(i)].translation.vector;

@@ -262,7 +262,7 @@ where
         let a = n - 2;
         last_extra = jac(a).scale(6.0 / (h[a] * h[a]));
     }
-    let rows = crate::map_indices(n + 1, |k| {
+    let rows = crate::parallel::map_indices(n + 1, |k| {
         // Stationary segments rest: zero velocity at both of their knots.
         if rests(k, stationary) {
             return Row { lower: zero_b, diag: B::identity(), upper: zero_b, rhs: zero_v };

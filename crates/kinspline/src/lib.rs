@@ -108,6 +108,7 @@
 #![warn(missing_docs)]
 
 pub mod arc_length;
+mod auto;
 mod banded;
 mod bezier;
 pub mod continuity;
@@ -118,93 +119,27 @@ mod hermite;
 pub mod kernels;
 pub mod lie;
 mod options;
+mod parallel;
 pub mod registration;
 mod rotation_c2;
 pub mod selection;
+mod series;
 pub mod slerp;
 mod spline;
 mod tangents;
 
 pub use bezier::sclerp;
-pub use error::Error;
-pub use helical_axis::{helical_series, relative_motion, HamReference, HelicalAxis, KeyAxis, AXIS_MIN_ANGLE};
+pub use error::{Error, MAX_MAGNITUDE};
+pub use helical_axis::{
+    helical_axes, helical_series, relative_motion, HamReference, HelicalAxis, KeyAxis, AXIS_MIN_ANGLE,
+};
 pub use options::{
     Closure, OutOfRange, RotationMode, SplineOptions, Synchronisation, TranslationMode, TranslationSpline,
     DEFAULT_TIME_WEIGHT,
 };
 pub use rotation_c2::{C2_ITERATION_TOLERANCE, C2_MAX_ITERATIONS};
 pub use spline::{
-    Acceleration, KinematicSpline, Sample, CLOSING_TOLERANCE, HALF_TURN_TOLERANCE, MAX_MAGNITUDE, STATIONARY_ANGLE,
+    Acceleration, KinematicSpline, Sample, CLOSING_TOLERANCE, HALF_TURN_TOLERANCE, STATIONARY_ANGLE,
     UNIT_NORM_TOLERANCE,
 };
 pub use tangents::{EndCondition, TangentRule, Tangents};
-
-/// The helical axes of `poses` relative to `reference`, by the paper's rule (see
-/// [`helical_series`]); the function behind the `kinspline ham` command.
-pub fn helical_axes(
-    times: &[f64],
-    poses: &[nalgebra::Isometry3<f64>],
-    reference: &HamReference,
-    min_angle: f64,
-) -> Result<Vec<KeyAxis>, Error> {
-    if times.len() != poses.len() {
-        return Err(Error::LengthMismatch { times: times.len(), poses: poses.len() });
-    }
-    let r = match reference {
-        HamReference::FirstKey => *poses.first().ok_or(Error::TooFewKeys { found: 0 })?,
-        HamReference::Key(k) => *poses.get(*k).ok_or(Error::ReferenceOutOfRange { index: *k, keys: poses.len() })?,
-        HamReference::Identity => nalgebra::Isometry3::identity(),
-        HamReference::Pose(p) => *p,
-    };
-    let motions: Vec<_> = poses.iter().map(|p| relative_motion(p, &r)).collect();
-    Ok(helical_series(&motions, times, min_angle))
-}
-
-/// Below this many items, per-item build work runs on the calling thread: spreading it costs
-/// more than it saves.
-#[cfg(feature = "parallel")]
-const PARALLEL_BUILD_MIN: usize = 4096;
-
-/// `(0..n).map(f).collect()`, on all threads (rayon) when the `parallel` feature is on and `n`
-/// is large. `f` is pure, so the result is the same either way.
-pub(crate) fn map_indices<T: Send>(n: usize, f: impl Fn(usize) -> T + Sync + Send) -> Vec<T> {
-    #[cfg(feature = "parallel")]
-    return map_blocks(n, PARALLEL_BUILD_MIN, f);
-    #[cfg(not(feature = "parallel"))]
-    (0..n).map(f).collect()
-}
-
-/// [`map_indices`] for items that are themselves blocks of work: on all threads from `min`
-/// items up.
-pub(crate) fn map_blocks<T: Send>(n: usize, min: usize, f: impl Fn(usize) -> T + Sync + Send) -> Vec<T> {
-    #[cfg(feature = "parallel")]
-    if n >= min {
-        use rayon::prelude::*;
-        return (0..n).into_par_iter().map(f).collect();
-    }
-    #[cfg(not(feature = "parallel"))]
-    let _ = min;
-    (0..n).map(f).collect()
-}
-
-/// `(a(), b())`, the two on different threads when the `parallel` feature is on.
-pub(crate) fn join<A: Send, B: Send>(a: impl FnOnce() -> A + Send, b: impl FnOnce() -> B + Send) -> (A, B) {
-    #[cfg(feature = "parallel")]
-    return rayon::join(a, b);
-    #[cfg(not(feature = "parallel"))]
-    (a(), b())
-}
-
-/// Writes `a[i] = f(i)` for every `i`, in place, on all threads when the `parallel` feature is
-/// on and the slice is long (as [`map_indices`], without allocating).
-pub(crate) fn fill<A: Send>(a: &mut [A], f: impl Fn(usize) -> A + Sync + Send) {
-    #[cfg(feature = "parallel")]
-    if a.len() >= PARALLEL_BUILD_MIN {
-        use rayon::prelude::*;
-        a.par_iter_mut().enumerate().for_each(|(i, x)| *x = f(i));
-        return;
-    }
-    for (i, x) in a.iter_mut().enumerate() {
-        *x = f(i);
-    }
-}

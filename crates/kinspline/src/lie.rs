@@ -16,11 +16,11 @@
 
 use nalgebra::{Isometry3, Matrix3, Translation3, UnitQuaternion, Vector3, Vector6};
 
-use crate::kernels;
+use crate::series;
 use crate::slerp::{from_rotvec, rotvec};
 
 /// Below this angle (rad) the coefficients `a`, `b` and their derivatives are taken from their
-/// power series ([`crate::kernels`], twelve terms, exact to rounding up to `θ = 2`); above it,
+/// power series (`crate::series`, twelve terms, exact to rounding up to `θ = 2`); above it,
 /// the direct formulas, whose relative rounding error grows like `ε/θ²` (`ε/θ⁴` for the
 /// derivative coefficients), lose at most a few ulps.
 const SERIES_BELOW: f64 = 2.0;
@@ -28,7 +28,7 @@ const SERIES_BELOW: f64 = 2.0;
 /// `a(θ) = (1 − cos θ)/θ²`.
 pub(crate) fn coef_a(t: f64) -> f64 {
     if t < SERIES_BELOW {
-        kernels::series_a(t * t)
+        series::series_a(t * t)
     } else {
         let s = (0.5 * t).sin();
         2.0 * s * s / (t * t)
@@ -38,7 +38,7 @@ pub(crate) fn coef_a(t: f64) -> f64 {
 /// `b(θ) = (θ − sin θ)/θ³`.
 pub(crate) fn coef_b(t: f64) -> f64 {
     if t < SERIES_BELOW {
-        kernels::series_b(t * t)
+        series::series_b(t * t)
     } else {
         (t - t.sin()) / (t * t * t)
     }
@@ -47,7 +47,7 @@ pub(crate) fn coef_b(t: f64) -> f64 {
 /// `a'(θ)/θ`, the derivative coefficient of `a`.
 fn coef_da(t: f64) -> f64 {
     if t < SERIES_BELOW {
-        kernels::series_da(t * t)
+        series::series_da(t * t)
     } else {
         (t * t.sin() - 2.0 * (1.0 - t.cos())) / (t * t * t * t)
     }
@@ -56,7 +56,7 @@ fn coef_da(t: f64) -> f64 {
 /// `b'(θ)/θ`.
 fn coef_db(t: f64) -> f64 {
     if t < SERIES_BELOW {
-        kernels::series_db(t * t)
+        series::series_db(t * t)
     } else {
         let t2 = t * t;
         (1.0 - t.cos()) / (t2 * t) * (1.0 / t) - 3.0 * (t - t.sin()) / (t2 * t2 * t)
@@ -64,11 +64,11 @@ fn coef_db(t: f64) -> f64 {
 }
 
 /// `c(θ) = (1 − (θ/2) cot(θ/2))/θ²`, the `[φ]×²` coefficient of `J⁻¹`, from its series in `θ²`
-/// (Bernoulli numbers; [`crate::kernels`]) below 1 rad, where twelve terms are exact to
+/// (Bernoulli numbers; `crate::series`) below 1 rad, where twelve terms are exact to
 /// rounding; above, the direct formula loses at most `12 ε/θ² ≈ 3e-15` relative.
 pub(crate) fn coef_c(t: f64) -> f64 {
-    if t * t <= kernels::JACOBIAN_C_MAX_ANGLE_SQ {
-        kernels::series_c(t * t)
+    if t * t <= series::JACOBIAN_C_MAX_ANGLE_SQ {
+        series::series_c(t * t)
     } else {
         let h = 0.5 * t;
         (1.0 - h * h.cos() / h.sin()) / (t * t)

@@ -16,10 +16,10 @@ use crate::banded;
 use crate::hermite::{c2_nonlinear_rhs, c2_rows, effective_ends};
 use crate::kernels;
 use crate::lie::{right_jacobian, right_jacobian_derivative, right_jacobian_derivative_along, right_jacobian_inverse};
+use crate::parallel::{fill, map_indices};
 use crate::slerp::{from_rotvec, rotvec};
 use crate::tangents::EndCondition;
 use crate::Error;
-use crate::{fill, map_indices};
 
 /// The fixed-point iteration stops when no knot velocity changes by more than this many radians
 /// per segment (`|Δω| Δt`): far below any measurable rotation, and reached in a handful of

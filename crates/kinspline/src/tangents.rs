@@ -215,7 +215,7 @@ pub(crate) fn shoemake_controls(
     let third = 1.0 / 3.0;
     // The keys are independent (on all threads when long); the first degenerate one is reported.
     let degenerate = std::sync::atomic::AtomicUsize::new(usize::MAX);
-    let mut c = crate::map_indices(n + 1, |i| {
+    let mut c = crate::parallel::map_indices(n + 1, |i| {
         let prev = if i > 0 {
             Some(q[i - 1])
         } else if closed && n >= 2 {
