@@ -152,96 +152,106 @@ const DENSE_SAMPLES: usize = 1500;
 
 pub fn run(a: Args) -> Result<(), CliError> {
     match a.figure {
-        Kind::Ham { common, gold } => {
-            let l = load(&common)?;
-            let data = |e: kinspline::Error| CliError::Data(format!("{}: {e}", l.file));
-            let (t, s) = dense(&l.spline, DENSE_SAMPLES).map_err(data)?;
-            let poses: Vec<_> = s.iter().map(|x| x.pose).collect();
-            let min_angle = l.spline.options().axis_min_angle;
-            let (keys, curve) = ham_points(&l.body.times, &l.body.poses, &t, &poses, min_angle).map_err(data)?;
-            let gold_in = gold.as_deref().map(Input::parse);
-            let gold_points = match &gold_in {
-                Some(g) => {
-                    let gt = read_pose_table(
-                        &g.read_all()?,
-                        &g.display_name(),
-                        &TableOptions { parameter: common.by.clone(), ..TableOptions::default() },
-                    )?;
-                    let gb = match &l.body.name {
-                        Some(n) => gt.bodies.iter().find(|b| b.name.as_ref() == Some(n)).cloned(),
-                        None => gt.bodies.first().cloned(),
-                    }
-                    .ok_or_else(|| CliError::Data(format!("{}: no matching body", g.display_name())))?;
-                    Some(ham_points(&l.body.times, &l.body.poses, &gb.times, &gb.poses, min_angle).map_err(data)?.1)
-                }
-                None => None,
-            };
-            let fig = HamFigure {
-                title: title(&l, "Helical axis of motion"),
-                parameter: parameter_label(&l.parameter),
-                unit: common.unit.clone(),
-                configuration: l.configuration.clone(),
-                keys,
-                curve,
-                gold: gold_points,
-            };
-            let mut inputs = vec![&l.input];
-            if let Some(g) = &gold_in {
-                inputs.push(g);
-            }
-            write_figure(&fig, &common.output, common.size, &inputs)
-        }
-        Kind::Path { common, spacing, triad } => {
-            let l = load(&common)?;
-            let data = |e: kinspline::Error| CliError::Data(format!("{}: {e}", l.file));
-            let grid: Vec<f64> = match spacing {
-                Some(s) if s.is_finite() && s > 0.0 => l.spline.uniform_parameters(s),
-                Some(s) => return Err(CliError::Usage(format!("--spacing {s} must be positive"))),
-                None => l
-                    .spline
-                    .knots()
-                    .windows(2)
-                    .flat_map(|w| (1..4).map(move |j| w[0] + (w[1] - w[0]) * j as f64 / 4.0))
-                    .collect(),
-            };
-            let interpolated = l.spline.poses(&grid).map_err(data)?;
-            let (_, s) = dense(&l.spline, DENSE_SAMPLES).map_err(data)?;
-            let axes = kinspline::helical_axes(
-                &l.body.times,
-                &l.body.poses,
-                &kinspline::HamReference::FirstKey,
-                l.spline.options().axis_min_angle,
-            )
-            .map_err(data)?
-            .into_iter()
-            .filter(|k| k.well_conditioned)
-            .map(|k| (k.axis.location, k.axis.direction.into_inner()))
-            .collect();
-            let fig = PathFigure {
-                title: title(&l, "Path of the body"),
-                unit: common.unit.clone(),
-                keys: l.body.poses.clone(),
-                interpolated,
-                path: s.iter().map(|x| x.pose.translation.vector).collect(),
-                axes,
-                triad,
-            };
-            write_figure(&fig, &common.output, common.size, &[&l.input])
-        }
-        Kind::Velocity { common } => {
-            let l = load(&common)?;
-            let (t, s) = dense(&l.spline, DENSE_SAMPLES).map_err(|e| CliError::Data(format!("{}: {e}", l.file)))?;
-            let unit =
-                if l.parameter == "time" { "rad/s".to_string() } else { format!("rad per unit of {}", l.parameter) };
-            let fig = VelocityFigure {
-                title: title(&l, "Angular velocity"),
-                parameter: parameter_label(&l.parameter),
-                unit,
-                configuration: l.configuration.clone(),
-                samples: t.iter().zip(&s).map(|(t, x)| (*t, x.angular_velocity)).collect(),
-                knots: l.spline.knots().to_vec(),
-            };
-            write_figure(&fig, &common.output, common.size, &[&l.input])
-        }
+        Kind::Ham { common, gold } => plot_ham(&common, gold.as_deref()),
+        Kind::Path { common, spacing, triad } => plot_path(&common, spacing, triad),
+        Kind::Velocity { common } => plot_velocity(&common),
     }
+}
+
+/// `plot ham`: the helical axis of the keys and of the interpolation, and of the gold
+/// standard when given.
+fn plot_ham(common: &Common, gold: Option<&str>) -> Result<(), CliError> {
+    let l = load(common)?;
+    let data = |e: kinspline::Error| CliError::Data(format!("{}: {e}", l.file));
+    let (t, s) = dense(&l.spline, DENSE_SAMPLES).map_err(data)?;
+    let poses: Vec<_> = s.iter().map(|x| x.pose).collect();
+    let min_angle = l.spline.options().axis_min_angle;
+    let (keys, curve) = ham_points(&l.body.times, &l.body.poses, &t, &poses, min_angle).map_err(data)?;
+    let gold_in = gold.map(Input::parse);
+    let gold_points = match &gold_in {
+        Some(g) => {
+            let gt = read_pose_table(
+                &g.read_all()?,
+                &g.display_name(),
+                &TableOptions { parameter: common.by.clone(), ..TableOptions::default() },
+            )?;
+            let gb = match &l.body.name {
+                Some(n) => gt.bodies.iter().find(|b| b.name.as_ref() == Some(n)).cloned(),
+                None => gt.bodies.first().cloned(),
+            }
+            .ok_or_else(|| CliError::Data(format!("{}: no matching body", g.display_name())))?;
+            Some(ham_points(&l.body.times, &l.body.poses, &gb.times, &gb.poses, min_angle).map_err(data)?.1)
+        }
+        None => None,
+    };
+    let fig = HamFigure {
+        title: title(&l, "Helical axis of motion"),
+        parameter: parameter_label(&l.parameter),
+        unit: common.unit.clone(),
+        configuration: l.configuration.clone(),
+        keys,
+        curve,
+        gold: gold_points,
+    };
+    let mut inputs = vec![&l.input];
+    if let Some(g) = &gold_in {
+        inputs.push(g);
+    }
+    write_figure(&fig, &common.output, common.size, &inputs)
+}
+
+/// `plot path`: the key triads, interpolated poses and helical axes in orthographic and
+/// oblique views.
+fn plot_path(common: &Common, spacing: Option<f64>, triad: Option<f64>) -> Result<(), CliError> {
+    let l = load(common)?;
+    let data = |e: kinspline::Error| CliError::Data(format!("{}: {e}", l.file));
+    let grid: Vec<f64> = match spacing {
+        Some(s) if s.is_finite() && s > 0.0 => l.spline.uniform_parameters(s),
+        Some(s) => return Err(CliError::Usage(format!("--spacing {s} must be positive"))),
+        None => l
+            .spline
+            .knots()
+            .windows(2)
+            .flat_map(|w| (1..4).map(move |j| w[0] + (w[1] - w[0]) * j as f64 / 4.0))
+            .collect(),
+    };
+    let interpolated = l.spline.poses(&grid).map_err(data)?;
+    let (_, s) = dense(&l.spline, DENSE_SAMPLES).map_err(data)?;
+    let axes = kinspline::helical_axes(
+        &l.body.times,
+        &l.body.poses,
+        &kinspline::HamReference::FirstKey,
+        l.spline.options().axis_min_angle,
+    )
+    .map_err(data)?
+    .into_iter()
+    .filter(|k| k.well_conditioned)
+    .map(|k| (k.axis.location, k.axis.direction.into_inner()))
+    .collect();
+    let fig = PathFigure {
+        title: title(&l, "Path of the body"),
+        unit: common.unit.clone(),
+        keys: l.body.poses.clone(),
+        interpolated,
+        path: s.iter().map(|x| x.pose.translation.vector).collect(),
+        axes,
+        triad,
+    };
+    write_figure(&fig, &common.output, common.size, &[&l.input])
+}
+
+/// `plot velocity`: the angular velocity, knots marked.
+fn plot_velocity(common: &Common) -> Result<(), CliError> {
+    let l = load(common)?;
+    let (t, s) = dense(&l.spline, DENSE_SAMPLES).map_err(|e| CliError::Data(format!("{}: {e}", l.file)))?;
+    let unit = if l.parameter == "time" { "rad/s".to_string() } else { format!("rad per unit of {}", l.parameter) };
+    let fig = VelocityFigure {
+        title: title(&l, "Angular velocity"),
+        parameter: parameter_label(&l.parameter),
+        unit,
+        configuration: l.configuration.clone(),
+        samples: t.iter().zip(&s).map(|(t, x)| (*t, x.angular_velocity)).collect(),
+        knots: l.spline.knots().to_vec(),
+    };
+    write_figure(&fig, &common.output, common.size, &[&l.input])
 }

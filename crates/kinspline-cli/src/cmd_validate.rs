@@ -3,9 +3,9 @@
 use std::io::Write;
 
 use kinspline_io::output::write_atomically;
-use kinspline_io::{read_pose_table, Input};
+use kinspline_io::{read_pose_table, BodyTrack, Input};
 use kinspline_validate::study::compare;
-use kinspline_validate::{decimate, standard_configurations, Comparison, Configuration, Summary};
+use kinspline_validate::{decimate, standard_configurations, Comparison, Configuration, Decimation, Summary};
 
 use crate::errors::CliError;
 use crate::spline_args::SplineArgs;
@@ -67,6 +67,48 @@ pub fn run(a: Args) -> Result<(), CliError> {
     let file = input.display_name();
     let table = read_pose_table(&input.read_all()?, &file, &a.table.options(&a.by)?)?;
     crate::table_warnings::warn(&table, &file);
+    let configs = configurations(&a)?;
+    let min_angle = a.spline.axis_min_angle.to_radians();
+    // The tables go where they do not mix with the JSON.
+    let json_to_stdout = a.json.as_deref() == Some("-");
+    let mut report: Box<dyn Write> =
+        if json_to_stdout { Box::new(std::io::stderr()) } else { Box::new(std::io::stdout()) };
+    let mut plot_names = crate::file_names::UniqueNames::default();
+    let mut json = String::from("{\n  \"file\": ");
+    json.push_str(&json_string(&file));
+    json.push_str(&format!(",\n  \"decimate\": {},\n  \"bodies\": [\n", a.decimate));
+    for (bi, body) in table.bodies.iter().enumerate() {
+        let d = decimate(body.times.len(), a.decimate);
+        if d.keys.len() < 2 || d.held_out.is_empty() {
+            return Err(CliError::Data(format!(
+                "{file}: {} poses are too few to keep every {}th and hold out the rest",
+                body.times.len(),
+                a.decimate
+            )));
+        }
+        let results = compare_all(&configs, body, &d, min_angle, &file);
+        write_report(&mut report, &a, body, &d, &results)?;
+        if let Some(dir) = &a.plot {
+            write_plots(dir, &a, &input, &file, body, &results, &mut plot_names)?;
+        }
+        writeln!(report).map_err(report_error)?;
+        json.push_str(&body_json(body, &d, &results));
+        json.push_str(&format!("{}\n", if bi + 1 < table.bodies.len() { "," } else { "" }));
+    }
+    json.push_str("  ]\n}\n");
+    if let Some(path) = &a.json {
+        if path == "-" {
+            std::io::stdout().write_all(json.as_bytes()).map_err(|e| CliError::Io(format!("<stdout>: {e}")))?;
+        } else {
+            write_atomically(std::path::Path::new(path), &[&input], json.as_bytes())?;
+        }
+    }
+    Ok(())
+}
+
+/// The configurations to compare: the standard ones, or those `--only` names (`custom` being
+/// the one the spline options describe).
+fn configurations(a: &Args) -> Result<Vec<Configuration>, CliError> {
     let mut configs = standard_configurations();
     let custom = match a.spline.preset {
         crate::spline_args::Preset::Default | crate::spline_args::Preset::Auto => Configuration::auto(),
@@ -86,102 +128,103 @@ pub fn run(a: Args) -> Result<(), CliError> {
         }
         configs.retain(|c| only.contains(&c.name));
     }
-    let min_angle = a.spline.axis_min_angle.to_radians();
-    // The tables go where they do not mix with the JSON.
-    let json_to_stdout = a.json.as_deref() == Some("-");
-    let mut report: Box<dyn Write> =
-        if json_to_stdout { Box::new(std::io::stderr()) } else { Box::new(std::io::stdout()) };
-    let report_error = |e: std::io::Error| CliError::Io(format!("cannot write the report: {e}"));
-    let mut plot_names = crate::file_names::UniqueNames::default();
-    let mut json = String::from("{\n  \"file\": ");
-    json.push_str(&json_string(&file));
-    json.push_str(&format!(",\n  \"decimate\": {},\n  \"bodies\": [\n", a.decimate));
-    for (bi, body) in table.bodies.iter().enumerate() {
-        let d = decimate(body.times.len(), a.decimate);
-        if d.keys.len() < 2 || d.held_out.is_empty() {
-            return Err(CliError::Data(format!(
-                "{file}: {} poses are too few to keep every {}th and hold out the rest",
-                body.times.len(),
-                a.decimate
-            )));
-        }
-        let results: Vec<Comparison> = configs
-            .iter()
-            .filter_map(|c| match compare(c, &body.times, &body.poses, &d, &body.poses[0], min_angle) {
-                Ok(r) => Some(r),
-                Err(e) => {
-                    eprintln!(
-                        "kinspline: {}: configuration {} failed: {e}",
-                        body.name.as_deref().unwrap_or(&file),
-                        c.name
-                    );
-                    None
-                }
-            })
-            .collect();
-        let title = body.name.as_deref().map(|n| format!("body {n}: ")).unwrap_or_default();
-        writeln!(
-            report,
-            "{title}{} poses, keys every {}th ({} keys), {} held out",
-            body.times.len(),
-            a.decimate,
-            d.keys.len(),
-            d.held_out.len()
-        )
-        .map_err(report_error)?;
-        write!(report, "{}", if a.markdown { render_markdown(&results) } else { render(&results) })
-            .map_err(report_error)?;
-        if let Some(dir) = &a.plot {
-            std::fs::create_dir_all(dir)
-                .map_err(|e| CliError::Io(format!("{}: cannot create directory: {e}", dir.display())))?;
-            let suffix = body.name.as_deref().map(|n| format!("-{}", plot_names.file_part(n))).unwrap_or_default();
-            let what = body.name.as_deref().map(|n| format!("{file}, body {n}")).unwrap_or_else(|| file.clone());
-            let errors = kinspline_plot::validation::ErrorFigure {
-                title: format!("Held-out errors, keys every {}th — {what}", a.decimate),
-                unit: a.unit.clone(),
-                results: results.clone(),
-            };
-            let bars = kinspline_plot::validation::HamBarsFigure {
-                title: format!("Helical-axis differences, keys every {}th — {what}", a.decimate),
-                unit: a.unit.clone(),
-                results: results.clone(),
-            };
-            for ext in ["svg", "png"] {
-                crate::cmd_plot::write_figure(
-                    &errors,
-                    &dir.join(format!("errors{suffix}.{ext}")),
-                    (1200, 800),
-                    &[&input],
-                )?;
-                crate::cmd_plot::write_figure(&bars, &dir.join(format!("ham{suffix}.{ext}")), (1200, 800), &[&input])?;
+    Ok(configs)
+}
+
+/// Every configuration compared on one body; one that fails is reported and left out.
+fn compare_all(
+    configs: &[Configuration],
+    body: &BodyTrack,
+    d: &Decimation,
+    min_angle: f64,
+    file: &str,
+) -> Vec<Comparison> {
+    configs
+        .iter()
+        .filter_map(|c| match compare(c, &body.times, &body.poses, d, &body.poses[0], min_angle) {
+            Ok(r) => Some(r),
+            Err(e) => {
+                eprintln!("kinspline: {}: configuration {} failed: {e}", body.name.as_deref().unwrap_or(file), c.name);
+                None
             }
-        }
-        writeln!(report).map_err(report_error)?;
-        // The default's choice on these keys (issue 12: recorded with the results).
-        let kt: Vec<f64> = d.keys.iter().map(|&i| body.times[i]).collect();
-        let kp: Vec<_> = d.keys.iter().map(|&i| body.poses[i]).collect();
-        let choice = kinspline::selection::choose(&kt, &kp).map(|c| json_string(&c.0)).unwrap_or("null".into());
-        json.push_str(&format!(
-            "    {{\"body\": {}, \"poses\": {}, \"keys\": {}, \"held_out\": {}, \"default_choice\": {choice}, \"configurations\": [\n",
-            body.name.as_deref().map(json_string).unwrap_or("null".into()),
-            body.times.len(),
-            d.keys.len(),
-            d.held_out.len()
-        ));
-        for (k, r) in results.iter().enumerate() {
-            json.push_str(&format!("      {}{}\n", comparison_json(r), if k + 1 < results.len() { "," } else { "" }));
-        }
-        json.push_str(&format!("    ]}}{}\n", if bi + 1 < table.bodies.len() { "," } else { "" }));
-    }
-    json.push_str("  ]\n}\n");
-    if let Some(path) = &a.json {
-        if path == "-" {
-            std::io::stdout().write_all(json.as_bytes()).map_err(|e| CliError::Io(format!("<stdout>: {e}")))?;
-        } else {
-            write_atomically(std::path::Path::new(path), &[&input], json.as_bytes())?;
-        }
+        })
+        .collect()
+}
+
+fn report_error(e: std::io::Error) -> CliError {
+    CliError::Io(format!("cannot write the report: {e}"))
+}
+
+/// One body's heading and table of results.
+fn write_report(
+    report: &mut dyn Write,
+    a: &Args,
+    body: &BodyTrack,
+    d: &Decimation,
+    results: &[Comparison],
+) -> Result<(), CliError> {
+    let title = body.name.as_deref().map(|n| format!("body {n}: ")).unwrap_or_default();
+    writeln!(
+        report,
+        "{title}{} poses, keys every {}th ({} keys), {} held out",
+        body.times.len(),
+        a.decimate,
+        d.keys.len(),
+        d.held_out.len()
+    )
+    .map_err(report_error)?;
+    write!(report, "{}", if a.markdown { render_markdown(results) } else { render(results) }).map_err(report_error)
+}
+
+/// One body's validation plots (errors and HAM differences, SVG and PNG) into `dir`.
+fn write_plots(
+    dir: &std::path::Path,
+    a: &Args,
+    input: &Input,
+    file: &str,
+    body: &BodyTrack,
+    results: &[Comparison],
+    plot_names: &mut crate::file_names::UniqueNames,
+) -> Result<(), CliError> {
+    std::fs::create_dir_all(dir)
+        .map_err(|e| CliError::Io(format!("{}: cannot create directory: {e}", dir.display())))?;
+    let suffix = body.name.as_deref().map(|n| format!("-{}", plot_names.file_part(n))).unwrap_or_default();
+    let what = body.name.as_deref().map(|n| format!("{file}, body {n}")).unwrap_or_else(|| file.to_string());
+    let errors = kinspline_plot::validation::ErrorFigure {
+        title: format!("Held-out errors, keys every {}th — {what}", a.decimate),
+        unit: a.unit.clone(),
+        results: results.to_vec(),
+    };
+    let bars = kinspline_plot::validation::HamBarsFigure {
+        title: format!("Helical-axis differences, keys every {}th — {what}", a.decimate),
+        unit: a.unit.clone(),
+        results: results.to_vec(),
+    };
+    for ext in ["svg", "png"] {
+        crate::cmd_plot::write_figure(&errors, &dir.join(format!("errors{suffix}.{ext}")), (1200, 800), &[input])?;
+        crate::cmd_plot::write_figure(&bars, &dir.join(format!("ham{suffix}.{ext}")), (1200, 800), &[input])?;
     }
     Ok(())
+}
+
+/// One body's JSON object (without the separator after it), with the default's choice on its
+/// keys (issue 12: recorded with the results).
+fn body_json(body: &BodyTrack, d: &Decimation, results: &[Comparison]) -> String {
+    let kt: Vec<f64> = d.keys.iter().map(|&i| body.times[i]).collect();
+    let kp: Vec<_> = d.keys.iter().map(|&i| body.poses[i]).collect();
+    let choice = kinspline::selection::choose(&kt, &kp).map(|c| json_string(&c.0)).unwrap_or("null".into());
+    let mut json = format!(
+        "    {{\"body\": {}, \"poses\": {}, \"keys\": {}, \"held_out\": {}, \"default_choice\": {choice}, \"configurations\": [\n",
+        body.name.as_deref().map(json_string).unwrap_or("null".into()),
+        body.times.len(),
+        d.keys.len(),
+        d.held_out.len()
+    );
+    for (k, r) in results.iter().enumerate() {
+        json.push_str(&format!("      {}{}\n", comparison_json(r), if k + 1 < results.len() { "," } else { "" }));
+    }
+    json.push_str("    ]}");
+    json
 }
 
 /// A configuration name as the user may write it: `default` is the automatic choice (`auto`).

@@ -93,150 +93,185 @@ impl Bvh {
 
 const CHANNEL_NAMES: [&str; 6] = ["Xposition", "Yposition", "Zposition", "Xrotation", "Yrotation", "Zrotation"];
 
-/// Parses a BVH file.
+/// Parses a BVH file: the hierarchy (joints and their channels), the motion header (frame
+/// count and time), then the frames.
 pub fn read_bvh(bytes: &[u8], file: &str) -> Result<Bvh, BvhError> {
-    let err = |line: usize, message: String| BvhError { file: file.to_string(), line: Some(line), message };
     let text = std::str::from_utf8(bytes).map_err(|e| BvhError {
         file: file.into(),
         line: None,
         message: format!("not UTF-8 text: {e}"),
     })?;
-    // Tokens with their line numbers; '\r' counts as whitespace, so CRLF and LF mix freely.
-    let mut toks: Vec<(usize, &str)> = Vec::new();
-    for (i, l) in text.split('\n').enumerate() {
-        toks.extend(l.split_whitespace().map(|t| (i + 1, t)));
+    let mut tokens = Tokens::new(text, file);
+    let (joints, channels) = read_hierarchy(&mut tokens)?;
+    let (frame_count, frame_time) = read_motion_header(&mut tokens)?;
+    let frames = read_frames(&tokens, frame_count, channels)?;
+    Ok(Bvh { joints, frame_time, frames })
+}
+
+/// The whitespace-separated tokens of a BVH file with their line numbers, read in order.
+struct Tokens<'a> {
+    toks: Vec<(usize, &'a str)>,
+    /// The next token's index.
+    k: usize,
+    file: &'a str,
+}
+
+impl<'a> Tokens<'a> {
+    /// `'\r'` counts as whitespace, so CRLF and LF mix freely.
+    fn new(text: &'a str, file: &'a str) -> Self {
+        let mut toks: Vec<(usize, &str)> = Vec::new();
+        for (i, l) in text.split('\n').enumerate() {
+            toks.extend(l.split_whitespace().map(|t| (i + 1, t)));
+        }
+        Tokens { toks, k: 0, file }
     }
-    let mut k = 0;
-    let mut next = |what: &str| -> Result<(usize, &str), BvhError> {
-        let t = toks.get(k).copied().ok_or_else(|| BvhError {
-            file: file.into(),
+
+    /// An error at `line`.
+    fn err(&self, line: usize, message: String) -> BvhError {
+        BvhError { file: self.file.to_string(), line: Some(line), message }
+    }
+
+    /// The next token and its line; `what` names it in the error at the end of the file.
+    fn next(&mut self, what: &str) -> Result<(usize, &'a str), BvhError> {
+        let t = self.toks.get(self.k).copied().ok_or_else(|| BvhError {
+            file: self.file.into(),
             line: None,
             message: format!("unexpected end of file: expected {what}"),
         })?;
-        k += 1;
+        self.k += 1;
         Ok(t)
-    };
-    let (l, t) = next("HIERARCHY")?;
-    if t != "HIERARCHY" {
-        return Err(err(l, format!("expected HIERARCHY, found '{t}'")));
     }
+
+    /// The next token, which must be `word` (else the error `message(found)`); its line.
+    fn expect(&mut self, word: &str, message: impl FnOnce(&str) -> String) -> Result<usize, BvhError> {
+        let (l, t) = self.next(word)?;
+        if t != word {
+            return Err(self.err(l, message(t)));
+        }
+        Ok(l)
+    }
+
+    /// The number `s` read at line `l`.
+    fn number(&self, l: usize, s: &str) -> Result<f64, BvhError> {
+        s.parse().map_err(|_| self.err(l, format!("'{s}' is not a number")))
+    }
+}
+
+/// `HIERARCHY` up to and including `MOTION`: the joints, and the number of channels of a
+/// motion row.
+fn read_hierarchy(tokens: &mut Tokens) -> Result<(Vec<Joint>, usize), BvhError> {
+    tokens.expect("HIERARCHY", |t| format!("expected HIERARCHY, found '{t}'"))?;
     let mut joints: Vec<Joint> = Vec::new();
     let mut depth = 0usize;
     let mut channels_total = 0usize;
-    let num = |l: usize, s: &str| -> Result<f64, BvhError> {
-        s.parse().map_err(|_| err(l, format!("'{s}' is not a number")))
-    };
     loop {
-        let (l, t) = next("MOTION")?;
+        let (l, t) = tokens.next("MOTION")?;
         match t {
             "ROOT" | "JOINT" => {
-                let (_, name) = next("a joint name")?;
-                let (l2, brace) = next("{")?;
-                if brace != "{" {
-                    return Err(err(l2, format!("expected '{{' after {t} {name}")));
-                }
+                let joint = read_joint(tokens, t, channels_total)?;
                 depth += 1;
-                let (l3, o) = next("OFFSET")?;
-                if o != "OFFSET" {
-                    return Err(err(l3, format!("expected OFFSET in {name}")));
-                }
-                let mut off = Vector3::zeros();
-                for c in 0..3 {
-                    let (lx, x) = next("an offset")?;
-                    off[c] = num(lx, x)?;
-                }
-                let (l4, ch) = next("CHANNELS")?;
-                if ch != "CHANNELS" {
-                    return Err(err(l4, format!("expected CHANNELS in {name}")));
-                }
-                let (l5, n) = next("a channel count")?;
-                let n: usize = n.parse().map_err(|_| err(l5, format!("channel count '{n}' is not a whole number")))?;
-                if n == 0 || n > 6 {
-                    return Err(err(l5, format!("joint {name}: channel count {n} must be 1 to 6")));
-                }
-                let mut chans = Vec::new();
-                for _ in 0..n {
-                    let (lc, c) = next("a channel name")?;
-                    if !CHANNEL_NAMES.contains(&c) {
-                        return Err(err(
-                            lc,
-                            format!("joint {name}: '{c}' is not a channel name (channel count {n} wrong?)"),
-                        ));
-                    }
-                    chans.push(c.to_string());
-                }
-                joints.push(Joint {
-                    name: name.to_string(),
-                    offset: off,
-                    channels: chans,
-                    first_channel: channels_total,
-                });
-                channels_total += n;
+                channels_total += joint.channels.len();
+                joints.push(joint);
             }
-            "End" => {
-                let _site = next("Site")?;
-                let (l2, brace) = next("{")?;
-                if brace != "{" {
-                    return Err(err(l2, "expected '{' after End Site".into()));
-                }
-                let _ = next("OFFSET")?;
-                for _ in 0..3 {
-                    let _ = next("an offset")?;
-                }
-                let (l3, close) = next("}")?;
-                if close != "}" {
-                    return Err(err(l3, "expected '}' closing End Site".into()));
-                }
-            }
+            "End" => skip_end_site(tokens)?,
             "}" => {
-                depth = depth.checked_sub(1).ok_or_else(|| err(l, "unbalanced '}'".into()))?;
+                depth = depth.checked_sub(1).ok_or_else(|| tokens.err(l, "unbalanced '}'".into()))?;
             }
             "MOTION" => break,
-            other => return Err(err(l, format!("unexpected '{other}' in the hierarchy"))),
+            other => return Err(tokens.err(l, format!("unexpected '{other}' in the hierarchy"))),
         }
     }
     if depth != 0 || joints.is_empty() {
         return Err(BvhError {
-            file: file.into(),
+            file: tokens.file.into(),
             line: None,
             message: "the hierarchy is empty or its braces do not balance".into(),
         });
     }
-    let (l, f) = next("Frames:")?;
-    if f != "Frames:" {
-        return Err(err(l, format!("expected 'Frames:', found '{f}'")));
+    Ok((joints, channels_total))
+}
+
+/// A joint after its `ROOT` or `JOINT` keyword (`kind`): name, `{`, `OFFSET` and `CHANNELS`;
+/// its channels start at `first_channel` of a motion row.
+fn read_joint(tokens: &mut Tokens, kind: &str, first_channel: usize) -> Result<Joint, BvhError> {
+    let (_, name) = tokens.next("a joint name")?;
+    tokens.expect("{", |_| format!("expected '{{' after {kind} {name}"))?;
+    tokens.expect("OFFSET", |_| format!("expected OFFSET in {name}"))?;
+    let mut offset = Vector3::zeros();
+    for c in 0..3 {
+        let (lx, x) = tokens.next("an offset")?;
+        offset[c] = tokens.number(lx, x)?;
     }
-    let (l, n) = next("a frame count")?;
-    let nframes: usize = n.parse().map_err(|_| err(l, format!("frame count '{n}' is not a whole number")))?;
-    let (l, a) = next("Frame Time:")?;
-    let (_, b) = next("Frame Time:")?;
+    tokens.expect("CHANNELS", |_| format!("expected CHANNELS in {name}"))?;
+    let (l5, n) = tokens.next("a channel count")?;
+    let n: usize = n.parse().map_err(|_| tokens.err(l5, format!("channel count '{n}' is not a whole number")))?;
+    if n == 0 || n > 6 {
+        return Err(tokens.err(l5, format!("joint {name}: channel count {n} must be 1 to 6")));
+    }
+    let mut channels = Vec::new();
+    for _ in 0..n {
+        let (lc, c) = tokens.next("a channel name")?;
+        if !CHANNEL_NAMES.contains(&c) {
+            return Err(tokens.err(lc, format!("joint {name}: '{c}' is not a channel name (channel count {n} wrong?)")));
+        }
+        channels.push(c.to_string());
+    }
+    Ok(Joint { name: name.to_string(), offset, channels, first_channel })
+}
+
+/// An `End Site { OFFSET x y z }` after its `End` keyword (the offset is not used).
+fn skip_end_site(tokens: &mut Tokens) -> Result<(), BvhError> {
+    let _site = tokens.next("Site")?;
+    tokens.expect("{", |_| "expected '{' after End Site".into())?;
+    let _ = tokens.next("OFFSET")?;
+    for _ in 0..3 {
+        let _ = tokens.next("an offset")?;
+    }
+    tokens.expect("}", |_| "expected '}' closing End Site".into())?;
+    Ok(())
+}
+
+/// `Frames: N` and `Frame Time: dt` after `MOTION`: the frame count and the (positive) frame
+/// time.
+fn read_motion_header(tokens: &mut Tokens) -> Result<(usize, f64), BvhError> {
+    tokens.expect("Frames:", |f| format!("expected 'Frames:', found '{f}'"))?;
+    let (l, n) = tokens.next("a frame count")?;
+    let frame_count: usize =
+        n.parse().map_err(|_| tokens.err(l, format!("frame count '{n}' is not a whole number")))?;
+    let (l, a) = tokens.next("Frame Time:")?;
+    let (_, b) = tokens.next("Frame Time:")?;
     if a != "Frame" || b != "Time:" {
-        return Err(err(l, "expected 'Frame Time:'".into()));
+        return Err(tokens.err(l, "expected 'Frame Time:'".into()));
     }
-    let (l, dt) = next("a frame time")?;
-    let frame_time = num(l, dt)?;
+    let (l, dt) = tokens.next("a frame time")?;
+    let frame_time = tokens.number(l, dt)?;
     if !(frame_time.is_finite() && frame_time > 0.0) {
-        return Err(err(l, format!("frame time {frame_time} must be positive")));
+        return Err(tokens.err(l, format!("frame time {frame_time} must be positive")));
     }
-    let values: Vec<(usize, &str)> = toks[k..].to_vec();
+    Ok((frame_count, frame_time))
+}
+
+/// The rest of the file: exactly `frame_count` rows of `channels` numbers.
+fn read_frames(tokens: &Tokens, frame_count: usize, channels: usize) -> Result<Vec<Vec<f64>>, BvhError> {
+    let values = &tokens.toks[tokens.k..];
     // Saturating: a frame count near usize::MAX must give this error, not an overflow.
-    let needed = nframes.saturating_mul(channels_total);
+    let needed = frame_count.saturating_mul(channels);
     if values.len() != needed {
         return Err(BvhError {
-            file: file.into(),
+            file: tokens.file.into(),
             line: values.last().map(|v| v.0),
             message: format!(
-                "{nframes} frames of {channels_total} channels need {} values, the file has {}",
+                "{frame_count} frames of {channels} channels need {} values, the file has {}",
                 needed,
                 values.len()
             ),
         });
     }
-    let mut frames = Vec::with_capacity(nframes);
-    for row in values.chunks(channels_total.max(1)) {
-        frames.push(row.iter().map(|&(l, s)| num(l, s)).collect::<Result<Vec<f64>, _>>()?);
+    let mut frames = Vec::with_capacity(frame_count);
+    for row in values.chunks(channels.max(1)) {
+        frames.push(row.iter().map(|&(l, s)| tokens.number(l, s)).collect::<Result<Vec<f64>, _>>()?);
     }
-    Ok(Bvh { joints, frame_time, frames })
+    Ok(frames)
 }
 
 #[cfg(test)]
