@@ -242,9 +242,25 @@ pub(crate) fn series_axes(
     times: &[f64],
     min_angle: f64,
 ) -> (Vec<HelicalAxis>, Vec<bool>) {
-    // Quaternion sign: the one that puts the first key with a rotation at φ ∈ [0, π]; the others
-    // follow by hemisphere continuity, so φ stays continuous.
-    let defined = |m: &Isometry3<f64>| 2.0 * m.rotation.imag().norm() > AXIS_DIRECTION_MIN_ANGLE;
+    series_signs(motions);
+    let motions = &*motions;
+    let mut axes: Vec<HelicalAxis> = map_indices(motions.len(), |i| HelicalAxis::of_motion(&motions[i]));
+    continuous_directions(&mut axes, motions);
+    // By angular distance to the reference: a key at 359.5° is 0.5° from it.
+    let good: Vec<bool> = axes.iter().map(|a| a.angular_distance() >= min_angle).collect();
+    paper_locations(&mut axes, &good);
+    interpolated_locations(&mut axes, &good, times);
+    (axes, good)
+}
+
+/// Whether a motion's axis direction is defined (it rotates by more than rounding noise).
+fn defined(m: &Isometry3<f64>) -> bool {
+    2.0 * m.rotation.imag().norm() > AXIS_DIRECTION_MIN_ANGLE
+}
+
+/// Quaternion sign: the one that puts the first key with a rotation at φ ∈ [0, π]; the others
+/// follow by hemisphere continuity, so φ stays continuous.
+fn series_signs(motions: &mut [Isometry3<f64>]) {
     for i in 1..motions.len() {
         let prev = motions[i - 1].rotation;
         motions[i].rotation = same_hemisphere(&motions[i].rotation, &prev);
@@ -254,52 +270,61 @@ pub(crate) fn series_axes(
             motions.iter_mut().for_each(|m| m.rotation = UnitQuaternion::new_unchecked(-m.rotation.into_inner()));
         }
     }
-    let motions = &*motions;
-    let mut axes: Vec<HelicalAxis> = map_indices(motions.len(), |i| HelicalAxis::of_motion(&motions[i]));
-    // (1) Sign continuity, starting from the first key with a defined axis.
-    if let Some(first) = motions.iter().position(defined) {
-        let mut prev = axes[first].direction;
-        for i in first + 1..axes.len() {
-            if defined(&motions[i]) {
-                if axes[i].direction.dot(&prev) < 0.0 {
-                    axes[i] = axes[i].flipped();
-                }
-                prev = axes[i].direction;
+}
+
+/// Rule (1) of [`helical_series`], sign continuity of `n`, starting from the first key with a
+/// defined axis; keys without a rotation borrow the nearest defined key's direction.
+fn continuous_directions(axes: &mut [HelicalAxis], motions: &[Isometry3<f64>]) {
+    let Some(first) = motions.iter().position(defined) else {
+        return;
+    };
+    let mut prev = axes[first].direction;
+    for i in first + 1..axes.len() {
+        if defined(&motions[i]) {
+            if axes[i].direction.dot(&prev) < 0.0 {
+                axes[i] = axes[i].flipped();
             }
-        }
-        let mut next = axes[first].direction;
-        for i in (0..first).rev() {
-            if defined(&motions[i]) {
-                if axes[i].direction.dot(&next) < 0.0 {
-                    axes[i] = axes[i].flipped();
-                }
-                next = axes[i].direction;
-            }
-        }
-        // Keys without a rotation borrow the nearest defined key's direction (their rotation is
-        // the identity, so the direction only carries t_ham = n·d).
-        for i in 0..axes.len() {
-            if !defined(&motions[i]) {
-                let j = nearest(|k| defined(&motions[k]), axes.len(), i).unwrap_or(first);
-                let n = axes[j].direction;
-                let d = motions[i].translation.vector;
-                axes[i] = HelicalAxis { angle: 0.0, direction: n, translation: n.dot(&d), location: Vector3::zeros() };
-            }
+            prev = axes[i].direction;
         }
     }
-    // By angular distance to the reference: a key at 359.5° is 0.5° from it.
-    let good: Vec<bool> = axes.iter().map(|a| a.angular_distance() >= min_angle).collect();
-    // (2) The paper's Q_L rule.
+    let mut next = axes[first].direction;
+    for i in (0..first).rev() {
+        if defined(&motions[i]) {
+            if axes[i].direction.dot(&next) < 0.0 {
+                axes[i] = axes[i].flipped();
+            }
+            next = axes[i].direction;
+        }
+    }
+    // Keys without a rotation borrow the nearest defined key's direction (their rotation is
+    // the identity, so the direction only carries t_ham = n·d).
+    for i in 0..axes.len() {
+        if !defined(&motions[i]) {
+            let j = nearest(|k| defined(&motions[k]), axes.len(), i).unwrap_or(first);
+            let n = axes[j].direction;
+            let d = motions[i].translation.vector;
+            axes[i] = HelicalAxis { angle: 0.0, direction: n, translation: n.dot(&d), location: Vector3::zeros() };
+        }
+    }
+}
+
+/// Rule (2) of [`helical_series`], the paper's `Q_L` rule: every well-conditioned key's
+/// location is the point of its axis nearest the first well-conditioned key's `Q_L1`.
+fn paper_locations(axes: &mut [HelicalAxis], good: &[bool]) {
     if let Some(first) = good.iter().position(|&g| g) {
         let ql1 = axes[first].location;
-        for (a, &g) in axes.iter_mut().zip(&good) {
+        for (a, &g) in axes.iter_mut().zip(good) {
             if g {
                 *a = a.with_location_nearest(&ql1);
             }
         }
     }
-    // (3) Ill-conditioned keys: Q_L interpolated between the nearest well-conditioned keys (which
-    // this pass does not change), one sweep with the previous and the next of them at hand.
+}
+
+/// Rule (3) of [`helical_series`]: ill-conditioned keys take `Q_L` interpolated between the
+/// nearest well-conditioned keys (which this pass does not change), in one sweep with the
+/// previous and the next of them at hand.
+fn interpolated_locations(axes: &mut [HelicalAxis], good: &[bool], times: &[f64]) {
     // `after` is `None` until searched, `Some(None)` when no well-conditioned key follows.
     let (mut before, mut after) = (None, None::<Option<usize>>);
     for i in 0..axes.len() {
@@ -320,7 +345,6 @@ pub(crate) fn series_axes(
             (None, None) => Vector3::zeros(),
         };
     }
-    (axes, good)
 }
 
 /// The index nearest `i` (the lower one first at equal distance) of `0..len` where `flag` holds.

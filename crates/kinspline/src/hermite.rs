@@ -248,7 +248,7 @@ pub(crate) fn c2_rows<B, V>(
 ) -> System<B, V>
 where
     B: banded::Block<V> + Send + Sync,
-    V: Copy + Send + Sync + std::ops::Add<Output = V> + std::ops::Sub<Output = V> + std::ops::Mul<f64, Output = V>,
+    V: RowVector,
 {
     let n = rho.len();
     let zero_b = B::zero();
@@ -268,50 +268,10 @@ where
             return Row { lower: zero_b, diag: B::identity(), upper: zero_b, rhs: zero_v };
         }
         if k == 0 {
-            return match start {
-                EndCondition::Natural => Row {
-                    lower: zero_b,
-                    diag: B::identity().scale(4.0 / h[0]),
-                    upper: jinv(0).scale(2.0 / h[0]),
-                    rhs: rho[0] * (6.0 / (h[0] * h[0])),
-                },
-                EndCondition::Reflect => {
-                    Row { lower: zero_b, diag: B::identity(), upper: zero_b, rhs: rho[0] * (1.0 / h[0]) }
-                }
-                EndCondition::NotAKnot => {
-                    let (a2, b2) = (h[0] * h[0], h[1] * h[1]);
-                    Row {
-                        lower: zero_b,
-                        diag: jac(0).scale(6.0 / a2),
-                        upper: B::identity().scale(6.0 / a2 - 6.0 / b2),
-                        rhs: rho[0] * (12.0 / (a2 * h[0])) - rho[1] * (12.0 / (b2 * h[1])),
-                    }
-                }
-            };
+            return start_row(start, rho, h, &jac, &jinv, zero_b);
         }
         if k == n {
-            let l = n - 1;
-            return match finish {
-                EndCondition::Natural => Row {
-                    lower: jac(l).scale(2.0 / h[l]),
-                    diag: B::identity().scale(4.0 / h[l]),
-                    upper: zero_b,
-                    rhs: rho[l] * (6.0 / (h[l] * h[l])),
-                },
-                EndCondition::Reflect => {
-                    Row { lower: zero_b, diag: B::identity(), upper: zero_b, rhs: rho[l] * (1.0 / h[l]) }
-                }
-                EndCondition::NotAKnot => {
-                    let (a, b) = (l - 1, l);
-                    let (a2, b2) = (h[a] * h[a], h[b] * h[b]);
-                    Row {
-                        lower: B::identity().scale(6.0 / a2 - 6.0 / b2),
-                        diag: jinv(b).scale(-6.0 / b2),
-                        upper: zero_b,
-                        rhs: rho[a] * (12.0 / (a2 * h[a])) - rho[b] * (12.0 / (b2 * h[b])),
-                    }
-                }
-            };
+            return end_row(finish, rho, h, &jac, &jinv, zero_b);
         }
         let (hl, hr) = (h[k - 1], h[k]);
         Row {
@@ -322,6 +282,77 @@ where
         }
     });
     System { rows, first_extra, last_extra }
+}
+
+/// The vector operations the rows of the C² system need.
+pub(crate) trait RowVector:
+    Copy + Send + Sync + std::ops::Add<Output = Self> + std::ops::Sub<Output = Self> + std::ops::Mul<f64, Output = Self>
+{
+}
+
+impl<V> RowVector for V where
+    V: Copy + Send + Sync + std::ops::Add<Output = V> + std::ops::Sub<Output = V> + std::ops::Mul<f64, Output = V>
+{
+}
+
+/// Row 0 of [`c2_rows`]: the start condition.
+fn start_row<B: banded::Block<V>, V: RowVector>(
+    start: EndCondition,
+    rho: &[V],
+    h: &[f64],
+    jac: &impl Fn(usize) -> B,
+    jinv: &impl Fn(usize) -> B,
+    zero_b: B,
+) -> Row<B, V> {
+    match start {
+        EndCondition::Natural => Row {
+            lower: zero_b,
+            diag: B::identity().scale(4.0 / h[0]),
+            upper: jinv(0).scale(2.0 / h[0]),
+            rhs: rho[0] * (6.0 / (h[0] * h[0])),
+        },
+        EndCondition::Reflect => Row { lower: zero_b, diag: B::identity(), upper: zero_b, rhs: rho[0] * (1.0 / h[0]) },
+        EndCondition::NotAKnot => {
+            let (a2, b2) = (h[0] * h[0], h[1] * h[1]);
+            Row {
+                lower: zero_b,
+                diag: jac(0).scale(6.0 / a2),
+                upper: B::identity().scale(6.0 / a2 - 6.0 / b2),
+                rhs: rho[0] * (12.0 / (a2 * h[0])) - rho[1] * (12.0 / (b2 * h[1])),
+            }
+        }
+    }
+}
+
+/// Row `n` of [`c2_rows`]: the end condition.
+fn end_row<B: banded::Block<V>, V: RowVector>(
+    finish: EndCondition,
+    rho: &[V],
+    h: &[f64],
+    jac: &impl Fn(usize) -> B,
+    jinv: &impl Fn(usize) -> B,
+    zero_b: B,
+) -> Row<B, V> {
+    let l = rho.len() - 1;
+    match finish {
+        EndCondition::Natural => Row {
+            lower: jac(l).scale(2.0 / h[l]),
+            diag: B::identity().scale(4.0 / h[l]),
+            upper: zero_b,
+            rhs: rho[l] * (6.0 / (h[l] * h[l])),
+        },
+        EndCondition::Reflect => Row { lower: zero_b, diag: B::identity(), upper: zero_b, rhs: rho[l] * (1.0 / h[l]) },
+        EndCondition::NotAKnot => {
+            let (a, b) = (l - 1, l);
+            let (a2, b2) = (h[a] * h[a], h[b] * h[b]);
+            Row {
+                lower: B::identity().scale(6.0 / a2 - 6.0 / b2),
+                diag: jinv(b).scale(-6.0 / b2),
+                upper: zero_b,
+                rhs: rho[a] * (12.0 / (a2 * h[a])) - rho[b] * (12.0 / (b2 * h[b])),
+            }
+        }
+    }
 }
 
 #[cfg(test)]
