@@ -119,6 +119,7 @@ impl KinematicSpline {
                 let j = c[i].jet(s);
                 (j.q, j.w)
             }
+            RotationCurve::Rounded(c) => c.jet(i, s),
             RotationCurve::Screw(c) => {
                 let j = bezier::jet(&c[i], s, false);
                 (j.q, j.w)
@@ -158,6 +159,7 @@ impl KinematicSpline {
         let q = match &self.rotation {
             RotationCurve::Bezier(c) => c[i].value_lanes(s),
             RotationCurve::Cubic(c) => c[i].value_lanes(s),
+            RotationCurve::Rounded(c) => c.value_lanes(i, s),
             RotationCurve::Screw(c) => {
                 for (o, &sl) in out.iter_mut().zip(s) {
                     *o = bezier::screw_value(&c[i], sl);
@@ -192,6 +194,7 @@ impl KinematicSpline {
                 bezier::rotation_value(&[c0, c1, c2, self.keys[i + 1].rotation], s)
             }
             RotationCurve::Cubic(c) => c[i].value_reference(s),
+            RotationCurve::Rounded(c) => c.value(i, s),
             RotationCurve::Screw(c) => return Ok(bezier::screw_value(&c[i], s)),
         };
         Ok(Isometry3::from_parts(Translation3::from(self.translation_on_segment(i, s, &q)), q))

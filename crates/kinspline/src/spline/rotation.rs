@@ -1,6 +1,7 @@
 //! The rotation curve, one builder per kind: the quaternion Bézier curve of Eq. 5 with
-//! Shoemake's or the time-aware controls, the C² cubic rotation spline, and, for the screw
-//! mode, the dual-quaternion Bézier curve of the whole pose.
+//! Shoemake's or the time-aware controls, the C² cubic rotation spline, piecewise slerp with
+//! rounded corners, and, for the screw mode, the dual-quaternion Bézier curve of the whole
+//! pose.
 
 use nalgebra::{Isometry3, UnitQuaternion, Vector3, Vector6};
 
@@ -12,6 +13,7 @@ use crate::lie::{se3_exp, se3_log};
 use crate::options::{RotationMode, SplineOptions, TranslationMode};
 use crate::parallel::map_indices;
 use crate::rotation_c2::{self, CubicSegment};
+use crate::rounded::RoundedRotation;
 use crate::slerp::{from_rotvec, rotvec, same_hemisphere};
 use crate::tangents::{
     catmull_rom_velocities, natural_end_controls, shoemake_controls, velocities_with, EndCondition, KeyControls,
@@ -26,6 +28,8 @@ pub(super) enum RotationCurve {
     Bezier(Vec<BezierSegment>),
     /// The C² cubic rotation spline.
     Cubic(Vec<CubicSegment>),
+    /// Piecewise slerp with rounded corners ([`TangentRule::Rounded`]).
+    Rounded(RoundedRotation),
     /// The screw mode's dual-quaternion Bézier controls (rotation and translation together).
     Screw(Vec<[Isometry3<f64>; 4]>),
 }
@@ -41,6 +45,9 @@ pub(super) fn rotation_curve(keys: &Keys, plan: &Plan, options: &SplineOptions) 
             keys.closed,
             &keys.still_rotation,
         )),
+        (_, RotationMode::TimeAware) if options.rotation_tangents.rule == TangentRule::Rounded => {
+            RotationCurve::Rounded(RoundedRotation::new(&keys.quats, &keys.dt, keys.closed, &keys.still_rotation))
+        }
         (_, RotationMode::Shoemake | RotationMode::TimeAware) => {
             RotationCurve::Bezier(bezier_rotation(keys, plan.rotation_ends, options)?)
         }
