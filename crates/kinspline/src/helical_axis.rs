@@ -25,6 +25,10 @@
 
 use nalgebra::{Isometry3, Matrix3, Translation3, Unit, UnitQuaternion, Vector3};
 
+use crate::parallel::map_indices;
+use crate::slerp::same_hemisphere;
+use crate::Error;
+
 /// Default threshold below which a key's axis location is treated as ill-conditioned: 1°, the
 /// value used by Ancillao's `calcFHA` (finite helical axis) code and in the notes §1.6; at 1° a
 /// pose error of 1 mm already moves the axis by ~57 mm.
@@ -155,6 +159,36 @@ pub enum HamReference {
     Pose(Isometry3<f64>),
 }
 
+impl HamReference {
+    /// The reference pose for the keys `poses`.
+    pub(crate) fn pose_among(&self, poses: &[Isometry3<f64>]) -> Result<Isometry3<f64>, Error> {
+        match self {
+            HamReference::FirstKey => poses.first().copied().ok_or(Error::TooFewKeys { found: 0 }),
+            HamReference::Key(k) => {
+                poses.get(*k).copied().ok_or(Error::ReferenceOutOfRange { index: *k, keys: poses.len() })
+            }
+            HamReference::Identity => Ok(Isometry3::identity()),
+            HamReference::Pose(p) => Ok(*p),
+        }
+    }
+}
+
+/// The helical axes of `poses` relative to `reference`, by the paper's rule (see
+/// [`helical_series`]); the function behind the `kinspline ham` command.
+pub fn helical_axes(
+    times: &[f64],
+    poses: &[Isometry3<f64>],
+    reference: &HamReference,
+    min_angle: f64,
+) -> Result<Vec<KeyAxis>, Error> {
+    if times.len() != poses.len() {
+        return Err(Error::LengthMismatch { times: times.len(), poses: poses.len() });
+    }
+    let r = reference.pose_among(poses)?;
+    let motions: Vec<_> = poses.iter().map(|p| relative_motion(p, &r)).collect();
+    Ok(helical_series(&motions, times, min_angle))
+}
+
 /// The helical axis of one key of a series, relative to the reference.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct KeyAxis {
@@ -181,7 +215,7 @@ pub struct KeyAxis {
 pub fn helical_series(motions: &[Isometry3<f64>], times: &[f64], min_angle: f64) -> Vec<KeyAxis> {
     let mut motions = motions.to_vec();
     let (axes, good) = series_axes(&mut motions, times, min_angle);
-    crate::map_indices(axes.len(), |i| KeyAxis {
+    map_indices(axes.len(), |i| KeyAxis {
         axis: axes[i],
         well_conditioned: good[i],
         residual: residual(&axes[i], good[i], &motions[i]),
@@ -208,64 +242,89 @@ pub(crate) fn series_axes(
     times: &[f64],
     min_angle: f64,
 ) -> (Vec<HelicalAxis>, Vec<bool>) {
-    // Quaternion sign: the one that puts the first key with a rotation at φ ∈ [0, π]; the others
-    // follow by hemisphere continuity, so φ stays continuous.
-    let defined = |m: &Isometry3<f64>| 2.0 * m.rotation.imag().norm() > AXIS_DIRECTION_MIN_ANGLE;
+    series_signs(motions);
+    let motions = &*motions;
+    let mut axes: Vec<HelicalAxis> = map_indices(motions.len(), |i| HelicalAxis::of_motion(&motions[i]));
+    continuous_directions(&mut axes, motions);
+    // By angular distance to the reference: a key at 359.5° is 0.5° from it.
+    let good: Vec<bool> = axes.iter().map(|a| a.angular_distance() >= min_angle).collect();
+    paper_locations(&mut axes, &good);
+    interpolated_locations(&mut axes, &good, times);
+    (axes, good)
+}
+
+/// Whether a motion's axis direction is defined (it rotates by more than rounding noise).
+fn defined(m: &Isometry3<f64>) -> bool {
+    2.0 * m.rotation.imag().norm() > AXIS_DIRECTION_MIN_ANGLE
+}
+
+/// Quaternion sign: the one that puts the first key with a rotation at φ ∈ [0, π]; the others
+/// follow by hemisphere continuity, so φ stays continuous.
+fn series_signs(motions: &mut [Isometry3<f64>]) {
     for i in 1..motions.len() {
         let prev = motions[i - 1].rotation;
-        motions[i].rotation = crate::slerp::same_hemisphere(&motions[i].rotation, &prev);
+        motions[i].rotation = same_hemisphere(&motions[i].rotation, &prev);
     }
     if let Some(first) = motions.iter().find(|m| defined(m)) {
         if first.rotation.w < 0.0 {
             motions.iter_mut().for_each(|m| m.rotation = UnitQuaternion::new_unchecked(-m.rotation.into_inner()));
         }
     }
-    let motions = &*motions;
-    let mut axes: Vec<HelicalAxis> = crate::map_indices(motions.len(), |i| HelicalAxis::of_motion(&motions[i]));
-    // (1) Sign continuity, starting from the first key with a defined axis.
-    if let Some(first) = motions.iter().position(defined) {
-        let mut prev = axes[first].direction;
-        for i in first + 1..axes.len() {
-            if defined(&motions[i]) {
-                if axes[i].direction.dot(&prev) < 0.0 {
-                    axes[i] = axes[i].flipped();
-                }
-                prev = axes[i].direction;
+}
+
+/// Rule (1) of [`helical_series`], sign continuity of `n`, starting from the first key with a
+/// defined axis; keys without a rotation borrow the nearest defined key's direction.
+fn continuous_directions(axes: &mut [HelicalAxis], motions: &[Isometry3<f64>]) {
+    let Some(first) = motions.iter().position(defined) else {
+        return;
+    };
+    let mut prev = axes[first].direction;
+    for i in first + 1..axes.len() {
+        if defined(&motions[i]) {
+            if axes[i].direction.dot(&prev) < 0.0 {
+                axes[i] = axes[i].flipped();
             }
-        }
-        let mut next = axes[first].direction;
-        for i in (0..first).rev() {
-            if defined(&motions[i]) {
-                if axes[i].direction.dot(&next) < 0.0 {
-                    axes[i] = axes[i].flipped();
-                }
-                next = axes[i].direction;
-            }
-        }
-        // Keys without a rotation borrow the nearest defined key's direction (their rotation is
-        // the identity, so the direction only carries t_ham = n·d).
-        for i in 0..axes.len() {
-            if !defined(&motions[i]) {
-                let j = nearest(|k| defined(&motions[k]), axes.len(), i).unwrap_or(first);
-                let n = axes[j].direction;
-                let d = motions[i].translation.vector;
-                axes[i] = HelicalAxis { angle: 0.0, direction: n, translation: n.dot(&d), location: Vector3::zeros() };
-            }
+            prev = axes[i].direction;
         }
     }
-    // By angular distance to the reference: a key at 359.5° is 0.5° from it.
-    let good: Vec<bool> = axes.iter().map(|a| a.angular_distance() >= min_angle).collect();
-    // (2) The paper's Q_L rule.
+    let mut next = axes[first].direction;
+    for i in (0..first).rev() {
+        if defined(&motions[i]) {
+            if axes[i].direction.dot(&next) < 0.0 {
+                axes[i] = axes[i].flipped();
+            }
+            next = axes[i].direction;
+        }
+    }
+    // Keys without a rotation borrow the nearest defined key's direction (their rotation is
+    // the identity, so the direction only carries t_ham = n·d).
+    for i in 0..axes.len() {
+        if !defined(&motions[i]) {
+            let j = nearest(|k| defined(&motions[k]), axes.len(), i).unwrap_or(first);
+            let n = axes[j].direction;
+            let d = motions[i].translation.vector;
+            axes[i] = HelicalAxis { angle: 0.0, direction: n, translation: n.dot(&d), location: Vector3::zeros() };
+        }
+    }
+}
+
+/// Rule (2) of [`helical_series`], the paper's `Q_L` rule: every well-conditioned key's
+/// location is the point of its axis nearest the first well-conditioned key's `Q_L1`.
+fn paper_locations(axes: &mut [HelicalAxis], good: &[bool]) {
     if let Some(first) = good.iter().position(|&g| g) {
         let ql1 = axes[first].location;
-        for (a, &g) in axes.iter_mut().zip(&good) {
+        for (a, &g) in axes.iter_mut().zip(good) {
             if g {
                 *a = a.with_location_nearest(&ql1);
             }
         }
     }
-    // (3) Ill-conditioned keys: Q_L interpolated between the nearest well-conditioned keys (which
-    // this pass does not change), one sweep with the previous and the next of them at hand.
+}
+
+/// Rule (3) of [`helical_series`]: ill-conditioned keys take `Q_L` interpolated between the
+/// nearest well-conditioned keys (which this pass does not change), in one sweep with the
+/// previous and the next of them at hand.
+fn interpolated_locations(axes: &mut [HelicalAxis], good: &[bool], times: &[f64]) {
     // `after` is `None` until searched, `Some(None)` when no well-conditioned key follows.
     let (mut before, mut after) = (None, None::<Option<usize>>);
     for i in 0..axes.len() {
@@ -286,7 +345,6 @@ pub(crate) fn series_axes(
             (None, None) => Vector3::zeros(),
         };
     }
-    (axes, good)
 }
 
 /// The index nearest `i` (the lower one first at equal distance) of `0..len` where `flag` holds.

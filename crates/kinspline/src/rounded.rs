@@ -136,9 +136,16 @@ impl RoundedRotation {
     /// is the first again and the corner at it spans the last and the first segment;
     /// `stationary` marks the segments whose keys are the same rotation.
     pub fn new(keys: &[UnitQuaternion<f64>], h: &[f64], closed: bool, stationary: &[bool]) -> Self {
-        let rates = (0..h.len())
-            .map(|i| if stationary[i] { Vector3::zeros() } else { kernels::log(&(keys[i].inverse() * keys[i + 1])) / h[i] })
-            .collect();
+        let rates =
+            (0..h.len())
+                .map(|i| {
+                    if stationary[i] {
+                        Vector3::zeros()
+                    } else {
+                        kernels::log(&(keys[i].inverse() * keys[i + 1])) / h[i]
+                    }
+                })
+                .collect();
         let extents = corner_extents(h, closed, stationary);
         RoundedRotation { keys: keys.to_vec(), rates, h: h.to_vec(), extents, closed }
     }
@@ -275,8 +282,11 @@ mod tests {
         let moved: Vec<_> = q.iter().map(|x| g * x * b).collect();
         let rev_q: Vec<_> = q.iter().rev().copied().collect();
         let rev_h: Vec<_> = h.iter().rev().copied().collect();
-        let (c, m, r) =
-            (RoundedRotation::new(&q, &h, false, &[false; 3]), RoundedRotation::new(&moved, &h, false, &[false; 3]), RoundedRotation::new(&rev_q, &rev_h, false, &[false; 3]));
+        let (c, m, r) = (
+            RoundedRotation::new(&q, &h, false, &[false; 3]),
+            RoundedRotation::new(&moved, &h, false, &[false; 3]),
+            RoundedRotation::new(&rev_q, &rev_h, false, &[false; 3]),
+        );
         for i in 0..3 {
             for s in [0.05, 0.2, 0.5, 0.9] {
                 assert!(angle_between(&(g * c.value(i, s) * b), &m.value(i, s)) < 1e-14);
