@@ -127,3 +127,448 @@ fn bad_output_extension_is_a_usage_error() {
     let (keys, _) = demo_files(d.path());
     kinspline().args(["plot", "ham", &keys, "-o", d.path().join("x.pdf").to_str().unwrap()]).assert().code(2);
 }
+
+// ---------------------------------------------------------------------------------------------
+// Issue 16, item 12: figures for publication.
+
+/// One SVG element: its tag, attributes and (for text) its content.
+#[derive(Debug, Clone)]
+struct El {
+    tag: String,
+    attrs: std::collections::HashMap<String, String>,
+    text: String,
+}
+
+impl El {
+    fn f(&self, k: &str) -> f64 {
+        self.attrs.get(k).and_then(|v| v.parse().ok()).unwrap_or(f64::NAN)
+    }
+    fn a(&self, k: &str) -> &str {
+        self.attrs.get(k).map(String::as_str).unwrap_or("")
+    }
+    fn points(&self) -> Vec<(f64, f64)> {
+        self.a("points")
+            .split_whitespace()
+            .filter_map(|p| p.split_once(','))
+            .map(|(x, y)| (x.parse().unwrap(), y.parse().unwrap()))
+            .collect()
+    }
+}
+
+/// The elements of an SVG written one per line (as plotters and kinspline write them).
+fn elements(s: &str) -> Vec<El> {
+    let mut out = Vec::new();
+    let mut lines = s.lines().peekable();
+    while let Some(line) = lines.next() {
+        let l = line.trim();
+        let Some(rest) = l.strip_prefix('<') else { continue };
+        if rest.starts_with('/') {
+            continue;
+        }
+        let tag: String = rest.chars().take_while(|c| c.is_alphanumeric()).collect();
+        let mut attrs = std::collections::HashMap::new();
+        let mut r = &rest[tag.len()..];
+        while let Some(eq) = r.find("=\"") {
+            let key = r[..eq].trim().to_string();
+            let after = &r[eq + 2..];
+            let end = after.find('"').unwrap();
+            attrs.insert(key, after[..end].replace("&amp;", "&").replace("&lt;", "<").replace("&gt;", ">"));
+            r = &after[end + 1..];
+        }
+        let mut text = String::new();
+        if tag == "text" {
+            text = lines.next().unwrap_or("").trim().to_string();
+        }
+        out.push(El { tag, attrs, text });
+    }
+    out
+}
+
+fn of<'a>(els: &'a [El], tag: &str) -> impl Iterator<Item = &'a El> + 'a {
+    let tag = tag.to_string();
+    els.iter().filter(move |e| e.tag == tag)
+}
+
+/// The vertical band (min and max y, one font size either side) of the text elements whose
+/// content is one of `labels`.
+fn band(els: &[El], labels: &[&str]) -> (f64, f64) {
+    let ts: Vec<&El> = of(els, "text").filter(|t| labels.iter().any(|l| t.text == *l)).collect();
+    assert!(!ts.is_empty(), "legend labels {labels:?} drawn");
+    let lo = ts.iter().map(|t| t.f("y") - t.f("font-size")).fold(f64::INFINITY, f64::min);
+    let hi = ts.iter().map(|t| t.f("y") + t.f("font-size")).fold(f64::NEG_INFINITY, f64::max);
+    (lo, hi)
+}
+
+/// Data drawn inside a band: vertices of lines of three or more points, and circle centres.
+fn data_in_band(els: &[El], (lo, hi): (f64, f64)) -> (usize, usize) {
+    let inside = |y: f64| lo <= y && y <= hi;
+    let lines = of(els, "polyline")
+        .map(|p| p.points())
+        .filter(|p| p.len() >= 3)
+        .map(|p| p.iter().filter(|q| inside(q.1)).count())
+        .sum();
+    let circles = of(els, "circle").filter(|c| inside(c.f("cy"))).count();
+    (lines, circles)
+}
+
+fn run_ok(args: &[&str]) -> String {
+    let out = kinspline().args(args).output().unwrap();
+    assert!(out.status.success(), "{args:?}: {}", String::from_utf8_lossy(&out.stderr));
+    String::from_utf8_lossy(&out.stderr).to_string()
+}
+
+#[test]
+fn item12_legends_are_drawn_once_outside_the_data() {
+    let d = tempfile::tempdir().unwrap();
+    let (keys, gold) = demo_files(d.path());
+    let ham = d.path().join("ham.svg");
+    run_ok(&["plot", "ham", &keys, "--gold", &gold, "-o", ham.to_str().unwrap()]);
+    let s = svg(&ham);
+    let els = elements(&s);
+    assert_eq!(texts(&s, "keys"), 1, "one legend, not one per panel");
+    assert_eq!(texts(&s, "gold standard (dashed)"), 1);
+    let b = band(&els, &["keys", "gold standard (dashed)"]);
+    // Only the legend's own swatch (one dot) is inside the legend's band.
+    assert_eq!(data_in_band(&els, b), (0, 1), "no data under the ham legend (band {b:?})");
+
+    let v = d.path().join("v.svg");
+    run_ok(&["plot", "velocity", &keys, "-o", v.to_str().unwrap()]);
+    let els = elements(&svg(&v));
+    assert_eq!(data_in_band(&els, band(&els, &["knots", "ωx", "ωy", "ωz"])), (0, 0));
+
+    let p = d.path().join("p.svg");
+    run_ok(&["plot", "path", &keys, "-o", p.to_str().unwrap()]);
+    let s = svg(&p);
+    assert_eq!(texts(&s, "key body x axis"), 1);
+    let els = elements(&s);
+    assert_eq!(data_in_band(&els, band(&els, &["key body x axis", "interpolated (grey)"])), (0, 0));
+
+    let dir = d.path().join("figs");
+    run_ok(&["validate", &gold, "--decimate", "5", "--plot", dir.to_str().unwrap()]);
+    let s = svg(&dir.join("errors.svg"));
+    assert_eq!(texts(&s, "paper"), 1, "one legend for both panels");
+    let els = elements(&s);
+    let b = band(&els, &["paper", "c2", "screw"]);
+    // The error peaks reach the top of their panels: nothing of them in the legend's band.
+    assert_eq!(data_in_band(&els, b), (0, 0), "no error line under the legend");
+}
+
+/// The tick labels of each axis: texts made of digits, points and minus signs, grouped by the
+/// line they sit on (x-axis labels share a y, y-axis labels an x).
+fn axes_labels(els: &[El]) -> Vec<Vec<String>> {
+    let numeric = |t: &str| {
+        !t.is_empty()
+            && t.chars().any(|c| c.is_ascii_digit())
+            && t.chars().all(|c| c.is_ascii_digit() || c == '.' || c == '-' || c == '\u{2212}')
+    };
+    let mut groups: std::collections::BTreeMap<(String, String, String), Vec<String>> = Default::default();
+    for t in of(els, "text").filter(|t| numeric(&t.text)) {
+        let key = match t.a("text-anchor") {
+            "middle" => ("x".to_string(), t.a("y").to_string(), String::new()),
+            _ => ("y".to_string(), t.a("x").to_string(), String::new()),
+        };
+        groups.entry(key).or_default().push(t.text.clone());
+    }
+    groups.into_values().filter(|g| g.len() >= 2).collect()
+}
+
+#[test]
+fn item12_tick_labels_have_no_negative_zero_and_no_needless_decimals() {
+    let d = tempfile::tempdir().unwrap();
+    let (keys, gold) = demo_files(d.path());
+    let mut all = Vec::new();
+    for (kind, extra) in [("ham", vec!["--gold", gold.as_str()]), ("path", vec![]), ("velocity", vec![])] {
+        let out = d.path().join(format!("{kind}.svg"));
+        let mut args = vec!["plot", kind, keys.as_str(), "-o", out.to_str().unwrap()];
+        args.extend(extra);
+        run_ok(&args);
+        all.extend(axes_labels(&elements(&svg(&out))));
+    }
+    assert!(all.len() >= 8, "axes found: {all:?}");
+    for axis in &all {
+        for l in axis {
+            let digits = l.trim_start_matches(['-', '\u{2212}']);
+            assert!(
+                !(l.starts_with(['-', '\u{2212}']) && digits.chars().all(|c| c == '0' || c == '.')),
+                "negative zero {l} in {axis:?}"
+            );
+        }
+        let decimals: Vec<usize> = axis.iter().map(|l| l.split_once('.').map_or(0, |(_, f)| f.len())).collect();
+        assert!(decimals.windows(2).all(|w| w[0] == w[1]), "one number of decimals per axis: {axis:?}");
+        let needless = decimals[0] > 0 && axis.iter().all(|l| l.trim_end_matches('0').ends_with('.'));
+        assert!(!needless, "needless decimals: {axis:?}");
+    }
+}
+
+#[test]
+fn item12_titles_carry_the_file_stem_not_its_path() {
+    let d = tempfile::tempdir().unwrap();
+    let (keys, gold) = demo_files(d.path());
+    let dirname = d.path().to_str().unwrap();
+    let out = d.path().join("ham.svg");
+    run_ok(&["plot", "ham", &keys, "-o", out.to_str().unwrap()]);
+    let s = svg(&out);
+    assert!(!s.contains(dirname) && !s.contains("keys.csv"), "no path in the title");
+    assert!(s.lines().any(|l| l.starts_with("Helical axis of motion — keys — default (")), "the stem");
+    run_ok(&["plot", "velocity", &keys, "--title", "Right forearm, trial 3", "-o", out.to_str().unwrap()]);
+    assert_eq!(texts(&svg(&out), "Right forearm, trial 3"), 1);
+    let dir = d.path().join("figs");
+    run_ok(&["validate", &gold, "--decimate", "5", "--plot", dir.to_str().unwrap()]);
+    for f in ["errors.svg", "ham.svg"] {
+        let s = svg(&dir.join(f));
+        assert!(!s.contains(dirname) && !s.contains("gold.csv"), "{f}: no path in the title");
+        assert!(s.contains("keys every 5th — gold"), "{f}");
+    }
+}
+
+#[test]
+fn item12_bar_chart_has_one_legend_and_shows_mean_and_sd_as_the_tables() {
+    let d = tempfile::tempdir().unwrap();
+    let (_, gold) = demo_files(d.path());
+    let dir = d.path().join("figs");
+    let out = kinspline()
+        .args(["validate", &gold, "--decimate", "5", "--markdown", "--plot", dir.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let table = String::from_utf8(out.stdout).unwrap();
+    let b = svg(&dir.join("ham.svg"));
+    let els = elements(&b);
+    let names = ["paper", "time-aware", "c2", "screw"];
+    for n in names {
+        assert_eq!(texts(&b, n), 1, "{n}: one legend for the four panels");
+    }
+    for m in ["Δφ (°), mean ± SD", "axis orientation (°), mean ± SD"] {
+        assert!(b.contains(m), "{m}");
+    }
+    assert!(!b.contains("RMS"), "not RMS: the tables report mean ± SD");
+    // The paper row's Δφ (4th column) and axis orientation (6th) as value labels.
+    let paper: Vec<&str> = table.lines().find(|l| l.starts_with("| paper |")).unwrap().split('|').map(str::trim).collect();
+    for col in [4, 6] {
+        let (mean, sd) = paper[col].split_once(" ± ").unwrap();
+        let mean = mean.replace('-', "\u{2212}");
+        assert!(of(&els, "text").any(|t| t.text == mean), "value label {mean} (table: {})", paper[col]);
+        assert!(of(&els, "text").any(|t| t.text == format!("± {sd}")), "value label ± {sd}");
+    }
+}
+
+/// Pixels per unit of each axis of each panel, from the tick labels' positions.
+fn pixels_per_unit(els: &[El]) -> Vec<(f64, f64)> {
+    let value = |t: &str| t.replace('\u{2212}', "-").parse::<f64>().ok();
+    let labels: Vec<(&El, f64)> = of(els, "text").filter_map(|t| value(&t.text).map(|v| (t, v))).collect();
+    let scale = |pts: Vec<(f64, f64)>| {
+        let (a, b) = (pts.first().unwrap(), pts.last().unwrap());
+        ((b.0 - a.0) / (b.1 - a.1)).abs()
+    };
+    let w: f64 = elements_svg_width(els);
+    let mut out = Vec::new();
+    // y-axis labels (right-aligned) share an x; x-axis labels (centred) share a y.
+    let mut ys: std::collections::BTreeMap<String, Vec<(f64, f64)>> = Default::default();
+    let mut xs: std::collections::BTreeMap<(String, bool), Vec<(f64, f64)>> = Default::default();
+    for (t, v) in &labels {
+        if t.a("text-anchor") == "end" {
+            ys.entry(t.a("x").to_string()).or_default().push((t.f("y"), *v));
+        } else if t.a("text-anchor") == "middle" {
+            xs.entry((t.a("y").to_string(), t.f("x") < w / 2.0)).or_default().push((t.f("x"), *v));
+        }
+    }
+    // Match each x axis with the y axis of the same panel: in the same half of the figure,
+    // above the x labels and the nearest such.
+    for ((row_y, left), xp) in &xs {
+        let row_y: f64 = row_y.parse().unwrap();
+        let yp: Vec<(f64, f64)> = ys
+            .iter()
+            .filter(|(x, yp)| {
+                let x: f64 = x.parse().unwrap();
+                (x < w / 2.0) == *left && yp.iter().all(|p| p.0 < row_y)
+            })
+            .max_by(|a, b| {
+                let ma = a.1.iter().map(|p| p.0).fold(f64::MIN, f64::max);
+                let mb = b.1.iter().map(|p| p.0).fold(f64::MIN, f64::max);
+                ma.partial_cmp(&mb).unwrap()
+            })
+            .map(|(_, v)| v.clone())
+            .unwrap_or_default();
+        if xp.len() >= 2 && yp.len() >= 2 {
+            out.push((scale(xp.clone()), scale(yp)));
+        }
+    }
+    out
+}
+
+fn elements_svg_width(els: &[El]) -> f64 {
+    of(els, "svg").next().map(|s| s.a("viewBox").split_whitespace().nth(2).unwrap().parse().unwrap()).unwrap()
+}
+
+#[test]
+fn item12_path_views_have_equal_scales() {
+    let d = tempfile::tempdir().unwrap();
+    let (keys, _) = demo_files(d.path());
+    for size in ["1200x900", "1600x700"] {
+        let out = d.path().join("p.svg");
+        run_ok(&["plot", "path", &keys, "--size", size, "-o", out.to_str().unwrap()]);
+        let ppu = pixels_per_unit(&elements(&svg(&out)));
+        assert_eq!(ppu.len(), 4, "four views: {ppu:?}");
+        for (x, y) in ppu {
+            assert!((x / y - 1.0).abs() < 0.01, "{size}: {x} px per unit across, {y} up");
+        }
+    }
+}
+
+#[test]
+fn item12_svg_keeps_sub_pixel_coordinates_and_png_is_antialiased() {
+    let d = tempfile::tempdir().unwrap();
+    let (keys, _) = demo_files(d.path());
+    let out = d.path().join("v.svg");
+    run_ok(&["plot", "velocity", &keys, "-o", out.to_str().unwrap()]);
+    let els = elements(&svg(&out));
+    let curve = of(&els, "polyline").max_by_key(|p| p.points().len()).unwrap().points();
+    let fractional = curve.iter().filter(|p| p.0.fract() != 0.0 || p.1.fract() != 0.0).count();
+    assert!(fractional * 2 > curve.len(), "{fractional} of {} vertices off the pixel grid", curve.len());
+    let png = d.path().join("v.png");
+    run_ok(&["plot", "velocity", &keys, "-o", png.to_str().unwrap()]);
+    let decoder = png::Decoder::new(std::fs::File::open(&png).unwrap());
+    let mut reader = decoder.read_info().unwrap();
+    let mut buf = vec![0; reader.output_buffer_size()];
+    reader.next_frame(&mut buf).unwrap();
+    // Antialiased coloured lines blend with the white background: many tints of each colour
+    // (jagged lines have only the few pure colours; text is black and grey).
+    let tints: std::collections::HashSet<[u8; 3]> =
+        buf.chunks_exact(3).map(|p| [p[0], p[1], p[2]]).filter(|p| !(p[0] == p[1] && p[1] == p[2])).collect();
+    assert!(tints.len() > 300, "{} coloured tints", tints.len());
+}
+
+fn font_sizes(s: &str) -> Vec<f64> {
+    of(&elements(s), "text").map(|t| t.f("font-size")).collect()
+}
+
+#[test]
+fn item12_text_scales_with_size_and_dpi() {
+    let d = tempfile::tempdir().unwrap();
+    let (keys, _) = demo_files(d.path());
+    let out = |n: &str| d.path().join(n).to_str().unwrap().to_string();
+    run_ok(&["plot", "ham", &keys, "-o", &out("a.svg")]);
+    run_ok(&["plot", "ham", &keys, "--size", "2400x1800", "-o", &out("b.svg")]);
+    run_ok(&["plot", "ham", &keys, "--dpi", "300", "--size", "2400x1800", "-o", &out("c.svg")]);
+    let max = |f: &str| font_sizes(&std::fs::read_to_string(f).unwrap()).into_iter().fold(0.0, f64::max);
+    let (a, b, c) = (max(&out("a.svg")), max(&out("b.svg")), max(&out("c.svg")));
+    assert!((b / a - 2.0).abs() < 0.01, "twice the size, twice the text: {a} → {b}");
+    assert!((c / a - 300.0 / 96.0).abs() < 0.01, "text in points at 300 dpi: {a} → {c}");
+    let c = std::fs::read_to_string(out("c.svg")).unwrap();
+    assert!(c.starts_with("<svg width=\"8in\" height=\"6in\""), "{}", &c[..80]);
+    run_ok(&["plot", "ham", &keys, "--dpi", "300", "--size", "2400x1800", "-o", &out("c.png")]);
+    let decoder = png::Decoder::new(std::fs::File::open(out("c.png")).unwrap());
+    let reader = decoder.read_info().unwrap();
+    let dims = reader.info().pixel_dims.expect("a pHYs chunk");
+    assert_eq!((dims.xppu, dims.unit), (11811, png::Unit::Meter), "300 dpi = 11811 px/m");
+    kinspline().args(["plot", "ham", &keys, "--dpi", "10", "-o", &out("x.png")]).assert().code(2);
+}
+
+/// Knot lines (vertical two-point lines at opacity 0.3) and key triad arms (red, 3 px).
+fn knot_lines(s: &str) -> usize {
+    of(&elements(s), "polyline").filter(|p| p.a("opacity") == "0.3" && p.points().len() == 2).count()
+}
+fn key_x_arms(s: &str) -> usize {
+    of(&elements(s), "polyline").filter(|p| p.a("stroke") == "#D62728" && p.a("stroke-width") == "3").count()
+}
+
+#[test]
+fn item12_every_from_and_to_reduce_what_is_drawn() {
+    let d = tempfile::tempdir().unwrap();
+    let (keys, _) = demo_files(d.path());
+    let out = d.path().join("f.svg");
+    let o = out.to_str().unwrap();
+    let draw = |extra: &[&str], kind: &str| {
+        let mut args = vec!["plot", kind, keys.as_str(), "-o", o];
+        args.extend(extra);
+        run_ok(&args);
+        std::fs::read_to_string(&out).unwrap()
+    };
+    // Two panels of knots; the demo's keys are 1/6 s apart over 6 s (37 keys).
+    let all = knot_lines(&draw(&[], "velocity"));
+    assert_eq!(all, 2 * 37);
+    assert_eq!(knot_lines(&draw(&["--every", "2"], "velocity")), 2 * 19);
+    assert_eq!(knot_lines(&draw(&["--from", "1", "--to", "2"], "velocity")), 2 * 7);
+    // Four views of key triads.
+    assert_eq!(key_x_arms(&draw(&[], "path")), 4 * 37);
+    assert_eq!(key_x_arms(&draw(&["--every", "3"], "path")), 4 * 13);
+    assert_eq!(key_x_arms(&draw(&["--from", "1", "--to", "2", "--every", "2"], "path")), 4 * 4);
+    let s = draw(&["--every", "4"], "ham");
+    assert!(s.contains("keys (every 4th)"));
+    // A window outside the keys, or empty, is refused.
+    for bad in [["--from", "7"], ["--to", "-1"]] {
+        let mut args = vec!["plot", "velocity", keys.as_str(), "-o", o];
+        args.extend(bad);
+        kinspline().args(&args).assert().code(2);
+    }
+    kinspline().args(["plot", "velocity", &keys, "--from", "3", "--to", "2", "-o", o]).assert().code(2);
+}
+
+/// A 720-key table (a body turning and translating at 120 Hz for 6 s).
+fn dense_keys(dir: &std::path::Path) -> String {
+    let mut s = String::from("time,qw,qx,qy,qz,x,y,z\n");
+    for i in 0..720 {
+        let t = i as f64 / 120.0;
+        let a = 0.5 * (1.3 * t).sin();
+        let (h, ax) = (0.5 * a, [0.6f64, 0.0, 0.8]);
+        s.push_str(&format!(
+            "{t},{},{},{},{},{},{},{}\n",
+            h.cos(),
+            ax[0] * h.sin(),
+            ax[1] * h.sin(),
+            ax[2] * h.sin(),
+            100.0 * t.cos(),
+            40.0 * t.sin(),
+            10.0 * t
+        ));
+    }
+    let p = dir.join("dense.csv");
+    std::fs::write(&p, s).unwrap();
+    p.display().to_string()
+}
+
+#[test]
+fn item12_dense_recordings_are_thinned_automatically() {
+    let d = tempfile::tempdir().unwrap();
+    let keys = dense_keys(d.path());
+    let out = d.path().join("f.svg");
+    let o = out.to_str().unwrap();
+    let err = run_ok(&["plot", "velocity", &keys, "-o", o]);
+    assert!(err.contains("720 keys drawn, marking every 12th"), "{err}");
+    let s = std::fs::read_to_string(&out).unwrap();
+    assert_eq!(knot_lines(&s), 2 * 60);
+    assert!(s.contains("knots (every 12th)"));
+    run_ok(&["plot", "path", &keys, "-o", o]);
+    assert_eq!(key_x_arms(&std::fs::read_to_string(&out).unwrap()), 4 * 60);
+    // --every 1 draws them all, and says nothing.
+    let err = run_ok(&["plot", "velocity", &keys, "--every", "1", "-o", o]);
+    assert!(!err.contains("marking every"), "{err}");
+    assert_eq!(knot_lines(&std::fs::read_to_string(&out).unwrap()), 2 * 720);
+}
+
+/// The right upper arm of the Optotrak racing trial (700 frames), as poses.
+fn racing_arm(d: &std::path::Path) -> Option<String> {
+    let data = kinspline_io::shared_data_dir()?;
+    let c3d = data.join("kineticstoolkit/kinematics_racing_propulsion.c3d");
+    let out = d.join("arm.csv");
+    run_ok(&["markers", c3d.to_str().unwrap(), "--cluster", "ArmR1,ArmR2,ArmR3", "-o", out.to_str().unwrap()]);
+    Some(out.display().to_string())
+}
+
+#[test]
+fn item12_a_real_700_key_recording_makes_readable_figures() {
+    let d = tempfile::tempdir().unwrap();
+    let Some(arm) = racing_arm(d.path()) else { return };
+    let out = d.path().join("f.svg");
+    let o = out.to_str().unwrap();
+    for kind in ["ham", "path", "velocity"] {
+        let err = run_ok(&["plot", kind, &arm, "--unit", "m", "-o", o]);
+        assert!(err.contains("700 keys drawn, marking every 12th"), "{kind}: {err}");
+    }
+    run_ok(&["plot", "path", &arm, "--unit", "m", "-o", o]);
+    let s = std::fs::read_to_string(&out).unwrap();
+    assert_eq!(key_x_arms(&s), 4 * 59);
+    let ppu = pixels_per_unit(&elements(&s));
+    assert_eq!(ppu.len(), 4);
+    assert!(ppu.iter().all(|(x, y)| (x / y - 1.0).abs() < 0.01), "{ppu:?}");
+}
