@@ -6,11 +6,11 @@ use clap::Subcommand;
 use kinspline::KinematicSpline;
 use kinspline_io::output::write_atomically;
 use kinspline_io::{read_pose_table, BodyTrack, Input, TableOptions};
-use kinspline_plot::data::{dense, ham_points};
+use kinspline_plot::data::{dense_between, ham_points};
 use kinspline_plot::ham::HamFigure;
 use kinspline_plot::path::PathFigure;
 use kinspline_plot::velocity::VelocityFigure;
-use kinspline_plot::{render, Figure, Format};
+use kinspline_plot::{auto_every, render, Figure, Format, MAX_MARKED_KEYS};
 
 use crate::errors::{explain, CliError};
 use crate::spline_args::SplineArgs;
@@ -20,6 +20,8 @@ Examples:
   kinspline plot ham keys.csv --gold gold.csv --unit mm -o ham.svg
   kinspline plot path keys.csv --spacing 0.05 --unit mm -o path.png
   kinspline plot velocity keys.csv --preset paper -o velocity.svg
+  kinspline plot path trial.csv --from 2 --to 4 --every 3 --title 'Right forearm' -o fig2.svg
+  kinspline plot ham keys.csv --size 2400x1800 --dpi 300 -o ham.png
   kinspline validate gold.csv --decimate 5 --plot figures/";
 
 #[derive(clap::Args)]
@@ -64,9 +66,30 @@ pub struct Common {
     /// Output file: `.svg` or `.png`.
     #[arg(short, long)]
     pub output: PathBuf,
-    /// Figure size in pixels, WIDTHxHEIGHT.
+    /// Figure size in pixels, WIDTHxHEIGHT. Text, lines and margins scale with it (the figure
+    /// looks the same at any size), unless --dpi is given.
     #[arg(long, default_value = "1200x900", value_parser = parse_size)]
     pub size: (u32, u32),
+    /// Resolution for print (dots per inch, 50–2400): written into the file (the PNG's pHYs,
+    /// the SVG's width and height in inches) and text drawn at its size in points for it
+    /// (labels 11¼ pt), so `--size 2400x1800 --dpi 300` is an 8 × 6 in figure.
+    #[arg(long, value_parser = parse_dpi)]
+    pub dpi: Option<f64>,
+    /// Figure title (default: what is drawn, the input file's name without its directory and
+    /// extension, the body and the configuration).
+    #[arg(long)]
+    pub title: Option<String>,
+    /// Draw only from this parameter value (default: the first key).
+    #[arg(long, allow_negative_numbers = true)]
+    pub from: Option<f64>,
+    /// Draw only up to this parameter value (default: the last key).
+    #[arg(long, allow_negative_numbers = true)]
+    pub to: Option<f64>,
+    /// Mark every N-th key only (key dots, key triads, knot lines). Default: all keys, or
+    /// every n-th when more than 60 are drawn (a note says so), so that dense recordings do
+    /// not become a solid band.
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
+    pub every: Option<u32>,
     /// Length unit for the axis labels (the table's own unit; kinspline does not convert).
     #[arg(long, default_value = "length units")]
     pub unit: String,
@@ -90,11 +113,25 @@ pub fn parse_size(s: &str) -> Result<(u32, u32), String> {
     }
 }
 
+/// `--dpi`: 50 to 2400.
+pub fn parse_dpi(s: &str) -> Result<f64, String> {
+    match s.trim().parse::<f64>() {
+        Ok(d) if (50.0..=2400.0).contains(&d) => Ok(d),
+        _ => Err(format!("'{s}': the resolution must be 50 to 2400 dots per inch")),
+    }
+}
+
 /// Writes a figure to `path` (format from the extension), atomically.
-pub fn write_figure(fig: &impl Figure, path: &Path, size: (u32, u32), inputs: &[&Input]) -> Result<(), CliError> {
+pub fn write_figure(
+    fig: &impl Figure,
+    path: &Path,
+    size: (u32, u32),
+    dpi: Option<f64>,
+    inputs: &[&Input],
+) -> Result<(), CliError> {
     let format = Format::from_path(path)
         .ok_or_else(|| CliError::Usage(format!("{}: the output must end in .svg or .png", path.display())))?;
-    let bytes = render(fig, format, size).map_err(|e| CliError::Data(format!("{}: {e}", path.display())))?;
+    let bytes = render(fig, format, size, dpi).map_err(|e| CliError::Data(format!("{}: {e}", path.display())))?;
     write_atomically(path, inputs, &bytes)?;
     Ok(())
 }
@@ -134,9 +171,17 @@ fn load(c: &Common) -> Result<Loaded, CliError> {
     Ok(Loaded { input, file, body, spline, configuration, parameter: table.parameter })
 }
 
-fn title(l: &Loaded, what: &str) -> String {
+/// A file's name for a title: without its directory and extension (`<stdin>` as it is).
+pub fn file_stem(file: &str) -> String {
+    Path::new(file).file_stem().and_then(|s| s.to_str()).map(str::to_string).unwrap_or_else(|| file.to_string())
+}
+
+fn title(c: &Common, l: &Loaded, what: &str) -> String {
+    if let Some(t) = &c.title {
+        return t.clone();
+    }
     let body = l.body.name.as_deref().map(|b| format!(", body {b}")).unwrap_or_default();
-    format!("{what} — {}{body} — {}", l.file, l.configuration)
+    format!("{what} — {}{body} — {}", file_stem(&l.file), l.configuration)
 }
 
 fn parameter_label(p: &str) -> String {
@@ -147,18 +192,80 @@ fn parameter_label(p: &str) -> String {
     }
 }
 
-/// Samples of the dense curves drawn as lines.
+/// Samples of the dense curves drawn as lines: at least this many, and at least
+/// [`SAMPLES_PER_SEGMENT`] per key interval drawn (at most [`MAX_SAMPLES`]).
 const DENSE_SAMPLES: usize = 1500;
+const SAMPLES_PER_SEGMENT: usize = 8;
+const MAX_SAMPLES: usize = 20_000;
+
+/// The drawn part of the recording: the window `[from, to]` inside the keys' range, the keys
+/// inside it, and the stride of the marked keys.
+struct Window {
+    from: f64,
+    to: f64,
+    keys: std::ops::Range<usize>,
+    every: usize,
+}
+
+fn window(c: &Common, l: &Loaded) -> Result<Window, CliError> {
+    let (a, b) = l.spline.range();
+    let (from, to) = (c.from.unwrap_or(a), c.to.unwrap_or(b));
+    let shown = |v: f64| format!("{v}");
+    if from.is_nan() || to.is_nan() || from >= to {
+        return Err(CliError::Usage(format!("--from {} --to {}: the window is empty", shown(from), shown(to))));
+    }
+    if to <= a || from >= b {
+        return Err(CliError::Usage(format!(
+            "--from {} --to {}: the window is outside the keys' range {} to {}",
+            shown(from),
+            shown(to),
+            shown(a),
+            shown(b)
+        )));
+    }
+    let (from, to) = (from.max(a), to.min(b));
+    let t = &l.body.times;
+    let keys = t.partition_point(|&k| k < from)..t.partition_point(|&k| k <= to);
+    let count = keys.len();
+    let every = match c.every {
+        Some(n) => n as usize,
+        None => {
+            let n = auto_every(count);
+            if n > 1 {
+                eprintln!(
+                    "kinspline: {}: {count} keys drawn, marking every {n}th (more than {MAX_MARKED_KEYS} merge into a solid band; --every 1 marks all, --from/--to zoom in)",
+                    l.file
+                );
+            }
+            n
+        }
+    };
+    Ok(Window { from, to, keys, every })
+}
+
+impl Window {
+    fn samples(&self) -> usize {
+        (self.keys.len() * SAMPLES_PER_SEGMENT).clamp(DENSE_SAMPLES, MAX_SAMPLES)
+    }
+    fn contains(&self, t: f64) -> bool {
+        self.from <= t && t <= self.to
+    }
+}
 
 pub fn run(a: Args) -> Result<(), CliError> {
     match a.figure {
         Kind::Ham { common, gold } => {
             let l = load(&common)?;
+            let w = window(&common, &l)?;
             let data = |e: kinspline::Error| CliError::Data(format!("{}: {e}", l.file));
-            let (t, s) = dense(&l.spline, DENSE_SAMPLES).map_err(data)?;
+            let (t, s) = dense_between(&l.spline, w.from, w.to, w.samples()).map_err(data)?;
             let poses: Vec<_> = s.iter().map(|x| x.pose).collect();
             let min_angle = l.spline.options().axis_min_angle;
             let (keys, curve) = ham_points(&l.body.times, &l.body.poses, &t, &poses, min_angle).map_err(data)?;
+            let keys: Vec<_> = keys.into_iter().filter(|p| w.contains(p.t)).collect();
+            if keys.is_empty() {
+                return Err(no_key(&w));
+            }
             let gold_in = gold.as_deref().map(Input::parse);
             let gold_points = match &gold_in {
                 Some(g) => {
@@ -172,40 +279,48 @@ pub fn run(a: Args) -> Result<(), CliError> {
                         None => gt.bodies.first().cloned(),
                     }
                     .ok_or_else(|| CliError::Data(format!("{}: no matching body", g.display_name())))?;
-                    Some(ham_points(&l.body.times, &l.body.poses, &gb.times, &gb.poses, min_angle).map_err(data)?.1)
+                    let (gt, gp): (Vec<f64>, Vec<_>) =
+                        gb.times.iter().zip(&gb.poses).filter(|(t, _)| w.contains(**t)).map(|(t, p)| (*t, *p)).unzip();
+                    Some(ham_points(&l.body.times, &l.body.poses, &gt, &gp, min_angle).map_err(data)?.1)
                 }
                 None => None,
             };
             let fig = HamFigure {
-                title: title(&l, "Helical axis of motion"),
+                title: title(&common, &l, "Helical axis of motion"),
                 parameter: parameter_label(&l.parameter),
                 unit: common.unit.clone(),
                 configuration: l.configuration.clone(),
                 keys,
                 curve,
                 gold: gold_points,
+                every: w.every,
             };
             let mut inputs = vec![&l.input];
             if let Some(g) = &gold_in {
                 inputs.push(g);
             }
-            write_figure(&fig, &common.output, common.size, &inputs)
+            write_figure(&fig, &common.output, common.size, common.dpi, &inputs)
         }
         Kind::Path { common, spacing, triad } => {
             let l = load(&common)?;
+            let w = window(&common, &l)?;
+            if w.keys.is_empty() {
+                return Err(no_key(&w));
+            }
             let data = |e: kinspline::Error| CliError::Data(format!("{}: {e}", l.file));
+            let marked: Vec<f64> = l.body.times[w.keys.clone()].iter().copied().step_by(w.every).collect();
             let grid: Vec<f64> = match spacing {
-                Some(s) if s.is_finite() && s > 0.0 => l.spline.uniform_parameters(s),
+                Some(s) if s.is_finite() && s > 0.0 => {
+                    l.spline.uniform_parameters(s).into_iter().filter(|&t| w.contains(t)).collect()
+                }
                 Some(s) => return Err(CliError::Usage(format!("--spacing {s} must be positive"))),
-                None => l
-                    .spline
-                    .knots()
-                    .windows(2)
-                    .flat_map(|w| (1..4).map(move |j| w[0] + (w[1] - w[0]) * j as f64 / 4.0))
-                    .collect(),
+                // Three grey poses between consecutive marked keys.
+                None => {
+                    marked.windows(2).flat_map(|k| (1..4).map(move |j| k[0] + (k[1] - k[0]) * j as f64 / 4.0)).collect()
+                }
             };
             let interpolated = l.spline.poses(&grid).map_err(data)?;
-            let (_, s) = dense(&l.spline, DENSE_SAMPLES).map_err(data)?;
+            let (_, s) = dense_between(&l.spline, w.from, w.to, w.samples()).map_err(data)?;
             let axes = kinspline::helical_axes(
                 &l.body.times,
                 &l.body.poses,
@@ -214,34 +329,43 @@ pub fn run(a: Args) -> Result<(), CliError> {
             )
             .map_err(data)?
             .into_iter()
-            .filter(|k| k.well_conditioned)
-            .map(|k| (k.axis.location, k.axis.direction.into_inner()))
+            .skip(w.keys.start)
+            .take(w.keys.len())
+            .map(|k| k.well_conditioned.then(|| (k.axis.location, k.axis.direction.into_inner())))
             .collect();
             let fig = PathFigure {
-                title: title(&l, "Path of the body"),
+                title: title(&common, &l, "Path of the body"),
                 unit: common.unit.clone(),
-                keys: l.body.poses.clone(),
+                keys: l.body.poses[w.keys.clone()].to_vec(),
+                every: w.every,
                 interpolated,
                 path: s.iter().map(|x| x.pose.translation.vector).collect(),
                 axes,
                 triad,
             };
-            write_figure(&fig, &common.output, common.size, &[&l.input])
+            write_figure(&fig, &common.output, common.size, common.dpi, &[&l.input])
         }
         Kind::Velocity { common } => {
             let l = load(&common)?;
-            let (t, s) = dense(&l.spline, DENSE_SAMPLES).map_err(|e| CliError::Data(format!("{}: {e}", l.file)))?;
+            let w = window(&common, &l)?;
+            let (t, s) = dense_between(&l.spline, w.from, w.to, w.samples())
+                .map_err(|e| CliError::Data(format!("{}: {e}", l.file)))?;
             let unit =
                 if l.parameter == "time" { "rad/s".to_string() } else { format!("rad per unit of {}", l.parameter) };
             let fig = VelocityFigure {
-                title: title(&l, "Angular velocity"),
+                title: title(&common, &l, "Angular velocity"),
                 parameter: parameter_label(&l.parameter),
                 unit,
                 configuration: l.configuration.clone(),
                 samples: t.iter().zip(&s).map(|(t, x)| (*t, x.angular_velocity)).collect(),
-                knots: l.spline.knots().to_vec(),
+                knots: l.spline.knots().iter().copied().filter(|&k| w.contains(k)).collect(),
+                every: w.every,
             };
-            write_figure(&fig, &common.output, common.size, &[&l.input])
+            write_figure(&fig, &common.output, common.size, common.dpi, &[&l.input])
         }
     }
+}
+
+fn no_key(w: &Window) -> CliError {
+    CliError::Usage(format!("--from {} --to {}: no key in the window; widen it", w.from, w.to))
 }

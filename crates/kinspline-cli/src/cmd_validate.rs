@@ -135,7 +135,8 @@ pub fn run(a: Args) -> Result<(), CliError> {
             std::fs::create_dir_all(dir)
                 .map_err(|e| CliError::Io(format!("{}: cannot create directory: {e}", dir.display())))?;
             let suffix = body.name.as_deref().map(|n| format!("-{}", plot_names.file_part(n))).unwrap_or_default();
-            let what = body.name.as_deref().map(|n| format!("{file}, body {n}")).unwrap_or_else(|| file.clone());
+            let stem = crate::cmd_plot::file_stem(&file);
+            let what = body.name.as_deref().map(|n| format!("{stem}, body {n}")).unwrap_or_else(|| stem.clone());
             let errors = kinspline_plot::validation::ErrorFigure {
                 title: format!("Held-out errors, keys every {}th — {what}", a.decimate),
                 unit: a.unit.clone(),
@@ -151,9 +152,16 @@ pub fn run(a: Args) -> Result<(), CliError> {
                     &errors,
                     &dir.join(format!("errors{suffix}.{ext}")),
                     (1200, 800),
+                    None,
                     &[&input],
                 )?;
-                crate::cmd_plot::write_figure(&bars, &dir.join(format!("ham{suffix}.{ext}")), (1200, 800), &[&input])?;
+                crate::cmd_plot::write_figure(
+                    &bars,
+                    &dir.join(format!("ham{suffix}.{ext}")),
+                    (1200, 800),
+                    None,
+                    &[&input],
+                )?;
             }
         }
         writeln!(report).map_err(report_error)?;

@@ -47,12 +47,12 @@ fn ham_figure() {
         .assert()
         .success();
     let s = svg(&out);
-    for label in ["φ (°)", "t_ham (mm)", "n (unit vector)", "Q_L (mm)", "time (s)", "keys.csv", "default ("] {
+    for label in ["φ (°)", "t_ham (mm)", "n (unit vector)", "Q_L (mm)", "time (s)", "— keys —", "default ("] {
         assert!(s.contains(label), "{label}");
     }
-    // Four panels, each with an interpolated line and a dashed gold in the legend.
-    assert_eq!(count(&s, "gold standard (dashed)"), 4);
-    assert_eq!(texts(&s, "keys"), 4);
+    // Four panels and one legend for them, with the interpolated line and the dashed gold.
+    assert_eq!(count(&s, "gold standard (dashed)"), 1);
+    assert_eq!(texts(&s, "keys"), 1);
     assert!(count(&s, "<polyline") >= 8, "line series drawn");
     let png = d.path().join("ham.png");
     kinspline().args(["plot", "ham", &keys, "-o", png.to_str().unwrap(), "--size", "900x700"]).assert().success();
@@ -77,7 +77,7 @@ fn path_figure() {
     for series in
         ["helical axes of the keys", "interpolated (grey)", "key body x axis", "key body y axis", "key body z axis"]
     {
-        assert_eq!(count(&s, series), 4, "{series} in every panel");
+        assert_eq!(count(&s, series), 1, "{series} in the figure's one legend");
     }
     let png = d.path().join("path.png");
     kinspline().args(["plot", "path", &keys, "-o", png.to_str().unwrap(), "--size", "1000x1000"]).assert().success();
@@ -110,11 +110,16 @@ fn validation_figures() {
         .success();
     let e = svg(&dir.join("errors.svg"));
     for name in ["paper", "time-aware", "c2", "screw", "auto:"] {
-        assert!(count(&e, name) >= 2, "{name} in both panels");
+        assert!(count(&e, name) >= 1, "{name} in the legend");
     }
     assert!(e.contains("rotation error (°)") && e.contains("translation error (mm)"));
     let b = svg(&dir.join("ham.svg"));
-    for m in ["RMS Δφ (°)", "RMS Δt_ham (mm)", "RMS axis orientation (°)", "RMS axis location (mm)"] {
+    for m in [
+        "Δφ (°), mean ± SD",
+        "Δt_ham (mm), mean ± SD",
+        "axis orientation (°), mean ± SD",
+        "axis location (mm), mean ± SD",
+    ] {
         assert!(b.contains(m), "{m}");
     }
     assert_eq!(png_size(&dir.join("errors.png")), (1200, 800));
@@ -261,11 +266,17 @@ fn axes_labels(els: &[El]) -> Vec<Vec<String>> {
             && t.chars().any(|c| c.is_ascii_digit())
             && t.chars().all(|c| c.is_ascii_digit() || c == '.' || c == '-' || c == '\u{2212}')
     };
-    let mut groups: std::collections::BTreeMap<(String, String, String), Vec<String>> = Default::default();
+    // Panels sit in two rows and up to two columns: split by half of the figure, too.
+    let (w, h) = {
+        let v: Vec<f64> =
+            of(els, "svg").next().unwrap().a("viewBox").split_whitespace().map(|n| n.parse().unwrap()).collect();
+        (v[2], v[3])
+    };
+    let mut groups: std::collections::BTreeMap<(String, String, bool), Vec<String>> = Default::default();
     for t in of(els, "text").filter(|t| numeric(&t.text)) {
         let key = match t.a("text-anchor") {
-            "middle" => ("x".to_string(), t.a("y").to_string(), String::new()),
-            _ => ("y".to_string(), t.a("x").to_string(), String::new()),
+            "middle" => ("x".to_string(), t.a("y").to_string(), t.f("x") < w / 2.0),
+            _ => ("y".to_string(), t.a("x").to_string(), t.f("y") < h / 2.0),
         };
         groups.entry(key).or_default().push(t.text.clone());
     }
@@ -343,7 +354,8 @@ fn item12_bar_chart_has_one_legend_and_shows_mean_and_sd_as_the_tables() {
     }
     assert!(!b.contains("RMS"), "not RMS: the tables report mean ± SD");
     // The paper row's Δφ (4th column) and axis orientation (6th) as value labels.
-    let paper: Vec<&str> = table.lines().find(|l| l.starts_with("| paper |")).unwrap().split('|').map(str::trim).collect();
+    let paper: Vec<&str> =
+        table.lines().find(|l| l.starts_with("| paper |")).unwrap().split('|').map(str::trim).collect();
     for col in [4, 6] {
         let (mean, sd) = paper[col].split_once(" ± ").unwrap();
         let mean = mean.replace('-', "\u{2212}");
@@ -372,23 +384,18 @@ fn pixels_per_unit(els: &[El]) -> Vec<(f64, f64)> {
             xs.entry((t.a("y").to_string(), t.f("x") < w / 2.0)).or_default().push((t.f("x"), *v));
         }
     }
-    // Match each x axis with the y axis of the same panel: in the same half of the figure,
-    // above the x labels and the nearest such.
+    // Match each x axis with the y labels of the same panel: in the same half of the figure,
+    // between this row of x labels and the row above.
+    let rows: Vec<f64> = xs.keys().map(|(y, _)| y.parse().unwrap()).collect();
     for ((row_y, left), xp) in &xs {
         let row_y: f64 = row_y.parse().unwrap();
+        let above = rows.iter().copied().filter(|&r| r < row_y).fold(0.0, f64::max);
         let yp: Vec<(f64, f64)> = ys
             .iter()
-            .filter(|(x, yp)| {
-                let x: f64 = x.parse().unwrap();
-                (x < w / 2.0) == *left && yp.iter().all(|p| p.0 < row_y)
-            })
-            .max_by(|a, b| {
-                let ma = a.1.iter().map(|p| p.0).fold(f64::MIN, f64::max);
-                let mb = b.1.iter().map(|p| p.0).fold(f64::MIN, f64::max);
-                ma.partial_cmp(&mb).unwrap()
-            })
-            .map(|(_, v)| v.clone())
-            .unwrap_or_default();
+            .filter(|(x, _)| (x.parse::<f64>().unwrap() < w / 2.0) == *left)
+            .flat_map(|(_, v)| v.iter().copied())
+            .filter(|p| above < p.0 && p.0 < row_y)
+            .collect();
         if xp.len() >= 2 && yp.len() >= 2 {
             out.push((scale(xp.clone()), scale(yp)));
         }
@@ -465,11 +472,12 @@ fn item12_text_scales_with_size_and_dpi() {
 }
 
 /// Knot lines (vertical two-point lines at opacity 0.3) and key triad arms (red, 3 px).
+/// (Both less the legend's swatch.)
 fn knot_lines(s: &str) -> usize {
-    of(&elements(s), "polyline").filter(|p| p.a("opacity") == "0.3" && p.points().len() == 2).count()
+    of(&elements(s), "polyline").filter(|p| p.a("opacity") == "0.3" && p.points().len() == 2).count() - 1
 }
 fn key_x_arms(s: &str) -> usize {
-    of(&elements(s), "polyline").filter(|p| p.a("stroke") == "#D62728" && p.a("stroke-width") == "3").count()
+    of(&elements(s), "polyline").filter(|p| p.a("stroke") == "#D62728" && p.a("stroke-width") == "3").count() - 1
 }
 
 #[test]

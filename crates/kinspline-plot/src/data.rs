@@ -74,8 +74,18 @@ pub fn ham_points(
 /// and space-frame angular velocities.
 pub fn dense(spline: &KinematicSpline, count: usize) -> Result<(Vec<f64>, Vec<kinspline::Sample>), kinspline::Error> {
     let (a, b) = spline.range();
+    dense_between(spline, a, b, count)
+}
+
+/// As [`dense`], over `[a, b]` (inside the spline's range).
+pub fn dense_between(
+    spline: &KinematicSpline,
+    a: f64,
+    b: f64,
+    count: usize,
+) -> Result<(Vec<f64>, Vec<kinspline::Sample>), kinspline::Error> {
     let n = count.max(2);
-    let t: Vec<f64> = (0..n).map(|i| a + (b - a) * i as f64 / (n - 1) as f64).collect();
+    let t: Vec<f64> = (0..n).map(|i| if i + 1 == n { b } else { a + (b - a) * i as f64 / (n - 1) as f64 }).collect();
     let s = spline.samples(&t)?;
     Ok((t, s))
 }

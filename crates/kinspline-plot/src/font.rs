@@ -20,6 +20,26 @@ pub const CANDIDATES: [&str; 8] = [
 
 static REGISTERED: OnceLock<Result<String, String>> = OnceLock::new();
 
+/// The `font-family` written into SVG files: the registered font's family when it is one of
+/// [`CANDIDATES`] (so a viewer with that font draws the text as it was measured), then the
+/// generic `sans-serif`.
+pub fn svg_family() -> String {
+    let known = [
+        ("DejaVuSans", "DejaVu Sans"),
+        ("LiberationSans", "Liberation Sans"),
+        ("FreeSans", "FreeSans"),
+        ("NotoSans", "Noto Sans"),
+        ("Arial", "Arial"),
+        ("arial", "Arial"),
+    ];
+    let path = REGISTERED.get().and_then(|r| r.as_ref().ok()).map(String::as_str).unwrap_or("");
+    let stem = std::path::Path::new(path).file_stem().and_then(|s| s.to_str()).unwrap_or("");
+    match known.iter().find(|(k, _)| stem.starts_with(k)) {
+        Some((_, family)) => format!("{family}, sans-serif"),
+        None => "sans-serif".into(),
+    }
+}
+
 /// Registers the font once; the error says how to provide one.
 pub fn ensure_registered() -> Result<(), PlotError> {
     let r = REGISTERED.get_or_init(|| {

@@ -8,25 +8,28 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use crate::palette::{INTERPOLATED, XYZ};
-use crate::{draw_err, legend, panel, titled, Figure, PlotError, LABEL_SIZE};
+use crate::{draw_err, every_note, legend_strip, panel, titled, Entry, Figure, PlotError, Scale, Swatch};
 
 /// Colour of the helical-axis segments.
 const AXIS_COLOUR: RGBColor = RGBColor(148, 103, 189);
 
 /// The figure.
 pub struct PathFigure {
-    /// Title (input file and configuration).
+    /// Title (the input file's stem and the configuration, or the user's).
     pub title: String,
     /// Length unit of the axes, e.g. `mm`.
     pub unit: String,
     /// Key poses.
     pub keys: Vec<Isometry3<f64>>,
+    /// Draw the triads (and helical axes) of every n-th key (1: all; see [`crate::auto_every`]).
+    pub every: usize,
     /// Interpolated poses (drawn in grey).
     pub interpolated: Vec<Isometry3<f64>>,
     /// The body origin along the interpolated curve (densely sampled).
     pub path: Vec<Vector3<f64>>,
-    /// Helical axes of the keys: a point on the axis and its direction.
-    pub axes: Vec<(Vector3<f64>, Vector3<f64>)>,
+    /// Helical axes of the keys, one per key: a point on the axis and its direction, `None`
+    /// where the axis is ill-conditioned.
+    pub axes: Vec<Option<(Vector3<f64>, Vector3<f64>)>>,
     /// Length of the triad arms (length units); `None` = 8 % of the path's extent.
     pub triad: Option<f64>,
 }
@@ -62,7 +65,13 @@ impl PathFigure {
         (hi - lo).max().max(1e-9)
     }
 
-    fn panel<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>, view: &View, arm: f64) -> Result<(), PlotError> {
+    fn panel<DB: DrawingBackend>(
+        &self,
+        area: &DrawingArea<DB, Shift>,
+        sc: Scale,
+        view: &View,
+        arm: f64,
+    ) -> Result<(), PlotError> {
         let proj = |p: &Vector3<f64>| -> (f64, f64) {
             let q: Vector2<f64> = view.m * p;
             (q.x, q.y)
@@ -76,34 +85,31 @@ impl PathFigure {
             y0 = y0.min(y);
             y1 = y1.max(y);
         }
-        // Equal scales on both axes: the same span, centred, with room for the triads.
-        let span = (x1 - x0).max(y1 - y0) * 0.5 + 1.5 * arm;
-        let (cx, cy) = (0.5 * (x0 + x1), 0.5 * (y0 + y1));
+        // Room for the triads; `panel` then makes the scales equal (one length unit the same
+        // number of pixels across and up, so orthogonal triads stay orthogonal).
+        let room = 1.5 * arm;
         let u = &self.unit;
         let mut chart = panel(
             area,
+            sc,
             view.name,
-            (cx - span)..(cx + span),
-            (cy - span)..(cy + span),
+            (x0 - room)..(x1 + room),
+            (y0 - room)..(y1 + room),
             &format!("{} ({u})", view.h),
             &format!("{} ({u})", view.v),
+            true,
         )?;
-        // Helical axes of the keys.
-        let s = chart
-            .draw_series(self.axes.iter().map(|(q, n)| {
+        let every = self.every.max(1);
+        // Helical axes of the marked keys.
+        chart
+            .draw_series(self.axes.iter().step_by(every).flatten().map(|(q, n)| {
                 let a = proj(&(q - n * (2.0 * arm)));
                 let b = proj(&(q + n * (2.0 * arm)));
-                PathElement::new(vec![a, b], AXIS_COLOUR.stroke_width(2))
+                PathElement::new(vec![a, b], sc.line(AXIS_COLOUR, 2.0))
             }))
             .map_err(draw_err)?;
-        s.label("helical axes of the keys")
-            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], AXIS_COLOUR.stroke_width(2)));
         // The interpolated path and grey triads.
-        chart
-            .draw_series(LineSeries::new(self.path.iter().map(proj), INTERPOLATED.stroke_width(1)))
-            .map_err(draw_err)?
-            .label("interpolated (grey)")
-            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], INTERPOLATED.stroke_width(2)));
+        chart.draw_series(LineSeries::new(self.path.iter().map(proj), sc.line(INTERPOLATED, 1.0))).map_err(draw_err)?;
         let triad = |p: &Isometry3<f64>, k: usize, len: f64| {
             let o = p.translation.vector;
             let e = (p * Point3::from(Vector3::ith(k, len))).coords;
@@ -114,33 +120,43 @@ impl PathFigure {
                 .draw_series(
                     self.interpolated
                         .iter()
-                        .map(|p| PathElement::new(triad(p, k, 0.6 * arm), INTERPOLATED.stroke_width(1))),
+                        .map(|p| PathElement::new(triad(p, k, 0.6 * arm), sc.line(INTERPOLATED, 1.0))),
                 )
                 .map_err(draw_err)?;
         }
         for (k, colour) in XYZ.iter().enumerate() {
-            let colour = *colour;
-            let s = chart
-                .draw_series(self.keys.iter().map(|p| PathElement::new(triad(p, k, arm), colour.stroke_width(3))))
+            chart
+                .draw_series(
+                    self.keys.iter().step_by(every).map(|p| PathElement::new(triad(p, k, arm), sc.line(*colour, 3.0))),
+                )
                 .map_err(draw_err)?;
-            s.label(format!("key body {} axis", ["x", "y", "z"][k]))
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], colour.stroke_width(3)));
         }
-        legend(&mut chart, SeriesLabelPosition::UpperRight, LABEL_SIZE - 3)?;
         Ok(())
+    }
+
+    fn legend(&self) -> Vec<Entry> {
+        let note = every_note(self.every);
+        let mut v = vec![
+            Entry::new(Swatch::Line(AXIS_COLOUR.to_rgba(), 2.0), format!("helical axes of the keys{note}")),
+            Entry::new(Swatch::Line(INTERPOLATED.to_rgba(), 2.0), "interpolated (grey)"),
+        ];
+        for (k, name) in ["x", "y", "z"].iter().enumerate() {
+            v.push(Entry::new(Swatch::Line(XYZ[k].to_rgba(), 3.0), format!("key body {name} axis{note}")));
+        }
+        v
     }
 }
 
 impl Figure for PathFigure {
-    fn draw<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> Result<(), PlotError> {
+    fn draw<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>, sc: Scale) -> Result<(), PlotError> {
         if self.keys.is_empty() {
             return Err(PlotError::Empty("no keys"));
         }
         let arm = self.triad.unwrap_or(0.08 * self.extent());
-        let body = titled(area, &self.title)?;
+        let body = legend_strip(&titled(area, sc, &self.title)?, sc, &self.legend())?;
         let panels = body.split_evenly((2, 2));
         for (panel, view) in panels.iter().zip(views().iter()) {
-            self.panel(panel, view, arm)?;
+            self.panel(panel, sc, view, arm)?;
         }
         Ok(())
     }

@@ -5,8 +5,12 @@ use kinspline_validate::{Comparison, Summary};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+
 use crate::palette::colour_of;
-use crate::{draw_err, legend, padded, panel, titled, Figure, PlotError, LABEL_SIZE};
+use crate::{
+    draw_err, legend_strip, padded, panel, size, tick_label, ticks, titled, Entry, Figure, PlotError, Scale, Swatch,
+};
 
 /// Error against time, one line per configuration.
 pub struct ErrorFigure {
@@ -18,12 +22,18 @@ pub struct ErrorFigure {
     pub results: Vec<Comparison>,
 }
 
+/// One legend entry per configuration, in its colour.
+fn configurations(results: &[Comparison], swatch: fn(RGBAColor) -> Swatch) -> Vec<Entry> {
+    results.iter().map(|c| Entry::new(swatch(colour_of(&c.name).to_rgba()), c.name.as_str())).collect()
+}
+
 impl Figure for ErrorFigure {
-    fn draw<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> Result<(), PlotError> {
+    fn draw<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>, sc: Scale) -> Result<(), PlotError> {
         if self.results.iter().all(|c| c.per_frame.is_empty()) {
             return Err(PlotError::Empty("no held-out frames"));
         }
-        let body = titled(area, &self.title)?;
+        let legend = configurations(&self.results, |c| Swatch::Line(c, 2.0));
+        let body = legend_strip(&titled(area, sc, &self.title)?, sc, &legend)?;
         let panels = body.split_evenly((2, 1));
         let xr = padded(self.results.iter().flat_map(|c| c.per_frame.iter().map(|p| p.0)));
         type Get = fn(&(f64, f64, f64)) -> f64;
@@ -34,27 +44,28 @@ impl Figure for ErrorFigure {
         ];
         for (area, (caption, ylab, get)) in panels.iter().zip(sets.iter()) {
             let yr = padded(self.results.iter().flat_map(|c| c.per_frame.iter().map(get)).chain([0.0]));
-            let mut chart = panel(area, caption, xr.clone(), yr, "time (s)", ylab)?;
+            let mut chart = panel(area, sc, caption, xr.clone(), yr, "time (s)", ylab, false)?;
             for c in &self.results {
                 let colour = colour_of(&c.name);
                 chart
-                    .draw_series(LineSeries::new(c.per_frame.iter().map(|p| (p.0, get(p))), colour.stroke_width(1)))
-                    .map_err(draw_err)?
-                    .label(c.name.as_str())
-                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], colour.stroke_width(2)));
+                    .draw_series(LineSeries::new(c.per_frame.iter().map(|p| (p.0, get(p))), sc.line(colour, 1.0)))
+                    .map_err(draw_err)?;
                 // The held-out frames themselves.
                 chart
-                    .draw_series(c.per_frame.iter().map(|p| Circle::new((p.0, get(p)), 2, colour.filled())))
+                    .draw_series(c.per_frame.iter().map(|p| Circle::new((p.0, get(p)), sc.upx(2.0), colour.filled())))
                     .map_err(draw_err)?;
             }
-            legend(&mut chart, SeriesLabelPosition::UpperRight, LABEL_SIZE - 3)?;
         }
         Ok(())
     }
+
+    fn reference_size(&self) -> (u32, u32) {
+        (1200, 800)
+    }
 }
 
-/// The paper's four helical-axis differences per configuration, as bars of the RMS difference
-/// (`sqrt(mean² + SD²)`, so a signed difference with zero mean still shows its spread).
+/// The paper's four helical-axis differences per configuration, as the result tables report
+/// them: a bar of the mean with a whisker of ± one SD, labelled `mean ± SD`.
 pub struct HamBarsFigure {
     /// Title.
     pub title: String,
@@ -64,20 +75,22 @@ pub struct HamBarsFigure {
     pub results: Vec<Comparison>,
 }
 
-fn rms(s: &Summary) -> f64 {
+/// A value label as the Markdown tables write it: four decimals.
+pub fn value_label(s: &Summary) -> (String, String) {
     if s.n == 0 {
-        0.0
-    } else {
-        (s.mean * s.mean + s.sd * s.sd).sqrt()
+        return ("n/a".into(), String::new());
     }
+    let sd = if s.sd.is_finite() { s.sd } else { 0.0 };
+    (tick_label(s.mean, 4), format!("± {:.4}", sd))
 }
 
 impl Figure for HamBarsFigure {
-    fn draw<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> Result<(), PlotError> {
+    fn draw<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>, sc: Scale) -> Result<(), PlotError> {
         if self.results.is_empty() {
             return Err(PlotError::Empty("no configurations"));
         }
-        let body = titled(area, &self.title)?;
+        let legend = configurations(&self.results, Swatch::Block);
+        let body = legend_strip(&titled(area, sc, &self.title)?, sc, &legend)?;
         let panels = body.split_evenly((2, 2));
         type Get = fn(&Comparison) -> &Summary;
         let u = &self.unit;
@@ -88,39 +101,111 @@ impl Figure for HamBarsFigure {
             (format!("axis location ({u})"), |c| &c.axis_location),
         ];
         let n = self.results.len();
-        for (panel, (label, get)) in panels.iter().zip(measures.iter()) {
-            // Bars fill the lower 55 % of the panel, the legend the space above them.
-            let top = self.results.iter().map(|c| rms(get(c))).fold(0.0, f64::max).max(1e-12) / 0.55;
-            let mut chart = ChartBuilder::on(panel)
-                .caption(format!("RMS {label}"), ("sans-serif", LABEL_SIZE + 1))
-                .margin(8)
-                .x_label_area_size(30)
-                .y_label_area_size(70)
-                .build_cartesian_2d(0.0..n as f64, 0.0..top)
+        let value_style = sc.text(size::VALUE);
+        for (panel_area, (label, get)) in panels.iter().zip(measures.iter()) {
+            let sd = |s: &Summary| if s.sd.is_finite() { s.sd } else { 0.0 };
+            let present: Vec<&Summary> = self.results.iter().map(get).filter(|s| s.n > 0).collect();
+            let lo = present.iter().map(|s| s.mean - sd(s)).fold(0.0, f64::min);
+            let hi = present.iter().map(|s| s.mean + sd(s)).fold(0.0, f64::max);
+            let span = (hi - lo).max(1e-12);
+            // Headroom for the two-line value labels beyond the whiskers (about 70 px of a
+            // 260 px plotting height).
+            let room = 0.37 * span;
+            // Room on the side where labels go: above for positive means, below for negative.
+            let (down, up) = (present.iter().any(|s| s.mean < 0.0), present.iter().any(|s| s.mean >= 0.0));
+            let pad = 0.05 * span;
+            let yr = (if down {
+                lo - room
+            } else if lo < 0.0 {
+                lo - pad
+            } else {
+                0.0
+            })..(if up {
+                hi + room
+            } else if hi > 0.0 {
+                hi + pad
+            } else {
+                pad
+            });
+            let mut chart = ChartBuilder::on(panel_area)
+                .caption(format!("{label}, mean ± SD"), sc.text(size::CAPTION))
+                .margin(sc.px(8.0))
+                .x_label_area_size(sc.px(12.0))
+                .y_label_area_size(sc.px(72.0))
+                .build_cartesian_2d(0.0..n as f64, yr.clone())
                 .map_err(draw_err)?;
+            let (_, yd) = ticks(yr.clone(), 6);
+            let yf = move |v: &f64| tick_label(*v, yd);
             chart
                 .configure_mesh()
                 .disable_x_mesh()
                 .x_labels(0)
+                .y_labels(6)
+                .y_label_formatter(&yf)
                 .y_desc(label.as_str())
-                .label_style(("sans-serif", LABEL_SIZE - 2))
-                .axis_desc_style(("sans-serif", LABEL_SIZE))
-                .light_line_style(WHITE.mix(0.0))
+                .label_style(sc.text(size::TICK))
+                .axis_desc_style(sc.text(size::AXIS))
+                .set_all_tick_mark_size(sc.px(5.0))
+                .axis_style(sc.line(BLACK, 1.0))
+                .bold_line_style(sc.line(BLACK.mix(0.12), 1.0))
+                .light_line_style(TRANSPARENT)
                 .draw()
                 .map_err(draw_err)?;
+            chart
+                .draw_series([PathElement::new(vec![(0.0, 0.0), (n as f64, 0.0)], sc.line(BLACK, 1.0))])
+                .map_err(draw_err)?;
             for (i, c) in self.results.iter().enumerate() {
-                let colour = colour_of(&c.name);
-                chart
-                    .draw_series([Rectangle::new(
-                        [(i as f64 + 0.15, 0.0), (i as f64 + 0.85, rms(get(c)))],
-                        colour.filled(),
-                    )])
-                    .map_err(draw_err)?
-                    .label(c.name.as_str())
-                    .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 12, y + 5)], colour.filled()));
+                let s = get(c);
+                let x = i as f64 + 0.5;
+                let (line1, line2) = value_label(s);
+                let (top, up) = if s.n == 0 { (0.0, true) } else { (s.mean, s.mean >= 0.0) };
+                if s.n > 0 {
+                    let colour = colour_of(&c.name);
+                    chart
+                        .draw_series([Rectangle::new(
+                            [(i as f64 + 0.18, 0.0), (i as f64 + 0.82, s.mean)],
+                            colour.filled(),
+                        )])
+                        .map_err(draw_err)?;
+                    let (a, b) = (s.mean - sd(s), s.mean + sd(s));
+                    let whisker = sc.line(BLACK, 1.2);
+                    chart
+                        .draw_series([
+                            PathElement::new(vec![(x, a), (x, b)], whisker),
+                            PathElement::new(vec![(x - 0.12, a), (x + 0.12, a)], whisker),
+                            PathElement::new(vec![(x - 0.12, b), (x + 0.12, b)], whisker),
+                        ])
+                        .map_err(draw_err)?;
+                }
+                // The label beyond the whisker's end, away from zero.
+                let end = if s.n == 0 {
+                    0.0
+                } else if up {
+                    top + sd(s)
+                } else {
+                    top - sd(s)
+                };
+                let (px, py) = chart.backend_coord(&(x, end));
+                let gap = sc.px(4.0);
+                let line_h = sc.px(size::VALUE * 1.2);
+                let plotting = chart.plotting_area().strip_coord_spec();
+                let (bx, by) = plotting.get_base_pixel();
+                let (y1, y2, v) = if up {
+                    (py - gap - line_h, py - gap, VPos::Bottom)
+                } else {
+                    (py + gap, py + gap + line_h, VPos::Top)
+                };
+                let style = value_style.pos(Pos::new(HPos::Center, v));
+                plotting.draw_text(&line1, &style, (px - bx, y1 - by)).map_err(draw_err)?;
+                if !line2.is_empty() {
+                    plotting.draw_text(&line2, &style, (px - bx, y2 - by)).map_err(draw_err)?;
+                }
             }
-            legend(&mut chart, SeriesLabelPosition::UpperRight, LABEL_SIZE - 4)?;
         }
         Ok(())
+    }
+
+    fn reference_size(&self) -> (u32, u32) {
+        (1200, 800)
     }
 }

@@ -6,11 +6,11 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use crate::palette::{colour_of, XYZ};
-use crate::{draw_err, legend, padded, panel, titled, Figure, PlotError, LABEL_SIZE};
+use crate::{draw_err, every_note, legend_strip, padded, panel, titled, Entry, Figure, PlotError, Scale, Swatch};
 
 /// The figure.
 pub struct VelocityFigure {
-    /// Title (input file and configuration).
+    /// Title (the input file's stem and the configuration, or the user's).
     pub title: String,
     /// Parameter axis label.
     pub parameter: String,
@@ -22,44 +22,63 @@ pub struct VelocityFigure {
     pub samples: Vec<(f64, Vector3<f64>)>,
     /// Knot parameters.
     pub knots: Vec<f64>,
+    /// Mark every n-th knot (1: all; see [`crate::auto_every`]).
+    pub every: usize,
 }
 
+/// Colour of the knot lines.
+const KNOT: RGBAColor = RGBAColor(0, 0, 0, 0.3);
+
 impl Figure for VelocityFigure {
-    fn draw<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> Result<(), PlotError> {
+    fn draw<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>, sc: Scale) -> Result<(), PlotError> {
         if self.samples.is_empty() {
             return Err(PlotError::Empty("no samples"));
         }
-        let body = titled(area, &self.title)?;
+        let magnitude = colour_of(&self.configuration);
+        let legend = [
+            Entry::new(Swatch::Tick(KNOT), format!("knots{}", every_note(self.every))),
+            Entry::new(Swatch::Line(XYZ[0].to_rgba(), 2.0), "ωx"),
+            Entry::new(Swatch::Line(XYZ[1].to_rgba(), 2.0), "ωy"),
+            Entry::new(Swatch::Line(XYZ[2].to_rgba(), 2.0), "ωz"),
+            Entry::new(Swatch::Line(magnitude.to_rgba(), 2.0), format!("|ω| ({})", self.configuration)),
+        ];
+        let body = legend_strip(&titled(area, sc, &self.title)?, sc, &legend)?;
         let panels = body.split_evenly((2, 1));
         let xr = padded(self.samples.iter().map(|s| s.0));
         type Get = fn(&Vector3<f64>) -> f64;
-        type Component<'a> = (Get, RGBColor, &'a str);
+        type Component = (Get, RGBColor);
         let sets: [(&str, Vec<Component>); 2] = [
             (
                 "angular velocity components (global frame)",
-                vec![(|w| w.x, XYZ[0], "ωx"), (|w| w.y, XYZ[1], "ωy"), (|w| w.z, XYZ[2], "ωz")],
+                vec![(|w| w.x, XYZ[0]), (|w| w.y, XYZ[1]), (|w| w.z, XYZ[2])],
             ),
-            ("angular speed |ω|", vec![(|w| w.norm(), colour_of(&self.configuration), "|ω|")]),
+            ("angular speed |ω|", vec![(|w| w.norm(), magnitude)]),
         ];
         for (area, (caption, comps)) in panels.iter().zip(sets.iter()) {
             let yr = padded(self.samples.iter().flat_map(|s| comps.iter().map(move |c| (c.0)(&s.1))));
-            let mut chart =
-                panel(area, caption, xr.clone(), yr.clone(), &self.parameter, &format!("ω ({})", self.unit))?;
+            let mut chart = panel(
+                area,
+                sc,
+                caption,
+                xr.clone(),
+                yr.clone(),
+                &self.parameter,
+                &format!("ω ({})", self.unit),
+                false,
+            )?;
             chart
                 .draw_series(
-                    self.knots.iter().map(|&k| PathElement::new(vec![(k, yr.start), (k, yr.end)], BLACK.mix(0.25))),
+                    self.knots
+                        .iter()
+                        .step_by(self.every.max(1))
+                        .map(|&k| PathElement::new(vec![(k, yr.start), (k, yr.end)], sc.line(KNOT, 1.0))),
                 )
-                .map_err(draw_err)?
-                .label("knots")
-                .legend(|(x, y)| PathElement::new(vec![(x, y - 6), (x, y + 6)], BLACK.mix(0.4)));
-            for &(get, colour, name) in comps {
+                .map_err(draw_err)?;
+            for &(get, colour) in comps {
                 chart
-                    .draw_series(LineSeries::new(self.samples.iter().map(|s| (s.0, get(&s.1))), colour.stroke_width(2)))
-                    .map_err(draw_err)?
-                    .label(name)
-                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], colour.stroke_width(2)));
+                    .draw_series(LineSeries::new(self.samples.iter().map(|s| (s.0, get(&s.1))), sc.line(colour, 2.0)))
+                    .map_err(draw_err)?;
             }
-            legend(&mut chart, SeriesLabelPosition::UpperRight, LABEL_SIZE - 3)?;
         }
         Ok(())
     }
