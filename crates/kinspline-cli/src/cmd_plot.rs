@@ -10,7 +10,7 @@ use kinspline_plot::data::{dense_between, ham_points};
 use kinspline_plot::ham::HamFigure;
 use kinspline_plot::path::PathFigure;
 use kinspline_plot::velocity::VelocityFigure;
-use kinspline_plot::{auto_every, render, Figure, Format, MAX_MARKED_KEYS};
+use kinspline_plot::{auto_every, ordinal, render, Figure, Format, MAX_MARKED_KEYS};
 
 use crate::errors::{explain, CliError};
 use crate::spline_args::SplineArgs;
@@ -209,20 +209,24 @@ struct Window {
 
 fn window(c: &Common, l: &Loaded) -> Result<Window, CliError> {
     let (a, b) = l.spline.range();
+    let nan = |v: Option<f64>| v.is_some_and(f64::is_nan);
+    if nan(c.from) || nan(c.to) {
+        return Err(CliError::Usage("--from and --to must be numbers".into()));
+    }
+    if let (Some(f), Some(t)) = (c.from, c.to) {
+        if f >= t {
+            return Err(CliError::Usage(format!(
+                "--from {f} --to {t}: the window is empty (--from must be below --to)"
+            )));
+        }
+    }
+    if let Some(f) = c.from.filter(|&f| f >= b) {
+        return Err(CliError::Usage(format!("--from {f} is at or after the last key ({b}): nothing to draw")));
+    }
+    if let Some(t) = c.to.filter(|&t| t <= a) {
+        return Err(CliError::Usage(format!("--to {t} is at or before the first key ({a}): nothing to draw")));
+    }
     let (from, to) = (c.from.unwrap_or(a), c.to.unwrap_or(b));
-    let shown = |v: f64| format!("{v}");
-    if from.is_nan() || to.is_nan() || from >= to {
-        return Err(CliError::Usage(format!("--from {} --to {}: the window is empty", shown(from), shown(to))));
-    }
-    if to <= a || from >= b {
-        return Err(CliError::Usage(format!(
-            "--from {} --to {}: the window is outside the keys' range {} to {}",
-            shown(from),
-            shown(to),
-            shown(a),
-            shown(b)
-        )));
-    }
     let (from, to) = (from.max(a), to.min(b));
     let t = &l.body.times;
     let keys = t.partition_point(|&k| k < from)..t.partition_point(|&k| k <= to);
@@ -233,8 +237,9 @@ fn window(c: &Common, l: &Loaded) -> Result<Window, CliError> {
             let n = auto_every(count);
             if n > 1 {
                 eprintln!(
-                    "kinspline: {}: {count} keys drawn, marking every {n}th (more than {MAX_MARKED_KEYS} merge into a solid band; --every 1 marks all, --from/--to zoom in)",
-                    l.file
+                    "kinspline: {}: {count} keys drawn, marking every {} (more than {MAX_MARKED_KEYS} merge into a solid band; --every 1 marks all, --from/--to zoom in)",
+                    l.file,
+                    ordinal(n)
                 );
             }
             n

@@ -144,6 +144,10 @@ fn cases() -> Vec<Case> {
             message: "1 of 3 bodies failed:\n  keys.csv:5: the rotation from row 4 to row 5 is 180.0000° (a half turn): the way round is undetermined; add a pose in between (body 'b')\n(the other 2 are fine: --keep-going writes them)",
         },
         Case { class: "unknown option (usage)", input: Input::Special("usage"), code: 2, message: "unexpected argument '--frobnicate'" },
+        Case { class: "plot: empty window", input: Input::Special("plot-empty-window"), code: 2, message: "--from 2 --to 1: the window is empty (--from must be below --to)" },
+        Case { class: "plot: window after the last key", input: Input::Special("plot-late-window"), code: 2, message: "--from 50 is at or after the last key (2): nothing to draw" },
+        Case { class: "plot: window with no key (ham, path)", input: Input::Special("plot-keyless-window"), code: 2, message: "--from 1.2 --to 1.4: no key in the window; widen it" },
+        Case { class: "plot: resolution out of range", input: Input::Special("plot-dpi"), code: 2, message: "'10': the resolution must be 50 to 2400 dots per inch" },
     ]
 }
 
@@ -193,6 +197,14 @@ fn run(case: &Case) -> (i32, String, Vec<String>) {
                     cmd.args(["interpolate", "keys.csv", "--at", "q.csv", "-o", "out.csv"])
                 }
                 "ham-reference" => cmd.args(["ham", "keys.csv", "--reference", "index:5000", "-o", "out.csv"]),
+                "plot-empty-window" => {
+                    cmd.args(["plot", "velocity", "keys.csv", "--from", "2", "--to", "1", "-o", "out.svg"])
+                }
+                "plot-late-window" => cmd.args(["plot", "velocity", "keys.csv", "--from", "50", "-o", "out.svg"]),
+                "plot-keyless-window" => {
+                    cmd.args(["plot", "path", "keys.csv", "--from", "1.2", "--to", "1.4", "-o", "out.svg"])
+                }
+                "plot-dpi" => cmd.args(["plot", "ham", "keys.csv", "--dpi", "10", "-o", "out.svg"]),
                 "dupname" => {
                     std::fs::write(d.path().join("trial.c3d"), c3d()).unwrap();
                     cmd.args(["markers", "trial.c3d", "--cluster", "A1,A2,A3", "--name", "a"]).args([
@@ -236,7 +248,7 @@ fn every_catalogue_entry_fails_cleanly_and_is_documented() {
         assert!(stderr.contains(case.message), "{}: message\n  want: {}\n  got:  {stderr}", case.class, case.message);
         assert!(!stderr.contains("panicked"), "{}: panic", case.class);
         assert!(
-            !files.iter().any(|f| f == "out.csv" || f.ends_with(".partial")),
+            !files.iter().any(|f| f == "out.csv" || f == "out.svg" || f.ends_with(".partial")),
             "{}: output left behind: {files:?}",
             case.class
         );
@@ -259,6 +271,9 @@ fn catalogue() {
         let (code, stderr, _) = run(&case);
         let cmd = match case.input {
             Input::Special("ham-reference") => "ham",
+            Input::Special("plot-empty-window") | Input::Special("plot-late-window") => "plot velocity",
+            Input::Special("plot-keyless-window") => "plot path",
+            Input::Special("plot-dpi") => "plot ham",
             Input::Special("dupname") => "markers",
             Input::Keys(_) | Input::Special(_) => "interpolate",
             Input::Queries(_) => "interpolate --at",

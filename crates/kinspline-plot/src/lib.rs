@@ -485,19 +485,25 @@ pub fn auto_every(count: usize) -> usize {
     count.div_ceil(MAX_MARKED_KEYS).max(1)
 }
 
-/// "every 12th key"-style wording: `""` for 1, else ` (every 12th)`.
-pub fn every_note(every: usize) -> String {
-    if every <= 1 {
-        return String::new();
-    }
-    let suffix = match (every % 10, every % 100) {
+/// `1st`, `2nd`, `3rd`, `4th`, … `11th`, `12th`, `21st`.
+pub fn ordinal(n: usize) -> String {
+    let suffix = match (n % 10, n % 100) {
         (_, 11..=13) => "th",
         (1, _) => "st",
         (2, _) => "nd",
         (3, _) => "rd",
         _ => "th",
     };
-    format!(" (every {every}{suffix})")
+    format!("{n}{suffix}")
+}
+
+/// The legend's note on thinning: `""` for 1, else ` (every 12th)`.
+pub fn every_note(every: usize) -> String {
+    if every <= 1 {
+        String::new()
+    } else {
+        format!(" (every {})", ordinal(every))
+    }
 }
 
 #[cfg(test)]

@@ -53,6 +53,29 @@ fn views() -> [View; 4] {
     ]
 }
 
+type P = (f64, f64);
+
+/// The part of the segment `a`–`b` inside the rectangle `x` × `y` (Liang–Barsky), if any.
+pub fn clip(a: P, b: P, x: &std::ops::Range<f64>, y: &std::ops::Range<f64>) -> Option<(P, P)> {
+    let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+    let (mut t0, mut t1) = (0.0f64, 1.0f64);
+    for (p, q) in [(-dx, a.0 - x.start), (dx, x.end - a.0), (-dy, a.1 - y.start), (dy, y.end - a.1)] {
+        if p == 0.0 {
+            if q < 0.0 {
+                return None;
+            }
+        } else {
+            let r = q / p;
+            if p < 0.0 {
+                t0 = t0.max(r);
+            } else {
+                t1 = t1.min(r);
+            }
+        }
+    }
+    (t0 < t1).then(|| ((a.0 + t0 * dx, a.1 + t0 * dy), (a.0 + t1 * dx, a.1 + t1 * dy)))
+}
+
 impl PathFigure {
     fn extent(&self) -> f64 {
         let pts: Vec<Vector3<f64>> =
@@ -100,12 +123,14 @@ impl PathFigure {
             true,
         )?;
         let every = self.every.max(1);
-        // Helical axes of the marked keys.
+        // Helical axes of the marked keys, cut at the edges of the view (an axis can lie far
+        // from the path).
+        let (xr, yr) = (chart.x_range(), chart.y_range());
         chart
-            .draw_series(self.axes.iter().step_by(every).flatten().map(|(q, n)| {
+            .draw_series(self.axes.iter().step_by(every).flatten().filter_map(|(q, n)| {
                 let a = proj(&(q - n * (2.0 * arm)));
                 let b = proj(&(q + n * (2.0 * arm)));
-                PathElement::new(vec![a, b], sc.line(AXIS_COLOUR, 2.0))
+                clip(a, b, &xr, &yr).map(|(a, b)| PathElement::new(vec![a, b], sc.line(AXIS_COLOUR, 2.0)))
             }))
             .map_err(draw_err)?;
         // The interpolated path and grey triads.
@@ -159,5 +184,19 @@ impl Figure for PathFigure {
             self.panel(panel, sc, view, arm)?;
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::clip;
+
+    #[test]
+    fn segments_are_cut_at_the_view() {
+        let (x, y) = (0.0..1.0, 0.0..1.0);
+        assert_eq!(clip((0.2, 0.2), (0.8, 0.5), &x, &y), Some(((0.2, 0.2), (0.8, 0.5))));
+        assert_eq!(clip((-1.0, 0.5), (2.0, 0.5), &x, &y), Some(((0.0, 0.5), (1.0, 0.5))));
+        assert_eq!(clip((2.0, 2.0), (3.0, 5.0), &x, &y), None);
+        assert_eq!(clip((-1.0, 2.0), (2.0, 2.0), &x, &y), None);
     }
 }
