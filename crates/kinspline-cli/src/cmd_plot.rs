@@ -72,7 +72,8 @@ pub struct Common {
     pub size: (u32, u32),
     /// Resolution for print (dots per inch, 50–2400): written into the file (the PNG's pHYs,
     /// the SVG's width and height in inches) and text drawn at its size in points for it
-    /// (labels 11¼ pt), so `--size 2400x1800 --dpi 300` is an 8 × 6 in figure.
+    /// (labels 11¼ pt), so `--size 2400x1800 --dpi 300` is an 8 × 6 in figure. A size too
+    /// small for that text is refused.
     #[arg(long, value_parser = parse_dpi)]
     pub dpi: Option<f64>,
     /// Figure title (default: what is drawn, the input file's name without its directory and
@@ -131,6 +132,7 @@ pub fn write_figure(
 ) -> Result<(), CliError> {
     let format = Format::from_path(path)
         .ok_or_else(|| CliError::Usage(format!("{}: the output must end in .svg or .png", path.display())))?;
+    kinspline_plot::text_fits(fig.reference_size(), size, dpi).map_err(CliError::Usage)?;
     let bytes = render(fig, format, size, dpi).map_err(|e| CliError::Data(format!("{}: {e}", path.display())))?;
     write_atomically(path, inputs, &bytes)?;
     Ok(())

@@ -147,6 +147,7 @@ fn cases() -> Vec<Case> {
         Case { class: "plot: empty window", input: Input::Special("plot-empty-window"), code: 2, message: "--from 2 --to 1: the window is empty (--from must be below --to)" },
         Case { class: "plot: window after the last key", input: Input::Special("plot-late-window"), code: 2, message: "--from 50 is at or after the last key (2): nothing to draw" },
         Case { class: "plot: window with no key (ham, path)", input: Input::Special("plot-keyless-window"), code: 2, message: "--from 1.2 --to 1.4: no key in the window; widen it" },
+        Case { class: "plot: text too large for the figure", input: Input::Special("plot-dpi-small"), code: 2, message: "--dpi 300 makes a 1200x900 figure 4 × 3 in, too small for its text (11¼ pt labels): use at least --size 2344x1758 at 300 dpi, or leave out --dpi (the text then scales with the figure)" },
         Case { class: "plot: resolution out of range", input: Input::Special("plot-dpi"), code: 2, message: "'10': the resolution must be 50 to 2400 dots per inch" },
     ]
 }
@@ -205,6 +206,7 @@ fn run(case: &Case) -> (i32, String, Vec<String>) {
                     cmd.args(["plot", "path", "keys.csv", "--from", "1.2", "--to", "1.4", "-o", "out.svg"])
                 }
                 "plot-dpi" => cmd.args(["plot", "ham", "keys.csv", "--dpi", "10", "-o", "out.svg"]),
+                "plot-dpi-small" => cmd.args(["plot", "ham", "keys.csv", "--dpi", "300", "-o", "out.svg"]),
                 "dupname" => {
                     std::fs::write(d.path().join("trial.c3d"), c3d()).unwrap();
                     cmd.args(["markers", "trial.c3d", "--cluster", "A1,A2,A3", "--name", "a"]).args([
@@ -273,7 +275,7 @@ fn catalogue() {
             Input::Special("ham-reference") => "ham",
             Input::Special("plot-empty-window") | Input::Special("plot-late-window") => "plot velocity",
             Input::Special("plot-keyless-window") => "plot path",
-            Input::Special("plot-dpi") => "plot ham",
+            Input::Special("plot-dpi") | Input::Special("plot-dpi-small") => "plot ham",
             Input::Special("dupname") => "markers",
             Input::Keys(_) | Input::Special(_) => "interpolate",
             Input::Queries(_) => "interpolate --at",

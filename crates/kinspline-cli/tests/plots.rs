@@ -469,6 +469,13 @@ fn item12_text_scales_with_size_and_dpi() {
     let dims = reader.info().pixel_dims.expect("a pHYs chunk");
     assert_eq!((dims.xppu, dims.unit), (11811, png::Unit::Meter), "300 dpi = 11811 px/m");
     kinspline().args(["plot", "ham", &keys, "--dpi", "10", "-o", &out("x.png")]).assert().code(2);
+    // 300 dpi text does not fit a 4 × 3 in figure: refused, naming a size that holds it.
+    kinspline()
+        .args(["plot", "ham", &keys, "--dpi", "300", "-o", &out("x.png")])
+        .assert()
+        .code(2)
+        .stderr(predicates::str::contains("use at least --size 2344x1758 at 300 dpi"));
+    run_ok(&["plot", "ham", &keys, "--dpi", "300", "--size", "2344x1758", "-o", &out("x.png")]);
 }
 
 /// Knot lines (vertical two-point lines at opacity 0.3) and key triad arms (red, 3 px).

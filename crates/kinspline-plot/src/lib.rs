@@ -61,6 +61,9 @@ pub enum PlotError {
     /// Nothing to plot.
     #[error("nothing to plot: {0}")]
     Empty(&'static str),
+    /// Text too large for the figure ([`text_fits`]).
+    #[error("{0}")]
+    TooSmall(String),
 }
 
 pub(crate) fn draw_err<E: std::fmt::Display>(e: E) -> PlotError {
@@ -120,6 +123,32 @@ pub fn text_scale(reference: (u32, u32), size: (u32, u32), dpi: Option<f64>) -> 
     }
 }
 
+/// Text (with lines and margins) may be at most this much larger, relative to the figure, than
+/// at the reference size: at 1.6× the panels still hold their labels and data; beyond, the label
+/// areas crowd the data out (a 1200×900 figure at 300 dpi is 4 × 3 in with 11¼ pt text).
+pub const MAX_TEXT_GROWTH: f64 = 1.6;
+
+/// Whether text at `dpi` fits a figure of `size` ([`MAX_TEXT_GROWTH`]); the error names the
+/// smallest size (same aspect) that holds it.
+pub fn text_fits(reference: (u32, u32), size: (u32, u32), dpi: Option<f64>) -> Result<(), String> {
+    let fit = text_scale(reference, size, None);
+    let s = text_scale(reference, size, dpi);
+    if s <= MAX_TEXT_GROWTH * fit * (1.0 + 1e-9) {
+        return Ok(());
+    }
+    let f = s / (MAX_TEXT_GROWTH * fit);
+    let d = dpi.unwrap_or(REFERENCE_DPI);
+    Err(format!(
+        "--dpi {d} makes a {}x{} figure {} × {} in, too small for its text (11¼ pt labels): use at least --size {}x{} at {d} dpi, or leave out --dpi (the text then scales with the figure)",
+        size.0,
+        size.1,
+        inches(size.0, d).trim_end_matches("in"),
+        inches(size.1, d).trim_end_matches("in"),
+        (size.0 as f64 * f - 1e-6).ceil(),
+        (size.1 as f64 * f - 1e-6).ceil()
+    ))
+}
+
 /// The largest supersampled PNG canvas (bytes): PNGs are drawn 4× (or less, to stay under this)
 /// and averaged down.
 const MAX_SUPERSAMPLED_BYTES: u64 = 128 << 20;
@@ -135,6 +164,7 @@ pub fn supersampling(size: (u32, u32)) -> u32 {
 /// the text size in points ([`text_scale`]).
 pub fn render(figure: &impl Figure, format: Format, size: (u32, u32), dpi: Option<f64>) -> Result<Vec<u8>, PlotError> {
     font::ensure_registered()?;
+    text_fits(figure.reference_size(), size, dpi).map_err(PlotError::TooSmall)?;
     let s = text_scale(figure.reference_size(), size, dpi);
     match format {
         Format::Svg => {
@@ -544,6 +574,11 @@ mod tests {
         assert_eq!(text_scale((1200, 900), (2400, 1800), None), 2.0);
         assert_eq!(text_scale((1200, 900), (2400, 900), None), 1.0);
         assert_eq!(text_scale((1200, 900), (1200, 900), Some(300.0)), 300.0 / 96.0);
+        assert!(text_fits((1200, 900), (1200, 900), Some(150.0)).is_ok());
+        assert!(text_fits((1200, 900), (2400, 1800), Some(300.0)).is_ok());
+        let e = text_fits((1200, 900), (1200, 900), Some(300.0)).unwrap_err();
+        assert!(e.contains("1200x900 figure 4 × 3 in") && e.contains("--size 2344x1758 at 300 dpi"), "{e}");
+        assert!(text_fits((1200, 900), (2500, 1875), Some(300.0)).is_ok());
     }
 
     #[test]
