@@ -73,7 +73,7 @@ pub fn clip(a: P, b: P, x: &std::ops::Range<f64>, y: &std::ops::Range<f64>) -> O
             }
         }
     }
-    (t0 < t1).then(|| ((a.0 + t0 * dx, a.1 + t0 * dy), (a.0 + t1 * dx, a.1 + t1 * dy)))
+    (t0 < t1).then_some(((a.0 + t0 * dx, a.1 + t0 * dy), (a.0 + t1 * dx, a.1 + t1 * dy)))
 }
 
 impl PathFigure {
