@@ -189,7 +189,8 @@ fn write_plots(
     std::fs::create_dir_all(dir)
         .map_err(|e| CliError::Io(format!("{}: cannot create directory: {e}", dir.display())))?;
     let suffix = body.name.as_deref().map(|n| format!("-{}", plot_names.file_part(n))).unwrap_or_default();
-    let what = body.name.as_deref().map(|n| format!("{file}, body {n}")).unwrap_or_else(|| file.to_string());
+    let stem = crate::cmd_plot::file_stem(file);
+    let what = body.name.as_deref().map(|n| format!("{stem}, body {n}")).unwrap_or_else(|| stem.clone());
     let errors = kinspline_plot::validation::ErrorFigure {
         title: format!("Held-out errors, keys every {}th — {what}", a.decimate),
         unit: a.unit.clone(),
@@ -201,8 +202,8 @@ fn write_plots(
         results: results.to_vec(),
     };
     for ext in ["svg", "png"] {
-        crate::cmd_plot::write_figure(&errors, &dir.join(format!("errors{suffix}.{ext}")), (1200, 800), &[input])?;
-        crate::cmd_plot::write_figure(&bars, &dir.join(format!("ham{suffix}.{ext}")), (1200, 800), &[input])?;
+        crate::cmd_plot::write_figure(&errors, &dir.join(format!("errors{suffix}.{ext}")), (1200, 800), None, &[input])?;
+        crate::cmd_plot::write_figure(&bars, &dir.join(format!("ham{suffix}.{ext}")), (1200, 800), None, &[input])?;
     }
     Ok(())
 }
