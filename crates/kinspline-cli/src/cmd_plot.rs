@@ -261,116 +261,124 @@ impl Window {
 
 pub fn run(a: Args) -> Result<(), CliError> {
     match a.figure {
-        Kind::Ham { common, gold } => {
-            let l = load(&common)?;
-            let w = window(&common, &l)?;
-            let data = |e: kinspline::Error| CliError::Data(format!("{}: {e}", l.file));
-            let (t, s) = dense_between(&l.spline, w.from, w.to, w.samples()).map_err(data)?;
-            let poses: Vec<_> = s.iter().map(|x| x.pose).collect();
-            let min_angle = l.spline.options().axis_min_angle;
-            let (keys, curve) = ham_points(&l.body.times, &l.body.poses, &t, &poses, min_angle).map_err(data)?;
-            let keys: Vec<_> = keys.into_iter().filter(|p| w.contains(p.t)).collect();
-            if keys.is_empty() {
-                return Err(no_key(&w));
-            }
-            let gold_in = gold.as_deref().map(Input::parse);
-            let gold_points = match &gold_in {
-                Some(g) => {
-                    let gt = read_pose_table(
-                        &g.read_all()?,
-                        &g.display_name(),
-                        &TableOptions { parameter: common.by.clone(), ..TableOptions::default() },
-                    )?;
-                    let gb = match &l.body.name {
-                        Some(n) => gt.bodies.iter().find(|b| b.name.as_ref() == Some(n)).cloned(),
-                        None => gt.bodies.first().cloned(),
-                    }
-                    .ok_or_else(|| CliError::Data(format!("{}: no matching body", g.display_name())))?;
-                    let (gt, gp): (Vec<f64>, Vec<_>) =
-                        gb.times.iter().zip(&gb.poses).filter(|(t, _)| w.contains(**t)).map(|(t, p)| (*t, *p)).unzip();
-                    Some(ham_points(&l.body.times, &l.body.poses, &gt, &gp, min_angle).map_err(data)?.1)
-                }
-                None => None,
-            };
-            let fig = HamFigure {
-                title: title(&common, &l, "Helical axis of motion"),
-                parameter: parameter_label(&l.parameter),
-                unit: common.unit.clone(),
-                configuration: l.configuration.clone(),
-                keys,
-                curve,
-                gold: gold_points,
-                every: w.every,
-            };
-            let mut inputs = vec![&l.input];
-            if let Some(g) = &gold_in {
-                inputs.push(g);
-            }
-            write_figure(&fig, &common.output, common.size, common.dpi, &inputs)
-        }
-        Kind::Path { common, spacing, triad } => {
-            let l = load(&common)?;
-            let w = window(&common, &l)?;
-            if w.keys.is_empty() {
-                return Err(no_key(&w));
-            }
-            let data = |e: kinspline::Error| CliError::Data(format!("{}: {e}", l.file));
-            let marked: Vec<f64> = l.body.times[w.keys.clone()].iter().copied().step_by(w.every).collect();
-            let grid: Vec<f64> = match spacing {
-                Some(s) if s.is_finite() && s > 0.0 => {
-                    l.spline.uniform_parameters(s).into_iter().filter(|&t| w.contains(t)).collect()
-                }
-                Some(s) => return Err(CliError::Usage(format!("--spacing {s} must be positive"))),
-                // Three grey poses between consecutive marked keys.
-                None => {
-                    marked.windows(2).flat_map(|k| (1..4).map(move |j| k[0] + (k[1] - k[0]) * j as f64 / 4.0)).collect()
-                }
-            };
-            let interpolated = l.spline.poses(&grid).map_err(data)?;
-            let (_, s) = dense_between(&l.spline, w.from, w.to, w.samples()).map_err(data)?;
-            let axes = kinspline::helical_axes(
-                &l.body.times,
-                &l.body.poses,
-                &kinspline::HamReference::FirstKey,
-                l.spline.options().axis_min_angle,
-            )
-            .map_err(data)?
-            .into_iter()
-            .skip(w.keys.start)
-            .take(w.keys.len())
-            .map(|k| k.well_conditioned.then(|| (k.axis.location, k.axis.direction.into_inner())))
-            .collect();
-            let fig = PathFigure {
-                title: title(&common, &l, "Path of the body"),
-                unit: common.unit.clone(),
-                keys: l.body.poses[w.keys.clone()].to_vec(),
-                every: w.every,
-                interpolated,
-                path: s.iter().map(|x| x.pose.translation.vector).collect(),
-                axes,
-                triad,
-            };
-            write_figure(&fig, &common.output, common.size, common.dpi, &[&l.input])
-        }
-        Kind::Velocity { common } => {
-            let l = load(&common)?;
-            let w = window(&common, &l)?;
-            let (t, s) = dense_between(&l.spline, w.from, w.to, w.samples())
-                .map_err(|e| CliError::Data(format!("{}: {e}", l.file)))?;
-            let unit =
-                if l.parameter == "time" { "rad/s".to_string() } else { format!("rad per unit of {}", l.parameter) };
-            let fig = VelocityFigure {
-                title: title(&common, &l, "Angular velocity"),
-                parameter: parameter_label(&l.parameter),
-                unit,
-                configuration: l.configuration.clone(),
-                samples: t.iter().zip(&s).map(|(t, x)| (*t, x.angular_velocity)).collect(),
-                knots: l.spline.knots().iter().copied().filter(|&k| w.contains(k)).collect(),
-                every: w.every,
-            };
-            write_figure(&fig, &common.output, common.size, common.dpi, &[&l.input])
-        }
+        Kind::Ham { common, gold } => plot_ham(&common, gold.as_deref()),
+        Kind::Path { common, spacing, triad } => plot_path(&common, spacing, triad),
+        Kind::Velocity { common } => plot_velocity(&common),
     }
+}
+
+/// `plot ham`: the helical axis of the keys and of the interpolation in the window, and of the
+/// gold standard when given.
+fn plot_ham(common: &Common, gold: Option<&str>) -> Result<(), CliError> {
+    let l = load(common)?;
+    let w = window(common, &l)?;
+    let data = |e: kinspline::Error| CliError::Data(format!("{}: {e}", l.file));
+    let (t, s) = dense_between(&l.spline, w.from, w.to, w.samples()).map_err(data)?;
+    let poses: Vec<_> = s.iter().map(|x| x.pose).collect();
+    let min_angle = l.spline.options().axis_min_angle;
+    let (keys, curve) = ham_points(&l.body.times, &l.body.poses, &t, &poses, min_angle).map_err(data)?;
+    let keys: Vec<_> = keys.into_iter().filter(|p| w.contains(p.t)).collect();
+    if keys.is_empty() {
+        return Err(no_key(&w));
+    }
+    let gold_in = gold.map(Input::parse);
+    let gold_points = match &gold_in {
+        Some(g) => {
+            let gt = read_pose_table(
+                &g.read_all()?,
+                &g.display_name(),
+                &TableOptions { parameter: common.by.clone(), ..TableOptions::default() },
+            )?;
+            let gb = match &l.body.name {
+                Some(n) => gt.bodies.iter().find(|b| b.name.as_ref() == Some(n)).cloned(),
+                None => gt.bodies.first().cloned(),
+            }
+            .ok_or_else(|| CliError::Data(format!("{}: no matching body", g.display_name())))?;
+            let (gt, gp): (Vec<f64>, Vec<_>) =
+                gb.times.iter().zip(&gb.poses).filter(|(t, _)| w.contains(**t)).map(|(t, p)| (*t, *p)).unzip();
+            Some(ham_points(&l.body.times, &l.body.poses, &gt, &gp, min_angle).map_err(data)?.1)
+        }
+        None => None,
+    };
+    let fig = HamFigure {
+        title: title(common, &l, "Helical axis of motion"),
+        parameter: parameter_label(&l.parameter),
+        unit: common.unit.clone(),
+        configuration: l.configuration.clone(),
+        keys,
+        curve,
+        gold: gold_points,
+        every: w.every,
+    };
+    let mut inputs = vec![&l.input];
+    if let Some(g) = &gold_in {
+        inputs.push(g);
+    }
+    write_figure(&fig, &common.output, common.size, common.dpi, &inputs)
+}
+
+/// `plot path`: the marked keys' triads, interpolated poses and helical axes in orthographic
+/// and oblique views.
+fn plot_path(common: &Common, spacing: Option<f64>, triad: Option<f64>) -> Result<(), CliError> {
+    let l = load(common)?;
+    let w = window(common, &l)?;
+    if w.keys.is_empty() {
+        return Err(no_key(&w));
+    }
+    let data = |e: kinspline::Error| CliError::Data(format!("{}: {e}", l.file));
+    let marked: Vec<f64> = l.body.times[w.keys.clone()].iter().copied().step_by(w.every).collect();
+    let grid: Vec<f64> = match spacing {
+        Some(s) if s.is_finite() && s > 0.0 => {
+            l.spline.uniform_parameters(s).into_iter().filter(|&t| w.contains(t)).collect()
+        }
+        Some(s) => return Err(CliError::Usage(format!("--spacing {s} must be positive"))),
+        // Three grey poses between consecutive marked keys.
+        None => marked.windows(2).flat_map(|k| (1..4).map(move |j| k[0] + (k[1] - k[0]) * j as f64 / 4.0)).collect(),
+    };
+    let interpolated = l.spline.poses(&grid).map_err(data)?;
+    let (_, s) = dense_between(&l.spline, w.from, w.to, w.samples()).map_err(data)?;
+    let axes = kinspline::helical_axes(
+        &l.body.times,
+        &l.body.poses,
+        &kinspline::HamReference::FirstKey,
+        l.spline.options().axis_min_angle,
+    )
+    .map_err(data)?
+    .into_iter()
+    .skip(w.keys.start)
+    .take(w.keys.len())
+    .map(|k| k.well_conditioned.then(|| (k.axis.location, k.axis.direction.into_inner())))
+    .collect();
+    let fig = PathFigure {
+        title: title(common, &l, "Path of the body"),
+        unit: common.unit.clone(),
+        keys: l.body.poses[w.keys.clone()].to_vec(),
+        every: w.every,
+        interpolated,
+        path: s.iter().map(|x| x.pose.translation.vector).collect(),
+        axes,
+        triad,
+    };
+    write_figure(&fig, &common.output, common.size, common.dpi, &[&l.input])
+}
+
+/// `plot velocity`: the angular velocity over the window, with the knots marked.
+fn plot_velocity(common: &Common) -> Result<(), CliError> {
+    let l = load(common)?;
+    let w = window(common, &l)?;
+    let (t, s) =
+        dense_between(&l.spline, w.from, w.to, w.samples()).map_err(|e| CliError::Data(format!("{}: {e}", l.file)))?;
+    let unit = if l.parameter == "time" { "rad/s".to_string() } else { format!("rad per unit of {}", l.parameter) };
+    let fig = VelocityFigure {
+        title: title(common, &l, "Angular velocity"),
+        parameter: parameter_label(&l.parameter),
+        unit,
+        configuration: l.configuration.clone(),
+        samples: t.iter().zip(&s).map(|(t, x)| (*t, x.angular_velocity)).collect(),
+        knots: l.spline.knots().iter().copied().filter(|&k| w.contains(k)).collect(),
+        every: w.every,
+    };
+    write_figure(&fig, &common.output, common.size, common.dpi, &[&l.input])
 }
 
 fn no_key(w: &Window) -> CliError {

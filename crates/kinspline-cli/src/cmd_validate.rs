@@ -202,7 +202,13 @@ fn write_plots(
         results: results.to_vec(),
     };
     for ext in ["svg", "png"] {
-        crate::cmd_plot::write_figure(&errors, &dir.join(format!("errors{suffix}.{ext}")), (1200, 800), None, &[input])?;
+        crate::cmd_plot::write_figure(
+            &errors,
+            &dir.join(format!("errors{suffix}.{ext}")),
+            (1200, 800),
+            None,
+            &[input],
+        )?;
         crate::cmd_plot::write_figure(&bars, &dir.join(format!("ham{suffix}.{ext}")), (1200, 800), None, &[input])?;
     }
     Ok(())

@@ -211,7 +211,10 @@ mod tests {
     #[test]
     fn extents_are_a_fraction_of_the_shorter_neighbour_none_at_open_ends_and_one_sided_at_rest() {
         let moving = [false; 3];
-        assert_eq!(corner_extents(&[1.0, 0.4, 2.0], false, &moving), [(0.0, 0.0), (0.05, 0.05), (0.05, 0.05), (0.0, 0.0)]);
+        assert_eq!(
+            corner_extents(&[1.0, 0.4, 2.0], false, &moving),
+            [(0.0, 0.0), (0.05, 0.05), (0.05, 0.05), (0.0, 0.0)]
+        );
         assert_eq!(
             corner_extents(&[1.0, 0.4, 2.0], true, &moving),
             [(0.125, 0.125), (0.05, 0.05), (0.05, 0.05), (0.125, 0.125)]
