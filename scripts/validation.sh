@@ -16,10 +16,10 @@ $K markers $D/kineticstoolkit/kinematics_racing_propulsion.c3d --rate 70 \
 for b in ArmR ForearmR GloveR; do
   { head -1 "$W/racing.csv"; grep "^$b," "$W/racing.csv"; } > "$W/racing_$b.csv"
 done
-$K markers $D/ezc3d-testfiles/Vicon.c3d --name box \
+$K markers $D/ezc3d-testfiles/Vicon.c3d --name box --complete-only \
   --cluster "boite:gauche_ext,boite:gauche_int,boite:droite_int,boite:droite_ext,boite:avant_gauche,boite:avant_droit,boite:arriere_droit,boite:arriere_gauche" \
   -o "$W/vicon_box.csv" 2>/dev/null
-$K markers $D/kineticstoolkit/kinematics_basket_sprint.c3d --name ArmL \
+$K markers $D/kineticstoolkit/kinematics_basket_sprint.c3d --name ArmL --complete-only \
   --cluster "ArmL:Marker1,ArmL:Marker2,ArmL:Marker3,ArmL:Marker4" -o "$W/optitrack_arml.csv" 2>/dev/null
 $K bvh $D/cmu-bvh11/131_01.bvh -o "$W/cmu_root.csv"
 $K demo --output "$W/synthetic" > /dev/null

@@ -47,7 +47,7 @@ pub enum MaxGap {
     Span(f64),
 }
 
-fn parse_max_gap(s: &str) -> Result<MaxGap, String> {
+pub fn parse_max_gap(s: &str) -> Result<MaxGap, String> {
     let s = s.trim();
     if let Some(n) = s.strip_suffix('f') {
         return n.parse().map(MaxGap::Frames).map_err(|_| format!("'{s}' is not a whole number of frames (e.g. 10f)"));

@@ -3,7 +3,9 @@
 use std::fmt::Write as _;
 use std::io::Write;
 
-use kinspline_io::markers::{default_body_names, read_markers, track_cluster, unique_body_names};
+use kinspline_io::markers::{
+    default_body_names, read_markers, track_cluster, track_partial_cluster, unique_body_names, MIN_SUBSET_ASPECT,
+};
 use kinspline_io::table::{format_row, header_line};
 use kinspline_io::{Input, Output, RotationForm, WriteRow};
 
@@ -13,10 +15,14 @@ const EXAMPLES: &str = "\
 Per frame, the least-squares rigid transform (Söderkvist & Wedin 1993; SVD with the reflection
 guard) of each cluster from its reference configuration — the first frame with all of its
 markers, or --reference-frame — to that frame. The body frame is parallel to the global axes at
-the reference frame with its origin at the cluster's centroid there. Frames where a cluster
-marker is missing (NaN, negative residual, or exactly 0,0,0) are left out and counted. The
-`rms` column is the registration's RMS residual and `frame` the 0-based frame index; lengths
-are in the file's units (printed on standard error). Several --cluster groups give one long
+the reference frame with its origin at the cluster's centroid there. A frame where some cluster
+markers are missing (NaN, negative residual, or exactly 0,0,0) but three or more are visible is
+registered from the visible ones, against the same reference configuration; frames with fewer
+than three, or whose visible markers lie near a line (spread across the line below 0.1 of the
+spread along it), are left out and counted (--complete-only: only frames with every marker).
+The `markers` column is the number of markers a pose was registered from, `rms` its RMS
+residual over them and `frame` the 0-based frame index; lengths are in the file's units
+(printed on standard error). Several --cluster groups give one long
 table with a `body` column. Default body names are the first marker's label without its
 number (`ArmR1` → `ArmR`), or the whole label where two clusters would share that name; they
 are unique within a run (else give --name). --rate re-times frames from their frame numbers
@@ -49,6 +55,9 @@ pub struct Args {
     /// C3D and TRC frames are re-timed from their frame numbers.
     #[arg(long)]
     pub rate: Option<f64>,
+    /// Only frames where every cluster marker is present (no poses from three or more of them).
+    #[arg(long)]
+    pub complete_only: bool,
     /// Output file (`-` for standard output).
     #[arg(short, long, default_value = "-")]
     pub output: String,
@@ -108,21 +117,35 @@ pub fn run(a: Args) -> Result<(), CliError> {
     }
     let mut tracks = Vec::new();
     for (labels, name) in clusters.iter().zip(names) {
-        let t = track_cluster(&trial, labels, a.reference_frame)
+        let track = if a.complete_only { track_cluster } else { track_partial_cluster };
+        let t = track(&trial, labels, a.reference_frame)
             .map_err(|e| CliError::Data(format!("{file}: cluster {name}: {e}")))?;
-        eprintln!(
-            "kinspline: {file}: {name}: {} poses, {} frames left out (a marker missing), reference frame {}, units {}",
-            t.poses.len(),
-            t.missing,
-            t.reference_frame,
-            if trial.units.is_empty() { "unstated" } else { &trial.units }
-        );
+        let units = if trial.units.is_empty() { "unstated" } else { &trial.units };
+        if a.complete_only {
+            eprintln!(
+                "kinspline: {file}: {name}: {} poses, {} frames left out (a marker missing), reference frame {}, units {units}",
+                t.poses.len(),
+                t.missing,
+                t.reference_frame,
+            );
+        } else {
+            let partial = t.used.iter().filter(|&&u| u < labels.len()).count();
+            eprintln!(
+                "kinspline: {file}: {name}: {} poses ({partial} from some of the {} markers), {} frames left out ({} with fewer than 3 visible, {} near-collinear: aspect below {MIN_SUBSET_ASPECT}), reference frame {}, units {units}",
+                t.poses.len(),
+                labels.len(),
+                t.missing,
+                t.too_few,
+                t.collinear,
+                t.reference_frame,
+            );
+        }
         tracks.push((name, t));
     }
     let mut out = Output::create(&a.output, &[&input])?;
     let oname = out.name().to_string();
     let has_body = tracks.len() > 1 || !a.name.is_empty();
-    writeln!(out, "{},rms,frame", header_line("time", RotationForm::Quaternion, has_body, false))
+    writeln!(out, "{},markers,rms,frame", header_line("time", RotationForm::Quaternion, has_body, false))
         .map_err(|e| write_error(&oname, e))?;
     let mut line = Vec::new();
     for (name, t) in &tracks {
@@ -133,7 +156,7 @@ pub fn run(a: Args) -> Result<(), CliError> {
                 &WriteRow { body: has_body.then_some(name.as_str()), t: t.times[i], pose: &t.poses[i], velocity: None },
             );
             line.pop();
-            let _ = writeln!(line, ",{},{}", t.rms[i], t.frames[i]);
+            let _ = writeln!(line, ",{},{},{}", t.used[i], t.rms[i], t.frames[i]);
             out.write_all(&line).map_err(|e| write_error(&oname, e))?;
         }
     }

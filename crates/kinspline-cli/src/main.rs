@@ -8,6 +8,7 @@ mod cmd_bvh;
 mod cmd_continuity;
 mod cmd_demo;
 mod cmd_fill;
+mod cmd_fill_markers;
 mod cmd_ham;
 mod cmd_interpolate;
 mod cmd_markers;
@@ -64,6 +65,8 @@ enum Command {
     Bvh(cmd_bvh::Args),
     /// Fill missing frames of a pose series with interpolated rigid poses.
     Fill(cmd_fill::Args),
+    /// Fill marker gaps of a C3D or TRC trial from each cluster's rigid-body pose spline.
+    FillMarkers(cmd_fill_markers::Args),
     /// Figures (SVG or PNG): helical-axis curves, Fig. 2-style paths, angular velocities.
     Plot(cmd_plot::Args),
     /// One self-contained HTML page that plays the interpolation in 3-D (keys, motion, helical axes).
@@ -87,6 +90,7 @@ fn main() {
         Command::Markers(a) => cmd_markers::run(a),
         Command::Bvh(a) => cmd_bvh::run(a),
         Command::Fill(a) => cmd_fill::run(a),
+        Command::FillMarkers(a) => cmd_fill_markers::run(a),
         Command::Plot(a) => cmd_plot::run(a),
         Command::View(a) => cmd_view::run(a),
     };

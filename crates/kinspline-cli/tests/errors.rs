@@ -124,6 +124,19 @@ fn cases() -> Vec<Case> {
         },
         Case { class: "C3D: truncated", input: Input::C3d(|b| b.truncate(100)), code: 1, message: "trial.c3d: too short for a C3D header (100 bytes, need 512)" },
         Case { class: "TRC: a row with more values than the markers", input: Input::Trc(trc(2).replace("\t1\t0\n2\t", "\t1\t0\t5\n2\t")), code: 1, message: "trial.trc:7: row has 12 fields; 3 markers need 11" },
+        Case {
+            class: "fill-markers: a cluster label not in the file",
+            input: Input::Special("fill-label"),
+            code: 1,
+            message: "trial.c3d: cluster A1,A2,B9: marker 'B9' is not in the file (markers: A1,A2,A3)",
+        },
+        Case {
+            class: "fill-markers: fewer than three cluster markers ever visible",
+            input: Input::Special("fill-two-visible"),
+            code: 1,
+            message: "trial.c3d: cluster A1,A2,A3: no frame has three of the cluster's 3 markers (at most 2 are visible together): a pose needs three",
+        },
+        Case { class: "fill-markers: output equal to the input", input: Input::Special("fill-overwrite"), code: 2, message: "./trial.c3d: refusing to overwrite an input file; choose another output" },
         Case { class: "two clusters with one body name", input: Input::Special("dupname"), code: 2, message: "clusters 1 and 2 would both be body 'a': give each cluster its own --name" },
         Case {
             class: "BVH: bad channel count",
@@ -193,6 +206,18 @@ fn run(case: &Case) -> (i32, String, Vec<String>) {
                     cmd.args(["interpolate", "keys.csv", "--at", "q.csv", "-o", "out.csv"])
                 }
                 "ham-reference" => cmd.args(["ham", "keys.csv", "--reference", "index:5000", "-o", "out.csv"]),
+                "fill-label" | "fill-overwrite" => {
+                    std::fs::write(d.path().join("trial.c3d"), c3d()).unwrap();
+                    let (cluster, out) = if *what == "fill-label" { ("A1,A2,B9", "out.c3d") } else { ("A1,A2,A3", "./trial.c3d") };
+                    cmd.args(["fill-markers", "trial.c3d", "--cluster", cluster, "-o", out])
+                }
+                "fill-two-visible" => {
+                    let frames: Vec<Vec<Option<[f32; 3]>>> =
+                        (0..5).map(|f| vec![Some([f as f32, 0.0, 0.0]), Some([0.0, 1.0, 0.0]), None]).collect();
+                    let b = kinspline_io::c3d::write_c3d(&["A1", "A2", "A3"], 100.0, "mm", &frames);
+                    std::fs::write(d.path().join("trial.c3d"), b).unwrap();
+                    cmd.args(["fill-markers", "trial.c3d", "--cluster", "A1,A2,A3", "-o", "out.c3d"])
+                }
                 "dupname" => {
                     std::fs::write(d.path().join("trial.c3d"), c3d()).unwrap();
                     cmd.args(["markers", "trial.c3d", "--cluster", "A1,A2,A3", "--name", "a"]).args([
@@ -236,7 +261,7 @@ fn every_catalogue_entry_fails_cleanly_and_is_documented() {
         assert!(stderr.contains(case.message), "{}: message\n  want: {}\n  got:  {stderr}", case.class, case.message);
         assert!(!stderr.contains("panicked"), "{}: panic", case.class);
         assert!(
-            !files.iter().any(|f| f == "out.csv" || f.ends_with(".partial")),
+            !files.iter().any(|f| f == "out.csv" || f == "out.c3d" || f.ends_with(".partial")),
             "{}: output left behind: {files:?}",
             case.class
         );
@@ -260,6 +285,7 @@ fn catalogue() {
         let cmd = match case.input {
             Input::Special("ham-reference") => "ham",
             Input::Special("dupname") => "markers",
+            Input::Special("fill-label" | "fill-two-visible" | "fill-overwrite") => "fill-markers",
             Input::Keys(_) | Input::Special(_) => "interpolate",
             Input::Queries(_) => "interpolate --at",
             Input::C3d(_) | Input::Trc(_) => "markers",

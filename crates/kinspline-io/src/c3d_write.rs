@@ -331,6 +331,194 @@ pub fn replace_points(original: &[u8], c: &C3d, samples: &[PointSample]) -> Resu
     Ok(out)
 }
 
+/// A parameter to append with [`append_group`]: its name, description and value.
+#[derive(Clone, Debug, PartialEq)]
+pub struct NewParameter {
+    /// Name (upper case, at most 127 bytes).
+    pub name: String,
+    /// Description (at most 255 bytes).
+    pub description: String,
+    /// The value.
+    pub value: ParameterValue,
+}
+
+/// A parameter's value.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ParameterValue {
+    /// A text (`[len]` characters).
+    Text(String),
+    /// 32-bit floats with these dimensions (first fastest; `[]` for a scalar).
+    Floats(Vec<usize>, Vec<f32>),
+}
+
+/// One record of an existing parameter section: its group id, name and the position of its
+/// offset word.
+struct RecordAt {
+    gid: i8,
+    name: String,
+    offset_at: usize,
+}
+
+/// The records of the parameter section starting at `pstart`, and where its last one ends.
+fn records(b: &[u8], pstart: usize, proc_: Processor, file: &str) -> Result<(Vec<RecordAt>, usize), C3dError> {
+    let err = |m: String| C3dError { file: file.to_string(), message: m };
+    let pend = (pstart + (b[pstart + 2] as usize).max(1) * 512).min(b.len());
+    let word = |at: usize| -> Result<i16, C3dError> {
+        let s = b.get(at..at + 2).ok_or_else(|| err(format!("parameter record at byte {at} is truncated")))?;
+        Ok(match proc_ {
+            Processor::Mips => i16::from_be_bytes([s[0], s[1]]),
+            _ => i16::from_le_bytes([s[0], s[1]]),
+        })
+    };
+    let byte = |at: usize| -> Result<u8, C3dError> {
+        b.get(at).copied().ok_or_else(|| err(format!("parameter record at byte {at} is truncated")))
+    };
+    let mut out = Vec::new();
+    let mut pos = pstart + 4;
+    let mut end = pos;
+    while pos + 2 <= pend && b[pos] != 0 {
+        let n = (b[pos] as i8).unsigned_abs() as usize;
+        let gid = b[pos + 1] as i8;
+        let name = String::from_utf8_lossy(b.get(pos + 2..pos + 2 + n).unwrap_or_default()).to_uppercase();
+        let offset_at = pos + 2 + n;
+        let offset = word(offset_at)?;
+        // The record's own length: a group has a description; a parameter its type,
+        // dimensions, data and description.
+        let mut at = offset_at + 2;
+        if gid > 0 {
+            let kind = byte(at)? as i8;
+            let nd = byte(at + 1)? as usize;
+            let mut size = kind.unsigned_abs() as usize;
+            for k in 0..nd {
+                size = size.saturating_mul(byte(at + 2 + k)? as usize);
+            }
+            at += 2 + nd + size;
+        }
+        at += 1 + byte(at)? as usize;
+        end = at;
+        out.push(RecordAt { gid, name, offset_at });
+        if offset == 0 {
+            break;
+        }
+        let next = offset_at as i64 + offset as i64;
+        if next <= pos as i64 {
+            return Err(err(format!("parameter record at byte {pos} points backwards")));
+        }
+        pos = next as usize;
+    }
+    Ok((out, end.max(pos)))
+}
+
+/// A copy of `bytes` (a C3D file as `c` describes it, e.g. from [`replace_points`]) with a new
+/// parameter group appended to its parameter section. Everything else is kept: the records
+/// before it unchanged except the last one's offset word (it now points to the new group), the
+/// data after it byte for byte. When the section needs more blocks, they are inserted after
+/// it, and the data start (header word 9 and `POINT:DATA_START`) and the section's block count
+/// grow by as many. Errors: a group of that name exists, no free group id, the section would
+/// pass 255 blocks, or a record or parameter too large.
+pub fn append_group(
+    bytes: &[u8],
+    c: &C3d,
+    group: &str,
+    description: &str,
+    parameters: &[NewParameter],
+) -> Result<Vec<u8>, C3dError> {
+    let err = |m: String| C3dError { file: c.file.clone(), message: m };
+    let proc_ = c.processor;
+    let pstart = (bytes[0] as usize - 1) * 512;
+    let (recs, end) = records(bytes, pstart, proc_, &c.file)?;
+    let group = group.to_uppercase();
+    if recs.iter().any(|r| r.gid < 0 && r.name == group) {
+        return Err(err(format!("the file already has a parameter group {group}")));
+    }
+    let used: Vec<u8> = recs.iter().filter(|r| r.gid < 0).map(|r| r.gid.unsigned_abs()).collect();
+    let id = (1..=127u8).find(|i| !used.contains(i)).ok_or_else(|| err("no free parameter group id".into()))? as i8;
+    let i16b = |v: i16| encode_i16(proc_, v);
+    // The new records, each with a forward offset to the next; a terminator (name length 0)
+    // after the last.
+    let mut new = Vec::new();
+    let mut record = |name: &str, gid: i8, body: Vec<u8>, desc: &str| -> Result<(), C3dError> {
+        if name.is_empty() || name.len() > 127 || desc.len() > 255 {
+            return Err(err(format!("parameter {name}: name or description too long")));
+        }
+        let offset = 2 + body.len() + 1 + desc.len();
+        let offset = i16::try_from(offset).map_err(|_| err(format!("parameter {name} is too large for one record")))?;
+        new.push(name.len() as u8);
+        new.push(gid as u8);
+        new.extend_from_slice(name.as_bytes());
+        new.extend_from_slice(&i16b(offset));
+        new.extend(body);
+        new.push(desc.len() as u8);
+        new.extend_from_slice(desc.as_bytes());
+        Ok(())
+    };
+    record(&group, -id, Vec::new(), description)?;
+    for p in parameters {
+        let (kind, dims, data): (i8, Vec<usize>, Vec<u8>) = match &p.value {
+            ParameterValue::Text(s) => (-1, vec![s.len()], s.as_bytes().to_vec()),
+            ParameterValue::Floats(dims, v) => (4, dims.clone(), v.iter().flat_map(|x| encode_f32(proc_, *x)).collect()),
+        };
+        if dims.iter().any(|&d| d > MAX_DIMENSION) {
+            return Err(err(format!("parameter {}: a dimension over {MAX_DIMENSION}", p.name)));
+        }
+        let mut body = vec![kind as u8, dims.len() as u8];
+        body.extend(dims.iter().map(|&d| d as u8));
+        body.extend(data);
+        record(&p.name.to_uppercase(), id, body, &p.description)?;
+    }
+    let insert = end;
+    let blocks = (bytes[pstart + 2] as usize).max(1);
+    let needed = (insert + new.len() + 2 - pstart).div_ceil(512);
+    if needed > 255 {
+        return Err(err(format!("the parameter section would need {needed} blocks (at most 255)")));
+    }
+    let extra = needed.saturating_sub(blocks);
+    let section_end = pstart + blocks * 512;
+    let mut out = Vec::with_capacity(bytes.len() + extra * 512);
+    out.extend_from_slice(&bytes[..section_end]);
+    out.resize(section_end + extra * 512, 0);
+    out.extend_from_slice(&bytes[section_end..]);
+    out[insert..insert + new.len()].copy_from_slice(&new);
+    out[insert + new.len()..insert + new.len() + 2].fill(0);
+    // The previous last record points to the new group.
+    if let Some(last) = recs.last() {
+        let offset = i16::try_from(insert - last.offset_at)
+            .map_err(|_| err("the parameter section's last record is too far from its end".into()))?;
+        out[last.offset_at..last.offset_at + 2].copy_from_slice(&i16b(offset));
+    }
+    if extra > 0 {
+        out[pstart + 2] = needed as u8;
+        let data_start = |b: &[u8], at: usize| match proc_ {
+            Processor::Mips => u16::from_be_bytes([b[at], b[at + 1]]),
+            _ => u16::from_le_bytes([b[at], b[at + 1]]),
+        };
+        let shift = |v: u16| -> Result<[u8; 2], C3dError> {
+            let n = u16::try_from(v as usize + extra).map_err(|_| err("the data start passes block 65535".into()))?;
+            Ok(encode_i16(proc_, n as i16))
+        };
+        // Header word 9, when the data are after the section (they always are in practice).
+        let h = data_start(&out, 16);
+        if h as usize > pstart / 512 + blocks {
+            out[16..18].copy_from_slice(&shift(h)?);
+        }
+        let point = recs.iter().find(|r| r.gid < 0 && r.name == "POINT").map(|r| r.gid.unsigned_abs() as i8);
+        if let Some(r) = recs.iter().find(|r| Some(r.gid) == point && r.name == "DATA_START") {
+            // type (2), no dimensions or one, then the value.
+            let at = r.offset_at + 2;
+            let (kind, nd) = (out[at] as i8, out[at + 1] as usize);
+            if kind == 2 {
+                let v = at + 2 + nd;
+                let old = data_start(&out, v);
+                if old as usize > pstart / 512 + blocks {
+                    let w = shift(old)?;
+                    out[v..v + 2].copy_from_slice(&w);
+                }
+            }
+        }
+    }
+    Ok(out)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -276,6 +276,15 @@ pub fn unique_body_names(names: &[String]) -> Result<(), String> {
     Ok(())
 }
 
+/// A frame whose visible markers of a cluster (fewer than all) lie this close to a line is
+/// left out: `√(σ₂/σ₁)`, the spread of the subset's reference positions across its principal
+/// line relative to the spread along it, below 0.1. The rotation about that line is determined
+/// by the spread across it only, so its error is about the marker noise divided by that spread:
+/// at 0.1 it is ten times worse than the other rotations and a missing marker a cluster's
+/// length away is reconstructed with ten times the noise. (A complete cluster only has to pass
+/// [`kinspline::registration::MIN_CLUSTER_SPREAD`] in its reference frame.)
+pub const MIN_SUBSET_ASPECT: f64 = 0.1;
+
 /// Poses of one marker cluster.
 #[derive(Clone, Debug)]
 pub struct ClusterTrack {
@@ -284,14 +293,28 @@ pub struct ClusterTrack {
     /// Poses: body frame parallel to the global axes at the reference frame, origin at the
     /// cluster's centroid there; `x_global = R x_body + d`.
     pub poses: Vec<Isometry3<f64>>,
-    /// RMS residual of each registration (file units).
+    /// RMS residual of each registration (file units), over the markers it used.
     pub rms: Vec<f64>,
     /// Frame index of each pose.
     pub frames: Vec<usize>,
-    /// Frames left out because a cluster marker was missing.
+    /// Number of the cluster's markers each pose was registered from (3 up to all).
+    pub used: Vec<usize>,
+    /// Frames left out: fewer than three markers visible, or (for [`track_partial_cluster`])
+    /// a visible subset near-collinear by [`MIN_SUBSET_ASPECT`], or (for [`track_cluster`]) a
+    /// marker missing. `too_few + collinear` when partial frames are used.
     pub missing: usize,
+    /// Of `missing`, frames with fewer than three of the cluster's markers visible (all of
+    /// them for [`track_cluster`]).
+    pub too_few: usize,
+    /// Of `missing`, frames whose visible subset is near-collinear ([`MIN_SUBSET_ASPECT`]).
+    pub collinear: usize,
     /// The reference frame used.
     pub reference_frame: usize,
+    /// The reference configuration: each cluster marker in body coordinates (its position in
+    /// the reference frame less the centroid there), in the order of the labels.
+    pub body: Vec<Vector3<f64>>,
+    /// Each cluster marker's index in the trial, in the order of the labels.
+    pub markers: Vec<usize>,
 }
 
 /// Why a cluster could not be tracked.
@@ -303,6 +326,14 @@ pub enum ClusterError {
     /// Fewer than three markers.
     #[error("a cluster needs at least three markers, got {0}")]
     TooFewMarkers(usize),
+    /// No frame has three of the cluster's markers.
+    #[error("no frame has three of the cluster's {of} markers (at most {most} are visible together): a pose needs three")]
+    TooFewVisible {
+        /// The most markers of the cluster visible in one frame.
+        most: usize,
+        /// The cluster's markers.
+        of: usize,
+    },
     /// No frame has all markers.
     #[error("no frame has all of the cluster's markers")]
     NeverComplete,
@@ -314,12 +345,52 @@ pub enum ClusterError {
     Degenerate,
 }
 
+/// `√(σ₂/σ₁)` of points: the spread across their principal line relative to the spread along
+/// it (0 for collinear points, 1 for an isotropic planar or spatial spread).
+pub fn subset_aspect(points: &[Vector3<f64>]) -> f64 {
+    let n = points.len().max(1) as f64;
+    let c = points.iter().sum::<Vector3<f64>>() / n;
+    let mut s = nalgebra::Matrix3::zeros();
+    for p in points {
+        s += (p - c) * (p - c).transpose();
+    }
+    let e = s.symmetric_eigenvalues();
+    let mut e = [e[0], e[1], e[2]];
+    e.sort_by(|x, y| y.total_cmp(x));
+    if !(e[0] > 0.0) {
+        return 0.0;
+    }
+    (e[1].max(0.0) / e[0]).sqrt()
+}
+
 /// Tracks a cluster: per frame with all of `labels` present, the least-squares rigid transform
 /// from the reference configuration (the first complete frame, or `reference_frame`).
 pub fn track_cluster(
     trial: &MarkerTrial,
     labels: &[String],
     reference_frame: Option<usize>,
+) -> Result<ClusterTrack, ClusterError> {
+    track(trial, labels, reference_frame, false)
+}
+
+/// Tracks a cluster from partial frames too: per frame with at least three of `labels`
+/// visible, the least-squares rigid transform of the visible subset of the reference
+/// configuration (the first complete frame, or `reference_frame`) onto those markers. Frames
+/// with fewer than three, or whose visible subset is near-collinear ([`MIN_SUBSET_ASPECT`]),
+/// are left out and counted.
+pub fn track_partial_cluster(
+    trial: &MarkerTrial,
+    labels: &[String],
+    reference_frame: Option<usize>,
+) -> Result<ClusterTrack, ClusterError> {
+    track(trial, labels, reference_frame, true)
+}
+
+fn track(
+    trial: &MarkerTrial,
+    labels: &[String],
+    reference_frame: Option<usize>,
+    partial: bool,
 ) -> Result<ClusterTrack, ClusterError> {
     if labels.len() < 3 {
         return Err(ClusterError::TooFewMarkers(labels.len()));
@@ -328,39 +399,66 @@ pub fn track_cluster(
         .iter()
         .map(|l| trial.index_of(l).ok_or_else(|| ClusterError::UnknownMarker(l.clone(), trial.labels.join(","))))
         .collect::<Result<_, _>>()?;
-    let complete = |f: usize| -> Option<Vec<Vector3<f64>>> {
-        idx.iter().map(|&i| trial.positions.get(f)?.get(i).copied().flatten()).collect()
-    };
+    let sample = |f: usize, i: usize| trial.positions.get(f).and_then(|row| row.get(i)).copied().flatten();
+    let complete = |f: usize| -> Option<Vec<Vector3<f64>>> { idx.iter().map(|&i| sample(f, i)).collect() };
+    let frames = trial.positions.len();
+    let visible = |f: usize| idx.iter().filter(|&&i| sample(f, i).is_some()).count();
+    let most = (0..frames).map(visible).max().unwrap_or(0);
+    if most < 3 {
+        return Err(ClusterError::TooFewVisible { most, of: idx.len() });
+    }
     let reference_frame = match reference_frame {
         Some(f) => f,
-        None => (0..trial.positions.len()).find(|&f| complete(f).is_some()).ok_or(ClusterError::NeverComplete)?,
+        None => (0..frames).find(|&f| complete(f).is_some()).ok_or(ClusterError::NeverComplete)?,
     };
     let reference = complete(reference_frame).ok_or(ClusterError::BadReference(reference_frame))?;
     let centroid = reference.iter().sum::<Vector3<f64>>() / reference.len() as f64;
     let body: Vec<Vector3<f64>> = reference.iter().map(|p| p - centroid).collect();
+    if register(&body, &reference).is_none() {
+        return Err(ClusterError::Degenerate);
+    }
     let mut track = ClusterTrack {
         times: Vec::new(),
         poses: Vec::new(),
         rms: Vec::new(),
         frames: Vec::new(),
+        used: Vec::new(),
         missing: 0,
+        too_few: 0,
+        collinear: 0,
         reference_frame,
+        body: body.clone(),
+        markers: idx.clone(),
     };
-    if kinspline::registration::register(&body, &reference).is_none() {
-        return Err(ClusterError::Degenerate);
-    }
-    for f in 0..trial.positions.len() {
-        match complete(f) {
-            Some(m) => {
-                let r = register(&body, &m).ok_or(ClusterError::Degenerate)?;
-                track.times.push(trial.times[f]);
-                track.poses.push(r.pose);
-                track.rms.push(r.rms);
-                track.frames.push(f);
+    let mut a = Vec::with_capacity(idx.len());
+    let mut b = Vec::with_capacity(idx.len());
+    for f in 0..frames {
+        a.clear();
+        b.clear();
+        for (k, &i) in idx.iter().enumerate() {
+            if let Some(p) = sample(f, i) {
+                a.push(body[k]);
+                b.push(p);
             }
-            None => track.missing += 1,
         }
+        let all = a.len() == idx.len();
+        if a.len() < 3 || (!partial && !all) {
+            track.too_few += 1;
+            continue;
+        }
+        let r = if all || subset_aspect(&a) >= MIN_SUBSET_ASPECT { register(&a, &b) } else { None };
+        let Some(r) = r else {
+            // Only a subset can be degenerate here: the complete cluster passed in its reference.
+            track.collinear += 1;
+            continue;
+        };
+        track.times.push(trial.times[f]);
+        track.poses.push(r.pose);
+        track.rms.push(r.rms);
+        track.frames.push(f);
+        track.used.push(a.len());
     }
+    track.missing = track.too_few + track.collinear;
     Ok(track)
 }
 

@@ -1,0 +1,241 @@
+//! `kinspline fill-markers`: rigid-body gap filling of marker clusters, written back to C3D
+//! (or TRC) with everything else kept.
+
+use std::io::Write;
+
+use kinspline::KinematicSpline;
+use kinspline_io::c3d::read_c3d;
+use kinspline_io::c3d_write::{append_group, replace_points, NewParameter, ParameterValue, PointSample};
+use kinspline_io::marker_fill::{fill_cluster, ClusterFill, FillOptions};
+use kinspline_io::markers::{read_markers, write_trc, MarkerTrial, MIN_SUBSET_ASPECT};
+use kinspline_io::{Input, Output};
+use nalgebra::Isometry3;
+
+use crate::cmd_fill::{parse_max_gap, MaxGap, DEFAULT_MAX_GAP_FRAMES};
+use crate::errors::{write_error, CliError};
+use crate::spline_args::SplineArgs;
+
+const EXAMPLES: &str = "\
+For each --cluster: its pose in every frame with three or more visible, non-collinear markers
+(as `kinspline markers`), the default spline through those poses across the frames where the
+cluster has no pose (runs of up to --max-gap frames; longer ones stay empty and are listed),
+and every missing marker of the cluster rebuilt from its frame's pose (measured or
+interpolated) and the reference configuration (the first frame with every cluster marker, or
+--reference-frame). The offset between the measured marker and its rigid prediction at the two
+frames around the marker's gap is blended linearly across it, so a filled track joins the
+measured one without a step (--no-blend: the rigid prediction alone). Frames before the
+cluster's first pose or after its last are never filled.
+
+A C3D file is written as the input was, byte for byte — header, parameters, analog data,
+events, every other sample, the processor type and float or integer storage — except the
+filled samples: their residual is 0 and their camera mask 0 (the C3D convention for an
+interpolated point), and a parameter group KINSPLINE is appended listing them (FILL_RUNS,
+FILL_RUNS2, …: point number, first and last frame of each run of filled samples; FILLED: their
+count). A TRC input gives a TRC output (TRC has no place to mark filled samples; frames are
+renumbered from 1). The input is never modified; the output is written atomically and may not
+be the input.
+
+Examples:
+  kinspline fill-markers trial.c3d --cluster ArmL:Marker1,ArmL:Marker2,ArmL:Marker3,ArmL:Marker4 -o filled.c3d
+  kinspline fill-markers trial.c3d --cluster A1,A2,A3 --cluster B1,B2,B3,B4 --max-gap 0.2 -o filled.c3d
+  kinspline fill-markers trial.trc --cluster M1,M2,M3,M4 --max-gap 40f -o filled.trc";
+
+#[derive(clap::Args)]
+#[command(after_help = EXAMPLES)]
+pub struct Args {
+    /// A C3D or TRC file.
+    pub trial: String,
+    /// Marker labels of one cluster, comma-separated (three or more; repeat for several).
+    #[arg(long, required = true, value_delimiter = ';')]
+    pub cluster: Vec<String>,
+    /// Longest run of frames without a pose to bridge: frames (`10f`) or seconds (`0.1`) [default: 10f].
+    #[arg(long, value_parser = parse_max_gap)]
+    pub max_gap: Option<MaxGap>,
+    /// Reference frame (0-based) of every cluster's configuration instead of its first complete one.
+    #[arg(long)]
+    pub reference_frame: Option<usize>,
+    /// Rebuild missing markers from the pose alone (no blending of the offsets at the gap's ends).
+    #[arg(long)]
+    pub no_blend: bool,
+    /// Output file (C3D for a C3D input, TRC for a TRC input).
+    #[arg(short, long)]
+    pub output: String,
+    #[command(flatten)]
+    pub spline: SplineArgs,
+}
+
+/// The C3D parameter group that lists the filled samples.
+pub const FILL_GROUP: &str = "KINSPLINE";
+
+/// Runs of filled samples per FILL_RUNS parameter (a C3D dimension holds at most 255).
+const RUNS_PER_PARAMETER: usize = 255;
+
+pub fn run(a: Args) -> Result<(), CliError> {
+    a.spline.options()?;
+    let input = Input::parse(&a.trial);
+    let file = input.display_name();
+    if a.trial == "-" || a.output == "-" {
+        return Err(CliError::Usage("fill-markers reads and writes files (not standard input or output)".into()));
+    }
+    let clusters: Vec<Vec<String>> = a
+        .cluster
+        .iter()
+        .map(|c| c.split(',').map(|s| s.trim().to_string()).filter(|s| !s.is_empty()).collect())
+        .collect();
+    for (i, c) in clusters.iter().enumerate() {
+        for m in c {
+            if let Some(j) = clusters[..i].iter().position(|o| o.contains(m)) {
+                return Err(CliError::Usage(format!(
+                    "marker '{m}' is in clusters {} and {}: a marker is filled from one cluster",
+                    j + 1,
+                    i + 1
+                )));
+            }
+        }
+    }
+    let bytes = input.read_all()?;
+    let is_c3d = bytes.len() >= 2 && bytes[1] == 0x50 && !bytes.starts_with(b"PathFileType");
+    let c3d = if is_c3d { Some(read_c3d(&bytes, &file).map_err(|e| CliError::Data(e.to_string()))?) } else { None };
+    let mut trial = match &c3d {
+        Some(c) => MarkerTrial::from_c3d(c, None),
+        None => read_markers(&bytes, &file, None).map_err(|e| CliError::Data(e.to_string()))?,
+    };
+    for w in &trial.warnings {
+        eprintln!("kinspline: warning: {file}: {w}");
+    }
+    let ext = |p: &str| std::path::Path::new(p).extension().map(|e| e.to_string_lossy().to_ascii_lowercase());
+    let wanted = if is_c3d { "c3d" } else { "trc" };
+    if let Some(e) = ext(&a.output).filter(|e| (e == "c3d" || e == "trc") && e != wanted) {
+        return Err(CliError::Usage(format!(
+            "{}: a {} input is written as {wanted}, not {e}: name the output .{wanted}",
+            a.output,
+            wanted.to_uppercase()
+        )));
+    }
+    let out = Output::create(&a.output, &[&input])?;
+    let step = 1.0 / trial.rate;
+    let max_gap = match a.max_gap {
+        None => DEFAULT_MAX_GAP_FRAMES as usize,
+        Some(MaxGap::Frames(n)) => n as usize,
+        Some(MaxGap::Span(dt)) => (dt / step + 1e-6).floor() as usize,
+    };
+    let options = FillOptions { max_gap_frames: max_gap, blend_ends: !a.no_blend, reference_frame: a.reference_frame };
+    let build = |t: &[f64], p: &[Isometry3<f64>]| -> Result<(KinematicSpline, String), kinspline::Error> {
+        let (o, name) = a.spline.resolve(t, p)?;
+        Ok((KinematicSpline::new(t, p, &o)?, name.unwrap_or_else(|| format!("{:?}", a.spline.preset).to_lowercase())))
+    };
+    let mut fills = Vec::new();
+    for labels in &clusters {
+        let name = labels.first().cloned().unwrap_or_default();
+        let fill = fill_cluster(&trial, labels, &options, &build)
+            .map_err(|e| CliError::Data(format!("{file}: cluster {}: {e}", labels.join(","))))?;
+        report(&file, &name, labels.len(), &fill, max_gap, &trial);
+        fills.push(fill);
+    }
+    let samples: Vec<_> = fills.iter().flat_map(|f| f.samples.iter().copied()).collect();
+    let bytes_out = match &c3d {
+        Some(c) => {
+            let points: Vec<PointSample> = samples
+                .iter()
+                .map(|s| PointSample {
+                    frame: s.frame,
+                    point: s.marker,
+                    value: Some([s.position.x, s.position.y, s.position.z]),
+                    residual: 0.0,
+                })
+                .collect();
+            let replaced = replace_points(&bytes, c, &points).map_err(|e| CliError::Data(e.to_string()))?;
+            let mut runs: Vec<(usize, usize, usize)> = Vec::new();
+            let mut sorted: Vec<(usize, usize)> = samples.iter().map(|s| (s.marker, s.frame)).collect();
+            sorted.sort_unstable();
+            for (m, f) in sorted {
+                match runs.last_mut() {
+                    Some(r) if r.0 == m && r.2 + 1 == f => r.2 = f,
+                    _ => runs.push((m, f, f)),
+                }
+            }
+            let mut params = vec![
+                NewParameter {
+                    name: "FILLED".into(),
+                    description: "number of samples filled by kinspline fill-markers".into(),
+                    value: ParameterValue::Floats(vec![], vec![samples.len() as f32]),
+                },
+                NewParameter {
+                    name: "METHOD".into(),
+                    description: "how the samples were filled".into(),
+                    value: ParameterValue::Text(format!(
+                        "kinspline {} fill-markers: rigid-body pose spline across gaps of up to {max_gap} frames{}",
+                        env!("CARGO_PKG_VERSION"),
+                        if a.no_blend { "" } else { ", end offsets blended" }
+                    )),
+                },
+            ];
+            let chunks: Vec<&[(usize, usize, usize)]> =
+                if runs.is_empty() { vec![&[]] } else { runs.chunks(RUNS_PER_PARAMETER).collect() };
+            for (k, chunk) in chunks.iter().enumerate() {
+                let values = chunk
+                    .iter()
+                    .flat_map(|&(m, f0, f1)| {
+                        [(m + 1) as f32, (c.first_frame + f0) as f32, (c.first_frame + f1) as f32]
+                    })
+                    .collect();
+                params.push(NewParameter {
+                    name: if k == 0 { "FILL_RUNS".into() } else { format!("FILL_RUNS{}", k + 1) },
+                    description: "filled samples: point number (POINT:LABELS, from 1), first and last frame".into(),
+                    value: ParameterValue::Floats(vec![3, chunk.len()], values),
+                });
+            }
+            append_group(&replaced, c, FILL_GROUP, "samples filled by kinspline (residual 0, camera mask 0)", &params)
+                .map_err(|e| CliError::Data(e.to_string()))?
+        }
+        None => {
+            for s in &samples {
+                trial.positions[s.frame][s.marker] = Some(s.position);
+            }
+            let name = std::path::Path::new(&a.output).file_name().map(|n| n.to_string_lossy().into_owned());
+            write_trc(&trial, &name.unwrap_or_default()).into_bytes()
+        }
+    };
+    let mut out = out;
+    let oname = out.name().to_string();
+    out.write_all(&bytes_out).map_err(|e| write_error(&oname, e))?;
+    out.commit()?;
+    Ok(())
+}
+
+/// One cluster's summary on standard error.
+fn report(file: &str, name: &str, markers: usize, f: &ClusterFill, max_gap: usize, trial: &MarkerTrial) {
+    let t = &f.track;
+    let partial = t.used.iter().filter(|&&u| u < markers).count();
+    eprintln!(
+        "kinspline: {file}: cluster {name}: {} poses ({partial} from some of the {markers} markers), {} frames without one ({} with fewer than 3 visible, {} near-collinear: aspect below {MIN_SUBSET_ASPECT}); {} poses interpolated{}; {} samples filled",
+        t.poses.len(),
+        t.missing,
+        t.too_few,
+        t.collinear,
+        f.interpolated_frames,
+        if f.spline.is_empty() { String::new() } else { format!(" ({})", f.spline) },
+        f.samples.len(),
+    );
+    if !f.refused.is_empty() {
+        let list: Vec<String> = f
+            .refused
+            .iter()
+            .take(5)
+            .map(|g| format!("frames {}–{} ({})", g.first, g.last, g.last - g.first + 1))
+            .collect();
+        let more = if f.refused.len() > 5 { format!(", and {} more", f.refused.len() - 5) } else { String::new() };
+        eprintln!(
+            "kinspline: {file}: cluster {name}: {} gap(s) without a pose longer than --max-gap {max_gap} frames ({:.4} s) left unfilled: {}{more}",
+            f.refused.len(),
+            max_gap as f64 / trial.rate,
+            list.join(", ")
+        );
+    }
+    if f.outside > 0 {
+        eprintln!(
+            "kinspline: {file}: cluster {name}: {} frames before its first or after its last pose left unfilled (no extrapolation)",
+            f.outside
+        );
+    }
+}
