@@ -32,8 +32,8 @@ filled samples: their residual is 0 and their camera mask 0 (the C3D convention 
 interpolated point), and a parameter group KINSPLINE is appended listing them (FILL_RUNS,
 FILL_RUNS2, …: point number, first and last frame of each run of filled samples; FILLED: their
 count). A TRC input gives a TRC output (TRC has no place to mark filled samples; frames are
-renumbered from 1). The input is never modified; the output is written atomically and may not
-be the input.
+renumbered from 1). --list writes the filled samples as CSV (frame, label, x, y, z). The input
+is never modified; the outputs are written atomically and may not be the input.
 
 Examples:
   kinspline fill-markers trial.c3d --cluster ArmL:Marker1,ArmL:Marker2,ArmL:Marker3,ArmL:Marker4 -o filled.c3d
@@ -60,6 +60,9 @@ pub struct Args {
     /// Output file (C3D for a C3D input, TRC for a TRC input).
     #[arg(short, long)]
     pub output: String,
+    /// Also write the filled samples as CSV: frame (0-based), label, x, y, z (file units).
+    #[arg(long)]
+    pub list: Option<String>,
     #[command(flatten)]
     pub spline: SplineArgs,
 }
@@ -196,10 +199,27 @@ pub fn run(a: Args) -> Result<(), CliError> {
             write_trc(&trial, &name.unwrap_or_default()).into_bytes()
         }
     };
+    let list = match &a.list {
+        Some(path) => {
+            let mut l = Output::create(path, &[&input])?;
+            let lname = l.name().to_string();
+            let mut text = String::from("frame,label,x,y,z\n");
+            for s in &samples {
+                use std::fmt::Write as _;
+                let _ = writeln!(text, "{},{},{},{},{}", s.frame, trial.labels[s.marker], s.position.x, s.position.y, s.position.z);
+            }
+            l.write_all(text.as_bytes()).map_err(|e| write_error(&lname, e))?;
+            Some(l)
+        }
+        None => None,
+    };
     let mut out = out;
     let oname = out.name().to_string();
     out.write_all(&bytes_out).map_err(|e| write_error(&oname, e))?;
     out.commit()?;
+    if let Some(l) = list {
+        l.commit()?;
+    }
     Ok(())
 }
 

@@ -52,9 +52,12 @@ fn markers_then_fill_then_validate_and_continuity() {
         .args(["markers", c3d.to_str().unwrap(), "--cluster", "A1,A2,A3", "-o", poses.to_str().unwrap()])
         .assert()
         .success()
-        .stderr(predicate::str::contains("96 poses, 4 frames left out").and(predicate::str::contains("units mm")));
+        .stderr(
+            predicate::str::contains("96 poses (0 from some of the 3 markers), 4 frames left out (4 with fewer than 3 visible")
+                .and(predicate::str::contains("units mm")),
+        );
     let text = std::fs::read_to_string(&poses).unwrap();
-    assert!(text.starts_with("time,qw,qx,qy,qz,x,y,z,rms,frame\n"));
+    assert!(text.starts_with("time,qw,qx,qy,qz,x,y,z,markers,rms,frame\n"));
     assert_eq!(text.lines().count(), 97);
     // Fill the 4-frame gap: 100 rows, 4 flagged.
     let out = stdout(&["fill", poses.to_str().unwrap()]);

@@ -137,7 +137,8 @@ fn sprint_swl(d: &Path) -> Option<PathBuf> {
     let c3d = data.join("kineticstoolkit/kinematics_basket_sprint.c3d");
     let out = d.join("swl.csv");
     let cluster = "SWL:Marker1,SWL:Marker2,SWL:Marker3,SWL:Marker4";
-    ok(d, &["markers", c3d.to_str().unwrap(), "--cluster", cluster, "-o", out.to_str().unwrap()]);
+    // Complete frames only: the poses issue 14's gaps were measured on.
+    ok(d, &["markers", c3d.to_str().unwrap(), "--cluster", cluster, "--complete-only", "-o", out.to_str().unwrap()]);
     Some(out)
 }
 

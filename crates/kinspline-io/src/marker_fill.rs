@@ -124,12 +124,26 @@ pub fn fill_cluster(
         (Some(&a), Some(&b)) => a + (frames - 1 - b),
         _ => frames,
     };
+    let mut measured_pose = vec![false; frames];
+    for &f in &track.frames {
+        measured_pose[f] = true;
+    }
+    let sample = |f: usize, k: usize| trial.positions[f][track.markers[k]];
     let mut samples = Vec::new();
     for (k, &m) in track.markers.iter().enumerate() {
         let measured = |f: usize| trial.positions[f][m];
         // The offset measured − predicted at a frame where the marker and a pose are known.
         let offset = |f: usize| -> Option<Vector3<f64>> {
             Some(measured(f)? - (pose[f]? * Point3::from(track.body[k])).coords)
+        };
+        // The same with the pose registered from the subset `subset` of the cluster's markers
+        // alone (those that gave a gap frame's pose): the prediction inside the gap and at its
+        // ends then come from the same markers, so the subset's own bias (skin, noise) cancels.
+        let subset_offset = |f: usize, subset: &[usize]| -> Option<Vector3<f64>> {
+            let a: Vec<Vector3<f64>> = subset.iter().map(|&j| track.body[j]).collect();
+            let b: Vec<Vector3<f64>> = subset.iter().map(|&j| sample(f, j)).collect::<Option<_>>()?;
+            let r = kinspline::registration::register(&a, &b)?;
+            Some(measured(f)? - (r.pose * Point3::from(track.body[k])).coords)
         };
         let mut f = 0;
         while f < frames {
@@ -142,12 +156,29 @@ pub fn fill_cluster(
                 f += 1;
             }
             // Marker gap start..f (exclusive); its measured neighbours start − 1 and f.
-            let before = start.checked_sub(1).and_then(offset);
-            let after = (f < frames).then(|| offset(f)).flatten();
+            let (b0, a0) = (start.checked_sub(1), (f < frames).then_some(f));
+            let ends = (b0.and_then(offset), a0.and_then(offset));
+            let mut by_subset: Vec<(Vec<usize>, (Option<Vector3<f64>>, Option<Vector3<f64>>))> = Vec::new();
             for g in start..f {
                 let Some(p) = pose[g] else { continue };
                 let mut x = (p * Point3::from(track.body[k])).coords;
                 if options.blend_ends {
+                    let (before, after) = if measured_pose[g] {
+                        let subset: Vec<usize> = (0..track.markers.len()).filter(|&j| sample(g, j).is_some()).collect();
+                        match by_subset.iter().find(|(s, _)| *s == subset) {
+                            Some((_, e)) => *e,
+                            None => {
+                                let e = (
+                                    b0.and_then(|b| subset_offset(b, &subset)).or(ends.0),
+                                    a0.and_then(|a| subset_offset(a, &subset)).or(ends.1),
+                                );
+                                by_subset.push((subset, e));
+                                e
+                            }
+                        }
+                    } else {
+                        ends
+                    };
                     x += match (before, after) {
                         (Some(a), Some(b)) => {
                             let w = (g + 1 - start) as f64 / (f + 1 - start) as f64;

@@ -227,10 +227,14 @@ fn blending_joins_the_measured_track_at_both_ends() {
     let fill = fill_cluster(&t, &labels(), &options, &default_spline).unwrap();
     let plain = fill_cluster(&t, &labels(), &FillOptions { blend_ends: false, ..options }, &default_spline).unwrap();
     assert_eq!((fill.samples.len(), plain.samples.len()), (10, 10));
+    // The gap frames' poses come from M1, M2, M4: the end offsets from poses registered from
+    // the same three markers there.
     let track = &fill.track;
     let offset = |f: usize| {
-        let i = track.frames.iter().position(|&g| g == f).unwrap();
-        t.positions[f][2].unwrap() - (track.poses[i] * Point3::from(track.body[2])).coords
+        let a: Vec<Vector3<f64>> = [0, 1, 3].iter().map(|&j| track.body[j]).collect();
+        let b: Vec<Vector3<f64>> = [0, 1, 3].iter().map(|&j| t.positions[f][j].unwrap()).collect();
+        let r = kinspline::registration::register(&a, &b).unwrap();
+        t.positions[f][2].unwrap() - (r.pose * Point3::from(track.body[2])).coords
     };
     let (before, after) = (offset(39), offset(50));
     let (mut e_blend, mut e_plain) = (0.0, 0.0);

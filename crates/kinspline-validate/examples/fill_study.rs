@@ -28,9 +28,10 @@ const MARGIN: usize = 2;
 /// The seed of every run's gap placement (with the cluster, gap length and mode mixed in).
 const SEED: u64 = 15;
 
-const METHODS: [&str; 5] = [
-    "kinspline (pose spline, ends blended)",
-    "kinspline (pose spline, rigid prediction only)",
+const METHODS: [&str; 6] = [
+    "kinspline (default spline, ends blended)",
+    "kinspline (default spline, rigid prediction only)",
+    "kinspline (--preset c2, ends blended)",
     "per-marker cubic spline",
     "per-marker linear",
     "rigid, same frame (≥ 3 visible)",
@@ -182,9 +183,11 @@ fn place_gaps(complete: &[bool], reference: usize, len: usize, count: usize, rng
 fn main() {
     let Some(dir) = kinspline_io::shared_data_dir() else { return };
     // (whole cluster?, gap index) → tally.
-    let mut pooled: Vec<Vec<Tally>> = vec![vec![Tally::default(); GAPS.len()]; 2];
+    let recordings = ["Optotrak", "OptiTrack", "Vicon"];
+    // (recording, whole cluster?, gap index) → tally.
+    let mut pooled: Vec<Vec<Vec<Tally>>> = vec![vec![vec![Tally::default(); GAPS.len()]; 2]; recordings.len()];
     let mut per_cluster: Vec<(String, usize, usize, Vec<Option<f64>>)> = Vec::new();
-    let mut gaps_hidden = vec![vec![0usize; GAPS.len()]; 2];
+    let mut gaps_hidden = vec![vec![vec![0usize; GAPS.len()]; 2]; recordings.len()];
     let mut cache: Option<(&str, MarkerTrial)> = None;
     for (ci, c) in clusters().iter().enumerate() {
         if cache.as_ref().map(|(f, _)| *f) != Some(c.file) {
@@ -193,6 +196,7 @@ fn main() {
         }
         let trial = &cache.as_ref().unwrap().1;
         let to_mm = if trial.units.trim() == "m" { 1000.0 } else { 1.0 };
+        let ri = recordings.iter().position(|r| *r == c.recording).unwrap();
         let full = track_cluster(trial, &c.labels, None).expect("a trackable cluster");
         let idx = full.markers.clone();
         let reference = full.reference_frame;
@@ -202,7 +206,7 @@ fn main() {
             for (gi, &len) in GAPS.iter().enumerate() {
                 let mut rng = ChaCha8Rng::seed_from_u64(SEED ^ ((ci as u64) << 32) ^ ((len as u64) << 8) ^ whole as u64);
                 let starts = place_gaps(&complete, reference, len, GAPS_PER_RUN, &mut rng);
-                gaps_hidden[whole as usize][gi] += starts.len();
+                gaps_hidden[ri][whole as usize][gi] += starts.len();
                 // Hidden samples: (frame, cluster marker k).
                 let mut hidden = trial.clone();
                 let mut truth: Vec<(usize, usize)> = Vec::new();
@@ -216,9 +220,16 @@ fn main() {
                     }
                 }
                 let mut tally = Tally { samples: vec![[None; METHODS.len()]; truth.len()] };
-                for (mi, blend) in [(0, true), (1, false)] {
+                let c2 = |t: &[f64], p: &[nalgebra::Isometry3<f64>]| {
+                    kinspline::KinematicSpline::new(t, p, &kinspline::SplineOptions::c2()).map(|s| (s, "c2".to_string()))
+                };
+                for (mi, blend) in [(0, true), (1, false), (2, true)] {
                     let options = FillOptions { max_gap_frames: usize::MAX, blend_ends: blend, reference_frame: Some(reference) };
-                    let fill = fill_cluster(&hidden, &c.labels, &options, &default_spline).expect("fill");
+                    let fill = if mi == 2 {
+                        fill_cluster(&hidden, &c.labels, &options, &c2).expect("fill")
+                    } else {
+                        fill_cluster(&hidden, &c.labels, &options, &default_spline).expect("fill")
+                    };
                     let mut at = std::collections::HashMap::new();
                     for s in &fill.samples {
                         at.insert((s.frame, s.marker), s.position);
@@ -242,7 +253,7 @@ fn main() {
                     let i = idx[k];
                     let t = trial.positions[f][i].unwrap();
                     let err = |p: Vector3<f64>| (p - t).norm() * to_mm;
-                    tally.samples[j][2] = cubic[k].eval(f as f64).map(err);
+                    tally.samples[j][3] = cubic[k].eval(f as f64).map(err);
                     let v = &visible_frames[k];
                     let n = v.partition_point(|&g| g < f);
                     let linear = (n > 0 && n < v.len()).then(|| {
@@ -250,7 +261,7 @@ fn main() {
                         let w = (f - a) as f64 / (b - a) as f64;
                         hidden.positions[a][i].unwrap() * (1.0 - w) + hidden.positions[b][i].unwrap() * w
                     });
-                    tally.samples[j][3] = linear.map(err);
+                    tally.samples[j][4] = linear.map(err);
                     let (mut a, mut b) = (Vec::new(), Vec::new());
                     for (kk, &ii) in idx.iter().enumerate() {
                         if let Some(p) = hidden.positions[f][ii] {
@@ -262,7 +273,7 @@ fn main() {
                         .then(|| register(&a, &b))
                         .flatten()
                         .map(|r| (r.pose * Point3::from(full.body[k])).coords);
-                    tally.samples[j][4] = rigid.map(err);
+                    tally.samples[j][5] = rigid.map(err);
                 }
                 per_cluster.push((
                     format!("{} {}", c.recording, c.name),
@@ -270,35 +281,38 @@ fn main() {
                     len,
                     (0..METHODS.len()).map(|k| stats(&tally.errors(k)).map(|s| s.0)).collect(),
                 ));
-                pooled[whole as usize][gi].samples.extend(tally.samples);
+                pooled[ri][whole as usize][gi].samples.extend(tally.samples);
             }
         }
     }
     let mode = ["one marker hidden", "whole cluster hidden"];
-    for (w, m) in mode.iter().enumerate() {
-        println!("#### {m} — marker error (mm): mean / 95th percentile / max\n");
-        print!("| method |");
-        for (gi, len) in GAPS.iter().enumerate() {
-            print!(" {len} frames ({} gaps) |", gaps_hidden[w][gi]);
-        }
-        println!();
-        println!("|---|{}", "---|".repeat(GAPS.len()));
-        for (k, name) in METHODS.iter().enumerate() {
-            print!("| {name} |");
-            for gi in 0..GAPS.len() {
-                let t = &pooled[w][gi];
-                match stats(&t.errors(k)) {
-                    Some((mean, p95, max)) => {
-                        let share = t.unfilled(k) as f64 / t.samples.len() as f64;
-                        let note = if t.unfilled(k) > 0 { format!(" ({:.0} % unfilled)", 100.0 * share) } else { String::new() };
-                        print!(" {mean:.3} / {p95:.3} / {max:.2}{note} |");
+    for (ri, rec) in recordings.iter().enumerate() {
+        for (w, m) in mode.iter().enumerate() {
+            println!("#### {rec}, {m} — marker error (mm): mean / 95th percentile / max\n");
+            print!("| method |");
+            for (gi, len) in GAPS.iter().enumerate() {
+                print!(" {len} frames ({} gaps) |", gaps_hidden[ri][w][gi]);
+            }
+            println!();
+            println!("|---|{}", "---|".repeat(GAPS.len()));
+            for (k, name) in METHODS.iter().enumerate() {
+                print!("| {name} |");
+                for gi in 0..GAPS.len() {
+                    let t = &pooled[ri][w][gi];
+                    match stats(&t.errors(k)) {
+                        Some((mean, p95, max)) => {
+                            let share = t.unfilled(k) as f64 / t.samples.len() as f64;
+                            let note =
+                                if t.unfilled(k) > 0 { format!(" ({:.0} % unfilled)", 100.0 * share) } else { String::new() };
+                            print!(" {mean:.3} / {p95:.3} / {max:.2}{note} |");
+                        }
+                        None => print!(" — |"),
                     }
-                    None => print!(" — |"),
                 }
+                println!();
             }
             println!();
         }
-        println!();
     }
     println!("#### Mean marker error (mm) per cluster\n");
     println!("| cluster | hidden | gap | {} |", METHODS.join(" | "));
@@ -310,27 +324,32 @@ fn main() {
     println!();
     // The targets (issue 15, item 5): kinspline's mean against each baseline's on the samples
     // both fill (the rigid reconstruction fills only frames with three visible markers).
-    println!("Targets (means over the samples both methods fill):\n");
-    for (w, m) in mode.iter().enumerate() {
-        for (gi, len) in GAPS.iter().enumerate() {
-            let t = &pooled[w][gi];
-            let mut line = format!("* {m}, {len} frames:");
-            let mut met = true;
-            for k in 2..METHODS.len() {
-                if let Some((ks, b, n)) = t.paired(0, k) {
-                    let ok = ks <= b;
-                    met &= ok;
-                    line += &format!(" {} {b:.3} against kinspline {ks:.3} ({n} samples{});", METHODS[k], if ok { "" } else { ", kinspline worse" });
+    println!("Targets (kinspline's default fill against each baseline, means over the samples both fill):\n");
+    for (ri, rec) in recordings.iter().enumerate() {
+        for (w, m) in mode.iter().enumerate() {
+            for (gi, len) in GAPS.iter().enumerate() {
+                let t = &pooled[ri][w][gi];
+                let mut line = format!("* {rec}, {m}, {len} frames:");
+                let mut met = true;
+                for k in 3..METHODS.len() {
+                    if let Some((ks, b, n)) = t.paired(0, k) {
+                        let ok = ks <= b;
+                        met &= ok;
+                        line += &format!(
+                            " {} {b:.3} against {ks:.3} ({n} samples{});",
+                            METHODS[k],
+                            if ok { "" } else { ", kinspline worse" }
+                        );
+                    }
                 }
-            }
-            line += if met { " at least as good as every baseline: met" } else { " NOT met" };
-            if w == 1 && *len >= 20 {
-                if let Some((ks, b, _)) = t.paired(0, 2) {
-                    line += if ks < b { "; better than per-marker cubic: met" } else { "; better than per-marker cubic: NOT met" };
-                    let _ = b;
+                line += if met { " at least as good as every baseline: met" } else { " NOT met" };
+                if w == 1 && *len >= 20 {
+                    if let Some((ks, b, _)) = t.paired(0, 3) {
+                        line += if ks < b { "; better than per-marker cubic: met" } else { "; better than per-marker cubic: NOT met" };
+                    }
                 }
+                println!("{line}");
             }
-            println!("{line}");
         }
     }
 }
