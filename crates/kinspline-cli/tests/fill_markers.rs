@@ -85,7 +85,10 @@ fn a_c3d_trial_is_filled_with_everything_else_kept() {
         assert_eq!(o.layout().storage, c.layout().storage);
         let tol = match storage {
             Storage::Float { .. } => 1e-3,
-            Storage::Integer { scale } => scale as f64,
+            // The measured samples are rounded to the scale (±scale/2 per coordinate): that
+            // noise, through the registration's lever arms, moves a rebuilt marker by a few
+            // steps; the written value is rounded once more.
+            Storage::Integer { scale } => 4.0 * scale as f64,
         };
         let shift = o.layout().data_offset - c.layout().data_offset;
         let w = 4 * c.layout().word;
