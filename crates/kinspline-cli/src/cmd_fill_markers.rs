@@ -178,9 +178,7 @@ pub fn run(a: Args) -> Result<(), CliError> {
             for (k, chunk) in chunks.iter().enumerate() {
                 let values = chunk
                     .iter()
-                    .flat_map(|&(m, f0, f1)| {
-                        [(m + 1) as f32, (c.first_frame + f0) as f32, (c.first_frame + f1) as f32]
-                    })
+                    .flat_map(|&(m, f0, f1)| [(m + 1) as f32, (c.first_frame + f0) as f32, (c.first_frame + f1) as f32])
                     .collect();
                 params.push(NewParameter {
                     name: if k == 0 { "FILL_RUNS".into() } else { format!("FILL_RUNS{}", k + 1) },
@@ -206,7 +204,11 @@ pub fn run(a: Args) -> Result<(), CliError> {
             let mut text = String::from("frame,label,x,y,z\n");
             for s in &samples {
                 use std::fmt::Write as _;
-                let _ = writeln!(text, "{},{},{},{},{}", s.frame, trial.labels[s.marker], s.position.x, s.position.y, s.position.z);
+                let _ = writeln!(
+                    text,
+                    "{},{},{},{},{}",
+                    s.frame, trial.labels[s.marker], s.position.x, s.position.y, s.position.z
+                );
             }
             l.write_all(text.as_bytes()).map_err(|e| write_error(&lname, e))?;
             Some(l)

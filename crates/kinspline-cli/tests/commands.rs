@@ -53,8 +53,10 @@ fn markers_then_fill_then_validate_and_continuity() {
         .assert()
         .success()
         .stderr(
-            predicate::str::contains("96 poses (0 from some of the 3 markers), 4 frames left out (4 with fewer than 3 visible")
-                .and(predicate::str::contains("units mm")),
+            predicate::str::contains(
+                "96 poses (0 from some of the 3 markers), 4 frames left out (4 with fewer than 3 visible",
+            )
+            .and(predicate::str::contains("units mm")),
         );
     let text = std::fs::read_to_string(&poses).unwrap();
     assert!(text.starts_with("time,qw,qx,qy,qz,x,y,z,markers,rms,frame\n"));

@@ -208,7 +208,8 @@ fn run(case: &Case) -> (i32, String, Vec<String>) {
                 "ham-reference" => cmd.args(["ham", "keys.csv", "--reference", "index:5000", "-o", "out.csv"]),
                 "fill-label" | "fill-overwrite" => {
                     std::fs::write(d.path().join("trial.c3d"), c3d()).unwrap();
-                    let (cluster, out) = if *what == "fill-label" { ("A1,A2,B9", "out.c3d") } else { ("A1,A2,A3", "./trial.c3d") };
+                    let (cluster, out) =
+                        if *what == "fill-label" { ("A1,A2,B9", "out.c3d") } else { ("A1,A2,A3", "./trial.c3d") };
                     cmd.args(["fill-markers", "trial.c3d", "--cluster", cluster, "-o", out])
                 }
                 "fill-two-visible" => {

@@ -12,7 +12,12 @@ const RATE: f64 = 100.0;
 const FRAMES: usize = 120;
 
 fn cluster() -> [Vector3<f64>; 4] {
-    [Vector3::new(0.0, 0.0, 0.0), Vector3::new(90.0, 0.0, 10.0), Vector3::new(15.0, 70.0, 0.0), Vector3::new(30.0, 25.0, 50.0)]
+    [
+        Vector3::new(0.0, 0.0, 0.0),
+        Vector3::new(90.0, 0.0, 10.0),
+        Vector3::new(15.0, 70.0, 0.0),
+        Vector3::new(30.0, 25.0, 50.0),
+    ]
 }
 
 /// Constant rotation rate about a fixed axis through the centroid, which moves on a line: the
@@ -21,8 +26,10 @@ fn motion(f: usize) -> Isometry3<f64> {
     let t = f as f64 / RATE;
     let c = cluster().iter().sum::<Vector3<f64>>() / 4.0;
     let r = UnitQuaternion::from_scaled_axis(Vector3::new(0.3, -0.5, 0.8) * t);
-    Isometry3::from_parts(Translation3::from(Vector3::new(100.0, 200.0, 800.0) + Vector3::new(150.0, -40.0, 25.0) * t), r)
-        * Translation3::from(-c)
+    Isometry3::from_parts(
+        Translation3::from(Vector3::new(100.0, 200.0, 800.0) + Vector3::new(150.0, -40.0, 25.0) * t),
+        r,
+    ) * Translation3::from(-c)
 }
 
 fn truth(f: usize, k: usize) -> Vector3<f64> {
@@ -81,7 +88,10 @@ fn a_c3d_trial_is_filled_with_everything_else_kept() {
         let c = read_c3d(&input, "in").unwrap();
         let o = read_c3d(&out, "out").unwrap();
         assert!(o.warnings.is_empty(), "{:?}", o.warnings);
-        assert_eq!((o.frames, o.rate, o.labels.clone(), o.first_frame, o.processor), (c.frames, c.rate, c.labels.clone(), c.first_frame, c.processor));
+        assert_eq!(
+            (o.frames, o.rate, o.labels.clone(), o.first_frame, o.processor),
+            (c.frames, c.rate, c.labels.clone(), c.first_frame, c.processor)
+        );
         assert_eq!(o.layout().storage, c.layout().storage);
         let tol = match storage {
             Storage::Float { .. } => 1e-3,
@@ -101,7 +111,11 @@ fn a_c3d_trial_is_filled_with_everything_else_kept() {
                 if fill {
                     filled += 1;
                     let v = o.point(f, p).unwrap_or_else(|| panic!("frame {f} point {p} filled"));
-                    assert!((v - truth(f, k)).norm() < tol, "{storage:?} frame {f} point {p}: {}", (v - truth(f, k)).norm());
+                    assert!(
+                        (v - truth(f, k)).norm() < tol,
+                        "{storage:?} frame {f} point {p}: {}",
+                        (v - truth(f, k)).norm()
+                    );
                     assert_eq!(o.residual(f, p), 0.0);
                 } else {
                     assert_eq!(&out[b..b + w], &input[a..a + w], "{storage:?} frame {f} point {p}: untouched bytes");
@@ -116,7 +130,8 @@ fn a_c3d_trial_is_filled_with_everything_else_kept() {
         assert_eq!(f32::from_le_bytes(value.try_into().unwrap()), 42.0);
         let at = out.windows(9).position(|w| w == b"FILL_RUNS").unwrap() + 9 + 2;
         assert_eq!((out[at] as i8, out[at + 1], out[at + 2], out[at + 3]), (4, 2, 3, 5));
-        let runs: Vec<f32> = out[at + 4..at + 4 + 60].chunks(4).map(|b| f32::from_le_bytes(b.try_into().unwrap())).collect();
+        let runs: Vec<f32> =
+            out[at + 4..at + 4 + 60].chunks(4).map(|b| f32::from_le_bytes(b.try_into().unwrap())).collect();
         // A1 (point 1): 51..58; A2 (point 3): 21..30 and 51..58; A3, A4: 51..58 (frames from 1).
         assert_eq!(runs, [1., 51., 58., 3., 21., 30., 3., 51., 58., 4., 51., 58., 5., 51., 58.]);
         // The output is no input: filling it again refuses nothing but finds nothing to add
@@ -137,14 +152,26 @@ fn a_trc_trial_is_filled_to_trc() {
         rate: RATE,
         units: "mm".into(),
         times: (0..FRAMES).map(|f| f as f64 / RATE).collect(),
-        positions: points().iter().map(|r| r.iter().map(|p| p.map(|v| Vector3::new(v[0] as f64, v[1] as f64, v[2] as f64))).collect()).collect(),
+        positions: points()
+            .iter()
+            .map(|r| r.iter().map(|p| p.map(|v| Vector3::new(v[0] as f64, v[1] as f64, v[2] as f64))).collect())
+            .collect(),
         warnings: vec![],
     };
     let inp = d.path().join("trial.trc");
     std::fs::write(&inp, write_trc(&trial, "trial.trc")).unwrap();
     let outp = d.path().join("filled.trc");
     kinspline()
-        .args(["fill-markers", inp.to_str().unwrap(), "--cluster", "A1,A2,A3,A4", "--max-gap", "0.2", "-o", outp.to_str().unwrap()])
+        .args([
+            "fill-markers",
+            inp.to_str().unwrap(),
+            "--cluster",
+            "A1,A2,A3,A4",
+            "--max-gap",
+            "0.2",
+            "-o",
+            outp.to_str().unwrap(),
+        ])
         .assert()
         .success();
     let back = read_trc(&std::fs::read(&outp).unwrap(), "filled.trc").unwrap();
@@ -166,7 +193,14 @@ fn a_trc_trial_is_filled_to_trc() {
     }
     // A C3D output name for a TRC input is a usage error.
     kinspline()
-        .args(["fill-markers", inp.to_str().unwrap(), "--cluster", "A1,A2,A3,A4", "-o", d.path().join("x.c3d").to_str().unwrap()])
+        .args([
+            "fill-markers",
+            inp.to_str().unwrap(),
+            "--cluster",
+            "A1,A2,A3,A4",
+            "-o",
+            d.path().join("x.c3d").to_str().unwrap(),
+        ])
         .assert()
         .code(2);
 }

@@ -456,7 +456,9 @@ pub fn append_group(
     for p in parameters {
         let (kind, dims, data): (i8, Vec<usize>, Vec<u8>) = match &p.value {
             ParameterValue::Text(s) => (-1, vec![s.len()], s.as_bytes().to_vec()),
-            ParameterValue::Floats(dims, v) => (4, dims.clone(), v.iter().flat_map(|x| encode_f32(proc_, *x)).collect()),
+            ParameterValue::Floats(dims, v) => {
+                (4, dims.clone(), v.iter().flat_map(|x| encode_f32(proc_, *x)).collect())
+            }
         };
         if dims.iter().any(|&d| d > MAX_DIMENSION) {
             return Err(err(format!("parameter {}: a dimension over {MAX_DIMENSION}", p.name)));

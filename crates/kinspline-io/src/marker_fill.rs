@@ -77,7 +77,8 @@ pub enum FillError {
 }
 
 /// The spline through a cluster's poses: the default (`KinematicSpline::auto`) or another.
-pub type SplineBuilder<'a> = dyn Fn(&[f64], &[Isometry3<f64>]) -> Result<(KinematicSpline, String), kinspline::Error> + 'a;
+pub type SplineBuilder<'a> =
+    dyn Fn(&[f64], &[Isometry3<f64>]) -> Result<(KinematicSpline, String), kinspline::Error> + 'a;
 
 /// The default spline: [`KinematicSpline::auto`], the configuration chosen by cross-validation.
 pub fn default_spline(times: &[f64], poses: &[Isometry3<f64>]) -> Result<(KinematicSpline, String), kinspline::Error> {
@@ -103,7 +104,8 @@ pub fn fill_cluster(
     if track.poses.len() >= 2 {
         let gaps: Vec<(usize, usize)> =
             track.frames.windows(2).filter(|w| w[1] > w[0] + 1).map(|w| (w[0] + 1, w[1] - 1)).collect();
-        let bridged: Vec<(usize, usize)> = gaps.iter().copied().filter(|g| g.1 - g.0 < options.max_gap_frames).collect();
+        let bridged: Vec<(usize, usize)> =
+            gaps.iter().copied().filter(|g| g.1 - g.0 < options.max_gap_frames).collect();
         refused = gaps
             .iter()
             .filter(|g| g.1 - g.0 >= options.max_gap_frames)
@@ -133,9 +135,8 @@ pub fn fill_cluster(
     for (k, &m) in track.markers.iter().enumerate() {
         let measured = |f: usize| trial.positions[f][m];
         // The offset measured − predicted at a frame where the marker and a pose are known.
-        let offset = |f: usize| -> Option<Vector3<f64>> {
-            Some(measured(f)? - (pose[f]? * Point3::from(track.body[k])).coords)
-        };
+        let offset =
+            |f: usize| -> Option<Vector3<f64>> { Some(measured(f)? - (pose[f]? * Point3::from(track.body[k])).coords) };
         // The same with the pose registered from the subset `subset` of the cluster's markers
         // alone (those that gave a gap frame's pose): the prediction inside the gap and at its
         // ends then come from the same markers, so the subset's own bias (skin, noise) cancels.

@@ -327,7 +327,9 @@ pub enum ClusterError {
     #[error("a cluster needs at least three markers, got {0}")]
     TooFewMarkers(usize),
     /// No frame has three of the cluster's markers.
-    #[error("no frame has three of the cluster's {of} markers (at most {most} are visible together): a pose needs three")]
+    #[error(
+        "no frame has three of the cluster's {of} markers (at most {most} are visible together): a pose needs three"
+    )]
     TooFewVisible {
         /// The most markers of the cluster visible in one frame.
         most: usize,

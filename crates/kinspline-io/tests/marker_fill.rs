@@ -2,7 +2,9 @@
 //! gap filling, on motions the test makes itself; the C3D writer's appended parameter group.
 
 use kinspline_io::c3d::read_c3d;
-use kinspline_io::c3d_write::{append_group, replace_points, write_new_c3d, NewC3d, NewParameter, ParameterValue, PointSample, Storage};
+use kinspline_io::c3d_write::{
+    append_group, replace_points, write_new_c3d, NewC3d, NewParameter, ParameterValue, PointSample, Storage,
+};
 use kinspline_io::marker_fill::{default_spline, fill_cluster, FillOptions};
 use kinspline_io::markers::{track_partial_cluster, ClusterError, MarkerTrial};
 use nalgebra::{Isometry3, Matrix3, Point3, Translation3, UnitQuaternion, Vector3};
@@ -41,7 +43,12 @@ impl Noise {
 
 /// A trial of the cluster moved by `pose(f)`, noise `sigma` (none in frame 0, the reference),
 /// with the samples `hide(f, k)` missing.
-fn trial(frames: usize, sigma: f64, pose: impl Fn(usize) -> Isometry3<f64>, hide: impl Fn(usize, usize) -> bool) -> MarkerTrial {
+fn trial(
+    frames: usize,
+    sigma: f64,
+    pose: impl Fn(usize) -> Isometry3<f64>,
+    hide: impl Fn(usize, usize) -> bool,
+) -> MarkerTrial {
     let mut noise = Noise(7);
     let positions = (0..frames)
         .map(|f| {
@@ -138,7 +145,12 @@ fn three_of_four_markers_with_noise_spread_as_expected() {
 fn too_few_and_near_collinear_frames_are_left_out_and_counted() {
     // M1, M2 and a third marker nearly on their line: with M3 (the off-line one) hidden, the
     // visible M1, M2, M4' subset is near-collinear.
-    let body = [Vector3::new(0.0, 0.0, 0.0), Vector3::new(100.0, 0.0, 0.0), Vector3::new(10.0, 80.0, 0.0), Vector3::new(50.0, 2.0, 0.0)];
+    let body = [
+        Vector3::new(0.0, 0.0, 0.0),
+        Vector3::new(100.0, 0.0, 0.0),
+        Vector3::new(10.0, 80.0, 0.0),
+        Vector3::new(50.0, 2.0, 0.0),
+    ];
     let positions = (0..30)
         .map(|f| {
             body.iter()
@@ -150,7 +162,14 @@ fn too_few_and_near_collinear_frames_are_left_out_and_counted() {
                 .collect()
         })
         .collect();
-    let t = MarkerTrial { labels: labels(), rate: RATE, units: "mm".into(), times: (0..30).map(|f| f as f64 / RATE).collect(), positions, warnings: vec![] };
+    let t = MarkerTrial {
+        labels: labels(),
+        rate: RATE,
+        units: "mm".into(),
+        times: (0..30).map(|f| f as f64 / RATE).collect(),
+        positions,
+        warnings: vec![],
+    };
     let track = track_partial_cluster(&t, &labels(), None).unwrap();
     assert_eq!((track.collinear, track.too_few, track.missing, track.poses.len()), (5, 2, 7, 23));
     // Never three visible: an error naming the most seen together.
@@ -166,8 +185,10 @@ fn rigid_line(f: usize) -> Isometry3<f64> {
     let t = f as f64 / RATE;
     let c = cluster().iter().sum::<Vector3<f64>>() / 4.0;
     let r = UnitQuaternion::from_scaled_axis(Vector3::new(0.3, -0.5, 0.8) * t);
-    Isometry3::from_parts(Translation3::from(Vector3::new(100.0, 200.0, 800.0) + Vector3::new(150.0, -40.0, 25.0) * t), r)
-        * Translation3::from(-c)
+    Isometry3::from_parts(
+        Translation3::from(Vector3::new(100.0, 200.0, 800.0) + Vector3::new(150.0, -40.0, 25.0) * t),
+        r,
+    ) * Translation3::from(-c)
 }
 
 #[test]
@@ -217,7 +238,8 @@ fn blending_joins_the_measured_track_at_both_ends() {
     // blended linearly, and comes closer to the truth.
     let drift = |f: usize| Vector3::new(0.05, -0.02, 0.03) * f as f64;
     let mut t = trial(100, 0.0, rigid_line, |f, k| (40..50).contains(&f) && k == 2);
-    let truth: Vec<Vector3<f64>> = (0..100).map(|f| (rigid_line(f) * Point3::from(cluster()[2])).coords + drift(f)).collect();
+    let truth: Vec<Vector3<f64>> =
+        (0..100).map(|f| (rigid_line(f) * Point3::from(cluster()[2])).coords + drift(f)).collect();
     for f in 0..100 {
         if let Some(p) = t.positions[f][2].as_mut() {
             *p += drift(f);
@@ -252,17 +274,31 @@ fn blending_joins_the_measured_track_at_both_ends() {
 fn an_appended_group_keeps_every_other_byte_and_reads_back() {
     for storage in [Storage::Float { scale: 0.1 }, Storage::Integer { scale: 0.1 }] {
         let labels = ["A", "B", "C"];
-        let frames: Vec<Vec<Option<[f32; 3]>>> =
-            (0..40).map(|f| (0..3).map(|p| (f != 7 || p != 1).then_some([f as f32, p as f32, 9.0])).collect()).collect();
+        let frames: Vec<Vec<Option<[f32; 3]>>> = (0..40)
+            .map(|f| (0..3).map(|p| (f != 7 || p != 1).then_some([f as f32, p as f32, 9.0])).collect())
+            .collect();
         let spec = NewC3d { storage, ..NewC3d::float(&labels, 100.0, "mm") };
         let input = write_new_c3d(&spec, &frames).unwrap();
         let c = read_c3d(&input, "in.c3d").unwrap();
-        let replaced = replace_points(&input, &c, &[PointSample { frame: 7, point: 1, value: Some([7.0, 1.0, 9.0]), residual: 0.0 }]).unwrap();
+        let replaced = replace_points(
+            &input,
+            &c,
+            &[PointSample { frame: 7, point: 1, value: Some([7.0, 1.0, 9.0]), residual: 0.0 }],
+        )
+        .unwrap();
         // Small group: fits the section's free bytes; large one (3 × 255 floats × 4): a new block.
         for n in [2usize, 700] {
             let params = vec![
-                NewParameter { name: "FILLED".into(), description: "count".into(), value: ParameterValue::Floats(vec![], vec![1.0]) },
-                NewParameter { name: "NOTE".into(), description: String::new(), value: ParameterValue::Text("hello".into()) },
+                NewParameter {
+                    name: "FILLED".into(),
+                    description: "count".into(),
+                    value: ParameterValue::Floats(vec![], vec![1.0]),
+                },
+                NewParameter {
+                    name: "NOTE".into(),
+                    description: String::new(),
+                    value: ParameterValue::Text("hello".into()),
+                },
                 NewParameter {
                     name: "RUNS".into(),
                     description: "runs".into(),
@@ -271,7 +307,10 @@ fn an_appended_group_keeps_every_other_byte_and_reads_back() {
                 NewParameter {
                     name: "RUNS2".into(),
                     description: "runs".into(),
-                    value: ParameterValue::Floats(vec![3, n.saturating_sub(255).min(255)], vec![1.0; 3 * n.saturating_sub(255).min(255)]),
+                    value: ParameterValue::Floats(
+                        vec![3, n.saturating_sub(255).min(255)],
+                        vec![1.0; 3 * n.saturating_sub(255).min(255)],
+                    ),
                 },
             ];
             let out = append_group(&replaced, &c, "KINSPLINE", "test group", &params).unwrap();
@@ -299,7 +338,10 @@ fn an_appended_group_keeps_every_other_byte_and_reads_back() {
             // record's offset word.
             let before = differing.iter().filter(|&&i| i < first_new).count();
             assert!(before <= if shift > 0 { 5 } else { 2 }, "{storage:?} {n}: {differing:?} before {first_new}");
-            assert!(append_group(&out, &back, "KINSPLINE", "", &[]).unwrap_err().message.contains("already has a parameter group KINSPLINE"));
+            assert!(append_group(&out, &back, "KINSPLINE", "", &[])
+                .unwrap_err()
+                .message
+                .contains("already has a parameter group KINSPLINE"));
         }
     }
 }

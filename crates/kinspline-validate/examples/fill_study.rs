@@ -74,7 +74,12 @@ fn clusters() -> Vec<Cluster> {
                 ],
             ),
         },
-        Cluster { recording: "Vicon", file: vicon, name: "pelvis", labels: named("Daphnee:", &["ASISr", "ASISl", "PSISr", "PSISl"]) },
+        Cluster {
+            recording: "Vicon",
+            file: vicon,
+            name: "pelvis",
+            labels: named("Daphnee:", &["ASISr", "ASISl", "PSISr", "PSISl"]),
+        },
     ]
 }
 
@@ -146,7 +151,9 @@ impl Tally {
     fn paired(&self, a: usize, b: usize) -> Option<(f64, f64, usize)> {
         let both: Vec<(f64, f64)> = self.samples.iter().filter_map(|s| Some((s[a]?, s[b]?))).collect();
         let n = both.len();
-        (n > 0).then(|| (both.iter().map(|p| p.0).sum::<f64>() / n as f64, both.iter().map(|p| p.1).sum::<f64>() / n as f64, n))
+        (n > 0).then(|| {
+            (both.iter().map(|p| p.0).sum::<f64>() / n as f64, both.iter().map(|p| p.1).sum::<f64>() / n as f64, n)
+        })
     }
 }
 
@@ -164,7 +171,9 @@ fn stats(v: &[f64]) -> Option<(f64, f64, f64)> {
 /// side, after the reference frame, apart from each other by at least `len + 2 MARGIN`.
 fn place_gaps(complete: &[bool], reference: usize, len: usize, count: usize, rng: &mut ChaCha8Rng) -> Vec<usize> {
     let n = complete.len();
-    let ok = |s: usize| s >= reference + 1 + MARGIN && s + len + MARGIN <= n && (s - MARGIN..s + len + MARGIN).all(|f| complete[f]);
+    let ok = |s: usize| {
+        s >= reference + 1 + MARGIN && s + len + MARGIN <= n && (s - MARGIN..s + len + MARGIN).all(|f| complete[f])
+    };
     let candidates: Vec<usize> = (0..n).filter(|&s| ok(s)).collect();
     let mut chosen: Vec<usize> = Vec::new();
     for _ in 0..5000 {
@@ -204,14 +213,16 @@ fn main() {
             (0..trial.positions.len()).map(|f| idx.iter().all(|&i| trial.positions[f][i].is_some())).collect();
         for whole in [false, true] {
             for (gi, &len) in GAPS.iter().enumerate() {
-                let mut rng = ChaCha8Rng::seed_from_u64(SEED ^ ((ci as u64) << 32) ^ ((len as u64) << 8) ^ whole as u64);
+                let mut rng =
+                    ChaCha8Rng::seed_from_u64(SEED ^ ((ci as u64) << 32) ^ ((len as u64) << 8) ^ whole as u64);
                 let starts = place_gaps(&complete, reference, len, GAPS_PER_RUN, &mut rng);
                 gaps_hidden[ri][whole as usize][gi] += starts.len();
                 // Hidden samples: (frame, cluster marker k).
                 let mut hidden = trial.clone();
                 let mut truth: Vec<(usize, usize)> = Vec::new();
                 for &s in &starts {
-                    let ks: Vec<usize> = if whole { (0..idx.len()).collect() } else { vec![rng.gen_range(0..idx.len())] };
+                    let ks: Vec<usize> =
+                        if whole { (0..idx.len()).collect() } else { vec![rng.gen_range(0..idx.len())] };
                     for f in s..s + len {
                         for &k in &ks {
                             hidden.positions[f][idx[k]] = None;
@@ -221,10 +232,12 @@ fn main() {
                 }
                 let mut tally = Tally { samples: vec![[None; METHODS.len()]; truth.len()] };
                 let c2 = |t: &[f64], p: &[nalgebra::Isometry3<f64>]| {
-                    kinspline::KinematicSpline::new(t, p, &kinspline::SplineOptions::c2()).map(|s| (s, "c2".to_string()))
+                    kinspline::KinematicSpline::new(t, p, &kinspline::SplineOptions::c2())
+                        .map(|s| (s, "c2".to_string()))
                 };
                 for (mi, blend) in [(0, true), (1, false), (2, true)] {
-                    let options = FillOptions { max_gap_frames: usize::MAX, blend_ends: blend, reference_frame: Some(reference) };
+                    let options =
+                        FillOptions { max_gap_frames: usize::MAX, blend_ends: blend, reference_frame: Some(reference) };
                     let fill = if mi == 2 {
                         fill_cluster(&hidden, &c.labels, &options, &c2).expect("fill")
                     } else {
@@ -302,8 +315,11 @@ fn main() {
                     match stats(&t.errors(k)) {
                         Some((mean, p95, max)) => {
                             let share = t.unfilled(k) as f64 / t.samples.len() as f64;
-                            let note =
-                                if t.unfilled(k) > 0 { format!(" ({:.0} % unfilled)", 100.0 * share) } else { String::new() };
+                            let note = if t.unfilled(k) > 0 {
+                                format!(" ({:.0} % unfilled)", 100.0 * share)
+                            } else {
+                                String::new()
+                            };
                             print!(" {mean:.3} / {p95:.3} / {max:.2}{note} |");
                         }
                         None => print!(" — |"),
@@ -318,7 +334,8 @@ fn main() {
     println!("| cluster | hidden | gap | {} |", METHODS.join(" | "));
     println!("|---|---|---|{}", "---|".repeat(METHODS.len()));
     for (name, w, len, means) in &per_cluster {
-        let cells: Vec<String> = means.iter().map(|m| m.map(|v| format!("{v:.3}")).unwrap_or_else(|| "—".into())).collect();
+        let cells: Vec<String> =
+            means.iter().map(|m| m.map(|v| format!("{v:.3}")).unwrap_or_else(|| "—".into())).collect();
         println!("| {name} | {} | {len} | {} |", ["one", "all"][*w], cells.join(" | "));
     }
     println!();
@@ -345,7 +362,11 @@ fn main() {
                 line += if met { " at least as good as every baseline: met" } else { " NOT met" };
                 if w == 1 && *len >= 20 {
                     if let Some((ks, b, _)) = t.paired(0, 3) {
-                        line += if ks < b { "; better than per-marker cubic: met" } else { "; better than per-marker cubic: NOT met" };
+                        line += if ks < b {
+                            "; better than per-marker cubic: met"
+                        } else {
+                            "; better than per-marker cubic: NOT met"
+                        };
                     }
                 }
                 println!("{line}");
