@@ -16,6 +16,9 @@ use nalgebra::{Isometry3, Point3, Vector3};
 
 use crate::markers::{track_partial_cluster, ClusterError, ClusterTrack, MarkerTrial};
 
+/// The offsets measured − predicted at a marker gap's two ends (before, after), where known.
+type EndOffsets = (Option<Vector3<f64>>, Option<Vector3<f64>>);
+
 /// What [`fill_cluster`] does.
 #[derive(Clone, Copy, Debug)]
 pub struct FillOptions {
@@ -159,7 +162,7 @@ pub fn fill_cluster(
             // Marker gap start..f (exclusive); its measured neighbours start − 1 and f.
             let (b0, a0) = (start.checked_sub(1), (f < frames).then_some(f));
             let ends = (b0.and_then(offset), a0.and_then(offset));
-            let mut by_subset: Vec<(Vec<usize>, (Option<Vector3<f64>>, Option<Vector3<f64>>))> = Vec::new();
+            let mut by_subset: Vec<(Vec<usize>, EndOffsets)> = Vec::new();
             for g in start..f {
                 let Some(p) = pose[g] else { continue };
                 let mut x = (p * Point3::from(track.body[k])).coords;

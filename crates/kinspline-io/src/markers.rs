@@ -359,7 +359,7 @@ pub fn subset_aspect(points: &[Vector3<f64>]) -> f64 {
     let e = s.symmetric_eigenvalues();
     let mut e = [e[0], e[1], e[2]];
     e.sort_by(|x, y| y.total_cmp(x));
-    if !(e[0] > 0.0) {
+    if e[0].is_nan() || e[0] <= 0.0 {
         return 0.0;
     }
     (e[1].max(0.0) / e[0]).sqrt()

@@ -156,7 +156,7 @@ fn too_few_and_near_collinear_frames_are_left_out_and_counted() {
             body.iter()
                 .enumerate()
                 .map(|(k, b)| {
-                    let hidden = (f >= 10 && f < 15 && k == 2) || (f >= 20 && f < 22 && k >= 1);
+                    let hidden = ((10..15).contains(&f) && k == 2) || ((20..22).contains(&f) && k >= 1);
                     (!hidden).then(|| (motion(f) * Point3::from(*b)).coords)
                 })
                 .collect()

@@ -310,8 +310,7 @@ fn main() {
             println!("|---|{}", "---|".repeat(GAPS.len()));
             for (k, name) in METHODS.iter().enumerate() {
                 print!("| {name} |");
-                for gi in 0..GAPS.len() {
-                    let t = &pooled[ri][w][gi];
+                for t in &pooled[ri][w] {
                     match stats(&t.errors(k)) {
                         Some((mean, p95, max)) => {
                             let share = t.unfilled(k) as f64 / t.samples.len() as f64;
@@ -348,13 +347,12 @@ fn main() {
                 let t = &pooled[ri][w][gi];
                 let mut line = format!("* {rec}, {m}, {len} frames:");
                 let mut met = true;
-                for k in 3..METHODS.len() {
+                for (k, method) in METHODS.iter().enumerate().skip(3) {
                     if let Some((ks, b, n)) = t.paired(0, k) {
                         let ok = ks <= b;
                         met &= ok;
                         line += &format!(
-                            " {} {b:.3} against {ks:.3} ({n} samples{});",
-                            METHODS[k],
+                            " {method} {b:.3} against {ks:.3} ({n} samples{});",
                             if ok { "" } else { ", kinspline worse" }
                         );
                     }
