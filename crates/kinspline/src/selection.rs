@@ -437,10 +437,11 @@ mod tests {
         // the rounded one is the slerp and the straight line in the middle of every segment.
         for o in [robust(0.0), rounded()] {
             let r = KinematicSpline::new(&times, &poses, &o).unwrap();
-            for &k in &times[1..4] {
-                let (a, b) = (r.sample(k - 1e-7).unwrap(), r.sample(k + 1e-7).unwrap());
-                assert!((a.angular_velocity - b.angular_velocity).norm() < 1e-5, "{k}");
-                assert!((a.linear_velocity - b.linear_velocity).norm() < 1e-5, "{k}");
+            // One-sided values at each interior knot: the end of segment k − 1, the start of k.
+            for k in 1..4 {
+                let (a, b) = (r.sample_on_segment(k - 1, 1.0), r.sample_on_segment(k, 0.0));
+                assert!((a.angular_velocity - b.angular_velocity).norm() < 1e-12, "{k}");
+                assert!((a.linear_velocity - b.linear_velocity).norm() < 1e-12, "{k}");
             }
         }
         let r = KinematicSpline::new(&times, &poses, &rounded()).unwrap();
