@@ -320,10 +320,10 @@ where
             return Row { lower: zero_b, diag: B::identity(), upper: zero_b, rhs: zero_v };
         }
         if k == 0 {
-            return start_row(start, rho, h, &jac, &jinv, zero_b);
+            return end_row(start, true, rho, h, &jac, &jinv, zero_b);
         }
         if k == n {
-            return end_row(finish, rho, h, &jac, &jinv, zero_b);
+            return end_row(finish, false, rho, h, &jac, &jinv, zero_b);
         }
         let (hl, hr) = (h[k - 1], h[k]);
         Row {
@@ -347,61 +347,58 @@ impl<V> RowVector for V where
 {
 }
 
-/// Row 0 of [`c2_rows`]: the start condition.
-fn start_row<B: banded::Block<V>, V: RowVector>(
-    start: EndCondition,
+/// The first row (`first`) or the last row of [`c2_rows`]: its end condition.
+fn end_row<B: banded::Block<V>, V: RowVector>(
+    condition: EndCondition,
+    first: bool,
     rho: &[V],
     h: &[f64],
     jac: &impl Fn(usize) -> B,
     jinv: &impl Fn(usize) -> B,
     zero_b: B,
 ) -> Row<B, V> {
-    match start {
-        EndCondition::Natural => Row {
-            lower: zero_b,
-            diag: B::identity().scale(4.0 / h[0]),
-            upper: jinv(0).scale(2.0 / h[0]),
-            rhs: rho[0] * (6.0 / (h[0] * h[0])),
-        },
-        EndCondition::Reflect => Row { lower: zero_b, diag: B::identity(), upper: zero_b, rhs: rho[0] * (1.0 / h[0]) },
-        EndCondition::NotAKnot => {
-            let (a2, b2) = (h[0] * h[0], h[1] * h[1]);
-            Row {
+    if first {
+        match condition {
+            EndCondition::Natural => Row {
                 lower: zero_b,
-                diag: jac(0).scale(6.0 / a2),
-                upper: B::identity().scale(6.0 / a2 - 6.0 / b2),
-                rhs: rho[0] * (12.0 / (a2 * h[0])) - rho[1] * (12.0 / (b2 * h[1])),
+                diag: B::identity().scale(4.0 / h[0]),
+                upper: jinv(0).scale(2.0 / h[0]),
+                rhs: rho[0] * (6.0 / (h[0] * h[0])),
+            },
+            EndCondition::Reflect => {
+                Row { lower: zero_b, diag: B::identity(), upper: zero_b, rhs: rho[0] * (1.0 / h[0]) }
+            }
+            EndCondition::NotAKnot => {
+                let (a2, b2) = (h[0] * h[0], h[1] * h[1]);
+                Row {
+                    lower: zero_b,
+                    diag: jac(0).scale(6.0 / a2),
+                    upper: B::identity().scale(6.0 / a2 - 6.0 / b2),
+                    rhs: rho[0] * (12.0 / (a2 * h[0])) - rho[1] * (12.0 / (b2 * h[1])),
+                }
             }
         }
-    }
-}
-
-/// Row `n` of [`c2_rows`]: the end condition.
-fn end_row<B: banded::Block<V>, V: RowVector>(
-    finish: EndCondition,
-    rho: &[V],
-    h: &[f64],
-    jac: &impl Fn(usize) -> B,
-    jinv: &impl Fn(usize) -> B,
-    zero_b: B,
-) -> Row<B, V> {
-    let l = rho.len() - 1;
-    match finish {
-        EndCondition::Natural => Row {
-            lower: jac(l).scale(2.0 / h[l]),
-            diag: B::identity().scale(4.0 / h[l]),
-            upper: zero_b,
-            rhs: rho[l] * (6.0 / (h[l] * h[l])),
-        },
-        EndCondition::Reflect => Row { lower: zero_b, diag: B::identity(), upper: zero_b, rhs: rho[l] * (1.0 / h[l]) },
-        EndCondition::NotAKnot => {
-            let (a, b) = (l - 1, l);
-            let (a2, b2) = (h[a] * h[a], h[b] * h[b]);
-            Row {
-                lower: B::identity().scale(6.0 / a2 - 6.0 / b2),
-                diag: jinv(b).scale(-6.0 / b2),
+    } else {
+        let l = rho.len() - 1;
+        match condition {
+            EndCondition::Natural => Row {
+                lower: jac(l).scale(2.0 / h[l]),
+                diag: B::identity().scale(4.0 / h[l]),
                 upper: zero_b,
-                rhs: rho[a] * (12.0 / (a2 * h[a])) - rho[b] * (12.0 / (b2 * h[b])),
+                rhs: rho[l] * (6.0 / (h[l] * h[l])),
+            },
+            EndCondition::Reflect => {
+                Row { lower: zero_b, diag: B::identity(), upper: zero_b, rhs: rho[l] * (1.0 / h[l]) }
+            }
+            EndCondition::NotAKnot => {
+                let (a, b) = (l - 1, l);
+                let (a2, b2) = (h[a] * h[a], h[b] * h[b]);
+                Row {
+                    lower: B::identity().scale(6.0 / a2 - 6.0 / b2),
+                    diag: jinv(b).scale(-6.0 / b2),
+                    upper: zero_b,
+                    rhs: rho[a] * (12.0 / (a2 * h[a])) - rho[b] * (12.0 / (b2 * h[b])),
+                }
             }
         }
     }
