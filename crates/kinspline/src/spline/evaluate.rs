@@ -36,7 +36,7 @@ impl KinematicSpline {
     }
 
     /// Angular (and, for the C² cubic body-origin spline, linear) acceleration at `t`, for
-    /// [`RotationMode::C2`]; `None` for the C¹ modes.
+    /// [`RotationMode::C2`](crate::RotationMode::C2); `None` for the C¹ modes.
     pub fn acceleration(&self, t: f64) -> Result<Option<Acceleration>, Error> {
         let (i, s) = self.locate(t)?;
         Ok(self.acceleration_on_segment(i, s))

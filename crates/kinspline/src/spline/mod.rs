@@ -53,7 +53,7 @@ pub struct Sample {
     pub linear_velocity: Vector3<f64>,
 }
 
-/// Second derivatives, where the mode has them analytically ([`RotationMode::C2`]).
+/// Second derivatives, where the mode has them analytically ([`RotationMode::C2`](crate::RotationMode::C2)).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Acceleration {
     /// Angular acceleration in the global frame, `ω̇`.
