@@ -144,4 +144,4 @@ pub use spline::{
     Acceleration, KinematicSpline, Sample, CLOSING_TOLERANCE, HALF_TURN_TOLERANCE, STATIONARY_ANGLE,
     UNIT_NORM_TOLERANCE,
 };
-pub use tangents::{EndCondition, TangentRule, Tangents};
+pub use tangents::{EndCondition, TangentRule, Tangents, SPACING_GUARD};

@@ -288,7 +288,7 @@ pub fn choose_for(
 
 /// The automatic choice and its cross-validation table. Each [`auto_candidates`] entry predicts
 /// left-out keys ([`cross_validate`]); the rotation and the translation are chosen separately
-/// (the body origin's curve does not depend on the rotation), each by [`pick`]: the robust
+/// (the body origin's curve does not depend on the rotation), each by `pick`: the robust
 /// family's best unless another candidate wins clearly. The chosen parts are combined into one
 /// configuration (not-a-knot ends for its C² parts).
 pub fn choose_explained(times: &[f64], poses: &[Isometry3<f64>], closure: crate::Closure) -> Result<Choice, Error> {

@@ -67,7 +67,7 @@ pub enum TangentRule {
     /// linear for a vector curve. Only C⁰ (the velocity jumps at the keys), but the least
     /// amplification of noise in the keys of any interpolant: the floor the other candidates
     /// are held to (issue 12). The curves handle it themselves (one velocity per key cannot
-    /// express it); [`velocities_with`] treats it as [`TangentRule::Span`].
+    /// express it); `velocities_with` treats it as [`TangentRule::Span`].
     Chord,
     /// [`TangentRule::Chord`] with the corner at every interior key rounded over an eighth of
     /// the shorter neighbouring interval ([`crate::rounded`]): C¹ through every key, and plain
