@@ -5,8 +5,7 @@ use std::io::Write;
 
 use kinspline::KinematicSpline;
 use kinspline_io::c3d::read_c3d;
-use kinspline_io::c3d_write::{append_group, replace_points, NewParameter, ParameterValue, PointSample};
-use kinspline_io::marker_fill::{fill_cluster, ClusterFill, FillOptions};
+use kinspline_io::marker_fill::{fill_cluster, write_filled_c3d, ClusterFill, FillOptions, FilledSample};
 use kinspline_io::markers::{read_markers, write_trc, MarkerTrial, MIN_SUBSET_ASPECT};
 use kinspline_io::{Input, Output};
 use nalgebra::Isometry3;
@@ -67,12 +66,6 @@ pub struct Args {
     pub spline: SplineArgs,
 }
 
-/// The C3D parameter group that lists the filled samples.
-pub const FILL_GROUP: &str = "KINSPLINE";
-
-/// Runs of filled samples per FILL_RUNS parameter (a C3D dimension holds at most 255).
-const RUNS_PER_PARAMETER: usize = 255;
-
 pub fn run(a: Args) -> Result<(), CliError> {
     a.spline.options()?;
     let input = Input::parse(&a.trial);
@@ -80,22 +73,7 @@ pub fn run(a: Args) -> Result<(), CliError> {
     if a.trial == "-" || a.output == "-" {
         return Err(CliError::Usage("fill-markers reads and writes files (not standard input or output)".into()));
     }
-    let clusters: Vec<Vec<String>> = a
-        .cluster
-        .iter()
-        .map(|c| c.split(',').map(|s| s.trim().to_string()).filter(|s| !s.is_empty()).collect())
-        .collect();
-    for (i, c) in clusters.iter().enumerate() {
-        for m in c {
-            if let Some(j) = clusters[..i].iter().position(|o| o.contains(m)) {
-                return Err(CliError::Usage(format!(
-                    "marker '{m}' is in clusters {} and {}: a marker is filled from one cluster",
-                    j + 1,
-                    i + 1
-                )));
-            }
-        }
-    }
+    let clusters = parse_clusters(&a.cluster)?;
     let bytes = input.read_all()?;
     let is_c3d = bytes.len() >= 2 && bytes[1] == 0x50 && !bytes.starts_with(b"PathFileType");
     let c3d = if is_c3d { Some(read_c3d(&bytes, &file).map_err(|e| CliError::Data(e.to_string()))?) } else { None };
@@ -138,56 +116,12 @@ pub fn run(a: Args) -> Result<(), CliError> {
     let samples: Vec<_> = fills.iter().flat_map(|f| f.samples.iter().copied()).collect();
     let bytes_out = match &c3d {
         Some(c) => {
-            let points: Vec<PointSample> = samples
-                .iter()
-                .map(|s| PointSample {
-                    frame: s.frame,
-                    point: s.marker,
-                    value: Some([s.position.x, s.position.y, s.position.z]),
-                    residual: 0.0,
-                })
-                .collect();
-            let replaced = replace_points(&bytes, c, &points).map_err(|e| CliError::Data(e.to_string()))?;
-            let mut runs: Vec<(usize, usize, usize)> = Vec::new();
-            let mut sorted: Vec<(usize, usize)> = samples.iter().map(|s| (s.marker, s.frame)).collect();
-            sorted.sort_unstable();
-            for (m, f) in sorted {
-                match runs.last_mut() {
-                    Some(r) if r.0 == m && r.2 + 1 == f => r.2 = f,
-                    _ => runs.push((m, f, f)),
-                }
-            }
-            let mut params = vec![
-                NewParameter {
-                    name: "FILLED".into(),
-                    description: "number of samples filled by kinspline fill-markers".into(),
-                    value: ParameterValue::Floats(vec![], vec![samples.len() as f32]),
-                },
-                NewParameter {
-                    name: "METHOD".into(),
-                    description: "how the samples were filled".into(),
-                    value: ParameterValue::Text(format!(
-                        "kinspline {} fill-markers: rigid-body pose spline across gaps of up to {max_gap} frames{}",
-                        env!("CARGO_PKG_VERSION"),
-                        if a.no_blend { "" } else { ", end offsets blended" }
-                    )),
-                },
-            ];
-            let chunks: Vec<&[(usize, usize, usize)]> =
-                if runs.is_empty() { vec![&[]] } else { runs.chunks(RUNS_PER_PARAMETER).collect() };
-            for (k, chunk) in chunks.iter().enumerate() {
-                let values = chunk
-                    .iter()
-                    .flat_map(|&(m, f0, f1)| [(m + 1) as f32, (c.first_frame + f0) as f32, (c.first_frame + f1) as f32])
-                    .collect();
-                params.push(NewParameter {
-                    name: if k == 0 { "FILL_RUNS".into() } else { format!("FILL_RUNS{}", k + 1) },
-                    description: "filled samples: point number (POINT:LABELS, from 1), first and last frame".into(),
-                    value: ParameterValue::Floats(vec![3, chunk.len()], values),
-                });
-            }
-            append_group(&replaced, c, FILL_GROUP, "samples filled by kinspline (residual 0, camera mask 0)", &params)
-                .map_err(|e| CliError::Data(e.to_string()))?
+            let method = format!(
+                "kinspline {} fill-markers: rigid-body pose spline across gaps of up to {max_gap} frames{}",
+                env!("CARGO_PKG_VERSION"),
+                if a.no_blend { "" } else { ", end offsets blended" }
+            );
+            write_filled_c3d(&bytes, c, &samples, &method).map_err(|e| CliError::Data(e.to_string()))?
         }
         None => {
             for s in &samples {
@@ -198,21 +132,7 @@ pub fn run(a: Args) -> Result<(), CliError> {
         }
     };
     let list = match &a.list {
-        Some(path) => {
-            let mut l = Output::create(path, &[&input])?;
-            let lname = l.name().to_string();
-            let mut text = String::from("frame,label,x,y,z\n");
-            for s in &samples {
-                use std::fmt::Write as _;
-                let _ = writeln!(
-                    text,
-                    "{},{},{},{},{}",
-                    s.frame, trial.labels[s.marker], s.position.x, s.position.y, s.position.z
-                );
-            }
-            l.write_all(text.as_bytes()).map_err(|e| write_error(&lname, e))?;
-            Some(l)
-        }
+        Some(path) => Some(write_list(path, &input, &trial, &samples)?),
         None => None,
     };
     let mut out = out;
@@ -223,6 +143,38 @@ pub fn run(a: Args) -> Result<(), CliError> {
         l.commit()?;
     }
     Ok(())
+}
+
+/// `--list`: the filled samples as CSV (`frame,label,x,y,z`), not yet committed.
+fn write_list(path: &str, input: &Input, trial: &MarkerTrial, samples: &[FilledSample]) -> Result<Output, CliError> {
+    use std::fmt::Write as _;
+    let mut l = Output::create(path, &[input])?;
+    let name = l.name().to_string();
+    let mut text = String::from("frame,label,x,y,z\n");
+    for s in samples {
+        let _ =
+            writeln!(text, "{},{},{},{},{}", s.frame, trial.labels[s.marker], s.position.x, s.position.y, s.position.z);
+    }
+    l.write_all(text.as_bytes()).map_err(|e| write_error(&name, e))?;
+    Ok(l)
+}
+
+/// The clusters of `--cluster A,B,C …`; a marker in two clusters is refused.
+fn parse_clusters(args: &[String]) -> Result<Vec<Vec<String>>, CliError> {
+    let clusters: Vec<Vec<String>> =
+        args.iter().map(|c| c.split(',').map(|s| s.trim().to_string()).filter(|s| !s.is_empty()).collect()).collect();
+    for (i, c) in clusters.iter().enumerate() {
+        for m in c {
+            if let Some(j) = clusters[..i].iter().position(|o| o.contains(m)) {
+                return Err(CliError::Usage(format!(
+                    "marker '{m}' is in clusters {} and {}: a marker is filled from one cluster",
+                    j + 1,
+                    i + 1
+                )));
+            }
+        }
+    }
+    Ok(clusters)
 }
 
 /// One cluster's summary on standard error.

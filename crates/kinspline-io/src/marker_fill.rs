@@ -14,6 +14,8 @@
 use kinspline::KinematicSpline;
 use nalgebra::{Isometry3, Point3, Vector3};
 
+use crate::c3d::{C3d, C3dError};
+use crate::c3d_write::{append_group, replace_points, NewParameter, ParameterValue, PointSample};
 use crate::markers::{track_partial_cluster, ClusterError, ClusterTrack, MarkerTrial};
 
 /// The offsets measured − predicted at a marker gap's two ends (before, after), where known.
@@ -198,4 +200,70 @@ pub fn fill_cluster(
         }
     }
     Ok(ClusterFill { track, samples, interpolated_frames: interpolated, refused, outside, spline: name })
+}
+
+/// The C3D parameter group that lists the filled samples.
+pub const FILL_GROUP: &str = "KINSPLINE";
+
+/// Runs of filled samples per FILL_RUNS parameter (a C3D dimension holds at most 255).
+const RUNS_PER_PARAMETER: usize = 255;
+
+/// The C3D file `original` (read as `c`) with the filled samples written in its own storage
+/// (residual 0, camera mask 0: the C3D convention for an interpolated point) and a
+/// [`FILL_GROUP`] parameter group that lists them: `FILLED` (count), `FILL_RUNS`, `FILL_RUNS2`, …
+/// (point number from 1, first and last frame of each run of consecutive frames) and `METHOD`.
+/// Everything else in the file is kept ([`replace_points`], [`append_group`]).
+pub fn write_filled_c3d(original: &[u8], c: &C3d, samples: &[FilledSample], method: &str) -> Result<Vec<u8>, C3dError> {
+    let points: Vec<PointSample> = samples
+        .iter()
+        .map(|s| PointSample {
+            frame: s.frame,
+            point: s.marker,
+            value: Some([s.position.x, s.position.y, s.position.z]),
+            residual: 0.0,
+        })
+        .collect();
+    let replaced = replace_points(original, c, &points)?;
+    let runs = filled_runs(samples);
+    let mut params = vec![
+        NewParameter {
+            name: "FILLED".into(),
+            description: "number of samples filled by kinspline fill-markers".into(),
+            value: ParameterValue::Floats(vec![], vec![samples.len() as f32]),
+        },
+        NewParameter {
+            name: "METHOD".into(),
+            description: "how the samples were filled".into(),
+            value: ParameterValue::Text(method.to_string()),
+        },
+    ];
+    let chunks: Vec<&[(usize, usize, usize)]> =
+        if runs.is_empty() { vec![&[]] } else { runs.chunks(RUNS_PER_PARAMETER).collect() };
+    for (k, chunk) in chunks.iter().enumerate() {
+        let values = chunk
+            .iter()
+            .flat_map(|&(m, f0, f1)| [(m + 1) as f32, (c.first_frame + f0) as f32, (c.first_frame + f1) as f32])
+            .collect();
+        params.push(NewParameter {
+            name: if k == 0 { "FILL_RUNS".into() } else { format!("FILL_RUNS{}", k + 1) },
+            description: "filled samples: point number (POINT:LABELS, from 1), first and last frame".into(),
+            value: ParameterValue::Floats(vec![3, chunk.len()], values),
+        });
+    }
+    append_group(&replaced, c, FILL_GROUP, "samples filled by kinspline (residual 0, camera mask 0)", &params)
+}
+
+/// The filled samples as runs `(marker, first frame, last frame)` of consecutive frames, by
+/// marker then frame.
+fn filled_runs(samples: &[FilledSample]) -> Vec<(usize, usize, usize)> {
+    let mut sorted: Vec<(usize, usize)> = samples.iter().map(|s| (s.marker, s.frame)).collect();
+    sorted.sort_unstable();
+    let mut runs: Vec<(usize, usize, usize)> = Vec::new();
+    for (m, f) in sorted {
+        match runs.last_mut() {
+            Some(r) if r.0 == m && r.2 + 1 == f => r.2 = f,
+            _ => runs.push((m, f, f)),
+        }
+    }
+    runs
 }
