@@ -46,8 +46,6 @@ pub(crate) struct VectorCurve<const D: usize> {
     /// [`crate::TangentRule::Rounded`]: the extents of the rounded corners per key
     /// ([`crate::rounded`]); the curve is the chords between them.
     corners: Option<Vec<Extent>>,
-    /// Whether the curve wraps around (the corner at the last key then spans the first segment).
-    closed: bool,
 }
 
 /// Value, first and second derivative in the segment parameter.
@@ -95,7 +93,7 @@ impl<const D: usize> VectorCurve<D> {
         };
         let chord = rule == Some(crate::TangentRule::Chord);
         let corners = (rule == Some(crate::TangentRule::Rounded)).then(|| corner_extents(h, closed, &stationary));
-        Ok(VectorCurve { x, v, h: h.to_vec(), chord, corners, closed })
+        Ok(VectorCurve { x, v, h: h.to_vec(), chord, corners })
     }
 
     /// The chord rate `(xⱼ₊₁ − xⱼ)/hⱼ` of segment `j`.
@@ -116,7 +114,6 @@ impl<const D: usize> VectorCurve<D> {
             Place::Start(tau) => (i, tau),
             Place::End(tau) => (i + 1, tau),
         };
-        debug_assert!(self.closed || (k > 0 && k < n));
         let w_in = self.rate(if k == 0 { n - 1 } else { k - 1 });
         let w_out = self.rate(if k == n { 0 } else { k });
         let (r, r1, r2) = corner(tau, extents[k], &w_in, &w_out);

@@ -128,7 +128,6 @@ pub(crate) struct RoundedRotation {
     rates: Vec<Vector3<f64>>,
     h: Vec<f64>,
     extents: Vec<Extent>,
-    closed: bool,
 }
 
 impl RoundedRotation {
@@ -147,7 +146,7 @@ impl RoundedRotation {
                 })
                 .collect();
         let extents = corner_extents(h, closed, stationary);
-        RoundedRotation { keys: keys.to_vec(), rates, h: h.to_vec(), extents, closed }
+        RoundedRotation { keys: keys.to_vec(), rates, h: h.to_vec(), extents }
     }
 
     /// The rates before and after key `k` (wrapping around on a closed curve).
@@ -155,7 +154,6 @@ impl RoundedRotation {
         let n = self.rates.len();
         let before = if k == 0 { self.rates[n - 1] } else { self.rates[k - 1] };
         let after = if k == n { self.rates[0] } else { self.rates[k] };
-        debug_assert!(self.closed || (k > 0 && k < n));
         (before, after)
     }
 
