@@ -1,26 +1,179 @@
 // kinspline view: the player of one self-contained page (see viewer/README.md).
 // The data arrive as JSON in the page's application/json script element #kinspline-data; every text
 // from the input reaches the page through textContent or <option> text, never as markup.
-(function () {
+(async function () {
   'use strict';
 
   // ---------------------------------------------------------------- data
   const timings = { start: performance.now() };
   const DATA = JSON.parse(document.getElementById('kinspline-data').textContent);
+  timings.parsed = performance.now();
 
   if (new Uint8Array(new Uint16Array([1]).buffer)[0] !== 1) {
     throw new Error('kinspline view needs a little-endian platform (the data are little-endian floats)');
   }
 
-  /** Bytes of a base64 text. */
-  function bytes(b64) {
-    const bin = atob(b64);
-    const out = new Uint8Array(bin.length);
-    for (let i = 0; i < bin.length; i++) out[i] = bin.charCodeAt(i);
+  // The numeric arrays (see viewer/README.md, "The data"): little-endian floats regrouped in
+  // byte planes, one array after the other in one stream, deflated, base64 in script elements
+  // of type application/octet-stream and class kinspline-blob (in order). The
+  // JSON's `packed` is {bytes, deflated}; an array is {offset, bytes, word, columns}.
+  const damaged = (what) => new Error('kinspline view: the page\'s data are damaged (' + what + ')');
+  const B64 = new Uint8Array(65536).fill(64); // every UTF-16 code: all but the 64 are bad
+  'ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/'.split('').forEach((c, i) => { B64[c.charCodeAt(0)] = i; });
+  /** Decodes base64 text into out from byte `at`; returns the bytes written. */
+  function decodeInto(text, out, at) {
+    if (out.setFromBase64) return out.subarray(at).setFromBase64(text).written; // native where there is one
+    // Else a table over the character codes (atob's binary string would be one more copy).
+    let n = text.length;
+    while (n > 0 && text.charCodeAt(n - 1) === 61) n--; // '=' padding
+    if (Math.floor(n * 3 / 4) > out.length - at) throw damaged('too long');
+    let o = at, bad = 0, i = 0;
+    for (; i + 4 <= n; i += 4) {
+      const a = B64[text.charCodeAt(i)], b = B64[text.charCodeAt(i + 1)];
+      const c = B64[text.charCodeAt(i + 2)], d = B64[text.charCodeAt(i + 3)];
+      bad |= a | b | c | d;
+      const v = a << 18 | b << 12 | c << 6 | d;
+      out[o] = v >> 16; out[o + 1] = v >> 8; out[o + 2] = v;
+      o += 3;
+    }
+    if (n - i >= 2) {
+      const a = B64[text.charCodeAt(i)], b = B64[text.charCodeAt(i + 1)];
+      const c = n - i === 3 ? B64[text.charCodeAt(i + 2)] : 0;
+      bad |= a | b | c;
+      out[o++] = (a << 2 | b >> 4) & 255;
+      if (n - i === 3) out[o++] = (b << 4 | c >> 2) & 255;
+    }
+    if (bad & 64 || n - i === 1) throw damaged('not base64');
+    return o - at;
+  }
+  /** The whole stream: the blob elements decoded, then inflated. */
+  async function inflateStream(packed) {
+    const deflated = new Uint8Array(packed.deflated);
+    let at = 0;
+    for (const el of document.querySelectorAll('script.kinspline-blob')) at += decodeInto(el.textContent, deflated, at);
+    if (at !== packed.deflated) throw damaged(at + ' deflated bytes, not ' + packed.deflated);
+    const inflated = new Response(new Blob([deflated]).stream().pipeThrough(new DecompressionStream('deflate-raw')));
+    const stream = new Uint8Array(await inflated.arrayBuffer());
+    if (stream.length !== packed.bytes) throw damaged('the stream inflates to ' + stream.length + ' bytes, not ' + packed.bytes);
+    return stream;
+  }
+  /** The bytes of array reference {offset, bytes, word, columns}, as an ArrayBuffer of their own. */
+  function arrayBytes(stream, ref) {
+    if (ref.offset + ref.bytes > stream.length || ref.bytes % (ref.word * ref.columns)) throw damaged('array at ' + ref.offset);
+    // Byte k of column c of record i is at offset + (k * columns + c) * records + i: a word (4
+    // or 8 bytes, little-endian) gathered from the planes as 32-bit halves.
+    const columns = ref.columns, halves = ref.word / 4, records = ref.bytes / (ref.word * columns), plane = columns * records;
+    const out = new Uint32Array(ref.bytes / 4);
+    for (let half = 0; half < halves; half++) {
+      const p0 = ref.offset + 4 * half * plane, p1 = p0 + plane, p2 = p1 + plane, p3 = p2 + plane;
+      for (let c = 0; c < columns; c++) {
+        for (let i = 0, q = c * records, o = c * halves + half; i < records; i++, q++, o += columns * halves) {
+          out[o] = stream[p0 + q] | stream[p1 + q] << 8 | stream[p2 + q] << 16 | stream[p3 + q] << 24;
+        }
+      }
+    }
     return out.buffer;
   }
-  const f32 = (b64) => new Float32Array(bytes(b64));
-  const f64 = (b64) => new Float64Array(bytes(b64));
+  if (typeof DecompressionStream === 'undefined') {
+    const m = document.getElementById('message');
+    m.hidden = false;
+    m.textContent = 'This browser has no DecompressionStream (Chromium 80, Firefox 113, Safari 16.4 and later have it): kinspline view cannot read its data.';
+    throw new Error('DecompressionStream is not available');
+  }
+  // ---------------------------------------------------------------- WebGL2 renderer
+  const canvas = document.getElementById('scene');
+  // Multisampling (smooth line edges) where the GPU does it; a software renderer (SwiftShader,
+  // what Chromium uses without a GPU; llvmpipe) draws the first frame of 50 bodies 2-3x slower
+  // with it (1.5 s instead of 0.5 s on this project's machine), so there lines are drawn aliased.
+  function softwareRenderer() {
+    const probe = document.createElement('canvas').getContext('webgl2');
+    if (!probe) return false;
+    const info = probe.getExtension('WEBGL_debug_renderer_info');
+    const name = info ? String(probe.getParameter(info.UNMASKED_RENDERER_WEBGL)) : '';
+    const lose = probe.getExtension('WEBGL_lose_context');
+    if (lose) lose.loseContext();
+    return /SwiftShader|llvmpipe|softpipe|software/i.test(name);
+  }
+  const software = softwareRenderer();
+  const gl = canvas.getContext('webgl2', { antialias: !software, preserveDrawingBuffer: true, alpha: false });
+  if (!gl) {
+    const m = document.getElementById('message');
+    m.hidden = false;
+    m.textContent = 'This browser has no WebGL2: kinspline view cannot draw the scene.';
+    throw new Error('WebGL2 is not available');
+  }
+
+  // The programs are compiled and linked while the data are decoded (the GPU process compiles
+  // them meanwhile); their status is asked only after, which would otherwise wait for them.
+  const programs = [];
+  function program(vs, fs) {
+    const p = gl.createProgram();
+    const shaders = [[gl.VERTEX_SHADER, vs], [gl.FRAGMENT_SHADER, fs]].map(([type, src]) => {
+      const sh = gl.createShader(type);
+      gl.shaderSource(sh, src);
+      gl.compileShader(sh);
+      gl.attachShader(p, sh);
+      return sh;
+    });
+    gl.linkProgram(p);
+    programs.push({ p, shaders });
+    return p;
+  }
+  function checkPrograms() {
+    for (const { p, shaders } of programs) {
+      for (const sh of shaders) if (!gl.getShaderParameter(sh, gl.COMPILE_STATUS)) throw new Error(gl.getShaderInfoLog(sh));
+      if (!gl.getProgramParameter(p, gl.LINK_STATUS)) throw new Error(gl.getProgramInfoLog(p));
+    }
+  }
+
+  // Thick lines: one screen-aligned quad per segment, width in CSS pixels. The quads' four
+  // corners are vertices of their own (not instances of one quad): a software renderer
+  // (SwiftShader, Chromium without a GPU) sets up every instance as a draw of its own, and the
+  // 15 150 key triad segments of 50 bodies took 2.3 s to draw as instances.
+  const lineProgram = program(`#version 300 es
+    in vec2 corner; in vec3 a; in vec3 b; in vec4 colour;
+    uniform mat4 viewProj; uniform vec2 viewport; uniform float width;
+    out vec4 vColour;
+    void main() {
+      vec4 ca = viewProj * vec4(a, 1.0), cb = viewProj * vec4(b, 1.0);
+      vec2 sa = ca.xy / ca.w * viewport, sb = cb.xy / cb.w * viewport;
+      vec2 dir = sb - sa;
+      float len = length(dir);
+      dir = len > 1e-6 ? dir / len : vec2(1.0, 0.0);
+      vec4 c = corner.x < 0.5 ? ca : cb;
+      vec2 offset = vec2(-dir.y, dir.x) * corner.y * width / viewport * c.w;
+      gl_Position = c + vec4(offset, 0.0, 0.0);
+      vColour = colour;
+    }`, `#version 300 es
+    precision mediump float;
+    in vec4 vColour; out vec4 outColour;
+    void main() { outColour = vColour; }`);
+  const pointProgram = program(`#version 300 es
+    in vec3 a; in vec4 colour;
+    uniform mat4 viewProj; uniform float size;
+    out vec4 vColour;
+    void main() { gl_Position = viewProj * vec4(a, 1.0); gl_PointSize = size; vColour = colour; }`, `#version 300 es
+    precision mediump float;
+    in vec4 vColour; out vec4 outColour;
+    void main() { if (length(gl_PointCoord - 0.5) > 0.5) discard; outColour = vColour; }`);
+
+  // Polylines (origin paths) and dashes (gold paths): one vertex per point, one pixel wide;
+  // cheap even for 10^4 frames x 50 bodies under a software renderer.
+  const stripProgram = program(`#version 300 es
+    in vec3 a;
+    uniform mat4 viewProj;
+    void main() { gl_Position = viewProj * vec4(a, 1.0); }`, `#version 300 es
+    precision mediump float;
+    uniform vec4 colour; out vec4 outColour;
+    void main() { outColour = colour; }`);
+
+  timings.context = performance.now();
+  const STREAM = await inflateStream(DATA.packed);
+  timings.inflated = performance.now();
+  checkPrograms();
+  timings.compiled = performance.now();
+  const f32 = (ref) => new Float32Array(arrayBytes(STREAM, ref));
+  const f64 = (ref) => new Float64Array(arrayBytes(STREAM, ref));
 
   // Frame layout written by crates/kinspline-cli/src/cmd_view.rs.
   const FRAME = 11; // t - t0, d (3), n (3), phi, Q_L (3)
@@ -204,68 +357,6 @@
   for (const b of bodies) { tMin = Math.min(tMin, b.times[0], b.keyTimes[0]); tMax = Math.max(tMax, b.times[b.times.length - 1], b.keyTimes[b.keyCount - 1]); }
   const keyTimes = [...new Set(bodies.flatMap((b) => Array.from(b.keyTimes)))].sort((a, b) => a - b);
 
-  // ---------------------------------------------------------------- WebGL2 renderer
-  const canvas = document.getElementById('scene');
-  const gl = canvas.getContext('webgl2', { antialias: true, preserveDrawingBuffer: true, alpha: false });
-  if (!gl) {
-    const m = document.getElementById('message');
-    m.hidden = false;
-    m.textContent = 'This browser has no WebGL2: kinspline view cannot draw the scene.';
-    throw new Error('WebGL2 is not available');
-  }
-
-  function program(vs, fs) {
-    const p = gl.createProgram();
-    for (const [type, src] of [[gl.VERTEX_SHADER, vs], [gl.FRAGMENT_SHADER, fs]]) {
-      const s = gl.createShader(type);
-      gl.shaderSource(s, src);
-      gl.compileShader(s);
-      if (!gl.getShaderParameter(s, gl.COMPILE_STATUS)) throw new Error(gl.getShaderInfoLog(s));
-      gl.attachShader(p, s);
-    }
-    gl.linkProgram(p);
-    if (!gl.getProgramParameter(p, gl.LINK_STATUS)) throw new Error(gl.getProgramInfoLog(p));
-    return p;
-  }
-
-  // Thick lines: one screen-aligned quad per segment (instanced), width in CSS pixels.
-  const lineProgram = program(`#version 300 es
-    in vec2 corner; in vec3 a; in vec3 b; in vec4 colour;
-    uniform mat4 viewProj; uniform vec2 viewport; uniform float width;
-    out vec4 vColour;
-    void main() {
-      vec4 ca = viewProj * vec4(a, 1.0), cb = viewProj * vec4(b, 1.0);
-      vec2 sa = ca.xy / ca.w * viewport, sb = cb.xy / cb.w * viewport;
-      vec2 dir = sb - sa;
-      float len = length(dir);
-      dir = len > 1e-6 ? dir / len : vec2(1.0, 0.0);
-      vec4 c = corner.x < 0.5 ? ca : cb;
-      vec2 offset = vec2(-dir.y, dir.x) * corner.y * width / viewport * c.w;
-      gl_Position = c + vec4(offset, 0.0, 0.0);
-      vColour = colour;
-    }`, `#version 300 es
-    precision mediump float;
-    in vec4 vColour; out vec4 outColour;
-    void main() { outColour = vColour; }`);
-  const pointProgram = program(`#version 300 es
-    in vec3 a; in vec4 colour;
-    uniform mat4 viewProj; uniform float size;
-    out vec4 vColour;
-    void main() { gl_Position = viewProj * vec4(a, 1.0); gl_PointSize = size; vColour = colour; }`, `#version 300 es
-    precision mediump float;
-    in vec4 vColour; out vec4 outColour;
-    void main() { if (length(gl_PointCoord - 0.5) > 0.5) discard; outColour = vColour; }`);
-
-  // Polylines (origin paths) and dashes (gold paths): one vertex per point, one pixel wide;
-  // cheap even for 10^4 frames x 50 bodies under a software renderer.
-  const stripProgram = program(`#version 300 es
-    in vec3 a;
-    uniform mat4 viewProj;
-    void main() { gl_Position = viewProj * vec4(a, 1.0); }`, `#version 300 es
-    precision mediump float;
-    uniform vec4 colour; out vec4 outColour;
-    void main() { outColour = colour; }`);
-
   /** Points on the GPU drawn as one line strip (mode LINE_STRIP) or as dashes (mode LINES). */
   class Polyline {
     constructor(points, colour, mode) {
@@ -284,9 +375,22 @@
     }
   }
 
-  const cornerBuffer = gl.createBuffer();
-  gl.bindBuffer(gl.ARRAY_BUFFER, cornerBuffer);
-  gl.bufferData(gl.ARRAY_BUFFER, new Float32Array([0, -1, 1, -1, 0, 1, 1, 1]), gl.STATIC_DRAW);
+  // The quads' corners (end a or b, side -1 or +1) and their two triangles, in one index
+  // buffer shared by every batch of lines (grown as needed).
+  const CORNERS = [0, -1, 1, -1, 0, 1, 1, 1];
+  const SEGMENT = 10; // floats per segment: a (3), b (3), colour (4)
+  const LINE_VERTEX = 2 + SEGMENT; // corner (2), then the segment's floats
+  const quadIndices = gl.createBuffer();
+  let quadCapacity = 0;
+  function ensureQuads(n) {
+    if (n <= quadCapacity) return;
+    quadCapacity = Math.max(n, 2 * quadCapacity, 1024);
+    const idx = new Uint32Array(6 * quadCapacity);
+    for (let q = 0; q < quadCapacity; q++) idx.set([4 * q, 4 * q + 1, 4 * q + 2, 4 * q + 2, 4 * q + 1, 4 * q + 3], 6 * q);
+    gl.bindVertexArray(null);
+    gl.bindBuffer(gl.ELEMENT_ARRAY_BUFFER, quadIndices);
+    gl.bufferData(gl.ELEMENT_ARRAY_BUFFER, idx, gl.STATIC_DRAW);
+  }
 
   /** A batch of segments (a, b, colour), or of points (a, colour), on the GPU. */
   class Batch {
@@ -294,27 +398,39 @@
     setup() {
       const p = this.kind === 'lines' ? lineProgram : pointProgram;
       gl.bindVertexArray(this.vao);
-      if (this.kind === 'lines') {
-        const c = gl.getAttribLocation(p, 'corner');
-        gl.bindBuffer(gl.ARRAY_BUFFER, cornerBuffer);
-        gl.enableVertexAttribArray(c);
-        gl.vertexAttribPointer(c, 2, gl.FLOAT, false, 0, 0);
-      }
       gl.bindBuffer(gl.ARRAY_BUFFER, this.buffer);
-      const stride = (this.kind === 'lines' ? 10 : 7) * 4;
-      const attrs = this.kind === 'lines' ? [['a', 3, 0], ['b', 3, 12], ['colour', 4, 24]] : [['a', 3, 0], ['colour', 4, 12]];
+      const lines = this.kind === 'lines';
+      const stride = (lines ? LINE_VERTEX : 7) * 4;
+      const attrs = lines ? [['corner', 2, 0], ['a', 3, 8], ['b', 3, 20], ['colour', 4, 32]] : [['a', 3, 0], ['colour', 4, 12]];
       for (const [name, size, offset] of attrs) {
         const loc = gl.getAttribLocation(p, name);
         gl.enableVertexAttribArray(loc);
         gl.vertexAttribPointer(loc, size, gl.FLOAT, false, stride, offset);
-        if (this.kind === 'lines') gl.vertexAttribDivisor(loc, 1);
       }
+      if (lines) gl.bindBuffer(gl.ELEMENT_ARRAY_BUFFER, quadIndices);
       gl.bindVertexArray(null);
     }
+    /** Segments (SEGMENT floats each) or points (7 floats each). */
     upload(values, usage) {
+      let data;
+      if (this.kind === 'lines') {
+        this.count = values.length / SEGMENT;
+        ensureQuads(this.count);
+        data = new Float32Array(4 * LINE_VERTEX * this.count);
+        for (let s = 0; s < this.count; s++) {
+          for (let v = 0; v < 4; v++) {
+            const o = (4 * s + v) * LINE_VERTEX;
+            data[o] = CORNERS[2 * v];
+            data[o + 1] = CORNERS[2 * v + 1];
+            for (let k = 0; k < SEGMENT; k++) data[o + 2 + k] = values[s * SEGMENT + k];
+          }
+        }
+      } else {
+        this.count = values.length / 7;
+        data = values instanceof Float32Array ? values : new Float32Array(values);
+      }
       gl.bindBuffer(gl.ARRAY_BUFFER, this.buffer);
-      gl.bufferData(gl.ARRAY_BUFFER, values instanceof Float32Array ? values : new Float32Array(values), usage || gl.STATIC_DRAW);
-      this.count = values.length / (this.kind === 'lines' ? 10 : 7);
+      gl.bufferData(gl.ARRAY_BUFFER, data, usage || gl.STATIC_DRAW);
       return this;
     }
   }
@@ -327,12 +443,31 @@
   }
 
   // Static geometry per body and layer, built once.
-  const TRAIL_MAX = 60; // ghost triads per body at most, so that the trail stays readable
+  // The ghost trail: a light triad every n-th frame (`--ghost-every`, the legend's field).
+  const TRAIL_DEFAULT_COUNT = 60; // triads per body by default: the trail stays readable
+  // Triads per body at most, whatever n: more overlap into a grey band on any screen, and each
+  // is three quads for the renderer.
+  const TRAIL_CAP = 1000;
+  const maxFrames = Math.max(...bodies.map((b) => b.times.length));
+  let ghostEvery = DATA.ghostEvery >= 1 ? Math.floor(DATA.ghostEvery) : Math.max(1, Math.ceil(maxFrames / TRAIL_DEFAULT_COUNT));
+  /** The spacing used for body b: n, or coarser where n would exceed TRAIL_CAP triads. */
+  const trailSpacing = (b) => Math.max(ghostEvery, Math.ceil(b.times.length / TRAIL_CAP));
+  /** Built when first shown and again when n changes (not needed for the first frame). */
+  function trailBatch(b) {
+    const every = trailSpacing(b);
+    if (b.trail && b.trail.every === every) return b.trail.batch;
+    const out = [], colours = [0, 1, 2].map(() => rgba(TRAIL));
+    for (let i = 0; i < b.times.length; i += every) triad(out, frameOf(b, i), 0.6 * TRIAD, colours);
+    if (b.trail) b.trail.batch.upload(out); else b.trail = { batch: new Batch('lines').upload(out) };
+    b.trail.every = every;
+    b.trail.count = out.length / (3 * SEGMENT);
+    return b.trail.batch;
+  }
   // Points of a drawn origin path at most: finer than a screen's pixels along any path, and it
   // keeps 50 bodies x 10^4 frames quick to draw even for a software renderer (headless Chromium).
   const PATH_MAX = 2000;
   for (const b of bodies) {
-    const keysOut = [], trailOut = [];
+    const keysOut = [];
     const keyColours = XYZ.map((c) => rgba(c));
     for (let k = 0; k < b.keyCount; k++) triad(keysOut, keyPose(b, k), TRIAD, keyColours);
     // The origin path through every k-th frame and the last (PATH_MAX points at most).
@@ -342,16 +477,12 @@
     if (along[along.length - 1] !== b.times.length - 1) along.push(b.times.length - 1);
     const path = new Float32Array(3 * along.length);
     along.forEach((i, j) => { for (let c = 0; c < 3; c++) path[3 * j + c] = b.frames[i * FRAME + 1 + c]; });
-    const every = Math.max(1, Math.ceil(b.times.length / TRAIL_MAX));
-    const trailColours = [0, 1, 2].map(() => rgba(TRAIL));
-    for (let i = 0; i < b.times.length; i += every) triad(trailOut, frameOf(b, i), 0.6 * TRIAD, trailColours);
     // The gold path dashed: its poses in pairs, drawn as separate segments.
     const dashes = new Float32Array(b.gold ? 3 * 2 * Math.floor(b.gold.count / 2) : 0);
     for (let i = 0; i < dashes.length / 3; i++) for (let c = 0; c < 3; c++) dashes[3 * i + c] = b.gold.frames[i * GOLD + 1 + c];
     b.static = {
       keys: new Batch('lines').upload(keysOut),
       path: new Polyline(path, rgba(b.colour), gl.LINE_STRIP),
-      trail: new Batch('lines').upload(trailOut),
       gold: new Polyline(dashes, rgba(GOLD_COLOUR, 0.75), gl.LINES),
     };
   }
@@ -362,14 +493,22 @@
 
   // ---------------------------------------------------------------- camera
   const FOV = 35 * Math.PI / 180;
+  // Up and anterior axes (as Kinetics Toolkit's player): the front view looks from the
+  // anterior side, the side view from the right (up × anterior), the top view down the up axis.
+  const AXES = { x: [1, 0, 0], y: [0, 1, 0], z: [0, 0, 1], '-x': [-1, 0, 0], '-y': [0, -1, 0], '-z': [0, 0, -1] };
+  /** The anterior axis when none is chosen: with Y up +z (front looks along -z, x right), with Z up -y (x right). */
+  const DEFAULT_ANTERIOR = { y: 'z', z: '-y' };
   const camera = { target: centre.slice(), distance: 1, azimuth: 0, elevation: 0, ortho: false, up: DATA.up === 'z' ? 'z' : 'y' };
+  camera.anterior = AXES[DATA.anterior] && dot(AXES[DATA.anterior], AXES[camera.up]) === 0 ? DATA.anterior : DEFAULT_ANTERIOR[camera.up];
   const VIEWS = { front: [0, 0], side: [90, 0], top: [0, 89.9], iso: [45, 35.264] };
   function frameAxes() {
     // Right, towards-the-camera (front view) and up axes of the data's convention.
-    return camera.up === 'z' ? { r: [1, 0, 0], f: [0, -1, 0], u: [0, 0, 1] } : { r: [1, 0, 0], f: [0, 0, 1], u: [0, 1, 0] };
+    const u = AXES[camera.up], f = AXES[camera.anterior];
+    return { r: cross(u, f), f, u };
   }
   function fit() { camera.target = centre.slice(); camera.distance = 0.6 * extent / Math.tan(FOV / 2); }
-  function setView(name) { const [az, el] = VIEWS[name]; camera.azimuth = az * Math.PI / 180; camera.elevation = el * Math.PI / 180; render(); }
+  function viewAngles(name) { const [az, el] = VIEWS[name]; camera.azimuth = az * Math.PI / 180; camera.elevation = el * Math.PI / 180; }
+  function setView(name) { viewAngles(name); render(); }
   function eye() {
     const { r, f, u } = frameAxes(), ce = Math.cos(camera.elevation);
     const dir = add(add(scale(f, ce * Math.cos(camera.azimuth)), scale(r, ce * Math.sin(camera.azimuth))), scale(u, Math.sin(camera.elevation)));
@@ -438,7 +577,7 @@
     gl.uniform2f(gl.getUniformLocation(lineProgram, 'viewport'), canvas.width / 2, canvas.height / 2);
     gl.uniform1f(gl.getUniformLocation(lineProgram, 'width'), width * (window.devicePixelRatio || 1) / 2);
     gl.bindVertexArray(batch.vao);
-    gl.drawArraysInstanced(gl.TRIANGLE_STRIP, 0, 4, batch.count);
+    gl.drawElements(gl.TRIANGLES, 6 * batch.count, gl.UNSIGNED_INT, 0);
   }
   function drawPolyline(line, vp) {
     if (!line.count) return;
@@ -469,7 +608,7 @@
     for (const b of bodies) {
       if (!b.visible) continue;
       if (layerOn.path) drawPolyline(b.static.path, vp);
-      if (layerOn.trail) drawLines(b.static.trail, vp, 1);
+      if (layerOn.trail) drawLines(trailBatch(b), vp, 1);
       if (layerOn.keys) drawLines(b.static.keys, vp, 3);
     }
     const dyn = dynamicGeometry();
@@ -608,8 +747,24 @@
   });
 
   document.querySelectorAll('[data-view]').forEach((btn) => btn.addEventListener('click', () => setView(btn.dataset.view)));
-  $('up').value = camera.up;
-  $('up').addEventListener('change', () => { camera.up = $('up').value; render(); });
+  /** The anterior choices along the up axis are disabled; a choice made so falls back to the default. */
+  function syncAxes() {
+    $('up').value = camera.up;
+    if (dot(AXES[camera.anterior], AXES[camera.up]) !== 0) camera.anterior = DEFAULT_ANTERIOR[camera.up];
+    for (const o of $('anterior').options) o.disabled = dot(AXES[o.value], AXES[camera.up]) !== 0;
+    $('anterior').value = camera.anterior;
+  }
+  syncAxes();
+  $('up').addEventListener('change', () => { camera.up = $('up').value; syncAxes(); render(); });
+  $('anterior').addEventListener('change', () => { camera.anterior = $('anterior').value; syncAxes(); render(); });
+  const ghostField = $('ghost-every');
+  ghostField.value = String(ghostEvery);
+  ghostField.addEventListener('change', () => {
+    const n = Math.floor(Number(ghostField.value));
+    if (Number.isFinite(n) && n >= 1) ghostEvery = n;
+    ghostField.value = String(ghostEvery);
+    render();
+  });
   $('projection').addEventListener('click', () => {
     camera.ortho = !camera.ortho;
     $('projection').textContent = camera.ortho ? 'Orthographic' : 'Perspective';
@@ -655,15 +810,19 @@
   window.addEventListener('resize', render);
 
   fit();
-  setView('iso');
+  viewAngles('iso');
   seek(tMin);
-  gl.finish();
+  // The first frame is drawn once the GPU has run it: reading one pixel waits for that
+  // (gl.finish() does not, in Chromium).
+  gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, new Uint8Array(4));
   timings.drawn = performance.now();
+  // Input is answered from the first task after the next rendering update (which shows it).
+  requestAnimationFrame(() => setTimeout(() => { timings.interactive = performance.now(); }, 0));
 
   // For tests and scripting: the same operations as the controls.
   window.kinsplineView = {
     ready: true,
-    /** performance.now() at the script's start, after decoding, after building the geometry, after the first frame. */
+    /** performance.now() (from navigation start) at the script's start, after JSON.parse, after decoding, after building the geometry, after the first frame (run by the GPU), at the first task after it was shown. */
     timings,
     get parameter() { return parameter; },
     range: [tMin, tMax],
@@ -671,5 +830,13 @@
     bodies: bodies.map((b) => ({ name: b.name, frames: Array.from(b.times) })),
     seek,
     setView,
+    /** The ghost trail's spacing n and, per body, its triads (0 before the trail was first drawn). */
+    get ghostEvery() { return ghostEvery; },
+    get ghostTriads() { return bodies.map((b) => (b.trail ? b.trail.count : 0)); },
   };
-})();
+})().catch((e) => {
+  // Shown on the page too: a page that fails to open says why.
+  const m = document.getElementById('message');
+  if (m.hidden) { m.hidden = false; m.textContent = String(e && e.message || e); }
+  throw e;
+});

@@ -170,6 +170,25 @@ describe('the demo page', { timeout: SUITE_TIMEOUT }, () => {
     }
   });
 
+  test('without a native base64 decoder (Firefox ESR, older Safari) the page draws the same', async () => {
+    const native = await open(browser, made.page);
+    const fallback = await open(browser, made.page, undefined, () => { delete Uint8Array.prototype.setFromBase64; });
+    try {
+      assert.equal(await native.page.evaluate(() => typeof Uint8Array.prototype.setFromBase64), 'function', 'this Chromium has no native decoder to compare with');
+      assert.equal(await fallback.page.evaluate(() => typeof Uint8Array.prototype.setFromBase64), 'undefined');
+      for (const p of [0.9, 2.3]) {
+        await seek(native.page, p);
+        await seek(fallback.page, p);
+        assert.equal(count(differ(await pixels(native.page), await pixels(fallback.page))), 0, `the pictures differ at ${p}`);
+        assert.equal(await native.page.locator('#pose').textContent(), await fallback.page.locator('#pose').textContent());
+      }
+      assert.deepEqual([...native.log.errors, ...fallback.log.errors], []);
+    } finally {
+      await native.context.close();
+      await fallback.context.close();
+    }
+  });
+
   test('PNG export downloads a PNG of the canvas', async () => {
     const { page, log, context } = await open(browser, made.page);
     try {
@@ -182,6 +201,36 @@ describe('the demo page', { timeout: SUITE_TIMEOUT }, () => {
       assert.deepEqual([png.readUInt32BE(16), png.readUInt32BE(20)], size, 'PNG size = canvas size');
       assert.ok(png.length > 5000, 'the PNG is too small to hold the picture');
       assert.match(download.suggestedFilename(), /^kinspline-view-time-.*\.png$/);
+      assert.deepEqual(log.errors, []);
+    } finally {
+      await context.close();
+    }
+  });
+});
+
+describe('the ghost trail every n-th frame', { timeout: SUITE_TIMEOUT }, () => {
+  const made = demoPage(dir, ['--ghost-every', '3']);
+  test('--ghost-every sets the spacing, the legend field changes it', async () => {
+    const { page, log, context } = await open(browser, made.page);
+    try {
+      const frames = (await page.evaluate(() => window.kinsplineView.bodies[0].frames)).length;
+      assert.equal(await page.inputValue('#ghost-every'), '3');
+      assert.equal(await page.evaluate(() => window.kinsplineView.ghostEvery), 3);
+      // Only the trail drawn: its triads at every 3rd frame, then at every 30th.
+      await setLayers(page, ['keys', 'interpolation', 'path', 'axes', 'gold'], false);
+      await setLayer(page, 'trail', true);
+      const dense = await pixels(page);
+      assert.deepEqual(await page.evaluate(() => window.kinsplineView.ghostTriads), [Math.ceil(frames / 3)]);
+      await page.fill('#ghost-every', '30');
+      await page.dispatchEvent('#ghost-every', 'change');
+      const sparse = await pixels(page);
+      assert.deepEqual(await page.evaluate(() => window.kinsplineView.ghostTriads), [Math.ceil(frames / 30)]);
+      assert.ok(nonBackground(sparse) > 100, 'the sparse trail draws nothing');
+      assert.ok(nonBackground(sparse) < nonBackground(dense), 'every 30th frame draws as much as every 3rd');
+      // What is not a positive whole number is refused: the field keeps the spacing.
+      await page.fill('#ghost-every', '0');
+      await page.dispatchEvent('#ghost-every', 'change');
+      assert.equal(await page.inputValue('#ghost-every'), '30');
       assert.deepEqual(log.errors, []);
     } finally {
       await context.close();
@@ -233,6 +282,42 @@ describe('a multi-body CT-like table (eight carpal bones, by flexion angle)', { 
       assert.deepEqual(log.errors, []);
     } finally {
       await context.close();
+    }
+  });
+});
+
+describe('the anterior axis', { timeout: SUITE_TIMEOUT }, () => {
+  const made = carpalPage(dir);
+  const fromX = carpalPage(dir, ['--anterior', 'x'], 'carpals-anterior-x.html');
+  test('front, side and the anterior axis: front from +x is side from +z, from -z it is another picture', async () => {
+    const { page, log, context } = await open(browser, made.page);
+    const other = await open(browser, fromX.page);
+    try {
+      assert.equal(await page.inputValue('#anterior'), 'z', 'Y up: anterior +z by default');
+      assert.equal(await other.page.inputValue('#anterior'), 'x', '--anterior x');
+      // Along the up axis is no anterior choice.
+      assert.ok(await page.locator('#anterior option[value="y"]').evaluate((o) => o.disabled), 'the up axis is an anterior choice');
+      await page.click('[data-view="side"]');
+      const side = await pixels(page);
+      await other.page.click('[data-view="front"]');
+      assert.equal(count(differ(side, await pixels(other.page))), 0, 'the front view from +x is not the side view from +z');
+      await page.selectOption('#anterior', 'x');
+      await page.click('[data-view="front"]');
+      assert.equal(count(differ(side, await pixels(page))), 0, 'choosing +x in the page is not --anterior x');
+      await page.selectOption('#anterior', 'z');
+      const front = await pixels(page);
+      await page.selectOption('#anterior', '-z');
+      const back = await pixels(page);
+      assert.ok(nonBackground(back) > 100);
+      assert.ok(count(differ(front, back)) > 100, 'the front view from -z is the one from +z');
+      // Z up: +z is no longer an anterior choice; the default (-y) replaces it.
+      await page.selectOption('#up', 'z');
+      assert.equal(await page.inputValue('#anterior'), '-y');
+      assert.ok(await page.locator('#anterior option[value="z"]').evaluate((o) => o.disabled), 'the up axis is an anterior choice');
+      assert.deepEqual([...log.errors, ...other.log.errors], []);
+    } finally {
+      await context.close();
+      await other.context.close();
     }
   });
 });

@@ -37,11 +37,11 @@ export function distinctColumn(csvPath, column) {
 
 // ------------------------------------------------------------------ the project's own data
 /** The embedded demo: keys (6 Hz) and the 30 Hz gold standard. */
-export function demoPage(dir) {
+export function demoPage(dir, extra = []) {
   kinspline(['demo', '--output', join(dir, 'demo')]);
   const keys = join(dir, 'demo', 'keys.csv');
-  const page = join(dir, 'demo.html');
-  kinspline(['view', keys, '--gold', join(dir, 'demo', 'gold.csv'), '--per-segment', '10', '--unit', 'mm', '-o', page]);
+  const page = join(dir, extra.length ? `demo-${extra.join('').replace(/[^A-Za-z0-9]/g, '')}.html` : 'demo.html');
+  kinspline(['view', keys, '--gold', join(dir, 'demo', 'gold.csv'), '--per-segment', '10', '--unit', 'mm', ...extra, '-o', page]);
   return { page, keys, parameter: 'time' };
 }
 
@@ -82,11 +82,11 @@ function rotate(q, v) {
   return [v[0] + w * t[0] + y * t[2] - z * t[1], v[1] + w * t[1] + z * t[0] - x * t[2], v[2] + w * t[2] + x * t[1] - y * t[0]];
 }
 
-export function carpalPage(dir) {
+export function carpalPage(dir, extra = [], name = 'carpals.html') {
   const keys = join(dir, 'carpals.csv');
   writeFileSync(keys, carpalTable());
-  const page = join(dir, 'carpals.html');
-  kinspline(['view', keys, '--by', 'flexion_deg', '--per-segment', '12', '--unit', 'mm', '-o', page]);
+  const page = join(dir, name);
+  kinspline(['view', keys, '--by', 'flexion_deg', '--per-segment', '12', '--unit', 'mm', ...extra, '-o', page]);
   return { page, keys, parameter: 'flexion_deg' };
 }
 
@@ -147,11 +147,12 @@ export async function launch() {
 
 /**
  * Opens a page file; collects console errors, page errors, dialogs and every request made.
- * Resolves when the viewer says it is ready.
+ * Resolves when the viewer says it is ready. `initScript` runs in the page before its own.
  */
-export async function open(browser, file, viewport = { width: 1280, height: 800 }) {
+export async function open(browser, file, viewport = { width: 1280, height: 800 }, initScript = null) {
   const context = await browser.newContext({ viewport, deviceScaleFactor: 1, acceptDownloads: true });
   const page = await context.newPage();
+  if (initScript) await page.addInitScript(initScript);
   const log = { errors: [], dialogs: [], requests: [] };
   page.on('console', (m) => { if (m.type() === 'error') log.errors.push(m.text()); });
   page.on('pageerror', (e) => log.errors.push(String(e)));

@@ -15,7 +15,7 @@ use crate::cmd_interpolate::{build_splines, read_table, report_failures, ChoiceR
 use crate::errors::{explain, CliError};
 use crate::query_grid::{per_segment, rate_grid};
 use crate::spline_args::SplineArgs;
-use crate::view_page::{base64_len, f32_base64, f64_base64, page, shell_bytes, MAX_PAGE_BYTES};
+use crate::view_page::{blob_page_bytes, page, shell_bytes, Blobs, MAX_PAGE_BYTES};
 
 const EXAMPLES: &str = "\
 The page needs no network and no server: open it by double-click. Keys are coloured triads
@@ -70,6 +70,14 @@ pub struct Args {
     /// The data's up axis.
     #[arg(long, value_enum, default_value = "y")]
     pub up: Up,
+    /// The anterior axis (x, y, z, -x, -y, -z; perpendicular to --up): the front view looks
+    /// from it, the side view from up × anterior (default: z with Y up, -y with Z up).
+    #[arg(long, allow_hyphen_values = true)]
+    pub anterior: Option<String>,
+    /// A ghost triad every N-th interpolated frame in the ghost trail layer (the page can change
+    /// it; default: about 60 triads per body).
+    #[arg(long, value_name = "N")]
+    pub ghost_every: Option<usize>,
     /// Length of the triad arms (default: 6 % of the scene's extent).
     #[arg(long)]
     pub triad: Option<f64>,
@@ -127,25 +135,31 @@ pub fn run(a: Args) -> Result<(), CliError> {
         None => None,
     };
     check_budget(&file, &table.bodies, &grids, gold.as_deref(), markers.as_ref())?;
+    let mut blobs = Blobs::default();
     let mut bodies = Vec::with_capacity(splines.len());
     for (k, (body, spline)) in table.bodies.iter().zip(&splines).enumerate() {
         let gold_track = gold.as_ref().and_then(|g| g[k].as_ref());
-        bodies.push(body_data(&file, body, spline, &grids[k], gold_track)?);
+        bodies.push(body_data(&file, body, spline, &grids[k], gold_track, &mut blobs)?);
     }
-    let data = json!({
-        "version": 1,
+    let mut data = json!({
+        "version": 2,
         "title": std::path::Path::new(&file).file_name().map_or(file.clone(), |n| n.to_string_lossy().into_owned()),
         "parameter": table.parameter,
         "unit": a.unit,
         "configuration": format!("{:?}", a.spline.preset).to_lowercase(),
         "up": match a.up { Up::Y => "y", Up::Z => "z" },
+        "anterior": a.anterior.as_deref().map(|t| anterior_axis(t, a.up)).transpose()?,
+        "ghostEvery": a.ghost_every,
         "triad": a.triad,
         "axisMinAngle": splines[0].options().axis_min_angle,
         "gold": gold_in.as_ref().map(Input::display_name),
         "bodies": bodies,
-        "markers": markers.as_ref().map(|m| markers_data(m, markers_in.as_ref().expect("read above"))),
+        "markers": markers.as_ref().map(|m| markers_data(m, markers_in.as_ref().expect("read above"), &mut blobs)),
+        "packed": Value::Null,
     });
-    let html = page(&data);
+    let packed = blobs.finish();
+    data["packed"] = packed.json.clone();
+    let html = page(&data, &packed);
     let mut inputs = vec![&keys_in];
     inputs.extend(gold_in.iter());
     inputs.extend(markers_in.iter());
@@ -158,6 +172,12 @@ fn check_options(a: &Args) -> Result<(), CliError> {
         if !(r.is_finite() && r > 0.0) {
             return Err(CliError::Usage(format!("--rate {r} must be a positive number")));
         }
+    }
+    if a.ghost_every == Some(0) {
+        return Err(CliError::Usage("--ghost-every must be at least 1 (a triad every N-th frame)".into()));
+    }
+    if let Some(anterior) = &a.anterior {
+        anterior_axis(anterior, a.up)?;
     }
     if a.per_segment == Some(0) {
         return Err(CliError::Usage("--per-segment must be at least 1".into()));
@@ -173,6 +193,33 @@ fn check_options(a: &Args) -> Result<(), CliError> {
         }
     }
     Ok(())
+}
+
+/// The `--anterior` axis as the page names it (`x` … `-z`), checked against the up axis.
+fn anterior_axis(text: &str, up: Up) -> Result<&'static str, CliError> {
+    let axis = match text.trim().trim_start_matches('+').to_ascii_lowercase().as_str() {
+        "x" => "x",
+        "y" => "y",
+        "z" => "z",
+        "-x" => "-x",
+        "-y" => "-y",
+        "-z" => "-z",
+        _ => {
+            return Err(CliError::Usage(format!("--anterior {text}: not an axis (x, y, z, -x, -y, -z)")));
+        }
+    };
+    let up_name = match up {
+        Up::Y => "y",
+        Up::Z => "z",
+    };
+    if axis.trim_start_matches('-') == up_name {
+        let choices = ["x", "y", "z"].iter().filter(|c| **c != up_name).flat_map(|c| [c.to_string(), format!("-{c}")]);
+        return Err(CliError::Usage(format!(
+            "--anterior {text} lies along the up axis {up_name}: choose one of {}",
+            choices.collect::<Vec<_>>().join(", ")
+        )));
+    }
+    Ok(axis)
 }
 
 /// Keeps the bodies named by `--bodies` (all when none is named), in the table's order.
@@ -261,10 +308,13 @@ fn check_budget(
     let names: usize = bodies.iter().map(|b| b.name.as_ref().map_or(0, String::len) * 6 + 200).sum();
     let bytes = shell_bytes()
         + names
-        + base64_len(4 * frames * FRAME_FLOATS)
-        + base64_len(4 * keys * KEY_FLOATS + 8 * keys)
-        + base64_len(4 * gold_poses * GOLD_FLOATS)
-        + base64_len(4 * marker_floats);
+        + blob_page_bytes(
+            4 * frames * FRAME_FLOATS
+                + 4 * keys * KEY_FLOATS
+                + 8 * keys
+                + 4 * gold_poses * GOLD_FLOATS
+                + 4 * marker_floats,
+        );
     if bytes > MAX_PAGE_BYTES {
         let mb = |b: usize| b as f64 / (1024.0 * 1024.0);
         return Err(CliError::Usage(format!(
@@ -302,6 +352,7 @@ fn body_data(
     spline: &KinematicSpline,
     grid: &[f64],
     gold: Option<&BodyTrack>,
+    blobs: &mut Blobs,
 ) -> Result<Value, CliError> {
     let data = |e: kinspline::Error| match e {
         kinspline::Error::OutOfRange { .. } => CliError::Data(format!("{file}: {e}")),
@@ -327,23 +378,23 @@ fn body_data(
             f.push(t - t0);
             pose_floats(p, &mut f);
         }
-        json!({ "count": g.times.len(), "frames": f32_base64(&f) })
+        json!({ "count": g.times.len(), "frames": blobs.f32(&f, GOLD_FLOATS) })
     });
     Ok(json!({
         "name": body.name,
         "t0": t0,
         "keyCount": body.times.len(),
-        "keyTimes": f64_base64(&body.times),
-        "keys": f32_base64(&keys),
+        "keyTimes": blobs.f64(&body.times),
+        "keys": blobs.f32(&keys, KEY_FLOATS),
         "reference": reference_floats,
         "frameCount": grid.len(),
-        "frames": f32_base64(&frames),
+        "frames": blobs.f32(&frames, FRAME_FLOATS),
         "gold": gold,
     }))
 }
 
 /// The cluster markers' positions, every frame (NaN where a marker is missing).
-fn markers_data(m: &Clusters, input: &Input) -> Value {
+fn markers_data(m: &Clusters, input: &Input, blobs: &mut Blobs) -> Value {
     let t0 = m.trial.times.first().copied().unwrap_or(0.0);
     let used: Vec<usize> = m.clusters.iter().flat_map(|c| c.1.iter().copied()).collect();
     let mut positions = Vec::with_capacity(m.trial.times.len() * used.len() * 3);
@@ -372,8 +423,8 @@ fn markers_data(m: &Clusters, input: &Input) -> Value {
         "labels": used.iter().map(|&i| m.trial.labels[i].clone()).collect::<Vec<_>>(),
         "t0": t0,
         "frameCount": m.trial.times.len(),
-        "times": f32_base64(&times),
+        "times": blobs.f32(&times, 1),
         "clusters": clusters,
-        "positions": f32_base64(&positions),
+        "positions": blobs.f32(&positions, 3),
     })
 }

@@ -57,8 +57,10 @@ fn a_hostile_body_name_is_data_not_markup() {
     let html = std::fs::read_to_string(&out).unwrap();
     assert!(!html.contains("<img"), "an <img> tag reached the page");
     assert!(html.contains(r#"\u003c/script\u003e\u003cimg src=x onerror=alert(1)\u003e"#));
-    // The page's only end-of-script tags are its own two.
-    assert_eq!(html.matches("</script>").count(), 2);
+    // The page's only end-of-script tags are its own: the data, the blob elements, the script.
+    let blobs = html.matches(r#"<script type="application/octet-stream" class="kinspline-blob">"#).count();
+    assert!(blobs >= 1);
+    assert_eq!(html.matches("</script>").count(), 2 + blobs);
 }
 
 #[test]
@@ -123,6 +125,16 @@ fn option_errors_name_what_is_wrong() {
     let rate = run(&["--rate=-3"]);
     assert_eq!(rate.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&rate.stderr).contains("--rate -3 must be a positive number"));
+    let ghost = run(&["--ghost-every", "0"]);
+    assert_eq!(ghost.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&ghost.stderr).contains("--ghost-every must be at least 1"));
+    let along_up = run(&["--anterior", "-y"]);
+    assert_eq!(along_up.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&along_up.stderr)
+        .contains("--anterior -y lies along the up axis y: choose one of x, -x, z, -z"));
+    let not_axis = run(&["--anterior", "forward"]);
+    assert_eq!(not_axis.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&not_axis.stderr).contains("--anterior forward: not an axis"));
     let markers = run(&["--markers", "missing.c3d", "--cluster", "A,B,C"]);
     assert_eq!(markers.status.code(), Some(3));
     assert!(String::from_utf8_lossy(&markers.stderr).contains("missing.c3d"));
