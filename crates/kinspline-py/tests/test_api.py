@@ -129,7 +129,7 @@ def test_choice_knots_range_len_and_options(keys):
     # The choice names its rotation and translation parts (chosen separately, issue 12).
     assert isinstance(c["name"], str) and c["name"].count("+") == 1
     names = {row["name"] for row in c["table"]}
-    assert names == {"robust", "rounded", "time-aware", "time-aware+cubic", "c2+catmull-rom", "c2"}
+    assert names == {"robust", "rounded", "time-aware", "shoemake", "time-aware+cubic", "c2+catmull-rom", "c2"}
     combined = [row["combined"] for row in c["table"]]
     assert combined == sorted(combined)
     assert s.options["rotation"] in {"c2", "time-aware"}

@@ -9,8 +9,9 @@
 //! exception. "Within 2 % of the best" (item 2) holds for the rotation everywhere and for the
 //! translation against every body-origin and screw configuration and every peer; the paper's
 //! helical translation, which predicts static bone positions better (bones rotating about a
-//! joint centre), is compared and printed but not required (its translation is being reworked,
-//! issue 18). The one family where the translation is outside 2 % of the best is named in
+//! joint centre), is compared and printed but not required: it is built from the rotation
+//! curve, so the default cannot choose it apart from the rotation, and it amplifies noise at
+//! small rotations (docs/validation.md). The one family where the translation is outside 2 % of the best is named in
 //! `TRANSLATION_GAP` with the reason; docs/validation.md states it too.
 
 use kinspline::TranslationMode;

@@ -2,7 +2,8 @@
 //! protocol at K = 5 on each recording of docs/validation.md, with the default (automatic
 //! choice) held to the peers' accuracy and to its own measured accuracy.
 //!
-//! Provenance: every constant below was measured on 2026-12-13 with the commands in
+//! Provenance: every constant below was measured on 2026-12-13 (the default on the Optotrak
+//! forearm and glove again on 2026-12-18, when the adjusted Shoemake candidate joined) with the commands in
 //! docs/validation.md (`kinspline validate … --decimate 5` and `python3 scripts/peers.py …`,
 //! scipy 1.14.1). Margins: the default must stay within 2 % of scipy (the issue's target), and
 //! within 1 % of its own measured error (a regression guard that still tolerates last-digit
@@ -73,20 +74,16 @@ fn check(l: &Ledger, times: &[f64], poses: &[Isometry3<f64>]) {
     // Issue 12's floor: never more than 2 % worse than slerp + linear, nor than the paper
     // preset's rotation.
     let floor = slerp_linear_study(times, poses);
-    let paper_rotation = study(times, poses, &Configuration::fixed("paper", SplineOptions::paper())).rotation_deg.mean;
-    // Known gap, not fixed (docs/validation.md): on the glove's single-frame gaps the paper's
-    // index-parameter Shoemake rotation (9.193°) beats every time-aware candidate (default
-    // 9.433°, +2.6 %); held to its measured size so that it cannot grow unnoticed.
-    let paper_margin = if l.name == "GloveR" { 1.03 } else { 1.02 };
+    let paper = study(times, poses, &Configuration::fixed("paper", SplineOptions::paper()));
+    let paper_rotation = paper.rotation_deg.mean;
     assert!(
-        r <= 1.02 * floor.0 && t <= 1.02 * floor.1 && r <= paper_margin * paper_rotation,
+        r <= 1.02 * floor.0 && t <= 1.02 * floor.1 && r <= 1.02 * paper_rotation,
         "{}: floor: default {r} / {t}, slerp + linear {floor:?}, paper rotation {paper_rotation}",
         l.name
     );
     // Ledger of a known weakness, so it cannot go stale: the paper's helical translation is
     // less accurate than the direct one on every real recording (axis location amplified at
     // small rotations). If this starts to fail, the helical mode improved: update docs.
-    let paper = study(times, poses, &Configuration::fixed("paper", SplineOptions::paper()));
     assert!(paper.translation.mean > t, "{}: paper translation {} vs default {t}", l.name, paper.translation.mean);
 }
 
@@ -103,8 +100,8 @@ fn racing(cluster: &str) -> Option<(Vec<f64>, Vec<Isometry3<f64>>)> {
 fn optotrak_racing_clusters() {
     for (cluster, scipy, measured) in [
         ("ArmR", (3.8501, 0.00760387), (3.679712, 7.603873e-3)),
-        ("ForearmR", (5.6150, 0.0107171), (5.595406, 1.071707e-2)),
-        ("GloveR", (9.4611, 0.0206705), (9.433398, 1.990474e-2)),
+        ("ForearmR", (5.6150, 0.0107171), (5.588045, 1.071707e-2)),
+        ("GloveR", (9.4611, 0.0206705), (9.184794, 1.990474e-2)),
     ] {
         let Some((t, p)) = racing(cluster) else { return };
         check(&Ledger { name: cluster, scipy, measured, irregular: cluster == "GloveR" }, &t, &p);

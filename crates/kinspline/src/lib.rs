@@ -47,6 +47,7 @@
 //! | [`slerp`] | slerp `q₀(q₀⁻¹q₁)ᵗ`, `Double`, `Bisect`, hemisphere continuity | Eq. 3; Shoemake (1985) §3, §4.2 |
 //! | `bezier` | de Casteljau over six slerps (or ScLERPs), exact derivatives | Eq. 5; Shoemake (1985) §4.2 |
 //! | `tangents` | Shoemake tangents + ⅓ rule; non-uniform Catmull–Rom; phantom (reflected), natural and cyclic ends | Shoemake (1985); Catmull & Rom (1974); Kim et al. (1995) |
+//! | `spline::rotation` | the rotation curve per kind; Shoemake's tangents with Kochanek–Bartels' spacing adjustment (`TangentRule::Bisect`, C¹ in time) | Shoemake (1985) §4.2; Kochanek & Bartels (1984) §4 |
 //! | `rotation_c2` | C² rotation spline (block-tridiagonal, O(N)) | after scipy `RotationSpline`; Barfoot (2017) Jacobians |
 //! | `hermite` | Catmull–Rom / Hermite and C² cubic curves for `Q_L`, `t_ham`, body origin | the paper; de Boor (1978) |
 //! | [`helical_axis`] | HAM `(φ, n, t_ham, Q_L)`, the paper's `Q_L` rule, conditioning rule | Eq. 2; Spoor & Veldpaus (1980); Woltring et al. (1985) |

@@ -100,6 +100,13 @@ pub fn rounded() -> SplineOptions {
     SplineOptions { rotation_tangents: t, translation_tangents: t, ..SplineOptions::time_aware() }
 }
 
+/// The paper's rotation made C¹ in the real parameter: Shoemake's tangent directions with the
+/// spacing adjustment ([`TangentRule::Bisect`](crate::TangentRule::Bisect)), equal to the
+/// paper's rotation on evenly spaced keys; the body origin by time-aware Catmull–Rom.
+pub fn shoemake() -> SplineOptions {
+    SplineOptions { rotation_tangents: crate::Tangents::BISECT, ..SplineOptions::time_aware() }
+}
+
 /// The candidates of the automatic choice, the robust family first. Which guards against what:
 ///
 /// | candidate | continuity | guards against |
@@ -107,6 +114,7 @@ pub fn rounded() -> SplineOptions {
 /// | `robust` | C¹ | near-repeated parameter values (measured independent variable), few keys |
 /// | `rounded` | C¹ (piecewise slerp + linear with rounded corners) | keys whose scatter (marker noise, a posture the parameter does not fix) dominates the motion between them |
 /// | `time-aware` | C¹ | uneven but smooth sampling (timing jitter, gaps): exact for quadratics |
+/// | `shoemake` | C¹ | large steps between keys: Shoemake's tangent direction on the sphere (the paper's) where the tangent space's mean of chords bends away from it; with a missing frame, the paper's rotation made C¹ |
 /// | `time-aware+cubic` | C¹ rotation, C² translation | smooth translation with a sharp rotation |
 /// | `c2+catmull-rom` | C² rotation, C¹ translation | smooth rotation, gappy translation |
 /// | `c2` | C² | smooth, densely sampled motion |
@@ -121,6 +129,7 @@ pub fn auto_candidates() -> Vec<(&'static str, SplineOptions)> {
         ("robust", robust(0.0)),
         ("rounded", rounded()),
         ("time-aware", SplineOptions::time_aware()),
+        ("shoemake", shoemake()),
         ("time-aware+cubic", time_aware_cubic()),
         ("c2+catmull-rom", SplineOptions { translation_spline: TranslationSpline::CatmullRom, ..SplineOptions::c2() }),
         ("c2", SplineOptions::c2()),
@@ -325,6 +334,7 @@ pub fn choose_explained(times: &[f64], poses: &[Isometry3<f64>], closure: crate:
     let rotation_part = match r {
         _ if rotation_c2 => "c2",
         "rounded" => "rounded-slerp",
+        "shoemake" => "shoemake",
         _ if is_robust(r) => r,
         _ => "time-aware",
     };
@@ -394,6 +404,10 @@ mod tests {
         // Lower on every fold: clear.
         assert!(wins_clearly(&[0.5, 0.6, 0.55], &[0.9, 0.9, 0.9]));
         assert!(!wins_clearly(&[0.9, 0.9], &[0.9, 0.9]), "a tie is no win");
+        // Lower by 0.2 on average, paired differences −0.5, 0.1, −0.5, 0.1: their standard error
+        // is √(0.12/4) = 0.17, so the win is clear at half of it (and would not be against the
+        // spread itself, √0.12 = 0.35).
+        assert!(wins_clearly(&[0.4, 1.0, 0.4, 1.0], &[0.9; 4]));
     }
 
     #[test]

@@ -73,6 +73,13 @@ pub enum TangentRule {
     /// the shorter neighbouring interval ([`crate::rounded`]): C¹ through every key, and plain
     /// interpolation elsewhere. Like [`TangentRule::Chord`] the curves handle it themselves.
     Rounded,
+    /// Rotations: Shoemake's tangent direction (`Bisect(Double(qᵢ₋₁, qᵢ), qᵢ₊₁)`, the paper's
+    /// construction on the sphere, Shoemake 1985 §4.2) with Kochanek & Bartels' parameter
+    /// adjustment of its length on either side (1984, §4), so that the curve is C¹ in the real
+    /// parameter whatever the spacing; with even spacing it is the paper's rotation exactly.
+    /// The rotation curve handles it itself; for vector curves (the body origin) it is
+    /// [`TangentRule::Span`], the same adjustment of the uniform tangent.
+    Bisect,
 }
 
 /// Spacing ratio up to which [`TangentRule::Guarded`] is the exact-for-quadratics weighted rule:
@@ -109,6 +116,9 @@ impl Tangents {
     pub const fn guarded(tension: f64) -> Tangents {
         Tangents { rule: TangentRule::Guarded, tension }
     }
+
+    /// Shoemake's tangent directions, adjusted to the spacing ([`TangentRule::Bisect`]).
+    pub const BISECT: Tangents = Tangents { rule: TangentRule::Bisect, tension: 0.0 };
 }
 
 impl Default for Tangents {
@@ -154,7 +164,9 @@ where
     let scale = 1.0 - tangents.tension;
     let weighted = |dl: T, hl: f64, dr: T, hr: f64| match tangents.rule {
         TangentRule::Weighted => (dl * hr + dr * hl) * (scale / (hl + hr)),
-        TangentRule::Span | TangentRule::Chord | TangentRule::Rounded => (dl * hl + dr * hr) * (scale / (hl + hr)),
+        TangentRule::Span | TangentRule::Chord | TangentRule::Rounded | TangentRule::Bisect => {
+            (dl * hl + dr * hr) * (scale / (hl + hr))
+        }
         TangentRule::Guarded => {
             let b = (SPACING_GUARD * hl.min(hr) / hl.max(hr)).min(1.0);
             (dl * (b * hr + (1.0 - b) * hl) + dr * (b * hl + (1.0 - b) * hr)) * (scale / (hl + hr))

@@ -32,6 +32,11 @@ pub fn open_modes() -> Vec<(&'static str, SplineOptions)> {
         ("robust-tension", kinspline::selection::robust(0.5)),
         ("linear", kinspline::selection::linear()),
         ("rounded", kinspline::selection::rounded()),
+        ("shoemake-adjusted", kinspline::selection::shoemake()),
+        (
+            "shoemake-adjusted-natural",
+            SplineOptions { ends: EndCondition::Natural, ..kinspline::selection::shoemake() },
+        ),
         ("paper", SplineOptions::paper()),
         ("paper-natural", SplineOptions { ends: EndCondition::Natural, ..SplineOptions::paper() }),
         (
@@ -90,6 +95,7 @@ pub fn closed_modes(period: f64) -> Vec<(&'static str, SplineOptions)> {
                 ..SplineOptions::paper()
             },
         ),
+        ("closed-shoemake-adjusted", SplineOptions { closure, ..kinspline::selection::shoemake() }),
         ("closed-screw", SplineOptions { closure, ..SplineOptions::screw() }),
         (
             "closed-helical",
