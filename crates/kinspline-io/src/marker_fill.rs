@@ -18,6 +18,9 @@ use crate::c3d::{C3d, C3dError};
 use crate::c3d_write::{append_group, replace_points, NewParameter, ParameterValue, PointSample};
 use crate::markers::{track_partial_cluster, ClusterError, ClusterTrack, MarkerTrial};
 
+/// A run of frames, first and last (inclusive).
+type FrameRun = (usize, usize);
+
 /// The offsets measured − predicted at a marker gap's two ends (before, after), where known.
 type EndOffsets = (Option<Vector3<f64>>, Option<Vector3<f64>>);
 
@@ -99,34 +102,7 @@ pub fn fill_cluster(
 ) -> Result<ClusterFill, FillError> {
     let track = track_partial_cluster(trial, labels, options.reference_frame)?;
     let frames = trial.positions.len();
-    let mut pose: Vec<Option<Isometry3<f64>>> = vec![None; frames];
-    for (&f, p) in track.frames.iter().zip(&track.poses) {
-        pose[f] = Some(*p);
-    }
-    let mut refused = Vec::new();
-    let mut interpolated = 0;
-    let mut name = String::new();
-    if track.poses.len() >= 2 {
-        let gaps: Vec<(usize, usize)> =
-            track.frames.windows(2).filter(|w| w[1] > w[0] + 1).map(|w| (w[0] + 1, w[1] - 1)).collect();
-        let bridged: Vec<(usize, usize)> =
-            gaps.iter().copied().filter(|g| g.1 - g.0 < options.max_gap_frames).collect();
-        refused = gaps
-            .iter()
-            .filter(|g| g.1 - g.0 >= options.max_gap_frames)
-            .map(|&(first, last)| RefusedGap { first, last })
-            .collect();
-        if !bridged.is_empty() {
-            let (spline, n) = build(&track.times, &track.poses)?;
-            name = n;
-            for (first, last) in bridged {
-                for (f, slot) in pose.iter_mut().enumerate().take(last + 1).skip(first) {
-                    *slot = Some(spline.pose(trial.times[f])?);
-                    interpolated += 1;
-                }
-            }
-        }
-    }
+    let bridge = bridge_pose_gaps(trial, &track, options.max_gap_frames, build)?;
     let outside = match (track.frames.first(), track.frames.last()) {
         (Some(&a), Some(&b)) => a + (frames - 1 - b),
         _ => frames,
@@ -135,71 +111,166 @@ pub fn fill_cluster(
     for &f in &track.frames {
         measured_pose[f] = true;
     }
-    let sample = |f: usize, k: usize| trial.positions[f][track.markers[k]];
+    let filler = Filler { trial, track: &track, pose: &bridge.pose, measured_pose, blend: options.blend_ends };
     let mut samples = Vec::new();
-    for (k, &m) in track.markers.iter().enumerate() {
-        let measured = |f: usize| trial.positions[f][m];
-        // The offset measured − predicted at a frame where the marker and a pose are known.
-        let offset =
-            |f: usize| -> Option<Vector3<f64>> { Some(measured(f)? - (pose[f]? * Point3::from(track.body[k])).coords) };
-        // The same with the pose registered from the subset `subset` of the cluster's markers
-        // alone (those that gave a gap frame's pose): the prediction inside the gap and at its
-        // ends then come from the same markers, so the subset's own bias (skin, noise) cancels.
-        let subset_offset = |f: usize, subset: &[usize]| -> Option<Vector3<f64>> {
-            let a: Vec<Vector3<f64>> = subset.iter().map(|&j| track.body[j]).collect();
-            let b: Vec<Vector3<f64>> = subset.iter().map(|&j| sample(f, j)).collect::<Option<_>>()?;
-            let r = kinspline::registration::register(&a, &b)?;
-            Some(measured(f)? - (r.pose * Point3::from(track.body[k])).coords)
-        };
-        let mut f = 0;
-        while f < frames {
-            if measured(f).is_some() {
-                f += 1;
-                continue;
-            }
-            let start = f;
-            while f < frames && measured(f).is_none() {
-                f += 1;
-            }
-            // Marker gap start..f (exclusive); its measured neighbours start − 1 and f.
-            let (b0, a0) = (start.checked_sub(1), (f < frames).then_some(f));
-            let ends = (b0.and_then(offset), a0.and_then(offset));
-            let mut by_subset: Vec<(Vec<usize>, EndOffsets)> = Vec::new();
-            for g in start..f {
-                let Some(p) = pose[g] else { continue };
-                let mut x = (p * Point3::from(track.body[k])).coords;
-                if options.blend_ends {
-                    let (before, after) = if measured_pose[g] {
-                        let subset: Vec<usize> = (0..track.markers.len()).filter(|&j| sample(g, j).is_some()).collect();
-                        match by_subset.iter().find(|(s, _)| *s == subset) {
-                            Some((_, e)) => *e,
-                            None => {
-                                let e = (
-                                    b0.and_then(|b| subset_offset(b, &subset)).or(ends.0),
-                                    a0.and_then(|a| subset_offset(a, &subset)).or(ends.1),
-                                );
-                                by_subset.push((subset, e));
-                                e
-                            }
-                        }
-                    } else {
-                        ends
-                    };
-                    x += match (before, after) {
-                        (Some(a), Some(b)) => {
-                            let w = (g + 1 - start) as f64 / (f + 1 - start) as f64;
-                            a * (1.0 - w) + b * w
-                        }
-                        (Some(a), None) => a,
-                        (None, Some(b)) => b,
-                        (None, None) => Vector3::zeros(),
-                    };
-                }
-                samples.push(FilledSample { frame: g, marker: m, position: x });
-            }
+    for k in 0..track.markers.len() {
+        for gap in marker_gaps(trial, track.markers[k]) {
+            filler.fill_gap(k, gap, &mut samples);
         }
     }
+    let Bridge { interpolated, refused, name, .. } = bridge;
     Ok(ClusterFill { track, samples, interpolated_frames: interpolated, refused, outside, spline: name })
+}
+
+/// The cluster's pose at every frame where it is known: measured, or from the spline through
+/// the measured poses across the runs without a pose shorter than the limit.
+struct Bridge {
+    /// Per frame: the pose, where measured or bridged.
+    pose: Vec<Option<Isometry3<f64>>>,
+    /// Frames the spline gave.
+    interpolated: usize,
+    /// Runs over the limit, left without a pose.
+    refused: Vec<RefusedGap>,
+    /// The spline's configuration name (empty when no gap was bridged).
+    name: String,
+}
+
+/// [`Bridge`] of a tracked cluster: the runs of frames without a pose between measured ones are
+/// bridged by one spline through all measured poses when shorter than `max_gap_frames`.
+fn bridge_pose_gaps(
+    trial: &MarkerTrial,
+    track: &ClusterTrack,
+    max_gap_frames: usize,
+    build: &SplineBuilder,
+) -> Result<Bridge, FillError> {
+    let mut pose: Vec<Option<Isometry3<f64>>> = vec![None; trial.positions.len()];
+    for (&f, p) in track.frames.iter().zip(&track.poses) {
+        pose[f] = Some(*p);
+    }
+    let mut bridge = Bridge { pose, interpolated: 0, refused: Vec::new(), name: String::new() };
+    if track.poses.len() < 2 {
+        return Ok(bridge);
+    }
+    let gaps = track.frames.windows(2).filter(|w| w[1] > w[0] + 1).map(|w| (w[0] + 1, w[1] - 1));
+    let (bridged, refused): (Vec<FrameRun>, Vec<FrameRun>) = gaps.partition(|g| g.1 - g.0 < max_gap_frames);
+    bridge.refused = refused.into_iter().map(|(first, last)| RefusedGap { first, last }).collect();
+    if bridged.is_empty() {
+        return Ok(bridge);
+    }
+    let (spline, name) = build(&track.times, &track.poses)?;
+    bridge.name = name;
+    for (first, last) in bridged {
+        for f in first..=last {
+            bridge.pose[f] = Some(spline.pose(trial.times[f])?);
+            bridge.interpolated += 1;
+        }
+    }
+    Ok(bridge)
+}
+
+/// The runs of frames where marker `m` is missing, as half-open ranges.
+fn marker_gaps(trial: &MarkerTrial, m: usize) -> Vec<std::ops::Range<usize>> {
+    let missing = |f: usize| trial.positions[f][m].is_none();
+    let frames = trial.positions.len();
+    let mut gaps = Vec::new();
+    let mut f = 0;
+    while f < frames {
+        if !missing(f) {
+            f += 1;
+            continue;
+        }
+        let start = f;
+        while f < frames && missing(f) {
+            f += 1;
+        }
+        gaps.push(start..f);
+    }
+    gaps
+}
+
+/// What rebuilding one cluster's missing markers needs.
+struct Filler<'a> {
+    trial: &'a MarkerTrial,
+    track: &'a ClusterTrack,
+    /// The cluster's pose per frame ([`Bridge::pose`]).
+    pose: &'a [Option<Isometry3<f64>>],
+    /// Whether the frame's pose was measured (from a subset of the markers) or bridged.
+    measured_pose: Vec<bool>,
+    /// [`FillOptions::blend_ends`].
+    blend: bool,
+}
+
+impl Filler<'_> {
+    /// The `k`-th cluster marker's sample at frame `f`.
+    fn sample(&self, f: usize, k: usize) -> Option<Vector3<f64>> {
+        self.trial.positions[f][self.track.markers[k]]
+    }
+
+    /// Where the frame's pose puts the `k`-th marker.
+    fn predicted(&self, pose: &Isometry3<f64>, k: usize) -> Vector3<f64> {
+        (pose * Point3::from(self.track.body[k])).coords
+    }
+
+    /// The offset measured − predicted of marker `k` at a frame where it and a pose are known.
+    fn offset(&self, f: usize, k: usize) -> Option<Vector3<f64>> {
+        Some(self.sample(f, k)? - self.predicted(self.pose[f].as_ref()?, k))
+    }
+
+    /// [`Filler::offset`] with the pose registered from the markers `subset` alone (those that
+    /// gave a gap frame's pose): the prediction inside the gap and at its ends then come from
+    /// the same markers, so the subset's own bias (skin, noise) cancels.
+    fn subset_offset(&self, f: usize, k: usize, subset: &[usize]) -> Option<Vector3<f64>> {
+        let a: Vec<Vector3<f64>> = subset.iter().map(|&j| self.track.body[j]).collect();
+        let b: Vec<Vector3<f64>> = subset.iter().map(|&j| self.sample(f, j)).collect::<Option<_>>()?;
+        let r = kinspline::registration::register(&a, &b)?;
+        Some(self.sample(f, k)? - self.predicted(&r.pose, k))
+    }
+
+    /// Rebuilds marker `k` over its gap (frames `gap`, measured at `gap.start − 1` and
+    /// `gap.end` where those exist) at every frame with a pose, into `out`.
+    fn fill_gap(&self, k: usize, gap: std::ops::Range<usize>, out: &mut Vec<FilledSample>) {
+        let frames = self.trial.positions.len();
+        let (before, after) = (gap.start.checked_sub(1), (gap.end < frames).then_some(gap.end));
+        let ends = (before.and_then(|f| self.offset(f, k)), after.and_then(|f| self.offset(f, k)));
+        // The subset ends, per subset of visible markers met in this gap.
+        let mut by_subset: Vec<(Vec<usize>, EndOffsets)> = Vec::new();
+        for g in gap.clone() {
+            let Some(p) = self.pose[g] else { continue };
+            let mut x = self.predicted(&p, k);
+            if self.blend {
+                let (b, a) = if self.measured_pose[g] {
+                    let subset: Vec<usize> =
+                        (0..self.track.markers.len()).filter(|&j| self.sample(g, j).is_some()).collect();
+                    match by_subset.iter().find(|(s, _)| *s == subset) {
+                        Some((_, e)) => *e,
+                        None => {
+                            let e = (
+                                before.and_then(|f| self.subset_offset(f, k, &subset)).or(ends.0),
+                                after.and_then(|f| self.subset_offset(f, k, &subset)).or(ends.1),
+                            );
+                            by_subset.push((subset, e));
+                            e
+                        }
+                    }
+                } else {
+                    ends
+                };
+                x += blend(b, a, (g + 1 - gap.start) as f64 / (gap.end + 1 - gap.start) as f64);
+            }
+            out.push(FilledSample { frame: g, marker: self.track.markers[k], position: x });
+        }
+    }
+}
+
+/// The end offsets blended linearly (`w` from 0 at the frame before the gap to 1 at the frame
+/// after it); one end's offset alone where the other is unknown.
+fn blend(before: Option<Vector3<f64>>, after: Option<Vector3<f64>>, w: f64) -> Vector3<f64> {
+    match (before, after) {
+        (Some(a), Some(b)) => a * (1.0 - w) + b * w,
+        (Some(a), None) => a,
+        (None, Some(b)) => b,
+        (None, None) => Vector3::zeros(),
+    }
 }
 
 /// The C3D parameter group that lists the filled samples.

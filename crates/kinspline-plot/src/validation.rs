@@ -2,6 +2,7 @@
 //! marked, and a bar chart of the paper's four helical-axis differences per configuration.
 
 use kinspline_validate::{Comparison, Summary};
+use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
@@ -75,6 +76,142 @@ pub struct HamBarsFigure {
     pub results: Vec<Comparison>,
 }
 
+/// One of the four measures of a comparison.
+type Measure = fn(&Comparison) -> &Summary;
+
+/// A bar panel's coordinates: bar index along x, the measure along y.
+type BarChart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+/// The SD of a summary, zero where undefined (one value).
+fn sd(s: &Summary) -> f64 {
+    if s.sd.is_finite() {
+        s.sd
+    } else {
+        0.0
+    }
+}
+
+/// The y range of a bar panel: zero, every mean ± SD, and headroom for the two-line value labels
+/// on the side they go (above positive means, below negative ones).
+fn bar_range(present: &[&Summary]) -> std::ops::Range<f64> {
+    let lo = present.iter().map(|s| s.mean - sd(s)).fold(0.0, f64::min);
+    let hi = present.iter().map(|s| s.mean + sd(s)).fold(0.0, f64::max);
+    let span = (hi - lo).max(1e-12);
+    // Headroom for the two-line value labels beyond the whiskers (about 70 px of a 260 px
+    // plotting height).
+    let room = 0.37 * span;
+    let (down, up) = (present.iter().any(|s| s.mean < 0.0), present.iter().any(|s| s.mean >= 0.0));
+    let pad = 0.05 * span;
+    let bottom = if down {
+        lo - room
+    } else if lo < 0.0 {
+        lo - pad
+    } else {
+        0.0
+    };
+    let top = if up {
+        hi + room
+    } else if hi > 0.0 {
+        hi + pad
+    } else {
+        pad
+    };
+    bottom..top
+}
+
+/// The axes, mesh and zero line of one measure's panel with `n` bars.
+fn bar_panel<'a, DB: DrawingBackend>(
+    area: &'a DrawingArea<DB, Shift>,
+    sc: Scale,
+    label: &str,
+    n: usize,
+    yr: std::ops::Range<f64>,
+) -> Result<BarChart<'a, DB>, PlotError> {
+    let mut chart = ChartBuilder::on(area)
+        .caption(format!("{label}, mean ± SD"), sc.text(size::CAPTION))
+        .margin(sc.px(8.0))
+        .x_label_area_size(sc.px(12.0))
+        .y_label_area_size(sc.px(72.0))
+        .build_cartesian_2d(0.0..n as f64, yr.clone())
+        .map_err(draw_err)?;
+    let (_, yd) = ticks(yr, 6);
+    let yf = move |v: &f64| tick_label(*v, yd);
+    chart
+        .configure_mesh()
+        .disable_x_mesh()
+        .x_labels(0)
+        .y_labels(6)
+        .y_label_formatter(&yf)
+        .y_desc(label)
+        .label_style(sc.text(size::TICK))
+        .axis_desc_style(sc.text(size::AXIS))
+        .set_all_tick_mark_size(sc.px(5.0))
+        .axis_style(sc.line(BLACK, 1.0))
+        .bold_line_style(sc.line(BLACK.mix(0.12), 1.0))
+        .light_line_style(TRANSPARENT)
+        .draw()
+        .map_err(draw_err)?;
+    chart.draw_series([PathElement::new(vec![(0.0, 0.0), (n as f64, 0.0)], sc.line(BLACK, 1.0))]).map_err(draw_err)?;
+    Ok(chart)
+}
+
+/// Bar `i`: the mean in the configuration's colour with a whisker of ± one SD (nothing when the
+/// measure has no values), and its value label.
+fn draw_bar<DB: DrawingBackend>(
+    chart: &mut BarChart<'_, DB>,
+    sc: Scale,
+    i: usize,
+    name: &str,
+    s: &Summary,
+) -> Result<(), PlotError> {
+    let x = i as f64 + 0.5;
+    if s.n > 0 {
+        let fill = colour_of(name).filled();
+        chart
+            .draw_series([Rectangle::new([(i as f64 + 0.18, 0.0), (i as f64 + 0.82, s.mean)], fill)])
+            .map_err(draw_err)?;
+        let (a, b) = (s.mean - sd(s), s.mean + sd(s));
+        let whisker = sc.line(BLACK, 1.2);
+        chart
+            .draw_series([
+                PathElement::new(vec![(x, a), (x, b)], whisker),
+                PathElement::new(vec![(x - 0.12, a), (x + 0.12, a)], whisker),
+                PathElement::new(vec![(x - 0.12, b), (x + 0.12, b)], whisker),
+            ])
+            .map_err(draw_err)?;
+    }
+    draw_value_label(chart, sc, x, s)
+}
+
+/// The value label beyond the whisker's end, away from zero (at zero, above, for a measure
+/// without values).
+fn draw_value_label<DB: DrawingBackend>(
+    chart: &BarChart<'_, DB>,
+    sc: Scale,
+    x: f64,
+    s: &Summary,
+) -> Result<(), PlotError> {
+    let (line1, line2) = value_label(s);
+    let (end, up) = match s.n {
+        0 => (0.0, true),
+        _ if s.mean >= 0.0 => (s.mean + sd(s), true),
+        _ => (s.mean - sd(s), false),
+    };
+    let (px, py) = chart.backend_coord(&(x, end));
+    let gap = sc.px(4.0);
+    let line_h = sc.px(size::VALUE * 1.2);
+    let plotting = chart.plotting_area().strip_coord_spec();
+    let (bx, by) = plotting.get_base_pixel();
+    let (y1, y2, v) =
+        if up { (py - gap - line_h, py - gap, VPos::Bottom) } else { (py + gap, py + gap + line_h, VPos::Top) };
+    let style = sc.text(size::VALUE).pos(Pos::new(HPos::Center, v));
+    plotting.draw_text(&line1, &style, (px - bx, y1 - by)).map_err(draw_err)?;
+    if !line2.is_empty() {
+        plotting.draw_text(&line2, &style, (px - bx, y2 - by)).map_err(draw_err)?;
+    }
+    Ok(())
+}
+
 /// A value label as the Markdown tables write it: four decimals.
 pub fn value_label(s: &Summary) -> (String, String) {
     if s.n == 0 {
@@ -92,114 +229,18 @@ impl Figure for HamBarsFigure {
         let legend = configurations(&self.results, Swatch::Block);
         let body = legend_strip(&titled(area, sc, &self.title)?, sc, &legend)?;
         let panels = body.split_evenly((2, 2));
-        type Get = fn(&Comparison) -> &Summary;
         let u = &self.unit;
-        let measures: [(String, Get); 4] = [
+        let measures: [(String, Measure); 4] = [
             ("Δφ (°)".into(), |c| &c.phi_deg),
             (format!("Δt_ham ({u})"), |c| &c.t_ham),
             ("axis orientation (°)".into(), |c| &c.axis_orientation_deg),
             (format!("axis location ({u})"), |c| &c.axis_location),
         ];
-        let n = self.results.len();
-        let value_style = sc.text(size::VALUE);
         for (panel_area, (label, get)) in panels.iter().zip(measures.iter()) {
-            let sd = |s: &Summary| if s.sd.is_finite() { s.sd } else { 0.0 };
             let present: Vec<&Summary> = self.results.iter().map(get).filter(|s| s.n > 0).collect();
-            let lo = present.iter().map(|s| s.mean - sd(s)).fold(0.0, f64::min);
-            let hi = present.iter().map(|s| s.mean + sd(s)).fold(0.0, f64::max);
-            let span = (hi - lo).max(1e-12);
-            // Headroom for the two-line value labels beyond the whiskers (about 70 px of a
-            // 260 px plotting height).
-            let room = 0.37 * span;
-            // Room on the side where labels go: above for positive means, below for negative.
-            let (down, up) = (present.iter().any(|s| s.mean < 0.0), present.iter().any(|s| s.mean >= 0.0));
-            let pad = 0.05 * span;
-            let yr = (if down {
-                lo - room
-            } else if lo < 0.0 {
-                lo - pad
-            } else {
-                0.0
-            })..(if up {
-                hi + room
-            } else if hi > 0.0 {
-                hi + pad
-            } else {
-                pad
-            });
-            let mut chart = ChartBuilder::on(panel_area)
-                .caption(format!("{label}, mean ± SD"), sc.text(size::CAPTION))
-                .margin(sc.px(8.0))
-                .x_label_area_size(sc.px(12.0))
-                .y_label_area_size(sc.px(72.0))
-                .build_cartesian_2d(0.0..n as f64, yr.clone())
-                .map_err(draw_err)?;
-            let (_, yd) = ticks(yr.clone(), 6);
-            let yf = move |v: &f64| tick_label(*v, yd);
-            chart
-                .configure_mesh()
-                .disable_x_mesh()
-                .x_labels(0)
-                .y_labels(6)
-                .y_label_formatter(&yf)
-                .y_desc(label.as_str())
-                .label_style(sc.text(size::TICK))
-                .axis_desc_style(sc.text(size::AXIS))
-                .set_all_tick_mark_size(sc.px(5.0))
-                .axis_style(sc.line(BLACK, 1.0))
-                .bold_line_style(sc.line(BLACK.mix(0.12), 1.0))
-                .light_line_style(TRANSPARENT)
-                .draw()
-                .map_err(draw_err)?;
-            chart
-                .draw_series([PathElement::new(vec![(0.0, 0.0), (n as f64, 0.0)], sc.line(BLACK, 1.0))])
-                .map_err(draw_err)?;
+            let mut chart = bar_panel(panel_area, sc, label, self.results.len(), bar_range(&present))?;
             for (i, c) in self.results.iter().enumerate() {
-                let s = get(c);
-                let x = i as f64 + 0.5;
-                let (line1, line2) = value_label(s);
-                let (top, up) = if s.n == 0 { (0.0, true) } else { (s.mean, s.mean >= 0.0) };
-                if s.n > 0 {
-                    let colour = colour_of(&c.name);
-                    chart
-                        .draw_series([Rectangle::new(
-                            [(i as f64 + 0.18, 0.0), (i as f64 + 0.82, s.mean)],
-                            colour.filled(),
-                        )])
-                        .map_err(draw_err)?;
-                    let (a, b) = (s.mean - sd(s), s.mean + sd(s));
-                    let whisker = sc.line(BLACK, 1.2);
-                    chart
-                        .draw_series([
-                            PathElement::new(vec![(x, a), (x, b)], whisker),
-                            PathElement::new(vec![(x - 0.12, a), (x + 0.12, a)], whisker),
-                            PathElement::new(vec![(x - 0.12, b), (x + 0.12, b)], whisker),
-                        ])
-                        .map_err(draw_err)?;
-                }
-                // The label beyond the whisker's end, away from zero.
-                let end = if s.n == 0 {
-                    0.0
-                } else if up {
-                    top + sd(s)
-                } else {
-                    top - sd(s)
-                };
-                let (px, py) = chart.backend_coord(&(x, end));
-                let gap = sc.px(4.0);
-                let line_h = sc.px(size::VALUE * 1.2);
-                let plotting = chart.plotting_area().strip_coord_spec();
-                let (bx, by) = plotting.get_base_pixel();
-                let (y1, y2, v) = if up {
-                    (py - gap - line_h, py - gap, VPos::Bottom)
-                } else {
-                    (py + gap, py + gap + line_h, VPos::Top)
-                };
-                let style = value_style.pos(Pos::new(HPos::Center, v));
-                plotting.draw_text(&line1, &style, (px - bx, y1 - by)).map_err(draw_err)?;
-                if !line2.is_empty() {
-                    plotting.draw_text(&line2, &style, (px - bx, y2 - by)).map_err(draw_err)?;
-                }
+                draw_bar(&mut chart, sc, i, &c.name, get(c))?;
             }
         }
         Ok(())

@@ -369,6 +369,34 @@ mod tests {
     }
 
     #[test]
+    fn ill_conditioned_runs_take_the_location_between_their_own_neighbours() {
+        // Rotations about z through points that move with the key; keys 1, 4 and 5 are below
+        // the threshold, in two runs separated by well-conditioned keys.
+        let angles = [0.5, 0.001, 0.6, 0.7, 0.002, 0.003, 0.8];
+        let times = [0.0, 1.0, 2.0, 4.0, 5.0, 6.5, 8.0f64];
+        let motions: Vec<Isometry3<f64>> = angles
+            .iter()
+            .zip(&times)
+            .map(|(&a, &t)| {
+                let q = UnitQuaternion::from_scaled_axis(Vector3::z() * a);
+                // Not linear in the parameter: any stale neighbour would show.
+                let c = Vector3::new(1.0 + t * t, 2.0 - 0.5 * t, 0.3 * t.sin());
+                Isometry3::from_parts(Translation3::from(c - q * c), q)
+            })
+            .collect();
+        let s = helical_series(&motions, &times, 0.01);
+        // Rounding of one linear interpolation of coordinates up to ~65.
+        const SAME_LOCATION: f64 = 1e-12;
+        let good: Vec<bool> = s.iter().map(|k| k.well_conditioned).collect();
+        assert_eq!(good, [true, false, true, true, false, false, true]);
+        for (i, a, b) in [(1, 0, 2), (4, 3, 6), (5, 3, 6)] {
+            let w = (times[i] - times[a]) / (times[b] - times[a]);
+            let want = s[a].axis.location * (1.0 - w) + s[b].axis.location * w;
+            assert!((s[i].axis.location - want).norm() < SAME_LOCATION, "key {i}: {} vs {want}", s[i].axis.location);
+        }
+    }
+
+    #[test]
     fn pure_screw_about_an_offset_axis() {
         // Rotation of 90° about z through (1, 0, 0), with 5 along z.
         let q = UnitQuaternion::from_scaled_axis(Vector3::z() * std::f64::consts::FRAC_PI_2);
