@@ -2,7 +2,8 @@
 
 use std::io::Write;
 
-use kinspline::KinematicSpline;
+use kinspline::SplineOptions;
+use kinspline_io::gap_splines::GapSplines;
 use kinspline_io::table::{format_row, header_line};
 use kinspline_io::{read_pose_table, BodyTrack, Input, Output, PoseTable, WriteRow};
 use nalgebra::{Isometry3, Vector3};
@@ -168,8 +169,16 @@ fn fill_body(a: &Args, file: &str, table: &PoseTable, b: &BodyTrack) -> Result<V
         Some(MaxGap::Span(dt)) => (dt / step + 1e-6).floor() as u64,
     };
     let fail = |e: kinspline::Error| explain(&e, file, b.name.as_deref(), &b.rows);
-    let (options, _) = a.spline.resolve(&b.times, &b.poses).map_err(fail)?;
-    let spline = KinematicSpline::new(&b.times, &b.poses, &options).map_err(fail)?;
+    let missing_after = |i: usize| ((b.times[i + 1] - b.times[i]) / step).round() as i64 - 1;
+    let lengths = (0..b.times.len().saturating_sub(1))
+        .map(missing_after)
+        .filter(|&m| m >= 1 && m as u64 <= max_frames)
+        .map(|m| m as usize);
+    let build = |t: &[f64], p: &[Isometry3<f64>], run: usize| -> Result<(SplineOptions, String), kinspline::Error> {
+        let (o, name) = a.spline.resolve_for_gaps(t, p, run)?;
+        Ok((o, name.unwrap_or_default()))
+    };
+    let splines = GapSplines::new(&b.times, &b.poses, lengths, &build).map_err(fail)?;
     let whose = b.name.as_deref().map(|n| format!(" (body {n})")).unwrap_or_default();
     let range = measured_range(&b.poses);
     let frame_column = table.extra_columns.iter().position(|c| c == "frame");
@@ -179,7 +188,7 @@ fn fill_body(a: &Args, file: &str, table: &PoseTable, b: &BodyTrack) -> Result<V
         rows.push(Row { t: b.times[i], pose: b.poses[i], extra: b.extra[i].clone(), filled: false });
         let Some(&t1) = b.times.get(i + 1) else { break };
         let t0 = b.times[i];
-        let missing = ((t1 - t0) / step).round() as i64 - 1;
+        let missing = missing_after(i);
         if missing < 1 {
             continue;
         }
@@ -202,6 +211,7 @@ fn fill_body(a: &Args, file: &str, table: &PoseTable, b: &BodyTrack) -> Result<V
         let mut worst = (0.0, 0usize);
         for k in 1..=missing {
             let t = round_to(t0 + k as f64 * (t1 - t0) / (missing + 1) as f64, decimals);
+            let spline = splines.get(missing as usize).expect("a spline for every gap length");
             let pose = spline.pose(t).map_err(|e| CliError::Data(e.to_string()))?;
             worst = larger(worst, outside_range(&range, &pose.translation.vector));
             let mut extra = vec![String::new(); table.extra_columns.len()];

@@ -3,7 +3,7 @@
 
 use std::io::Write;
 
-use kinspline::KinematicSpline;
+use kinspline::SplineOptions;
 use kinspline_io::c3d::read_c3d;
 use kinspline_io::marker_fill::{fill_cluster, write_filled_c3d, ClusterFill, FillOptions, FilledSample};
 use kinspline_io::markers::{read_markers, write_trc, MarkerTrial, MIN_SUBSET_ASPECT};
@@ -101,9 +101,9 @@ pub fn run(a: Args) -> Result<(), CliError> {
         Some(MaxGap::Span(dt)) => (dt / step + 1e-6).floor() as usize,
     };
     let options = FillOptions { max_gap_frames: max_gap, blend_ends: !a.no_blend, reference_frame: a.reference_frame };
-    let build = |t: &[f64], p: &[Isometry3<f64>]| -> Result<(KinematicSpline, String), kinspline::Error> {
-        let (o, name) = a.spline.resolve(t, p)?;
-        Ok((KinematicSpline::new(t, p, &o)?, name.unwrap_or_else(|| format!("{:?}", a.spline.preset).to_lowercase())))
+    let build = |t: &[f64], p: &[Isometry3<f64>], run: usize| -> Result<(SplineOptions, String), kinspline::Error> {
+        let (o, name) = a.spline.resolve_for_gaps(t, p, run)?;
+        Ok((o, name.unwrap_or_else(|| format!("{:?}", a.spline.preset).to_lowercase())))
     };
     let mut fills = Vec::new();
     for labels in &clusters {

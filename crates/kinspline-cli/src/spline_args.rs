@@ -127,6 +127,24 @@ impl SplineArgs {
         Ok((o, c.map(|c| c.name)))
     }
 
+    /// [`SplineArgs::resolve`] for a spline that bridges gaps of `run` missing keys
+    /// (`fill-markers`): the automatic choice compares the candidates on left-out runs of that
+    /// length ([`kinspline::selection::choose_for_gaps`]).
+    pub fn resolve_for_gaps(
+        &self,
+        times: &[f64],
+        poses: &[nalgebra::Isometry3<f64>],
+        run: usize,
+    ) -> Result<(SplineOptions, Option<String>), kinspline::Error> {
+        match self.preset {
+            Preset::Default | Preset::Auto if !self.closed => {
+                let choice = kinspline::selection::choose_for_gaps(times, poses, run)?;
+                Ok((self.apply(choice.options), Some(choice.name)))
+            }
+            _ => self.resolve(times, poses),
+        }
+    }
+
     /// [`SplineArgs::resolve`] with the automatic choice's cross-validation table.
     pub fn resolve_explained(
         &self,

@@ -8,6 +8,7 @@
 pub mod bvh;
 pub mod c3d;
 pub mod c3d_write;
+pub mod gap_splines;
 pub mod marker_fill;
 pub mod markers;
 pub mod output;

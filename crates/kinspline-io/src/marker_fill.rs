@@ -11,11 +11,12 @@
 //! frame's own noise and a slow drift of the marker on the body (skin) are taken out. With a
 //! perfectly rigid cluster the offsets are zero and both forms agree.
 
-use kinspline::KinematicSpline;
 use nalgebra::{Isometry3, Point3, Vector3};
 
 use crate::c3d::{C3d, C3dError};
 use crate::c3d_write::{append_group, replace_points, NewParameter, ParameterValue, PointSample};
+use crate::gap_splines::GapSplines;
+pub use crate::gap_splines::{default_spline, SplineBuilder};
 use crate::markers::{track_partial_cluster, ClusterError, ClusterTrack, MarkerTrial};
 
 /// A run of frames, first and last (inclusive).
@@ -69,7 +70,8 @@ pub struct ClusterFill {
     pub refused: Vec<RefusedGap>,
     /// Frames before the first or after the last measured pose (never extrapolated).
     pub outside: usize,
-    /// The spline's configuration name (the automatic choice's, or the builder's).
+    /// The spline's configuration name (the automatic choice's, or the builder's); with several
+    /// configurations (one per gap length), each with its gap lengths, `; `-separated.
     pub spline: String,
 }
 
@@ -82,15 +84,6 @@ pub enum FillError {
     /// The spline through the poses failed.
     #[error("the spline through the cluster's poses: {0}")]
     Spline(#[from] kinspline::Error),
-}
-
-/// The spline through a cluster's poses: the default (`KinematicSpline::auto`) or another.
-pub type SplineBuilder<'a> =
-    dyn Fn(&[f64], &[Isometry3<f64>]) -> Result<(KinematicSpline, String), kinspline::Error> + 'a;
-
-/// The default spline: [`KinematicSpline::auto`], the configuration chosen by cross-validation.
-pub fn default_spline(times: &[f64], poses: &[Isometry3<f64>]) -> Result<(KinematicSpline, String), kinspline::Error> {
-    KinematicSpline::auto(times, poses)
 }
 
 /// Fills the missing samples of one cluster's markers (see the module documentation).
@@ -136,7 +129,8 @@ struct Bridge {
 }
 
 /// [`Bridge`] of a tracked cluster: the runs of frames without a pose between measured ones are
-/// bridged by one spline through all measured poses when shorter than `max_gap_frames`.
+/// bridged, when shorter than `max_gap_frames`, by a spline through all measured poses whose
+/// configuration `build` gives for the run's length.
 fn bridge_pose_gaps(
     trial: &MarkerTrial,
     track: &ClusterTrack,
@@ -157,9 +151,10 @@ fn bridge_pose_gaps(
     if bridged.is_empty() {
         return Ok(bridge);
     }
-    let (spline, name) = build(&track.times, &track.poses)?;
-    bridge.name = name;
+    let splines = GapSplines::new(&track.times, &track.poses, bridged.iter().map(|g| g.1 - g.0 + 1), build)?;
+    bridge.name = splines.name();
     for (first, last) in bridged {
+        let spline = splines.get(last - first + 1).expect("a spline for every gap length");
         for f in first..=last {
             bridge.pose[f] = Some(spline.pose(trial.times[f])?);
             bridge.interpolated += 1;

@@ -345,3 +345,40 @@ fn an_appended_group_keeps_every_other_byte_and_reads_back() {
         }
     }
 }
+
+#[test]
+fn each_gap_length_is_bridged_by_the_spline_chosen_for_it() {
+    // The whole cluster hidden in 30..33 (3 frames) and 60..72 (12 frames): the builder is
+    // asked once per length, and each gap's poses come from the configuration it gave for that
+    // length (here the C² spline for short gaps, slerp with rounded corners for long ones).
+    let hide = |f: usize, _: usize| (30..33).contains(&f) || (60..72).contains(&f);
+    let t = trial(120, 0.0, motion, hide);
+    let asked = std::cell::RefCell::new(Vec::new());
+    let build = |_: &[f64], _: &[Isometry3<f64>], run: usize| {
+        asked.borrow_mut().push(run);
+        Ok(if run <= 5 {
+            (kinspline::SplineOptions::c2(), "c2".to_string())
+        } else {
+            (kinspline::selection::rounded(), "rounded".to_string())
+        })
+    };
+    let options = FillOptions { max_gap_frames: 20, blend_ends: false, reference_frame: None };
+    let fill = fill_cluster(&t, &labels(), &options, &build).unwrap();
+    assert_eq!(*asked.borrow(), vec![3, 12]);
+    assert_eq!(fill.spline, "c2 (gaps of 3 frames); rounded (gaps of 12 frames)");
+    let track = &fill.track;
+    let spline = |o: &kinspline::SplineOptions| kinspline::KinematicSpline::new(&track.times, &track.poses, o).unwrap();
+    let (short, long) = (spline(&kinspline::SplineOptions::c2()), spline(&kinspline::selection::rounded()));
+    assert_eq!(fill.samples.len(), 4 * 15);
+    for s in &fill.samples {
+        let from = if s.frame < 50 { &short } else { &long };
+        let want = (from.pose(t.times[s.frame]).unwrap() * Point3::from(track.body[s.marker])).coords;
+        assert!((s.position - want).norm() < 1e-9, "frame {} marker {}", s.frame, s.marker);
+    }
+    // The default asks the automatic choice for each length (runs of that many poses left out).
+    let default = fill_cluster(&t, &labels(), &options, &default_spline).unwrap();
+    let choice = |run| kinspline::selection::choose_for_gaps(&track.times, &track.poses, run).unwrap().name;
+    let (a, b) = (choice(3), choice(12));
+    let want = if a == b { a } else { format!("{a} (gaps of 3 frames); {b} (gaps of 12 frames)") };
+    assert_eq!(default.spline, want);
+}

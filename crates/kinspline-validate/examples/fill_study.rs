@@ -195,7 +195,8 @@ fn main() {
     let recordings = ["Optotrak", "OptiTrack", "Vicon"];
     // (recording, whole cluster?, gap index) → tally.
     let mut pooled: Vec<Vec<Vec<Tally>>> = vec![vec![vec![Tally::default(); GAPS.len()]; 2]; recordings.len()];
-    let mut per_cluster: Vec<(String, usize, usize, Vec<Option<f64>>)> = Vec::new();
+    // (cluster, whole cluster?, gap length, mean per method, the default's choice).
+    let mut per_cluster: Vec<(String, usize, usize, Vec<Option<f64>>, String)> = Vec::new();
     let mut gaps_hidden = vec![vec![vec![0usize; GAPS.len()]; 2]; recordings.len()];
     let mut cache: Option<(&str, MarkerTrial)> = None;
     for (ci, c) in clusters().iter().enumerate() {
@@ -231,10 +232,10 @@ fn main() {
                     }
                 }
                 let mut tally = Tally { samples: vec![[None; METHODS.len()]; truth.len()] };
-                let c2 = |t: &[f64], p: &[nalgebra::Isometry3<f64>]| {
-                    kinspline::KinematicSpline::new(t, p, &kinspline::SplineOptions::c2())
-                        .map(|s| (s, "c2".to_string()))
+                let c2 = |_: &[f64], _: &[nalgebra::Isometry3<f64>], _: usize| {
+                    Ok((kinspline::SplineOptions::c2(), "c2".to_string()))
                 };
+                let mut choice = String::new();
                 for (mi, blend) in [(0, true), (1, false), (2, true)] {
                     let options =
                         FillOptions { max_gap_frames: usize::MAX, blend_ends: blend, reference_frame: Some(reference) };
@@ -243,6 +244,9 @@ fn main() {
                     } else {
                         fill_cluster(&hidden, &c.labels, &options, &default_spline).expect("fill")
                     };
+                    if mi == 0 {
+                        choice = fill.spline.clone();
+                    }
                     let mut at = std::collections::HashMap::new();
                     for s in &fill.samples {
                         at.insert((s.frame, s.marker), s.position);
@@ -293,6 +297,7 @@ fn main() {
                     whole as usize,
                     len,
                     (0..METHODS.len()).map(|k| stats(&tally.errors(k)).map(|s| s.0)).collect(),
+                    choice,
                 ));
                 pooled[ri][whole as usize][gi].samples.extend(tally.samples);
             }
@@ -330,12 +335,12 @@ fn main() {
         }
     }
     println!("#### Mean marker error (mm) per cluster\n");
-    println!("| cluster | hidden | gap | {} |", METHODS.join(" | "));
-    println!("|---|---|---|{}", "---|".repeat(METHODS.len()));
-    for (name, w, len, means) in &per_cluster {
+    println!("| cluster | hidden | gap | {} | the default's choice |", METHODS.join(" | "));
+    println!("|---|---|---|{}---|", "---|".repeat(METHODS.len()));
+    for (name, w, len, means, choice) in &per_cluster {
         let cells: Vec<String> =
             means.iter().map(|m| m.map(|v| format!("{v:.3}")).unwrap_or_else(|| "—".into())).collect();
-        println!("| {name} | {} | {len} | {} |", ["one", "all"][*w], cells.join(" | "));
+        println!("| {name} | {} | {len} | {} | {choice} |", ["one", "all"][*w], cells.join(" | "));
     }
     println!();
     // The targets (issue 15, item 5): kinspline's mean against each baseline's on the samples

@@ -154,23 +154,26 @@ pub struct Score {
     pub translation: f64,
     /// Combined score: each error divided by the best candidate's, summed (lower is better).
     pub combined: f64,
-    /// Per left-out key: the rotation error (rad).
+    /// Per fold (left-out key, or run of keys): the rotation error (rad).
     pub rotation_folds: Vec<f64>,
-    /// Per left-out key: the translation error.
+    /// Per fold: the translation error.
     pub translation_folds: Vec<f64>,
 }
 
-/// The left-out keys: every interior key, or [`CV_FOLDS`] of them spread symmetrically (the
-/// set is its own mirror image, so reversed keys are scored alike).
-fn folds(n: usize) -> Vec<usize> {
-    if n - 2 <= CV_FOLDS {
-        return (1..n - 1).collect();
+/// The first keys of the left-out runs of `run` consecutive keys: every start whose run lies in
+/// the interior, or [`CV_FOLDS`] of them spread symmetrically (the set is its own mirror image,
+/// the run starting at `j` mirrored onto the one ending at `n − 1 − j`, so reversed keys are
+/// scored alike). With `run = 1` these are the left-out keys of leave-one-out.
+fn folds(n: usize, run: usize) -> Vec<usize> {
+    let starts = n - 1 - run;
+    if starts <= CV_FOLDS {
+        return (1..=starts).collect();
     }
     let half = CV_FOLDS / 2;
     let mut f: Vec<usize> = (0..half)
         .flat_map(|k| {
-            let j = 1 + k * (n - 3) / (2 * half - 1);
-            [j, n - 1 - j]
+            let j = 1 + k * (starts - 1) / (2 * half - 1);
+            [j, n - run - j]
         })
         .collect();
     f.sort_unstable();
@@ -178,34 +181,59 @@ fn folds(n: usize) -> Vec<usize> {
     f
 }
 
-/// Scores every candidate on the keys and returns the scores, best first. Candidates that fail
-/// to build on a fold (e.g. the C² iteration on huge steps) are dropped.
+/// Scores every candidate on the keys and returns the scores, best first: leave-one-out,
+/// [`cross_validate_runs`] with runs of one key.
 pub fn cross_validate(
     times: &[f64],
     poses: &[Isometry3<f64>],
     candidates: &[(&'static str, SplineOptions)],
 ) -> Result<Vec<Score>, Error> {
+    cross_validate_runs(times, poses, candidates, 1)
+}
+
+/// Scores every candidate on runs of `run` consecutive keys left out together, each predicted
+/// from the [`CV_WINDOW`] keys on either side of its run; a fold's error is the mean over its
+/// run's keys. Returns the scores, best first. Candidates that fail to build on a fold (e.g. the
+/// C² iteration on huge steps) are dropped.
+///
+/// A left-out run is the task of bridging a gap of `run` missing keys (marker gap filling):
+/// leave-one-out measures a spline across two key spacings, and which spline is best there
+/// (typically the smoothest) need not be best across a gap of many (where a spline that
+/// overshoots less wins); the hold-out is made to match the gap.
+pub fn cross_validate_runs(
+    times: &[f64],
+    poses: &[Isometry3<f64>],
+    candidates: &[(&'static str, SplineOptions)],
+    run: usize,
+) -> Result<Vec<Score>, Error> {
     let n = times.len();
-    if n < 4 {
+    let run = run.max(1);
+    if n < run + 3 {
         return Err(Error::TooFewKeys { found: n });
     }
-    let folds = folds(n);
+    let folds = folds(n, run);
+    let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
     let mut raw: Vec<(&'static str, Vec<f64>, Vec<f64>)> = Vec::new();
     'candidates: for (name, o) in candidates {
         let (mut er, mut et) = (Vec::with_capacity(folds.len()), Vec::with_capacity(folds.len()));
         for &j in &folds {
+            let left_out = j..j + run;
             let lo = j.saturating_sub(CV_WINDOW);
-            let hi = (j + CV_WINDOW + 1).min(n);
+            let hi = (j + run + CV_WINDOW).min(n);
             let (t, p): (Vec<f64>, Vec<Isometry3<f64>>) =
-                (lo..hi).filter(|&i| i != j).map(|i| (times[i], poses[i])).unzip();
+                (lo..hi).filter(|i| !left_out.contains(i)).map(|i| (times[i], poses[i])).unzip();
             let Ok(s) = KinematicSpline::new(&t, &p, o) else { continue 'candidates };
-            let q = s.pose(times[j])?;
-            er.push(angle_between(&q.rotation, &poses[j].rotation));
-            et.push((q.translation.vector - poses[j].translation.vector).norm());
+            let (mut r, mut d) = (Vec::with_capacity(run), Vec::with_capacity(run));
+            for i in left_out {
+                let q = s.pose(times[i])?;
+                r.push(angle_between(&q.rotation, &poses[i].rotation));
+                d.push((q.translation.vector - poses[i].translation.vector).norm());
+            }
+            er.push(mean(&r));
+            et.push(mean(&d));
         }
         raw.push((name, er, et));
     }
-    let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
     let best_r = raw.iter().map(|r| mean(&r.1)).fold(f64::INFINITY, f64::min).max(f64::MIN_POSITIVE);
     let best_t = raw.iter().map(|r| mean(&r.2)).fold(f64::INFINITY, f64::min).max(f64::MIN_POSITIVE);
     let mut scores: Vec<Score> = raw
@@ -301,6 +329,21 @@ pub fn choose_for(
 /// family's best unless another candidate wins clearly. The chosen parts are combined into one
 /// configuration (not-a-knot ends for its C² parts).
 pub fn choose_explained(times: &[f64], poses: &[Isometry3<f64>], closure: crate::Closure) -> Result<Choice, Error> {
+    choose_with(times, poses, closure, 1)
+}
+
+/// The automatic choice for bridging gaps of `run` missing keys inside the keys (marker gap
+/// filling: `run` frames without a pose): [`choose_explained`] with runs of `run` consecutive
+/// keys left out together ([`cross_validate_runs`]) instead of single keys, so that the
+/// candidates are compared on the task itself. With too few keys for such runs (fewer than
+/// `run + 3`), the leave-one-out choice.
+pub fn choose_for_gaps(times: &[f64], poses: &[Isometry3<f64>], run: usize) -> Result<Choice, Error> {
+    let run = if times.len() < run + 3 { 1 } else { run.max(1) };
+    choose_with(times, poses, crate::Closure::Open, run)
+}
+
+/// [`choose_explained`] with left-out runs of `run` keys.
+fn choose_with(times: &[f64], poses: &[Isometry3<f64>], closure: crate::Closure, run: usize) -> Result<Choice, Error> {
     if closure != crate::Closure::Open {
         return Ok(Choice::fixed(
             "time-aware (closed curve)",
@@ -311,7 +354,7 @@ pub fn choose_explained(times: &[f64], poses: &[Isometry3<f64>], closure: crate:
         return Ok(Choice::fixed("c2 (too few keys to cross-validate)", SplineOptions::default()));
     }
     let c = auto_candidates();
-    let scores = cross_validate(times, poses, &c)?;
+    let scores = cross_validate_runs(times, poses, &c, run)?;
     let folds = scores.first().map_or(0, |s| s.rotation_folds.len());
     let r = pick(&scores, |s| (s.rotation, &s.rotation_folds)).map(|s| s.name);
     let t = pick(&scores, |s| (s.translation, &s.translation_folds)).map(|s| s.name);
@@ -467,9 +510,55 @@ mod tests {
     }
 
     #[test]
+    fn runs_are_interior_and_symmetric() {
+        for (n, run) in [(10, 3), (40, 20), (200, 5), (1001, 80), (23, 20)] {
+            let f = folds(n, run);
+            let mirrored: Vec<usize> = f.iter().rev().map(|j| n - run - j).collect();
+            assert_eq!(f, mirrored, "n = {n}, run = {run}");
+            assert!(!f.is_empty() && f.len() <= CV_FOLDS, "n = {n}, run = {run}");
+            assert!(f.iter().all(|&j| j >= 1 && j + run < n), "n = {n}, run = {run}: {f:?}");
+        }
+    }
+
+    #[test]
+    fn a_left_out_run_is_predicted_by_the_spline_without_it() {
+        let times: Vec<f64> = (0..40).map(|i| i as f64 * 0.05 + 0.001 * ((i * 7) % 5) as f64).collect();
+        let poses: Vec<_> = times
+            .iter()
+            .map(|&t| {
+                Isometry3::new(Vector3::new(t.sin(), 2.0 * t, t * t), Vector3::new((3.0 * t).sin(), 0.4 * t, 0.1))
+            })
+            .collect();
+        let run = 6;
+        let c = [("c2", SplineOptions::c2())];
+        let s = cross_validate_runs(&times, &poses, &c, run).unwrap();
+        let f = folds(times.len(), run);
+        assert_eq!(s[0].rotation_folds.len(), f.len());
+        // The fold starting at j: the spline through the window's keys without j..j + run.
+        let (k, &j) = f.iter().enumerate().find(|(_, &j)| j > CV_WINDOW).unwrap();
+        let keep: Vec<usize> = (j - CV_WINDOW..j + run + CV_WINDOW).filter(|i| !(j..j + run).contains(i)).collect();
+        let t: Vec<f64> = keep.iter().map(|&i| times[i]).collect();
+        let p: Vec<_> = keep.iter().map(|&i| poses[i]).collect();
+        let spline = KinematicSpline::new(&t, &p, &SplineOptions::c2()).unwrap();
+        let (mut r, mut d) = (0.0, 0.0);
+        for i in j..j + run {
+            let q = spline.pose(times[i]).unwrap();
+            r += angle_between(&q.rotation, &poses[i].rotation) / run as f64;
+            d += (q.translation.vector - poses[i].translation.vector).norm() / run as f64;
+        }
+        assert!((s[0].rotation_folds[k] - r).abs() < 1e-15 && (s[0].translation_folds[k] - d).abs() < 1e-15);
+        // Runs of one key are leave-one-out; too few keys for the run is an error, and the gap
+        // choice then falls back to leave-one-out.
+        assert_eq!(cross_validate_runs(&times, &poses, &c, 1).unwrap(), cross_validate(&times, &poses, &c).unwrap());
+        assert!(cross_validate_runs(&times[..8], &poses[..8], &c, 6).is_err());
+        let short = choose_for_gaps(&times[..8], &poses[..8], 6).unwrap();
+        assert_eq!(short, choose_explained(&times[..8], &poses[..8], crate::Closure::Open).unwrap());
+    }
+
+    #[test]
     fn folds_are_symmetric() {
         for n in [10, 61, 62, 200, 1001] {
-            let f = folds(n);
+            let f = folds(n, 1);
             let mirrored: Vec<usize> = f.iter().rev().map(|j| n - 1 - j).collect();
             assert_eq!(f, mirrored, "n = {n}");
             assert!(f.len() <= CV_FOLDS && f.iter().all(|&j| j >= 1 && j <= n - 2));
