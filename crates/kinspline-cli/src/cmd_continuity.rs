@@ -52,7 +52,7 @@ pub fn run(a: Args) -> Result<(), CliError> {
     let input = Input::parse(&a.keys);
     let file = input.display_name();
     let table = read_pose_table(&input.read_all()?, &file, &a.table.options(&a.by)?)?;
-    crate::table_warnings::warn(&table, &file);
+    crate::table_warnings::warn(&table, &file, &crate::messages::Messages::Stderr);
     let mut out = Output::create(&a.output, &[&input])?;
     let name = out.name().to_string();
     let w = |out: &mut Output, s: String| out.write_all(s.as_bytes()).map_err(|e| write_error(&name, e));

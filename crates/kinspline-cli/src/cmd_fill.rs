@@ -119,7 +119,7 @@ pub fn run(a: Args) -> Result<(), CliError> {
     let file = input.display_name();
     let options = kinspline_io::TableOptions { keep_other_columns: true, ..a.table.options(&a.by)? };
     let table = read_pose_table(&input.read_all()?, &file, &options)?;
-    crate::table_warnings::warn(&table, &file);
+    crate::table_warnings::warn(&table, &file, &crate::messages::Messages::Stderr);
     let mut bodies = Vec::with_capacity(table.bodies.len());
     for b in &table.bodies {
         bodies.push(fill_body(&a, &file, &table, b)?);

@@ -65,7 +65,7 @@ pub fn run(a: Args) -> Result<(), CliError> {
             a.axis_min_angle
         )));
     }
-    crate::table_warnings::warn(&table, &file);
+    crate::table_warnings::warn(&table, &file, &crate::messages::Messages::Stderr);
     check_reference(&a.reference, &table, &file)?;
     // Every body's axes before anything is written: an error leaves no partial output, even
     // on standard output. A decreasing parameter is given in the file's order.

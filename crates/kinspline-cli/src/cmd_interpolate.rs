@@ -1,20 +1,27 @@
 //! `kinspline interpolate`: keys in, interpolated poses out.
 //!
-//! The recipe ([`run`]): read the keys, read the queries, build every body's spline, plan each
-//! body's queries (its grid or its rows of the query file, its long gaps), report the bodies
-//! that failed, then evaluate and write.
+//! The recipe ([`run`]): find the key tables (one, or a batch: `batch_inputs.rs`); a batch
+//! goes to its driver (`batch.rs`), which runs the rest for each file. For one table: read the
+//! keys, read the queries, then [`interpolate_keys`]: open the output, build every body's
+//! spline, plan each body's queries (its grid or its rows of the query file, its long gaps),
+//! report the bodies that failed, evaluate and write.
 
 use std::io::{IsTerminal, Write};
+use std::path::PathBuf;
 
 use clap::{ArgGroup, ValueEnum};
 use kinspline::KinematicSpline;
 use kinspline_io::table::{append_row, header_line, read_text_column};
-use kinspline_io::{read_column, read_pose_table, BodyTrack, Input, Output, PoseTable, RotationForm, WriteRow};
+use kinspline_io::{
+    read_column, read_pose_table, BodyTrack, Input, Output, OutputError, PoseTable, RotationForm, WriteRow,
+};
 use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion, Vector3};
 use rayon::prelude::*;
 
+use crate::batch_inputs::{find_key_tables, KeyTables};
 use crate::errors::{explain, write_error, CliError};
 use crate::gaps::{describe, find_gaps, in_gap, median_spacing, short, Gap, GAP_FACTOR};
+use crate::messages::Messages;
 use crate::query_grid::{parse_step, per_segment, rate_grid, step_grid, Step};
 use crate::spline_args::SplineArgs;
 use crate::table_args::TableArgs;
@@ -25,8 +32,13 @@ error (where and how long) and bridged by the spline unless --max-gap leaves it 
 A parameter may decrease throughout (e.g. scans from 60° to −75° flexion): the output then
 runs in the same order. With --at, a `body` column in the query file gives each row's body.
 
+Several key tables (files, or folders: their .csv and .tsv files, sorted by name) are
+interpolated in parallel with --output-dir, each into DIR/<its name>.csv; a file that fails is
+reported and the others are written (exit code 1), with a closing line counting them.
+
 Examples:
   kinspline interpolate keys.csv --rate 100 -o dense.csv
+  kinspline interpolate trial1.csv trial2.csv scans/ --rate 100 --output-dir dense/
   kinspline interpolate scans.csv --by flexion_deg --step 1 --preset paper
   kinspline interpolate keys.csv --at frames.csv --velocities -o -
   kinspline interpolate sprint.csv --rate 120 --max-gap 0.1 --keep-gaps --gap-column
@@ -45,11 +57,18 @@ pub enum Form {
     Homogeneous,
 }
 
+/// The usage line: the single-file form as it always was (docs/errors.md and scripts quote it);
+/// clap would write `<KEYS>...`, and the batch form is in the help of KEYS and --output-dir
+/// and in the examples.
+const USAGE: &str = "kinspline interpolate <--at <AT>|--rate <RATE>|--step <STEP>|--per-segment <PER_SEGMENT>> <KEYS>";
+
 #[derive(clap::Args)]
-#[command(after_help = EXAMPLES, group(ArgGroup::new("queries").required(true).args(["at", "rate", "step", "per_segment"])))]
+#[command(override_usage = USAGE, after_help = EXAMPLES, group(ArgGroup::new("queries").required(true).args(["at", "rate", "step", "per_segment"])))]
 pub struct Args {
-    /// Pose table with the keys (`-` for standard input).
-    pub keys: String,
+    /// Pose table with the keys (`-` for standard input); or, with --output-dir, several
+    /// tables and folders (a folder's .csv and .tsv files, sorted by name, not its subfolders).
+    #[arg(required = true, value_name = "KEYS")]
+    pub keys: Vec<String>,
     /// Query parameters: a CSV file with a `time` column (or the `--by` column), and optionally
     /// a `body` column naming each row's body.
     #[arg(long)]
@@ -71,6 +90,10 @@ pub struct Args {
     /// Output file (`-` for standard output).
     #[arg(short, long, default_value = "-")]
     pub output: String,
+    /// Interpolate every key table given into this folder (created if missing), in parallel:
+    /// one output each, DIR/<the input's name without its extension>.csv.
+    #[arg(long, value_name = "DIR", conflicts_with = "output")]
+    pub output_dir: Option<PathBuf>,
     /// Add angular velocity (wx,wy,wz; space frame, rad per parameter unit) and linear velocity (vx,vy,vz).
     #[arg(long)]
     pub velocities: bool,
@@ -97,7 +120,8 @@ pub struct Args {
     pub gap_column: bool,
     #[command(flatten)]
     pub table: TableArgs,
-    /// Do not print the automatic choice (one line per body on standard error).
+    /// Do not print the automatic choice (one line per body on standard error), nor a batch's
+    /// closing line when every file was written.
     #[arg(long, short = 'q')]
     pub quiet: bool,
     /// Print the automatic choice's cross-validation table per body on standard error
@@ -122,8 +146,8 @@ const WRITE_QUEUE: usize = 2;
 const PROGRESS_MIN_ROWS: usize = 200_000;
 
 /// The `--at` file: its values with their rows, and each row's body if it has that column.
-struct Queries {
-    input: Input,
+pub(crate) struct Queries {
+    pub input: Input,
     values: Vec<(f64, usize)>,
     bodies: Option<Vec<String>>,
 }
@@ -141,24 +165,42 @@ pub(crate) type Failure = (usize, CliError);
 
 pub fn run(a: Args) -> Result<(), CliError> {
     check_arguments(&a)?;
-    let keys_in = Input::parse(&a.keys);
-    let file = keys_in.display_name();
-    let table = read_keys(&a, &keys_in, &file)?;
-    let queries = read_queries(&a, &table, &file)?;
-    let mut inputs = vec![&keys_in];
-    if let Some(q) = &queries {
+    let keys_in = match find_key_tables(&a.keys, a.output_dir.as_deref())? {
+        KeyTables::One(keys) => keys,
+        KeyTables::Batch { files, dir } => return crate::batch::run(&a, files, &dir),
+    };
+    let messages = Messages::Stderr;
+    let table = read_keys(&a, &keys_in, &keys_in.display_name(), &messages)?;
+    let queries = read_queries(&a)?;
+    interpolate_keys(&a, &keys_in, &table, queries.as_ref(), |inputs| Output::create(&a.output, inputs), &messages)
+}
+
+/// One key table interpolated into the output `open_output` opens (given the inputs it must
+/// not overwrite), its messages said to `messages`.
+pub(crate) fn interpolate_keys(
+    a: &Args,
+    keys: &Input,
+    table: &PoseTable,
+    queries: Option<&Queries>,
+    open_output: impl FnOnce(&[&Input]) -> Result<Output, OutputError>,
+    messages: &Messages,
+) -> Result<(), CliError> {
+    let file = keys.display_name();
+    check_query_bodies(queries, table, &file)?;
+    let mut inputs = vec![keys];
+    if let Some(q) = queries {
         inputs.push(&q.input);
     }
-    let out = Output::create(&a.output, &inputs)?;
+    let out = open_output(&inputs)?;
     let report = ChoiceReport { quiet: a.quiet, explain: a.explain };
-    let (splines, mut failures) = build_splines(&a.spline, &table, &file, report);
-    let plans = plan_bodies(&a, &table, splines, queries.as_ref(), &mut failures);
-    report_failures(a.keep_going, failures, table.bodies.len())?;
+    let (splines, mut failures) = build_splines(&a.spline, table, &file, report, messages);
+    let plans = plan_bodies(a, table, splines, queries, &mut failures);
+    report_failures(a.keep_going, failures, table.bodies.len(), messages)?;
     let failed = table.bodies.len() - plans.len();
     for p in &plans {
-        warn_gaps(&a, &file, p);
+        warn_gaps(a, &file, p, messages);
     }
-    write_rows(&a, &table, &plans, out)?;
+    write_rows(a, table, &plans, out, messages.live())?;
     if failed > 0 {
         return Err(CliError::Data(format!("{failed} of the bodies failed (listed above); the others were written")));
     }
@@ -182,46 +224,52 @@ fn check_arguments(a: &Args) -> Result<(), CliError> {
 }
 
 /// The key table, each body's reading errors kept with the body (so that --keep-going can
-/// write the others), with its warnings printed.
-fn read_keys(a: &Args, input: &Input, file: &str) -> Result<PoseTable, CliError> {
-    read_table(input, file, &kinspline_io::TableOptions { per_body_errors: true, ..a.table.options(&a.by)? })
+/// write the others), with its warnings said.
+pub(crate) fn read_keys(a: &Args, input: &Input, file: &str, messages: &Messages) -> Result<PoseTable, CliError> {
+    read_table(input, file, &kinspline_io::TableOptions { per_body_errors: true, ..a.table.options(&a.by)? }, messages)
 }
 
-/// Reads a pose table with the reader's errors (file, row, column) and its warnings on standard
-/// error. Shared with `kinspline view`.
+/// Reads a pose table with the reader's errors (file, row, column), its warnings said to
+/// `messages`. Shared with `kinspline view`.
 pub(crate) fn read_table(
     input: &Input,
     file: &str,
     options: &kinspline_io::TableOptions,
+    messages: &Messages,
 ) -> Result<PoseTable, CliError> {
     let table = read_pose_table(&input.read_all()?, file, options)?;
-    crate::table_warnings::warn(&table, file);
+    crate::table_warnings::warn(&table, file, messages);
     Ok(table)
 }
 
-/// The `--at` file, its `body` column checked against the keys' bodies.
-fn read_queries(a: &Args, table: &PoseTable, keys: &str) -> Result<Option<Queries>, CliError> {
+/// The `--at` file (read once, for every key table of a batch).
+pub(crate) fn read_queries(a: &Args) -> Result<Option<Queries>, CliError> {
     let Some(at) = a.at.as_deref() else { return Ok(None) };
     let input = Input::parse(at);
     let name = input.display_name();
     let bytes = input.read_all()?;
     let values = read_column(&bytes, &name, &a.by)?;
     let bodies = read_text_column(&bytes, "body");
-    if let Some(b) = &bodies {
-        if !table.has_body {
-            return Err(CliError::Usage(format!(
-                "{name} has a body column but {keys} has none: drop the column, or give keys with a body column"
-            )));
-        }
-        let known: Vec<&str> = table.bodies.iter().filter_map(|t| t.name.as_deref()).collect();
-        if let Some((body, (_, row))) = b.iter().zip(&values).find(|(b, _)| !known.contains(&b.as_str())) {
-            return Err(CliError::Data(format!(
-                "{name}:{row}: body '{body}' is not in {keys} (its bodies: {})",
-                known.join(", ")
-            )));
-        }
-    }
     Ok(Some(Queries { input, values, bodies }))
+}
+
+/// The query file's `body` column checked against the keys' bodies.
+fn check_query_bodies(queries: Option<&Queries>, table: &PoseTable, keys: &str) -> Result<(), CliError> {
+    let Some(Queries { input, values, bodies: Some(b) }) = queries else { return Ok(()) };
+    let name = input.display_name();
+    if !table.has_body {
+        return Err(CliError::Usage(format!(
+            "{name} has a body column but {keys} has none: drop the column, or give keys with a body column"
+        )));
+    }
+    let known: Vec<&str> = table.bodies.iter().filter_map(|t| t.name.as_deref()).collect();
+    if let Some((body, (_, row))) = b.iter().zip(values).find(|(b, _)| !known.contains(&b.as_str())) {
+        return Err(CliError::Data(format!(
+            "{name}:{row}: body '{body}' is not in {keys} (its bodies: {})",
+            known.join(", ")
+        )));
+    }
+    Ok(())
 }
 
 /// Every body's spline, built on all threads (every bad body is reported, not only the
@@ -231,6 +279,7 @@ pub(crate) fn build_splines(
     table: &PoseTable,
     file: &str,
     report: ChoiceReport,
+    messages: &Messages,
 ) -> (Vec<Option<KinematicSpline>>, Vec<Failure>) {
     type Built = (KinematicSpline, Option<kinspline::selection::Choice>);
     let built: Vec<Result<Built, CliError>> = table
@@ -253,7 +302,7 @@ pub(crate) fn build_splines(
         .enumerate()
         .map(|(i, (b, result))| match result {
             Ok((s, choice)) => {
-                report_choice(file, b, choice, report);
+                report_choice(file, b, choice, report, messages);
                 Some(s)
             }
             Err(e) => {
@@ -274,12 +323,18 @@ pub(crate) struct ChoiceReport {
 
 /// The configuration the default chose for a body: one line on standard error unless quiet (so
 /// it reaches batch logs), with `--explain` its cross-validation table.
-fn report_choice(file: &str, b: &BodyTrack, choice: Option<kinspline::selection::Choice>, report: ChoiceReport) {
+fn report_choice(
+    file: &str,
+    b: &BodyTrack,
+    choice: Option<kinspline::selection::Choice>,
+    report: ChoiceReport,
+    messages: &Messages,
+) {
     if let Some(c) = choice.filter(|_| !report.quiet) {
         let body = b.name.as_deref().map(|n| format!(" body {n}")).unwrap_or_default();
-        eprintln!("kinspline: {file}{body}: configuration chosen by cross-validation: {}", c.name);
+        messages.say(format_args!("{file}{body}: configuration chosen by cross-validation: {}", c.name));
         if report.explain {
-            eprint!("{}", explain_table(&c));
+            messages.continue_with(&explain_table(&c));
         }
     }
 }
@@ -332,7 +387,12 @@ fn body_queries(q: &Queries, body: Option<&str>) -> Vec<f64> {
 
 /// Fails unless every body worked, or --keep-going and some did (then lists the failed ones,
 /// in the table's order).
-pub(crate) fn report_failures(keep_going: bool, mut failures: Vec<Failure>, bodies: usize) -> Result<(), CliError> {
+pub(crate) fn report_failures(
+    keep_going: bool,
+    mut failures: Vec<Failure>,
+    bodies: usize,
+    messages: &Messages,
+) -> Result<(), CliError> {
     let count = failures.len();
     if count == 0 {
         return Ok(());
@@ -352,12 +412,12 @@ pub(crate) fn report_failures(keep_going: bool, mut failures: Vec<Failure>, bodi
             if ok > 0 { format!("\n(the other {ok} are fine: --keep-going writes them)") } else { String::new() };
         return Err(CliError::Data(format!("{summary}{hint}")));
     }
-    eprintln!("kinspline: {summary}\n(--keep-going: writing the other {ok})");
+    messages.say(format_args!("{summary}\n(--keep-going: writing the other {ok})"));
     Ok(())
 }
 
 /// The warning for a body's gaps: where, how long, and what was done with them.
-fn warn_gaps(a: &Args, file: &str, p: &Plan<'_>) {
+fn warn_gaps(a: &Args, file: &str, p: &Plan<'_>, messages: &Messages) {
     if p.gaps.is_empty() {
         return;
     }
@@ -371,7 +431,11 @@ fn warn_gaps(a: &Args, file: &str, p: &Plan<'_>) {
         (true, false) => "left empty (their queries are left out)",
         (true, true) => "written as NaN rows",
     };
-    eprintln!("kinspline: warning: {file}{whose}: {} gap(s) {rule}: {}; {action}", p.gaps.len(), describe(&p.gaps));
+    messages.say(format_args!(
+        "warning: {file}{whose}: {} gap(s) {rule}: {}; {action}",
+        p.gaps.len(),
+        describe(&p.gaps)
+    ));
 }
 
 /// How the rows are written.
@@ -395,11 +459,18 @@ fn output_form(a: &Args, table: &PoseTable) -> RotationForm {
 }
 
 /// Evaluates and writes every planned body: chunks are evaluated and formatted on all threads
-/// while a writer thread writes the previous ones, in order; commits the output.
-fn write_rows(a: &Args, table: &PoseTable, plans: &[Plan<'_>], mut out: Output) -> Result<(), CliError> {
+/// while a writer thread writes the previous ones, in order; commits the output. A progress bar
+/// is drawn for a long output if `progress` and standard error is a terminal.
+fn write_rows(
+    a: &Args,
+    table: &PoseTable,
+    plans: &[Plan<'_>],
+    mut out: Output,
+    progress: bool,
+) -> Result<(), CliError> {
     let form = output_form(a, table);
     let total: usize = plans.iter().map(|p| p.queries.len()).sum();
-    let bar = (std::io::stderr().is_terminal() && total >= PROGRESS_MIN_ROWS).then(|| {
+    let bar = (progress && std::io::stderr().is_terminal() && total >= PROGRESS_MIN_ROWS).then(|| {
         let b = indicatif::ProgressBar::new(total as u64);
         b.set_style(
             indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} rows {eta}").expect("valid template"),

@@ -66,7 +66,7 @@ pub fn run(a: Args) -> Result<(), CliError> {
     let input = Input::parse(&a.gold);
     let file = input.display_name();
     let table = read_pose_table(&input.read_all()?, &file, &a.table.options(&a.by)?)?;
-    crate::table_warnings::warn(&table, &file);
+    crate::table_warnings::warn(&table, &file, &crate::messages::Messages::Stderr);
     let configs = configurations(&a)?;
     let min_angle = a.spline.axis_min_angle.to_radians();
     // The tables go where they do not mix with the JSON.

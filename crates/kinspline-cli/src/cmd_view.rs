@@ -13,6 +13,7 @@ use serde_json::{json, Value};
 
 use crate::cmd_interpolate::{build_splines, read_table, report_failures, ChoiceReport};
 use crate::errors::{explain, CliError};
+use crate::messages::Messages;
 use crate::query_grid::{per_segment, rate_grid};
 use crate::spline_args::SplineArgs;
 use crate::view_page::{blob_page_bytes, page, shell_bytes, Blobs, MAX_PAGE_BYTES};
@@ -107,11 +108,12 @@ pub fn run(a: Args) -> Result<(), CliError> {
     check_options(&a)?;
     let keys_in = Input::parse(&a.keys);
     let file = keys_in.display_name();
-    let mut table = read_table(&keys_in, &file, &TableOptions { parameter: a.by.clone(), ..TableOptions::default() })?;
+    let options = TableOptions { parameter: a.by.clone(), ..TableOptions::default() };
+    let mut table = read_table(&keys_in, &file, &options, &Messages::Stderr)?;
     select_bodies(&mut table.bodies, &a.bodies, &file)?;
     let report = ChoiceReport { quiet: false, explain: false };
-    let (splines, failures) = build_splines(&a.spline, &table, &file, report);
-    report_failures(false, failures, table.bodies.len())?;
+    let (splines, failures) = build_splines(&a.spline, &table, &file, report, &Messages::Stderr);
+    report_failures(false, failures, table.bodies.len(), &Messages::Stderr)?;
     let splines: Vec<KinematicSpline> =
         splines.into_iter().map(|s| s.expect("no failure without keep-going")).collect();
     let grids: Vec<Vec<f64>> = splines

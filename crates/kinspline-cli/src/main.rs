@@ -4,6 +4,9 @@
 //!
 //! Exit codes: 0 success, 1 bad input data, 2 usage error, 3 file-system error.
 
+mod batch;
+mod batch_inputs;
+mod batch_outputs;
 mod cmd_bvh;
 mod cmd_continuity;
 mod cmd_demo;
@@ -18,6 +21,7 @@ mod cmd_view;
 mod errors;
 mod file_names;
 mod gaps;
+mod messages;
 mod query_grid;
 mod spline_args;
 mod table_args;

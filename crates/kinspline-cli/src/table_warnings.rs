@@ -2,6 +2,8 @@
 
 use kinspline_io::{PoseTable, RotationForm};
 
+use crate::messages::Messages;
+
 /// A quaternion table whose `qw` is below this in magnitude in every row is probably
 /// scalar-last (x,y,z,w) under scalar-first labels: |qw| < 0.1 means every rotation is within
 /// 11.5° of a half turn (2·acos 0.1 = 168.5°), which a real recording almost never is for its
@@ -9,28 +11,28 @@ use kinspline_io::{PoseTable, RotationForm};
 /// the rotation about the first axis stays small.
 pub const SCALAR_LAST_QW: f64 = 0.1;
 
-/// Prints the table's warnings on standard error: rotations normalised or orthonormalised,
-/// and likely scalar-last quaternions.
-pub fn warn(table: &PoseTable, file: &str) {
+/// Says the table's warnings: rotations normalised or orthonormalised, and likely scalar-last
+/// quaternions.
+pub fn warn(table: &PoseTable, file: &str, messages: &Messages) {
     if table.normalised > 0 {
-        eprintln!(
-            "kinspline: warning: {file}: {} quaternion(s) normalised (norm within {:e} of 1)",
+        messages.say(format_args!(
+            "warning: {file}: {} quaternion(s) normalised (norm within {:e} of 1)",
             table.normalised,
             kinspline_io::table::QUATERNION_NORM_TOLERANCE
-        );
+        ));
     }
     if table.orthonormalised > 0 {
-        eprintln!(
-            "kinspline: warning: {file}: {} rotation matrix(es) replaced by the nearest rotation",
+        messages.say(format_args!(
+            "warning: {file}: {} rotation matrix(es) replaced by the nearest rotation",
             table.orthonormalised
-        );
+        ));
     }
     if looks_scalar_last(table) {
-        eprintln!(
-            "kinspline: warning: {file}: |qw| < {SCALAR_LAST_QW} in every row (every rotation within 11.5° of a half turn): \
+        messages.say(format_args!(
+            "warning: {file}: |qw| < {SCALAR_LAST_QW} in every row (every rotation within 11.5° of a half turn): \
              the quaternions are probably scalar-last (x,y,z,w); kinspline reads qw,qx,qy,qz as scalar first, so name the \
              columns by what they hold"
-        );
+        ));
     }
 }
 

@@ -154,7 +154,13 @@ impl Output {
         if spec == "-" {
             return Ok(Output { target: Target::Stdout(BufWriter::new(io::stdout())), name: "<stdout>".into() });
         }
-        let dest = PathBuf::from(spec);
+        Output::create_file(Path::new(spec), inputs)
+    }
+
+    /// Opens the file `dest` for writing (a path whatever its spelling: `-` is a file named
+    /// `-` here), refusing it if it is the same file as one of `inputs`.
+    pub fn create_file(dest: &Path, inputs: &[&Input]) -> Result<Self, OutputError> {
+        let dest = dest.to_path_buf();
         let name = dest.display().to_string();
         if dest.is_dir() {
             return Err(OutputError::IsDirectory { path: name });
