@@ -45,7 +45,7 @@ pub fn find_key_tables(keys: &[String], output_dir: Option<&Path>) -> Result<Key
     };
     if keys == ["-"] {
         return Err(CliError::Usage(
-            "- (standard input) has no name to name an output in --output-dir after: use -o".into(),
+            "- (standard input) has no file name to name an output in --output-dir by: use -o".into(),
         ));
     }
     let mut files = Vec::new();
