@@ -2,18 +2,24 @@
 //! run would, into its own output in the `--output-dir` folder, several at once.
 //!
 //! The recipe ([`run`]): read the query file once (it applies to every table), name and check
-//! every output before anything is written, create the folder, then interpolate the files in
-//! parallel. Each file's messages are kept and printed as one block, in the order of the
-//! inputs, as soon as the files before it are done; a file that fails is reported in its
+//! every output before anything is written, create the folder, then interpolate the files,
+//! several at once. Each file's messages are kept and printed as one block, in the order of
+//! the inputs, as soon as the files before it are done; a file that fails is reported in its
 //! block and the others are still written; a closing line counts them (exit code 1 when any
 //! failed, as `--keep-going` does for bodies).
+//!
+//! The files are handed out in order to as many worker threads as rayon's pool has threads;
+//! each file's own parallel work (its bodies, its chunks of rows) runs on that pool. The
+//! workers are plain threads, not rayon tasks, so that a pool thread waiting inside one file
+//! never picks up another whole file (rayon's work stealing would), which would hold back the
+//! first file's output and every message block after it.
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
 
 use kinspline_io::{Input, Output};
-use rayon::prelude::*;
 
 use crate::batch_outputs::{plan_outputs, Job};
 use crate::cmd_interpolate::{interpolate_keys, read_keys, read_queries, Args, Queries};
@@ -30,37 +36,40 @@ pub fn run(a: &Args, files: Vec<PathBuf>, dir: &Path) -> Result<(), CliError> {
     let jobs = plan_outputs(files, dir, &others)?;
     std::fs::create_dir_all(dir)
         .map_err(|e| CliError::Io(format!("{}: cannot create the folder: {e}", dir.display())))?;
+    let next = AtomicUsize::new(0);
     let printer = Mutex::new(InOrder::default());
-    // `par_bridge` hands the files out in order, so the blocks are printed steadily.
-    let mut failed: Vec<usize> = jobs
-        .iter()
-        .enumerate()
-        .par_bridge()
-        .filter_map(|(i, job)| {
-            let input = Input::File(job.input.clone());
-            let messages = Messages::kept(&input.display_name());
-            let result = interpolate_file(a, &input, job, queries.as_ref(), &messages);
-            if let Err(e) = &result {
-                messages.say(e);
-            }
-            printer.lock().expect("printing does not panic").done(i, messages.into_text());
-            result.is_err().then_some(i)
-        })
-        .collect();
+    let failed = Mutex::new(Vec::new());
+    std::thread::scope(|scope| {
+        for _ in 0..rayon::current_num_threads().min(jobs.len()) {
+            scope.spawn(|| loop {
+                let i = next.fetch_add(1, Ordering::Relaxed);
+                let Some(job) = jobs.get(i) else { break };
+                let (block, ok) = interpolate_file(a, job, queries.as_ref());
+                if !ok {
+                    failed.lock().expect("no worker panicked").push(i);
+                }
+                printer.lock().expect("no worker panicked").done(i, block);
+            });
+        }
+    });
+    let mut failed = failed.into_inner().expect("no worker panicked");
     failed.sort_unstable();
     closing_line(a, &jobs, &failed, dir)
 }
 
-/// One file of the batch, read and written as a single-file run does.
-fn interpolate_file(
-    a: &Args,
-    input: &Input,
-    job: &Job,
-    queries: Option<&Queries>,
-    messages: &Messages,
-) -> Result<(), CliError> {
-    let table = read_keys(a, input, &input.display_name(), messages)?;
-    interpolate_keys(a, input, &table, queries, |inputs| Output::create_file(&job.output, inputs), messages)
+/// One file of the batch, read and written as a single-file run does: its block of messages
+/// (its failure last) and whether it was written.
+fn interpolate_file(a: &Args, job: &Job, queries: Option<&Queries>) -> (String, bool) {
+    let input = Input::File(job.input.clone());
+    let file = input.display_name();
+    let messages = Messages::kept(&file);
+    let result = read_keys(a, &input, &file, &messages).and_then(|table| {
+        interpolate_keys(a, &input, &table, queries, |inputs| Output::create_file(&job.output, inputs), &messages)
+    });
+    if let Err(e) = &result {
+        messages.say(e);
+    }
+    (messages.into_text(), result.is_ok())
 }
 
 /// `wrote 4 files to DIR` (unless --quiet), or the error `wrote 3 of 4 files to DIR; failed:
