@@ -12,7 +12,7 @@ use crate::spline_args::SplineArgs;
 const EXAMPLES: &str = "\
 For every interior knot (and a closed curve's closing knot): the jump of orientation (rad) and
 position, and the relative jumps |a − b|/max(|a|,|b|) of angular and linear velocity (and of
-angular and linear acceleration for the C² modes) between the two one-sided limits. The last
+angular and linear acceleration: zero for the C² modes, a jump for the C¹ ones) between the two one-sided limits. The last
 line per body states whether C¹ holds to --tolerance, at the knots and inside the segments:
 each segment is also sampled densely (64 intervals, the worst refined to 1.5e-11 of the
 segment) for jumps of position (relative to the largest key coordinate) and of linear velocity

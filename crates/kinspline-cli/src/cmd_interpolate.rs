@@ -11,7 +11,7 @@ use std::path::PathBuf;
 
 use clap::{ArgGroup, ValueEnum};
 use kinspline::KinematicSpline;
-use kinspline_io::table::{append_row, header_line, read_text_column};
+use kinspline_io::table::{append_row, extend_row, header_line, read_text_column};
 use kinspline_io::{
     read_column, read_pose_table, BodyTrack, Input, Output, OutputError, PoseTable, RotationForm, WriteRow,
 };
@@ -97,6 +97,16 @@ pub struct Args {
     /// Add angular velocity (wx,wy,wz; space frame, rad per parameter unit) and linear velocity (vx,vy,vz).
     #[arg(long)]
     pub velocities: bool,
+    /// Add angular acceleration (alphax,alphay,alphaz; space frame, rad per parameter unit²) and
+    /// the body origin's linear acceleration (ax,ay,az), analytic in every mode: exact inside a
+    /// segment; at a key the segment it starts (the C¹ modes' accelerations jump at keys, see
+    /// `kinspline continuity`). The linear one needs a translation of the body origin
+    /// (`--translation direct`) without re-timing.
+    #[arg(long)]
+    pub accelerations: bool,
+    /// Angular velocity and acceleration in the body frame (Rᵀω, Rᵀω̇) instead of the space frame.
+    #[arg(long)]
+    pub body_frame: bool,
     /// Rotation form of the output.
     #[arg(long, value_enum, default_value = "same")]
     pub rotation_form: Form,
@@ -365,6 +375,18 @@ fn plan_bodies<'a>(
                 continue;
             }
         }
+        if a.accelerations && spline.acceleration_on_segment(0, 0.0).and_then(|x| x.linear).is_none() {
+            let whose = track.name.as_deref().map(|n| format!(" (body {n})")).unwrap_or_default();
+            failures.push((
+                i,
+                CliError::Usage(format!(
+                    "--accelerations{whose}: the linear acceleration is defined for a translation of the body origin without re-timing, and this configuration's translation is {:?} with {:?} synchronisation: add --translation direct --sync off (or choose another --preset)",
+                    spline.options().translation,
+                    spline.options().synchronisation
+                )),
+            ));
+            continue;
+        }
         let limit = a.max_gap.unwrap_or(GAP_FACTOR * median_spacing(&track.times));
         let gaps = find_gaps(&track.times, &track.rows, limit);
         if a.max_gap.is_some() && !a.keep_gaps {
@@ -443,6 +465,10 @@ struct RowFormat<'a> {
     body: Option<&'a str>,
     form: RotationForm,
     velocities: bool,
+    /// Angular and linear acceleration columns after the pose (and velocities).
+    accelerations: bool,
+    /// Angular velocity and acceleration in the body frame.
+    body_frame: bool,
     gaps: &'a [Gap],
     nan_in_gaps: bool,
     gap_column: bool,
@@ -479,7 +505,8 @@ fn write_rows(
     });
     let name = out.name().to_string();
     let gap = if a.gap_column { ",gap" } else { "" };
-    writeln!(out, "{}{gap}", header_line(&table.parameter, form, table.has_body, a.velocities))
+    let accelerations = if a.accelerations { ",alphax,alphay,alphaz,ax,ay,az" } else { "" };
+    writeln!(out, "{}{accelerations}{gap}", header_line(&table.parameter, form, table.has_body, a.velocities))
         .map_err(|e| write_error(&name, e))?;
     let out = std::thread::scope(|scope| -> Result<Output, CliError> {
         let (tx, rx) = std::sync::mpsc::sync_channel::<Vec<Vec<u8>>>(WRITE_QUEUE);
@@ -497,6 +524,8 @@ fn write_rows(
                 body: p.track.name.as_deref(),
                 form,
                 velocities: a.velocities,
+                accelerations: a.accelerations,
+                body_frame: a.body_frame,
                 gaps: &p.gaps,
                 nan_in_gaps: a.keep_gaps,
                 gap_column: a.gap_column,
@@ -542,7 +571,7 @@ fn nan_pose() -> Isometry3<f64> {
 /// The rows of `chunk` evaluated and formatted on all threads, as texts in order.
 fn format_chunk(spline: &KinematicSpline, chunk: &[f64], rf: &RowFormat<'_>) -> Result<Vec<Vec<u8>>, kinspline::Error> {
     let nan = nan_pose();
-    let nan_velocity = Vector3::repeat(f64::NAN);
+    let nan_vector = Vector3::repeat(f64::NAN);
     chunk
         .par_chunks(PAR_ROWS)
         .map(|ts| {
@@ -551,8 +580,17 @@ fn format_chunk(spline: &KinematicSpline, chunk: &[f64], rf: &RowFormat<'_>) -> 
                 let inside = !rf.gaps.is_empty() && in_gap(rf.gaps, t);
                 let empty = inside && rf.nan_in_gaps;
                 let (pose, velocity) =
-                    if empty { (&nan, velocity.map(|_| (nan_velocity, nan_velocity))) } else { (pose, velocity) };
+                    if empty { (&nan, velocity.map(|_| (nan_vector, nan_vector))) } else { (pose, velocity) };
+                let to_frame = |w: Vector3<f64>| if rf.body_frame { pose.rotation.inverse() * w } else { w };
+                let velocity = velocity.map(|(w, v)| (to_frame(w), v));
                 append_row(&mut text, rf.form, &WriteRow { body: rf.body, t, pose, velocity });
+                if rf.accelerations {
+                    let acc = if empty { None } else { spline.acceleration(t).ok().flatten() };
+                    let alpha = acc.map_or(nan_vector, |x| to_frame(x.angular));
+                    let linear = acc.and_then(|x| x.linear).unwrap_or(nan_vector);
+                    let values: Vec<f64> = alpha.iter().chain(linear.iter()).copied().collect();
+                    extend_row(&mut text, &values);
+                }
                 if rf.gap_column {
                     text.pop();
                     text.extend_from_slice(if inside { b",1\n" } else { b",0\n" });

@@ -228,3 +228,69 @@ fn bvh_rate_gives_exact_times() {
     assert!((last(&[]) - 993.0 * 0.0083333).abs() < 1e-12);
     kinspline().args(["bvh", p.to_str().unwrap(), "--rate", "0"]).assert().code(2);
 }
+
+/// Issue 15, item 7: `interpolate --accelerations` writes the analytic angular and linear
+/// accelerations, which agree with the differences of the written velocities inside the
+/// segments in a C¹ mode; `--body-frame` gives `Rᵀω` and `Rᵀω̇`; a configuration without a
+/// body-origin curve (the paper's helical translation) is refused with the way out.
+#[test]
+fn interpolate_writes_accelerations_in_a_c1_mode() {
+    let d = tempfile::tempdir().unwrap();
+    let keys = d.path().join("keys.csv");
+    let mut text = String::from("time,qw,qx,qy,qz,x,y,z\n");
+    for i in 0..8 {
+        let t = i as f64 * 0.25 + if i % 2 == 1 { 0.05 } else { 0.0 };
+        let m = motion(t);
+        let (q, p) = (m.rotation, m.translation.vector);
+        text += &format!("{t},{},{},{},{},{},{},{}\n", q.w, q.i, q.j, q.k, p.x, p.y, p.z);
+    }
+    std::fs::write(&keys, text).unwrap();
+    let k = keys.to_str().unwrap();
+    let rows = |extra: &[&str]| -> Vec<Vec<f64>> {
+        let mut args =
+            vec!["interpolate", k, "--rate", "10000", "--preset", "time-aware", "--velocities", "--accelerations"];
+        args.extend_from_slice(extra);
+        let out = stdout(&args);
+        let mut lines = out.lines();
+        assert_eq!(lines.next().unwrap(), "time,qw,qx,qy,qz,x,y,z,wx,wy,wz,vx,vy,vz,alphax,alphay,alphaz,ax,ay,az");
+        lines.map(|l| l.split(',').map(|x| x.parse().unwrap()).collect()).collect()
+    };
+    let space = rows(&[]);
+    let h = 1e-4;
+    let knots: Vec<f64> = (0..8).map(|i| i as f64 * 0.25 + if i % 2 == 1 { 0.05 } else { 0.0 }).collect();
+    let mut checked = 0;
+    for w in space.windows(3) {
+        let (a, b, c) = (&w[0], &w[1], &w[2]);
+        // Central differences only where the three rows lie in one segment.
+        if knots.iter().any(|&k| a[0] < k + 1e-9 && k < c[0] + 1e-9) {
+            continue;
+        }
+        for j in 0..6 {
+            let fd = (c[8 + j] - a[8 + j]) / (2.0 * h);
+            let analytic = b[14 + j];
+            assert!(
+                (fd - analytic).abs() < 1e-3 * analytic.abs().max(1.0),
+                "t = {}: column {j}: {fd} vs {analytic}",
+                b[0]
+            );
+        }
+        checked += 1;
+    }
+    assert!(checked > 15_000, "{checked} rows checked");
+    // Body frame: Rᵀω and Rᵀω̇.
+    let body = rows(&["--body-frame"]);
+    for (s, b) in space.iter().zip(&body).step_by(997) {
+        let q = UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(s[1], s[2], s[3], s[4]));
+        for (col, name) in [(8, "ω"), (14, "ω̇")] {
+            let want = q.inverse() * Vector3::new(s[col], s[col + 1], s[col + 2]);
+            let got = Vector3::new(b[col], b[col + 1], b[col + 2]);
+            assert!((want - got).norm() < 1e-9 * want.norm().max(1.0), "{name} at {}", s[0]);
+        }
+    }
+    kinspline()
+        .args(["interpolate", k, "--rate", "10", "--preset", "paper", "--accelerations"])
+        .assert()
+        .code(2)
+        .stdout("")
+        .stderr(predicate::str::contains("--accelerations: the linear acceleration is defined for a translation of the body origin without re-timing").and(predicate::str::contains("add --translation direct --sync off")));
+}

@@ -2,14 +2,14 @@
 //! GIL released while it builds and evaluates (several Python threads may evaluate one spline
 //! at once: it is immutable).
 
-use kinspline::{KinematicSpline, RotationMode};
+use kinspline::KinematicSpline;
 use nalgebra::Isometry3;
 use numpy::{PyArrayDyn, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyFloat, PyInt, PyTuple};
 
 use crate::arrays::{f64_array, output, values, with_last, with_values, Keys};
-use crate::errors::{input_error, to_py, UnsupportedError};
+use crate::errors::{input_error, to_py};
 use crate::options::{describe, SplineKeywords};
 
 /// A smooth rigid-body motion through key poses (Coburn & Crisco's method and its fixes).
@@ -237,35 +237,25 @@ impl Spline {
         PyTuple::new(py, [output(py, shape3.clone(), w), output(py, shape3.clone(), wb), output(py, shape3, v)])
     }
 
-    /// Angular and linear accelerations at `t`, where the configuration has them analytically.
+    /// Angular and linear accelerations at `t`, analytic in every mode.
     ///
-    /// Defined for the C² rotation (``rotation="c2"``); the linear acceleration also needs the
-    /// C² cubic translation of the body origin without re-timing.
+    /// Within a segment the exact second derivative; at a key the value of the segment it
+    /// starts. The C¹ modes' accelerations jump at the keys (``kinspline continuity`` reports
+    /// by how much); the C² mode's (``rotation="c2"`` with the cubic translation) do not.
     ///
     /// Returns
     /// -------
     /// angular : ndarray, shape t.shape + (3,)
-    ///     Angular acceleration in the global frame.
+    ///     Angular acceleration in the global frame, per parameter unit squared.
     /// linear : ndarray, shape t.shape + (3,), or None
-    ///     Acceleration of the body origin, None where not defined.
-    ///
-    /// Raises
-    /// ------
-    /// UnsupportedError
-    ///     For a C¹ rotation (no analytic second derivative).
+    ///     Acceleration of the body origin: for a translation of the body origin
+    ///     (``translation="direct"``) without re-timing (``sync="off"``); None for the helical
+    ///     and screw translations and with re-timing.
     fn accelerations<'py>(
         &self,
         py: Python<'py>,
         t: &Bound<'py, PyAny>,
     ) -> PyResult<(Bound<'py, PyAny>, Option<Bound<'py, PyAny>>)> {
-        if self.inner.options().rotation != RotationMode::C2 {
-            return Err(input_error::<UnsupportedError>(
-                "accelerations are defined for the C² rotation only (rotation='c2'); this spline's rotation is C¹"
-                    .into(),
-                None,
-                "Unsupported",
-            ));
-        }
         let (shape, acc) =
             self.eval(py, t, |s, ts| ts.iter().map(|&x| s.acceleration(x)).collect::<Result<Vec<_>, _>>())?;
         let mut angular = Vec::with_capacity(3 * acc.len());

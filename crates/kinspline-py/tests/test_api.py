@@ -104,10 +104,21 @@ def test_accelerations_where_defined(keys):
     wm, _, vm = s.velocities(t - h)
     np.testing.assert_allclose(alpha, (wp - wm) / (2 * h), rtol=1e-4, atol=1e-4)
     np.testing.assert_allclose(a, (vp - vm) / (2 * h), rtol=1e-4, atol=1e-3)
-    with pytest.raises(kinspline.UnsupportedError):
-        kinspline.Spline(times, q, d, preset="time-aware").accelerations(t)
+    # Every mode has them (issue 15, item 7): a C¹ one inside its segments (its acceleration
+    # jumps at the keys, so the differences are taken away from them).
+    t = t[np.min(np.abs(t[:, None] - np.asarray(times)[None, :]), axis=1) > 10 * h]
+    for preset in ("time-aware", "default", "paper", "screw"):
+        c1 = kinspline.Spline(times, q, d, preset=preset)
+        alpha1, a1 = c1.accelerations(t)
+        wp, _, vp = c1.velocities(t + h)
+        wm, _, vm = c1.velocities(t - h)
+        np.testing.assert_allclose(alpha1, (wp - wm) / (2 * h), rtol=1e-4, atol=1e-4, err_msg=preset)
+        if preset in ("time-aware", "default"):
+            np.testing.assert_allclose(a1, (vp - vm) / (2 * h), rtol=1e-4, atol=1e-3, err_msg=preset)
+        else:
+            assert a1 is None, preset
     alpha_h, linear = kinspline.Spline(times, q, d, preset="c2", translation="helical").accelerations(t)
-    assert linear is None and alpha_h.shape == (25, 3)
+    assert linear is None and alpha_h.shape == (len(t), 3)
 
 
 def test_rotation_returns_scipy_rotations(keys):

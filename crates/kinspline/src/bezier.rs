@@ -25,7 +25,8 @@ use crate::kernels::{
     slerp_lanes, Quats, Vecs,
 };
 use crate::lie::{
-    left_jacobian, left_jacobian_derivative, left_jacobian_inverse, right_jacobian, right_jacobian_inverse, rotate_inv,
+    left_jacobian, left_jacobian_derivative, left_jacobian_inverse, right_jacobian, right_jacobian_derivative_along,
+    right_jacobian_inverse, rotate_inv,
 };
 use crate::slerp::{from_rotvec, rotvec, slerp};
 
@@ -76,6 +77,66 @@ fn interpolate_jet(a: &Jet, b: &Jet, s: f64, with_translation: bool) -> Jet {
     let p = a.p + a.q * sv;
     let v = a.v + a.q * (a.w.cross(&sv) + svd);
     Jet { q, w, p, v }
+}
+
+/// A rotation of the curve with its first two derivatives in `s`: orientation `q`, body angular
+/// velocity `w` and its derivative `wd` (body frame; the space-frame angular acceleration is
+/// `R(q) wd`, since `d(R w)/ds = R (w × w) + R ẇ`).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct RotationJet2 {
+    pub q: UnitQuaternion<f64>,
+    pub w: Vector3<f64>,
+    pub wd: Vector3<f64>,
+}
+
+/// Slerp `a (a⁻¹ b)^s` of two moving rotations with its first and second derivatives in `s`:
+/// the rotation part of [`interpolate_jet`] differentiated once more. With `c = a⁻¹ b`,
+/// `l = log c`, `u = s l`:
+///
+/// ```text
+/// ω_c = ω_b − R_cᵀ ω_a                 ω̇_c = ω̇_b − R_cᵀ ω̇_a + ω_c × (R_cᵀ ω_a)
+/// l̇ = J_r⁻¹(l) ω_c                     l̈ = J_r⁻¹(l) (ω̇_c − dJ_r(l)[l̇] l̇)
+/// u̇ = l + s l̇                          ü = 2 l̇ + s l̈
+/// ω = R_uᵀ ω_a + J_r(u) u̇              ω̇ = R_uᵀ ω̇_a − ω_u × (R_uᵀ ω_a) + dJ_r(u)[u̇] u̇ + J_r(u) ü
+/// ```
+///
+/// with `ω_u = J_r(u) u̇` the body rate of `exp(u)` (`Ṙᵀ = −[ω]× Rᵀ` for a body rate `ω`;
+/// `d(J⁻¹) = −J⁻¹ dJ J⁻¹`; Barfoot 2017, §7.1.3, for the Jacobians).
+fn interpolate_rotation_jet2(a: &RotationJet2, b: &RotationJet2, s: f64) -> RotationJet2 {
+    let qc = a.q.inverse() * b.q;
+    let wa_c = rotate_inv(&qc, &a.w);
+    let wc = b.w - wa_c;
+    let wcd = b.wd - rotate_inv(&qc, &a.wd) + wc.cross(&wa_c);
+    let l = rotvec(&qc);
+    let jinv = right_jacobian_inverse(&l);
+    let ld = jinv * wc;
+    let ldd = jinv * (wcd - right_jacobian_derivative_along(&l, &ld));
+    let u = l * s;
+    let ud = l + ld * s;
+    let udd = ld * 2.0 + ldd * s;
+    let eu = from_rotvec(&u);
+    let jr = right_jacobian(&u);
+    let wu = jr * ud;
+    let wa_u = rotate_inv(&eu, &a.w);
+    RotationJet2 {
+        q: a.q * eu,
+        w: wa_u + wu,
+        wd: rotate_inv(&eu, &a.wd) - wu.cross(&wa_u) + right_jacobian_derivative_along(&u, &ud) + jr * udd,
+    }
+}
+
+/// de Casteljau evaluation of a rotation Bézier segment (Eq. 5) with the first and second
+/// derivatives in `s` ([`interpolate_rotation_jet2`] at every level; the control points are
+/// fixed).
+pub(crate) fn rotation_jet2(c: &[UnitQuaternion<f64>; 4], s: f64) -> RotationJet2 {
+    let fixed = |q: &UnitQuaternion<f64>| RotationJet2 { q: *q, w: Vector3::zeros(), wd: Vector3::zeros() };
+    let [c0, c1, c2, c3] = c.map(|q| fixed(&q));
+    let p1 = interpolate_rotation_jet2(&c0, &c1, s);
+    let p2 = interpolate_rotation_jet2(&c1, &c2, s);
+    let p3 = interpolate_rotation_jet2(&c2, &c3, s);
+    let p4 = interpolate_rotation_jet2(&p1, &p2, s);
+    let p5 = interpolate_rotation_jet2(&p2, &p3, s);
+    interpolate_rotation_jet2(&p4, &p5, s)
 }
 
 /// The rotation part of [`interpolate_jet`] (the same formulas) through the fast kernels, lane
@@ -135,6 +196,13 @@ impl BezierSegment {
         let p4 = interpolate_rotation_jet(&p1, &p2, s);
         let p5 = interpolate_rotation_jet(&p2, &p3, s);
         interpolate_rotation_jet(&p4, &p5, s)
+    }
+
+    /// The orientation with its first two derivatives in `s` ([`rotation_jet2`]; the last
+    /// control point rebuilt from the last leg, `c₂ exp(L₂)`).
+    pub fn rotation_jet2(&self, s: f64) -> RotationJet2 {
+        let c3 = self.c[2] * kernels::exp(&self.legs[2]);
+        rotation_jet2(&[self.c[0], self.c[1], self.c[2], c3], s)
     }
 
     /// The angular speeds `|ω(s)|` (per unit `s`) at `L` parameters: [`Self::rotation_jet_lanes`]

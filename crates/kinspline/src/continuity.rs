@@ -1,5 +1,5 @@
-//! Continuity at the knots and inside the segments: the jumps of pose, velocity and (for C²
-//! modes) acceleration between the two one-sided limits at every knot, the check behind the
+//! Continuity at the knots and inside the segments: the jumps of pose, velocity and
+//! acceleration between the two one-sided limits at every knot, the check behind the
 //! paper's "C¹-continuity was verified for all interpolated curves"; and, by dense sampling with
 //! refinement ([`interior`]), jumps of position and linear velocity *inside* a segment, which a
 //! check at the knots alone cannot see.
@@ -25,7 +25,8 @@ pub struct KnotContinuity {
     pub angular_velocity_jump: f64,
     /// Relative jump of the linear velocity of the body origin.
     pub linear_velocity_jump: f64,
-    /// Relative jump of the angular acceleration, for C² modes.
+    /// Relative jump of the angular acceleration (0 to rounding for the C² modes; the C¹ modes'
+    /// accelerations jump).
     pub angular_acceleration_jump: Option<f64>,
     /// Relative jump of the linear acceleration, where the mode has it analytically.
     pub linear_acceleration_jump: Option<f64>,

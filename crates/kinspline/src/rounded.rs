@@ -179,6 +179,30 @@ impl RoundedRotation {
         (self.keys[k] * kernels::exp(&r), crate::lie::right_jacobian(&r) * r1 * h)
     }
 
+    /// [`Self::jet`] with the derivative of the body angular velocity (per unit `s²`): `0` on a
+    /// chord (the slerp turns at a constant body rate), `dJ_r(r)[ṙ] ṙ + J_r(r) r̈` in a corner.
+    pub fn jet2(&self, i: usize, s: f64) -> (UnitQuaternion<f64>, Vector3<f64>, Vector3<f64>) {
+        let h = self.h[i];
+        let (k, tau, w_in, w_out) = match place(s, h, self.extents[i].1, self.extents[i + 1].0) {
+            Place::Chord { .. } => {
+                let (q, w) = self.jet(i, s);
+                return (q, w, Vector3::zeros());
+            }
+            Place::Start(tau) => {
+                let (a, b) = self.rates_at(i);
+                (i, tau, a, b)
+            }
+            Place::End(tau) => {
+                let (a, b) = self.rates_at(i + 1);
+                (i + 1, tau, a, b)
+            }
+        };
+        let (r, r1, r2) = corner(tau, self.extents[k], &w_in, &w_out);
+        let jr = crate::lie::right_jacobian(&r);
+        let wd = (crate::lie::right_jacobian_derivative_along(&r, &r1) + jr * r2) * (h * h);
+        (self.keys[k] * kernels::exp(&r), jr * r1 * h, wd)
+    }
+
     /// The orientation on segment `i` at `s` ([`Self::jet`] without the velocity).
     pub fn value(&self, i: usize, s: f64) -> UnitQuaternion<f64> {
         self.jet(i, s).0

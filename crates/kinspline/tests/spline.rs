@@ -198,18 +198,23 @@ fn analytic_derivatives_match_central_differences() {
                 v_fd
             );
             assert!((x.body_angular_velocity - x.pose.rotation.inverse() * x.angular_velocity).norm() < 1e-12);
-            if let Some(acc) = s.acceleration(t).unwrap() {
-                let wa = s.sample(t - h).unwrap().angular_velocity;
-                let wb = s.sample(t + h).unwrap().angular_velocity;
-                assert!(
-                    (acc.angular - (wb - wa) / (2.0 * h)).norm() < 1e-5 * acc.angular.norm().max(1.0),
-                    "{name} α at {t}"
-                );
-                if let Some(l) = acc.linear {
-                    let va = s.sample(t - h).unwrap().linear_velocity;
-                    let vb = s.sample(t + h).unwrap().linear_velocity;
-                    assert!((l - (vb - va) / (2.0 * h)).norm() < 1e-5 * l.norm().max(1.0), "{name} a at {t}");
-                }
+            // Accelerations in every mode (issue 15, item 7): the angular one always, the linear
+            // one for a body-origin curve that is not re-timed.
+            let acc = s.acceleration(t).unwrap().expect("every mode has accelerations");
+            let wa = s.sample(t - h).unwrap().angular_velocity;
+            let wb = s.sample(t + h).unwrap().angular_velocity;
+            assert!(
+                (acc.angular - (wb - wa) / (2.0 * h)).norm() < 1e-5 * acc.angular.norm().max(1.0),
+                "{name} α at {t}: {} vs {}",
+                acc.angular,
+                (wb - wa) / (2.0 * h)
+            );
+            let body_origin = o.translation == TranslationMode::Direct && o.synchronisation == Synchronisation::Off;
+            assert_eq!(acc.linear.is_some(), body_origin, "{name}: linear acceleration where defined");
+            if let Some(l) = acc.linear {
+                let va = s.sample(t - h).unwrap().linear_velocity;
+                let vb = s.sample(t + h).unwrap().linear_velocity;
+                assert!((l - (vb - va) / (2.0 * h)).norm() < 1e-5 * l.norm().max(1.0), "{name} a at {t}");
             }
         }
     }

@@ -28,7 +28,7 @@ pub use read::{
     nearest_rotation, read_pose_table, TableOptions, HOMOGENEOUS_ROW_TOLERANCE, MATRIX_ORTHONORMAL_TOLERANCE,
     QUATERNION_NORM_TOLERANCE,
 };
-pub use write::{append_row, format_row, header_line, write_pose_table, WriteRow};
+pub use write::{append_row, extend_row, format_row, header_line, write_pose_table, WriteRow};
 
 /// How a table gives its rotations.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -99,6 +99,25 @@ pub fn format_row(line: &mut Vec<u8>, form: RotationForm, row: &WriteRow<'_>) {
     append_row(line, form, row);
 }
 
+/// Appends `values` as further fields to the row `append_row` just wrote (before its line end):
+/// columns a command adds after the pose (accelerations), each as its shortest round-trip
+/// decimal.
+pub fn extend_row(out: &mut Vec<u8>, values: &[f64]) {
+    if values.is_empty() {
+        return;
+    }
+    let ended = out.last() == Some(&b'\n');
+    if ended {
+        out.pop();
+    }
+    for &v in values {
+        push_num(out, v);
+    }
+    if ended {
+        out.push(b'\n');
+    }
+}
+
 /// Appends one row, with its line end, to `out` (UTF-8 text).
 pub fn append_row(out: &mut Vec<u8>, form: RotationForm, row: &WriteRow<'_>) {
     use std::io::Write as _;

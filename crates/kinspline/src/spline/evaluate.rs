@@ -35,8 +35,13 @@ impl KinematicSpline {
         Ok(self.sample_on_segment(i, s))
     }
 
-    /// Angular (and, for the C² cubic body-origin spline, linear) acceleration at `t`, for
-    /// [`RotationMode::C2`](crate::RotationMode::C2); `None` for the C¹ modes.
+    /// Angular acceleration (global frame) at `t`, in every rotation mode, and the body origin's
+    /// linear acceleration where the translation is a curve of the body origin that is not
+    /// re-timed (`None` for the helical and screw translations and for Eq. 6 re-timing); per
+    /// parameter unit squared. Within a segment it is the exact second derivative; at a knot it
+    /// is the one-sided value of the segment the knot starts (the C¹ modes' accelerations jump
+    /// at knots: [`crate::continuity`] reports by how much; the C² modes' do not). Always
+    /// `Some`: the `Option` is kept for compatibility.
     pub fn acceleration(&self, t: f64) -> Result<Option<Acceleration>, Error> {
         let (i, s) = self.locate(t)?;
         Ok(self.acceleration_on_segment(i, s))
@@ -44,16 +49,30 @@ impl KinematicSpline {
 
     /// [`KinematicSpline::acceleration`] on segment `i` at `s ∈ [0, 1]` (one-sided at knots).
     pub fn acceleration_on_segment(&self, i: usize, s: f64) -> Option<Acceleration> {
-        let RotationCurve::Cubic(c) = &self.rotation else {
-            return None;
-        };
         let dt = self.knots[i + 1] - self.knots[i];
-        let j = c[i].jet(s);
+        let (q, wd) = match &self.rotation {
+            RotationCurve::Cubic(c) => {
+                let j = c[i].jet(s);
+                (j.q, j.wd)
+            }
+            RotationCurve::Bezier(c) => {
+                let j = c[i].rotation_jet2(s);
+                (j.q, j.wd)
+            }
+            RotationCurve::Rounded(c) => {
+                let (q, _, wd) = c.jet2(i, s);
+                (q, wd)
+            }
+            RotationCurve::Screw(c) => {
+                let j = bezier::rotation_jet2(&c[i].map(|x| x.rotation), s);
+                (j.q, j.wd)
+            }
+        };
         let linear = match (&self.translation, &self.retiming) {
             (TranslationCurve::Direct(curve), None) => Some(curve.eval(i, s).2 / (dt * dt)),
             _ => None,
         };
-        Some(Acceleration { angular: j.q * j.wd / (dt * dt), linear })
+        Some(Acceleration { angular: q * wd / (dt * dt), linear })
     }
 
     /// The pose and its first derivatives at segment `i`, parameter `s ∈ [0, 1]`: the one-sided

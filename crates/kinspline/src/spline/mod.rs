@@ -53,13 +53,14 @@ pub struct Sample {
     pub linear_velocity: Vector3<f64>,
 }
 
-/// Second derivatives, where the mode has them analytically ([`RotationMode::C2`](crate::RotationMode::C2)).
+/// Second derivatives ([`KinematicSpline::acceleration`]), analytic in every mode.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Acceleration {
-    /// Angular acceleration in the global frame, `ω̇`.
+    /// Angular acceleration in the global frame, `ω̇` (every rotation mode).
     pub angular: Vector3<f64>,
-    /// Acceleration of the body origin (`None` unless the translation is the C² cubic spline of
-    /// the body origin without re-timing).
+    /// Acceleration of the body origin: for a translation that is a curve of the body origin
+    /// (`TranslationMode::Direct`) without re-timing; `None` for the helical and screw
+    /// translations and with Eq. 6 re-timing.
     pub linear: Option<Vector3<f64>>,
 }
 
