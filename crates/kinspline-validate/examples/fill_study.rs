@@ -189,14 +189,17 @@ fn place_gaps(complete: &[bool], reference: usize, len: usize, count: usize, rng
     chosen
 }
 
+/// One row of the per-cluster table: cluster, whole cluster hidden (0/1), gap length, the mean
+/// error per method, and the configuration the default chose.
+type ClusterRow = (String, usize, usize, Vec<Option<f64>>, String);
+
 fn main() {
     let Some(dir) = kinspline_io::shared_data_dir() else { return };
     // (whole cluster?, gap index) → tally.
     let recordings = ["Optotrak", "OptiTrack", "Vicon"];
     // (recording, whole cluster?, gap index) → tally.
     let mut pooled: Vec<Vec<Vec<Tally>>> = vec![vec![vec![Tally::default(); GAPS.len()]; 2]; recordings.len()];
-    // (cluster, whole cluster?, gap length, mean per method, the default's choice).
-    let mut per_cluster: Vec<(String, usize, usize, Vec<Option<f64>>, String)> = Vec::new();
+    let mut per_cluster: Vec<ClusterRow> = Vec::new();
     let mut gaps_hidden = vec![vec![vec![0usize; GAPS.len()]; 2]; recordings.len()];
     let mut cache: Option<(&str, MarkerTrial)> = None;
     for (ci, c) in clusters().iter().enumerate() {
