@@ -120,6 +120,13 @@ pub(crate) fn place(s: f64, h: f64, after: f64, before: f64) -> Place {
     }
 }
 
+/// Where a parameter of a segment lies ([`RoundedRotation`]): on the chord at `τ` from `key`,
+/// or in the corner of `key` at `τ`, between the rates `w_in` and `w_out`.
+enum At {
+    Chord { key: usize, tau: f64 },
+    Corner { key: usize, tau: f64, w_in: Vector3<f64>, w_out: Vector3<f64> },
+}
+
 /// A rotation by piecewise slerp with rounded corners.
 #[derive(Clone, Debug)]
 pub(crate) struct RoundedRotation {
@@ -157,23 +164,31 @@ impl RoundedRotation {
         (before, after)
     }
 
+    /// Where `s` of segment `i` lies: on the chord, or in the corner of a key with the rates
+    /// before and after it.
+    fn at(&self, i: usize, s: f64) -> At {
+        match place(s, self.h[i], self.extents[i].1, self.extents[i + 1].0) {
+            Place::Chord { from_end, tau } => At::Chord { key: i + usize::from(from_end), tau },
+            Place::Start(tau) => {
+                let (w_in, w_out) = self.rates_at(i);
+                At::Corner { key: i, tau, w_in, w_out }
+            }
+            Place::End(tau) => {
+                let (w_in, w_out) = self.rates_at(i + 1);
+                At::Corner { key: i + 1, tau, w_in, w_out }
+            }
+        }
+    }
+
     /// The orientation and the body angular velocity (per unit `s`) on segment `i` at `s`: for
     /// `q = qₖ exp(r)` the body rate is `J_r(r) ṙ` (Barfoot 2017, §7.1.3).
     pub fn jet(&self, i: usize, s: f64) -> (UnitQuaternion<f64>, Vector3<f64>) {
         let h = self.h[i];
-        let (k, tau, w_in, w_out) = match place(s, h, self.extents[i].1, self.extents[i + 1].0) {
-            Place::Chord { from_end, tau } => {
-                let k = i + usize::from(from_end);
-                return (self.keys[k] * kernels::exp(&(self.rates[i] * tau)), self.rates[i] * h);
+        let (k, tau, w_in, w_out) = match self.at(i, s) {
+            At::Chord { key, tau } => {
+                return (self.keys[key] * kernels::exp(&(self.rates[i] * tau)), self.rates[i] * h)
             }
-            Place::Start(tau) => {
-                let (a, b) = self.rates_at(i);
-                (i, tau, a, b)
-            }
-            Place::End(tau) => {
-                let (a, b) = self.rates_at(i + 1);
-                (i + 1, tau, a, b)
-            }
+            At::Corner { key, tau, w_in, w_out } => (key, tau, w_in, w_out),
         };
         let (r, r1, _) = corner(tau, self.extents[k], &w_in, &w_out);
         (self.keys[k] * kernels::exp(&r), crate::lie::right_jacobian(&r) * r1 * h)
@@ -183,19 +198,9 @@ impl RoundedRotation {
     /// chord (the slerp turns at a constant body rate), `dJ_r(r)[ṙ] ṙ + J_r(r) r̈` in a corner.
     pub fn jet2(&self, i: usize, s: f64) -> (UnitQuaternion<f64>, Vector3<f64>, Vector3<f64>) {
         let h = self.h[i];
-        let (k, tau, w_in, w_out) = match place(s, h, self.extents[i].1, self.extents[i + 1].0) {
-            Place::Chord { .. } => {
-                let (q, w) = self.jet(i, s);
-                return (q, w, Vector3::zeros());
-            }
-            Place::Start(tau) => {
-                let (a, b) = self.rates_at(i);
-                (i, tau, a, b)
-            }
-            Place::End(tau) => {
-                let (a, b) = self.rates_at(i + 1);
-                (i + 1, tau, a, b)
-            }
+        let At::Corner { key: k, tau, w_in, w_out } = self.at(i, s) else {
+            let (q, w) = self.jet(i, s);
+            return (q, w, Vector3::zeros());
         };
         let (r, r1, r2) = corner(tau, self.extents[k], &w_in, &w_out);
         let jr = crate::lie::right_jacobian(&r);
