@@ -13,10 +13,21 @@ use crate::Error;
 /// slower, sixteen no faster).
 const POSE_LANES: usize = 8;
 
+/// Segments the sorted walk steps over one by one before it searches the rest by bisection.
+/// Sorted queries mostly stay on their segment or move to the next, where a step is one
+/// comparison with a knot in the cache; queries many segments apart (a few queries over many
+/// keys) would cost a step per segment skipped. Measured with `examples/walk_profile.rs` (10⁴
+/// keys, C², one thread): a step costs ≈ 1.3 ns (one query every 16 segments 61 ns per query,
+/// every 64 segments 123 ns, stepping all the way; one query alone ≈ 40 ns) and the bisection
+/// ≈ 65–95 ns (105–135 ns per query from 16 to 1000 segments apart), so they break even near
+/// 50 steps. 1000 segments apart a query went from 1000 to 121 ns; no spacing got slower by
+/// more than the run-to-run noise (±10 %).
+const WALK_LINEAR_STEPS: usize = 48;
+
 /// Queries per parallel work item: large enough that the walk's per-chunk binary search and
 /// the scheduling cost are negligible, small enough to balance two or more threads.
 #[cfg(feature = "parallel")]
-const PAR_CHUNK: usize = 8192;
+pub(super) const PAR_CHUNK: usize = 8192;
 
 impl KinematicSpline {
     /// Poses at many parameters. Sorted queries are walked segment by segment (no search per
@@ -71,7 +82,7 @@ impl KinematicSpline {
     /// with AVX2 the same code runs compiled for AVX2 (four lanes per vector instead of two);
     /// the results are the same bits, since neither build contracts multiplications and
     /// additions into fused ones.
-    fn emit_poses(&self, ts: &[f64], emit: impl FnMut(usize, Isometry3<f64>)) -> Result<(), Error> {
+    pub(super) fn emit_poses(&self, ts: &[f64], emit: impl FnMut(usize, Isometry3<f64>)) -> Result<(), Error> {
         #[cfg(target_arch = "x86_64")]
         if std::arch::is_x86_feature_detected!("avx2") {
             // SAFETY: the processor supports AVX2, checked on the line above.
@@ -176,10 +187,8 @@ impl KinematicSpline {
         let (start, end) = self.range();
         let inside = (start..=end).contains(&t);
         match cursor.seg {
-            Some(mut i) if inside && t >= cursor.last => {
-                while i + 1 < self.segments() && self.knots[i + 1] <= t {
-                    i += 1;
-                }
+            Some(i) if inside && t >= cursor.last => {
+                let i = self.advance(i, t);
                 cursor.seg = Some(i);
                 cursor.last = t;
                 Ok((i, self.segment_parameter(i, t)))
@@ -193,6 +202,22 @@ impl KinematicSpline {
                 Ok((i, s))
             }
         }
+    }
+
+    /// The segment of `t` for a walk standing on segment `i` with `t` at or after its start:
+    /// [`WALK_LINEAR_STEPS`] steps forward, then a binary search over the knots left (the same
+    /// segment as stepping all the way: the knots increase, so those at or before `t` are a
+    /// prefix of the rest).
+    #[inline(always)]
+    fn advance(&self, mut i: usize, t: f64) -> usize {
+        let last = self.segments() - 1;
+        for _ in 0..WALK_LINEAR_STEPS {
+            if i == last || self.knots[i + 1] > t {
+                return i;
+            }
+            i += 1;
+        }
+        i + self.knots[i + 1..=last].partition_point(|&k| k <= t)
     }
 
     /// One value per query, chunk by chunk on all threads, each written once, in place, into
@@ -253,7 +278,7 @@ impl<T> ChunkWriter<'_, T> {
 
 /// A query error from a chunk, with the index made absolute.
 #[cfg(feature = "parallel")]
-fn offset_query(e: Error, offset: usize) -> Error {
+pub(super) fn offset_query(e: Error, offset: usize) -> Error {
     match e {
         Error::NanQuery { index } => Error::NanQuery { index: index + offset },
         other => other,

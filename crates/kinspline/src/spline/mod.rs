@@ -10,7 +10,8 @@
 //!   curve of Eq. 5 or the C² cubic or the screw curve; the helical or direct translation; the
 //!   arc-length re-timing of Eq. 6);
 //! * `evaluate`: one pose, one sample (with first derivatives), accelerations;
-//! * `batch`: many queries: the sorted walk, the lanes, the parallel collectors.
+//! * `batch`: many queries: the sorted walk, the lanes, the parallel collectors;
+//! * `parts`: many queries into separate quaternion and translation buffers.
 
 use std::borrow::Cow;
 
@@ -23,6 +24,7 @@ use crate::Error;
 mod batch;
 mod evaluate;
 mod keys;
+mod parts;
 mod plan;
 mod retiming;
 mod rotation;
