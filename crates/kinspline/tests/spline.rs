@@ -567,6 +567,30 @@ fn batches_with_few_queries_per_segment_give_the_bits_of_single_queries() {
 }
 
 #[test]
+fn sorted_queries_many_segments_apart_give_the_bits_of_single_queries() {
+    // The sorted walk steps a few segments, then bisects the rest: queries 1 to 1000 segments
+    // apart (on both sides of the switch), inside segments and exactly on knots, the last knot
+    // included, must land on the segments single queries find.
+    let times: Vec<f64> = (0..4_000).map(|i| i as f64 * 0.01 + 0.003 * ((i * 7) % 5) as f64).collect();
+    let keys = keys(&times);
+    let s = build(&times, &keys, &SplineOptions::c2());
+    let mut q = Vec::new();
+    let mut k = 0;
+    for gap in [1, 3, 47, 48, 49, 50, 97, 300, 1_000].into_iter().cycle().take(60) {
+        k += gap;
+        if k >= times.len() - 1 {
+            break;
+        }
+        q.push(times[k]);
+        q.push(0.6 * times[k] + 0.4 * times[k + 1]);
+    }
+    q.push(times[times.len() - 1]);
+    assert!(q.len() > 20, "the gaps cover the range");
+    let single: Vec<_> = q.iter().map(|&t| s.pose(t).unwrap()).collect();
+    assert_eq!(s.poses(&q).unwrap(), single);
+}
+
+#[test]
 fn the_accuracy_on_a_smooth_motion_is_what_a_cubic_gives() {
     // Keys every 0.1 of the smooth test motion: all C1/C2 modes should be within ~1e-3 rad.
     let times: Vec<f64> = (0..=30).map(|i| i as f64 * 0.1).collect();
