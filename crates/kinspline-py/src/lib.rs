@@ -12,6 +12,7 @@ mod options;
 mod scipy_chart;
 mod spline;
 mod study;
+mod uninit;
 
 #[pymodule]
 fn _kinspline(m: &Bound<'_, PyModule>) -> PyResult<()> {

@@ -11,6 +11,7 @@ use pyo3::types::{PyDict, PyFloat, PyInt, PyTuple};
 use crate::arrays::{f64_array, output, values, with_last, with_values, Keys};
 use crate::errors::{input_error, to_py, UnsupportedError};
 use crate::options::{describe, SplineKeywords};
+use crate::uninit::UninitRows;
 
 /// A smooth rigid-body motion through key poses (Coburn & Crisco's method and its fixes).
 ///
@@ -61,20 +62,10 @@ pub struct Spline {
     keywords: Py<PyDict>,
 }
 
-/// Quaternions `(w, x, y, z)` (or `(x, y, z, w)` for scipy) and translations of `poses`.
-fn scatter(poses: &[Isometry3<f64>], scalar_last: bool) -> (Vec<f64>, Vec<f64>) {
-    let mut q = Vec::with_capacity(4 * poses.len());
-    let mut d = Vec::with_capacity(3 * poses.len());
-    for p in poses {
-        let r = &p.rotation;
-        if scalar_last {
-            q.extend_from_slice(&[r.i, r.j, r.k, r.w]);
-        } else {
-            q.extend_from_slice(&[r.w, r.i, r.j, r.k]);
-        }
-        d.extend_from_slice(p.translation.vector.as_slice());
-    }
-    (q, d)
+/// The quaternions of `poses` scalar last, `(x, y, z, w)`, as scipy's `Rotation.from_quat`
+/// takes them.
+fn scalar_last_quaternions(poses: &[Isometry3<f64>]) -> Vec<f64> {
+    poses.iter().flat_map(|p| [p.rotation.i, p.rotation.j, p.rotation.k, p.rotation.w]).collect()
 }
 
 /// Below this many queries the evaluation keeps the GIL: releasing and re-taking it costs about
@@ -177,13 +168,30 @@ impl Spline {
         t: &Bound<'py, PyAny>,
         parallel: bool,
     ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
-        let (shape, poses) = self.poses_of(py, t, parallel)?;
-        let (q, d) = if poses.len() < GIL_RELEASE_MIN {
-            scatter(&poses, false)
-        } else {
-            py.allow_threads(|| scatter(&poses, false))
+        let (shape, q) = queries(t)?;
+        let mut quats = UninitRows::<4>::new(py, &with_last(&shape, &[4]));
+        let mut trans = UninitRows::<3>::new(py, &with_last(&shape, &[3]));
+        let (qr, dr) = (quats.rows_mut(), trans.rows_mut());
+        let mut fill = |ts: &[f64]| {
+            if parallel {
+                self.inner.poses_into_parts_uninit_par(ts, qr, dr)
+            } else {
+                self.inner.poses_into_parts_uninit(ts, qr, dr)
+            }
         };
-        Ok((output(py, with_last(&shape, &[4]), q), output(py, with_last(&shape, &[3]), d)))
+        match q {
+            Queries::Scalar(x) => fill(&[x]),
+            Queries::Array(a) => with_values(&a, |ts| {
+                if ts.len() < GIL_RELEASE_MIN {
+                    fill(ts)
+                } else {
+                    py.allow_threads(|| fill(ts))
+                }
+            })?,
+        }
+        .map_err(to_py)?;
+        // SAFETY: the library returned `Ok`, so it wrote every row of both arrays.
+        Ok(unsafe { (quats.assume_init(), trans.assume_init()) })
     }
 
     /// The orientations at `t` as a ``scipy.spatial.transform.Rotation`` (imports scipy).
@@ -205,7 +213,7 @@ impl Spline {
                 "Shape",
             ));
         }
-        let (q, _) = scatter(&poses, true);
+        let q = scalar_last_quaternions(&poses);
         let rotation = py.import("scipy.spatial.transform")?.getattr("Rotation")?;
         rotation.call_method1("from_quat", (output(py, with_last(&shape, &[4]), q),))
     }
