@@ -181,13 +181,9 @@ impl Spline {
         };
         match q {
             Queries::Scalar(x) => fill(&[x]),
-            Queries::Array(a) => with_values(&a, |ts| {
-                if ts.len() < GIL_RELEASE_MIN {
-                    fill(ts)
-                } else {
-                    py.allow_threads(|| fill(ts))
-                }
-            })?,
+            Queries::Array(a) => {
+                with_values(&a, |ts| if ts.len() < GIL_RELEASE_MIN { fill(ts) } else { py.allow_threads(|| fill(ts)) })?
+            }
         }
         .map_err(to_py)?;
         // SAFETY: the library returned `Ok`, so it wrote every row of both arrays.
