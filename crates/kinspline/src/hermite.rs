@@ -103,7 +103,9 @@ impl<const D: usize> VectorCurve<D> {
     }
 
     /// Value and derivatives of segment `i` at `u` for [`crate::TangentRule::Rounded`]: the
-    /// chord, or the corner of the nearer key ([`crate::rounded::corner`]).
+    /// chord, or the corner of the nearer key ([`crate::rounded::corner`]). Inlined, so that
+    /// a caller taking the value alone does not compute the derivatives.
+    #[inline(always)]
     fn rounded(&self, i: usize, u: f64, extents: &[Extent]) -> Hermite3<D> {
         let (n, h) = (self.h.len(), self.h[i]);
         let (k, tau) = match place(u, h, extents[i].1, extents[i + 1].0) {

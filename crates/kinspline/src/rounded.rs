@@ -27,7 +27,7 @@
 
 use nalgebra::{SVector, UnitQuaternion, Vector3};
 
-use crate::kernels::{self, Quats};
+use crate::kernels::{self, exp_lanes, Quats, Vecs};
 
 /// Half-width of a corner as a fraction of the shorter of its two segments. An eighth leaves at
 /// least the middle half of every segment on the chord (three quarters between two moving
@@ -69,7 +69,7 @@ pub(crate) fn corner_extents(h: &[f64], closed: bool, stationary: &[bool]) -> Ve
 }
 
 /// The smoothstep weight `g(τ)` over `[−δ⁻, δ⁺]` and its first two derivatives in `τ`.
-#[inline]
+#[inline(always)]
 fn blend(tau: f64, (lo, hi): Extent) -> (f64, f64, f64) {
     let w = 1.0 / (lo + hi);
     let x = ((tau + lo) * w).clamp(0.0, 1.0);
@@ -78,7 +78,7 @@ fn blend(tau: f64, (lo, hi): Extent) -> (f64, f64, f64) {
 
 /// The corner offset `r(τ) = τ (w⁻ + Δ g(τ))`, `Δ = w⁺ − w⁻`, with `r'` and `r''` in `τ`, for a
 /// corner of extent `(δ⁻, δ⁺)` (not both zero).
-#[inline]
+#[inline(always)]
 pub(crate) fn corner<const D: usize>(
     tau: f64,
     extent: Extent,
@@ -179,19 +179,43 @@ impl RoundedRotation {
         (self.keys[k] * kernels::exp(&r), crate::lie::right_jacobian(&r) * r1 * h)
     }
 
-    /// The orientation on segment `i` at `s` ([`Self::jet`] without the velocity).
-    pub fn value(&self, i: usize, s: f64) -> UnitQuaternion<f64> {
-        self.jet(i, s).0
+    /// The key and the body-frame offset from it of the orientation on segment `i` at `s`: the
+    /// orientation is `q_key exp(offset)`, with the arithmetic of [`Self::jet`].
+    #[inline(always)]
+    fn offset(&self, i: usize, s: f64) -> (usize, Vector3<f64>) {
+        match place(s, self.h[i], self.extents[i].1, self.extents[i + 1].0) {
+            Place::Chord { from_end, tau } => (i + usize::from(from_end), self.rates[i] * tau),
+            Place::Start(tau) => {
+                let (a, b) = self.rates_at(i);
+                (i, corner(tau, self.extents[i], &a, &b).0)
+            }
+            Place::End(tau) => {
+                let (a, b) = self.rates_at(i + 1);
+                (i + 1, corner(tau, self.extents[i + 1], &a, &b).0)
+            }
+        }
     }
 
-    /// [`Self::value`] at `L` parameters of segment `i`, lane by lane.
+    /// The orientation on segment `i` at `s`: [`Self::jet`]'s, the same bits, without the
+    /// velocity.
+    pub fn value(&self, i: usize, s: f64) -> UnitQuaternion<f64> {
+        self.value_lanes(i, &[s]).lane(0)
+    }
+
+    /// [`Self::value`] at `L` parameters of segment `i`: each lane's key and offset, then the
+    /// exponentials and the products with the keys lane by lane (the arithmetic of one lane,
+    /// [`kernels::exp`] and the quaternion product, in each).
+    #[inline(always)]
     pub fn value_lanes<const L: usize>(&self, i: usize, s: &[f64; L]) -> Quats<L> {
-        let mut out = Quats { w: [0.0; L], x: [0.0; L], y: [0.0; L], z: [0.0; L] };
+        let mut keys = Quats { w: [0.0; L], x: [0.0; L], y: [0.0; L], z: [0.0; L] };
+        let mut r = Vecs { x: [0.0; L], y: [0.0; L], z: [0.0; L] };
         for (l, &sl) in s.iter().enumerate() {
-            let q = self.value(i, sl);
-            (out.w[l], out.x[l], out.y[l], out.z[l]) = (q.w, q.i, q.j, q.k);
+            let (k, o) = self.offset(i, sl);
+            let q = &self.keys[k];
+            (keys.w[l], keys.x[l], keys.y[l], keys.z[l]) = (q.w, q.i, q.j, q.k);
+            (r.x[l], r.y[l], r.z[l]) = (o.x, o.y, o.z);
         }
-        out
+        keys.mul(&exp_lanes(&r))
     }
 }
 
@@ -271,6 +295,35 @@ mod tests {
                 let fd = kernels::log(&(qm.inverse() * qp)) / (2.0 * e);
                 assert!((fd - w).norm() < 1e-7 * (1.0 + w.norm()), "{i} {s}: {fd} vs {w}");
                 assert!((qs.norm() - 1.0).abs() < 1e-15);
+            }
+        }
+    }
+
+    #[test]
+    fn lanes_give_the_bits_of_the_jet_on_chords_and_in_corners() {
+        // Open, closed and with a resting segment: eight lanes per segment spread over corners
+        // and the chord, against the orientation of the jet (the velocity's construction).
+        let (q, h) = keys();
+        let mut rest = q.clone();
+        rest[2] = rest[1];
+        for (keys, closed, still) in
+            [(&q, false, [false; 3]), (&q, true, [false; 3]), (&rest, false, [false, true, false])]
+        {
+            let mut k = keys.clone();
+            if closed {
+                k[3] = k[0];
+            }
+            let c = RoundedRotation::new(&k, &h, closed, &still);
+            for i in 0..3 {
+                for first in [0.0, 0.0625, 0.5] {
+                    let s: [f64; 8] = std::array::from_fn(|l| (first + l as f64 / 7.0 * (1.0 - first)).min(1.0));
+                    let lanes = c.value_lanes(i, &s);
+                    for (l, &sl) in s.iter().enumerate() {
+                        let want = c.jet(i, sl).0;
+                        assert_eq!(lanes.lane(l), want, "segment {i} at {sl}");
+                        assert_eq!(c.value(i, sl), want, "segment {i} at {sl}");
+                    }
+                }
             }
         }
     }
