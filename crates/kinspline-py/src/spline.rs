@@ -80,13 +80,22 @@ enum Queries<'py> {
     Array(Bound<'py, PyArrayDyn<f64>>),
 }
 
-/// The query parameters of `t` with their shape.
-fn queries<'py>(t: &Bound<'py, PyAny>) -> PyResult<(Vec<usize>, Queries<'py>)> {
-    if t.is_instance_of::<PyFloat>() || t.is_instance_of::<PyInt>() {
-        return Ok((Vec::new(), Queries::Scalar(t.extract()?)));
+impl Queries<'_> {
+    /// The shape of the queries (empty for a number).
+    fn shape(&self) -> &[usize] {
+        match self {
+            Queries::Scalar(_) => &[],
+            Queries::Array(a) => a.shape(),
+        }
     }
-    let a = f64_array(t)?;
-    Ok((a.shape().to_vec(), Queries::Array(a)))
+}
+
+/// The query parameters of `t`.
+fn queries<'py>(t: &Bound<'py, PyAny>) -> PyResult<Queries<'py>> {
+    if t.is_instance_of::<PyFloat>() || t.is_instance_of::<PyInt>() {
+        return Ok(Queries::Scalar(t.extract()?));
+    }
+    Ok(Queries::Array(f64_array(t)?))
 }
 
 impl Spline {
@@ -108,7 +117,8 @@ impl Spline {
         t: &Bound<'_, PyAny>,
         f: impl Fn(&KinematicSpline, &[f64]) -> Result<R, kinspline::Error> + Send + Sync,
     ) -> PyResult<(Vec<usize>, R)> {
-        let (shape, q) = queries(t)?;
+        let q = queries(t)?;
+        let shape = q.shape().to_vec();
         let r = match q {
             Queries::Scalar(x) => f(&self.inner, &[x]),
             Queries::Array(a) => with_values(&a, |ts| {
@@ -168,9 +178,9 @@ impl Spline {
         t: &Bound<'py, PyAny>,
         parallel: bool,
     ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
-        let (shape, q) = queries(t)?;
-        let mut quats = UninitRows::<4>::new(py, &with_last(&shape, &[4]));
-        let mut trans = UninitRows::<3>::new(py, &with_last(&shape, &[3]));
+        let q = queries(t)?;
+        let mut quats = UninitRows::<4>::new(py, q.shape());
+        let mut trans = UninitRows::<3>::new(py, q.shape());
         let (qr, dr) = (quats.rows_mut(), trans.rows_mut());
         let mut fill = |ts: &[f64]| {
             if parallel {

@@ -4,11 +4,11 @@
 
 use std::mem::MaybeUninit;
 
-use numpy::ndarray::IxDyn;
+use numpy::ndarray::{Dimension, IxDyn};
 use numpy::{PyArrayDyn, PyArrayMethods};
 use pyo3::prelude::*;
 
-/// A new C-ordered float64 array of `rows` rows of `N` values, not yet initialised. It is not
+/// A new C-ordered float64 array of rows of `N` values, not yet initialised. It is not
 /// visible to Python until [`UninitRows::assume_init`] hands it out, so nothing else can read
 /// or write it meanwhile.
 pub struct UninitRows<'py, const N: usize> {
@@ -17,14 +17,16 @@ pub struct UninitRows<'py, const N: usize> {
 }
 
 impl<'py, const N: usize> UninitRows<'py, N> {
-    /// An array of shape `dims` (its last dimension `N`), its values uninitialised.
-    pub fn new(py: Python<'py>, dims: &[usize]) -> Self {
-        debug_assert_eq!(dims.last(), Some(&N));
-        let rows = dims[..dims.len() - 1].iter().product();
+    /// An array of shape `shape + (N,)`, its values uninitialised.
+    pub fn new(py: Python<'py>, shape: &[usize]) -> Self {
+        // Up to four dimensions are kept inline by ndarray (no allocation).
+        let mut dims = IxDyn::zeros(shape.len() + 1);
+        dims.slice_mut()[..shape.len()].copy_from_slice(shape);
+        dims[shape.len()] = N;
         // SAFETY: float64 elements need no destructor; the values are not read before they are
         // written (`rows_mut`, then `assume_init`).
-        let array = unsafe { PyArrayDyn::<f64>::new(py, IxDyn(dims), false) };
-        UninitRows { array, rows }
+        let array = unsafe { PyArrayDyn::<f64>::new(py, dims, false) };
+        UninitRows { array, rows: shape.iter().product() }
     }
 
     /// The rows, to be written.
