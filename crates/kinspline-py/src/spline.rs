@@ -131,15 +131,6 @@ impl Spline {
         };
         Ok((shape, r.map_err(to_py)?))
     }
-
-    fn poses_of(
-        &self,
-        py: Python<'_>,
-        t: &Bound<'_, PyAny>,
-        parallel: bool,
-    ) -> PyResult<(Vec<usize>, Vec<Isometry3<f64>>)> {
-        self.eval(py, t, |s, ts| if parallel { s.poses_par(ts) } else { s.poses(ts) })
-    }
 }
 
 #[pymethods]
@@ -211,7 +202,7 @@ impl Spline {
     /// scipy.spatial.transform.Rotation
     ///     A single rotation for a scalar ``t``.
     fn rotation<'py>(&self, py: Python<'py>, t: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
-        let (shape, poses) = self.poses_of(py, t, false)?;
+        let (shape, poses) = self.eval(py, t, |s, ts| s.poses(ts))?;
         if shape.len() > 1 {
             return Err(input_error::<crate::errors::ShapeError>(
                 format!("rotation(t) takes a scalar or a one-dimensional t (a scipy Rotation is a flat sequence), got shape {shape:?}"),

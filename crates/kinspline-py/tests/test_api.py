@@ -66,6 +66,35 @@ def test_evaluation_keeps_the_query_shape(keys):
     assert np.array_equal(s(wide, parallel=True)[0], s(wide)[0])
 
 
+def test_results_are_fresh_arrays_of_every_shape_filled_in_place(keys):
+    # The results are written straight into new numpy arrays: C-ordered float64 arrays that own
+    # their memory, for empty queries, for more dimensions than ndarray keeps inline, and on all
+    # cores (several of the library's parallel chunks) the same numbers as one by one.
+    times, q, d = keys
+    s = kinspline.Spline(times, q, d)
+    for shape in [(0,), (2, 0), (1, 1, 1, 1, 1, 3)]:
+        t = np.linspace(times[0], times[-1], int(np.prod(shape))).reshape(shape)
+        quat, trans = s(t)
+        assert quat.shape == shape + (4,) and trans.shape == shape + (3,)
+        for a in (quat, trans):
+            assert a.dtype == np.float64 and a.flags.c_contiguous and a.flags.owndata and a.flags.writeable
+        if t.size:
+            single = [s(float(x)) for x in t.ravel()]
+            assert np.array_equal(quat.reshape(-1, 4), np.array([p[0] for p in single]))
+            assert np.array_equal(trans.reshape(-1, 3), np.array([p[1] for p in single]))
+    many = np.linspace(times[0], times[-1], 20_000)
+    quat, trans = s(many, parallel=True)
+    seq_q, seq_d = s(many)
+    assert np.array_equal(quat, seq_q) and np.array_equal(trans, seq_d)
+    picks = [0, 8191, 8192, 16_500, 19_999]
+    assert np.array_equal(seq_q[picks], np.array([s(float(many[k]))[0] for k in picks]))
+    # A bad query in a later parallel chunk is named by its index in the whole array.
+    many[12_345] = np.nan
+    with pytest.raises(kinspline.NanQueryError) as e:
+        s(many, parallel=True)
+    assert e.value.index == 12_345
+
+
 def test_the_spline_passes_through_its_keys(keys):
     times, q, d = keys
     for preset in ("default", "paper", "time-aware", "c2", "screw"):
