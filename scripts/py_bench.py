@@ -4,8 +4,8 @@
     RAYON_NUM_THREADS=1 python scripts/py_bench.py            # prints a Markdown table
 
 Times (best of REPEATS runs of the process's CPU time, `time.process_time`, so that other
-load on a shared machine does not count; one thread: kinspline's pool is limited to one thread
-before it starts, and numpy/scipy run single-threaded code here):
+load on a shared machine does not count; one thread: kinspline's pool and numpy's and scipy's
+OpenBLAS pools are limited to one thread before they start):
 
 * 10^4 keys -> 10^6 sorted queries: kinspline's default and C2 (poses: quaternion + translation)
   against scipy's RotationSpline + CubicSpline (rotation + translation); the drop-in
@@ -19,6 +19,10 @@ from __future__ import annotations
 import os
 
 os.environ.setdefault("RAYON_NUM_THREADS", "1")
+# numpy's and scipy's OpenBLAS pools of one thread: scipy's side then runs on one core, as
+# kinspline's does, and no pool thread's spinning is counted in the CPU time (perf showed the two
+# pool threads of a default start spinning for the first half second, a third of the samples).
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 import platform
 import time
@@ -101,6 +105,7 @@ def main():
 
     print(f"python {platform.python_version()}, numpy {np.__version__}, scipy {scipy.__version__}, "
           f"kinspline {kinspline.__version__}, RAYON_NUM_THREADS={os.environ['RAYON_NUM_THREADS']}, "
+          f"OPENBLAS_NUM_THREADS={os.environ['OPENBLAS_NUM_THREADS']}, "
           f"best of {REPEATS}, process CPU time\n")
     print("| task | implementation | time | speed-up vs scipy |")
     print("|---|---|---|---|")
