@@ -21,7 +21,7 @@ import os
 os.environ.setdefault("RAYON_NUM_THREADS", "1")
 # numpy's and scipy's OpenBLAS pools of one thread: scipy's side then runs on one core, as
 # kinspline's does, and no pool thread's spinning is counted in the CPU time (perf showed the two
-# pool threads of a default start spinning for the first half second, a third of the samples).
+# pool threads of a default start spinning for the first half second, 40 % of its samples).
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 import platform
