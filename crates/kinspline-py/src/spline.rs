@@ -11,6 +11,7 @@ use pyo3::types::{PyDict, PyFloat, PyInt, PyTuple};
 use crate::arrays::{f64_array, output, values, with_last, with_values, Keys};
 use crate::errors::{input_error, to_py};
 use crate::options::{describe, SplineKeywords};
+use crate::uninit::UninitRows;
 
 /// A smooth rigid-body motion through key poses (Coburn & Crisco's method and its fixes).
 ///
@@ -61,20 +62,10 @@ pub struct Spline {
     keywords: Py<PyDict>,
 }
 
-/// Quaternions `(w, x, y, z)` (or `(x, y, z, w)` for scipy) and translations of `poses`.
-fn scatter(poses: &[Isometry3<f64>], scalar_last: bool) -> (Vec<f64>, Vec<f64>) {
-    let mut q = Vec::with_capacity(4 * poses.len());
-    let mut d = Vec::with_capacity(3 * poses.len());
-    for p in poses {
-        let r = &p.rotation;
-        if scalar_last {
-            q.extend_from_slice(&[r.i, r.j, r.k, r.w]);
-        } else {
-            q.extend_from_slice(&[r.w, r.i, r.j, r.k]);
-        }
-        d.extend_from_slice(p.translation.vector.as_slice());
-    }
-    (q, d)
+/// The quaternions of `poses` scalar last, `(x, y, z, w)`, as scipy's `Rotation.from_quat`
+/// takes them.
+fn scalar_last_quaternions(poses: &[Isometry3<f64>]) -> Vec<f64> {
+    poses.iter().flat_map(|p| [p.rotation.i, p.rotation.j, p.rotation.k, p.rotation.w]).collect()
 }
 
 /// Below this many queries the evaluation keeps the GIL: releasing and re-taking it costs about
@@ -89,13 +80,22 @@ enum Queries<'py> {
     Array(Bound<'py, PyArrayDyn<f64>>),
 }
 
-/// The query parameters of `t` with their shape.
-fn queries<'py>(t: &Bound<'py, PyAny>) -> PyResult<(Vec<usize>, Queries<'py>)> {
-    if t.is_instance_of::<PyFloat>() || t.is_instance_of::<PyInt>() {
-        return Ok((Vec::new(), Queries::Scalar(t.extract()?)));
+impl Queries<'_> {
+    /// The shape of the queries (empty for a number).
+    fn shape(&self) -> &[usize] {
+        match self {
+            Queries::Scalar(_) => &[],
+            Queries::Array(a) => a.shape(),
+        }
     }
-    let a = f64_array(t)?;
-    Ok((a.shape().to_vec(), Queries::Array(a)))
+}
+
+/// The query parameters of `t`.
+fn queries<'py>(t: &Bound<'py, PyAny>) -> PyResult<Queries<'py>> {
+    if t.is_instance_of::<PyFloat>() || t.is_instance_of::<PyInt>() {
+        return Ok(Queries::Scalar(t.extract()?));
+    }
+    Ok(Queries::Array(f64_array(t)?))
 }
 
 impl Spline {
@@ -117,7 +117,8 @@ impl Spline {
         t: &Bound<'_, PyAny>,
         f: impl Fn(&KinematicSpline, &[f64]) -> Result<R, kinspline::Error> + Send + Sync,
     ) -> PyResult<(Vec<usize>, R)> {
-        let (shape, q) = queries(t)?;
+        let q = queries(t)?;
+        let shape = q.shape().to_vec();
         let r = match q {
             Queries::Scalar(x) => f(&self.inner, &[x]),
             Queries::Array(a) => with_values(&a, |ts| {
@@ -129,15 +130,6 @@ impl Spline {
             })?,
         };
         Ok((shape, r.map_err(to_py)?))
-    }
-
-    fn poses_of(
-        &self,
-        py: Python<'_>,
-        t: &Bound<'_, PyAny>,
-        parallel: bool,
-    ) -> PyResult<(Vec<usize>, Vec<Isometry3<f64>>)> {
-        self.eval(py, t, |s, ts| if parallel { s.poses_par(ts) } else { s.poses(ts) })
     }
 }
 
@@ -177,13 +169,26 @@ impl Spline {
         t: &Bound<'py, PyAny>,
         parallel: bool,
     ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
-        let (shape, poses) = self.poses_of(py, t, parallel)?;
-        let (q, d) = if poses.len() < GIL_RELEASE_MIN {
-            scatter(&poses, false)
-        } else {
-            py.allow_threads(|| scatter(&poses, false))
+        let q = queries(t)?;
+        let mut quats = UninitRows::<4>::new(py, q.shape());
+        let mut trans = UninitRows::<3>::new(py, q.shape());
+        let (qr, dr) = (quats.rows_mut(), trans.rows_mut());
+        let mut fill = |ts: &[f64]| {
+            if parallel {
+                self.inner.poses_into_parts_uninit_par(ts, qr, dr)
+            } else {
+                self.inner.poses_into_parts_uninit(ts, qr, dr)
+            }
         };
-        Ok((output(py, with_last(&shape, &[4]), q), output(py, with_last(&shape, &[3]), d)))
+        match q {
+            Queries::Scalar(x) => fill(&[x]),
+            Queries::Array(a) => {
+                with_values(&a, |ts| if ts.len() < GIL_RELEASE_MIN { fill(ts) } else { py.allow_threads(|| fill(ts)) })?
+            }
+        }
+        .map_err(to_py)?;
+        // SAFETY: the library returned `Ok`, so it wrote every row of both arrays.
+        Ok(unsafe { (quats.assume_init(), trans.assume_init()) })
     }
 
     /// The orientations at `t` as a ``scipy.spatial.transform.Rotation`` (imports scipy).
@@ -197,7 +202,7 @@ impl Spline {
     /// scipy.spatial.transform.Rotation
     ///     A single rotation for a scalar ``t``.
     fn rotation<'py>(&self, py: Python<'py>, t: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
-        let (shape, poses) = self.poses_of(py, t, false)?;
+        let (shape, poses) = self.eval(py, t, |s, ts| s.poses(ts))?;
         if shape.len() > 1 {
             return Err(input_error::<crate::errors::ShapeError>(
                 format!("rotation(t) takes a scalar or a one-dimensional t (a scipy Rotation is a flat sequence), got shape {shape:?}"),
@@ -205,7 +210,7 @@ impl Spline {
                 "Shape",
             ));
         }
-        let (q, _) = scatter(&poses, true);
+        let q = scalar_last_quaternions(&poses);
         let rotation = py.import("scipy.spatial.transform")?.getattr("Rotation")?;
         rotation.call_method1("from_quat", (output(py, with_last(&shape, &[4]), q),))
     }
