@@ -7,7 +7,8 @@ Times (best of REPEATS runs of the process's CPU time, `time.process_time`, so t
 load on a shared machine does not count; one thread: kinspline's pool and numpy's and scipy's
 OpenBLAS pools are limited to one thread before they start):
 
-* 10^4 keys -> 10^6 sorted queries: kinspline's default and C2 (poses: quaternion + translation)
+* 10^4 keys -> 10^6 sorted queries: kinspline's default, C2 and time-aware (poses: quaternion +
+  translation)
   against scipy's RotationSpline + CubicSpline (rotation + translation); the drop-in
   kinspline.scipy.RotationSpline and Slerp against scipy's (Rotation objects out, both sides).
 * Call overhead: one call with 10 queries.
@@ -82,8 +83,10 @@ def main():
     t_scipy_slerp = best(lambda: ScipySlerp(times, rotations)(tq))
     default = kinspline.Spline(times, quats, d)
     c2 = kinspline.Spline(times, quats, d, preset="c2")
+    time_aware = kinspline.Spline(times, quats, d, preset="time-aware")
     t_default = best(lambda: default(tq))
     t_c2 = best(lambda: c2(tq))
+    t_time_aware = best(lambda: time_aware(tq))
     dropin = RotationSpline(times, rotations)
     t_dropin = best(lambda: dropin(tq))
     t_dropin_slerp = best(lambda: Slerp(times, rotations)(tq))
@@ -91,6 +94,7 @@ def main():
         (f"poses, {KEYS} keys -> {QUERIES} queries", "scipy RotationSpline + CubicSpline", t_scipy, 1.0),
         ("", f"kinspline default ({default.choice['name']})", t_default, t_scipy / t_default),
         ("", "kinspline c2", t_c2, t_scipy / t_c2),
+        ("", "kinspline time-aware (Bézier rotation, Catmull–Rom)", t_time_aware, t_scipy / t_time_aware),
         ("rotations (Rotation objects)", "scipy RotationSpline", t_scipy_rot, 1.0),
         ("", "kinspline.scipy.RotationSpline", t_dropin, t_scipy_rot / t_dropin),
         ("slerp incl. construction", "scipy Slerp", t_scipy_slerp, 1.0),
