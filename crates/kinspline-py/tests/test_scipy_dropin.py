@@ -54,6 +54,12 @@ def test_rotation_spline_reproduces_scipy(seed):
     assert np.max(angle_between(ours(t), theirs(t))) <= ROTATION_TOLERANCE
     assert_relative(ours(t, 1), theirs(t, 1), "angular rate")
     assert_relative(ours(t, 2), theirs(t, 2), "angular acceleration")
+    # scipy's piecewise polynomial of the segments' rotation vectors, attribute for attribute.
+    np.testing.assert_array_equal(ours.interpolator.x, theirs.interpolator.x)
+    assert ours.interpolator.c.shape == theirs.interpolator.c.shape
+    for k in range(4):
+        assert_relative(ours.interpolator.c[k], theirs.interpolator.c[k], f"interpolator coefficient {k}")
+    assert_relative(ours.interpolator(t, 1), theirs.interpolator(t, 1), "interpolator derivative")
 
 
 def test_slerp_reproduces_scipy():

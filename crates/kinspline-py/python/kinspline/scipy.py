@@ -56,6 +56,11 @@ class RotationSpline:
     ----------
     times : ndarray, shape (N,)
     rotations : scipy.spatial.transform.Rotation
+    interpolator : scipy.interpolate.PPoly
+        As scipy's (``chart="scipy"`` only): per segment, the cubic in ``t - times[i]`` of the
+        rotation vector from ``rotations[i]`` (the chart of the segment's first key), whose
+        value at the segment's end is the rotation vector of the next key and whose
+        derivatives at the ends match the angular rates at the keys. Built on first access.
 
     Examples
     --------
@@ -93,6 +98,15 @@ class RotationSpline:
         self.chart = chart
         self._core = core(times, np.ascontiguousarray(rotations.as_quat(), dtype=float))
 
+    @property
+    def interpolator(self) -> Any:
+        """scipy's ``PPoly`` of the segments' rotation vectors (see the class docstring)."""
+        if self.chart != "scipy":
+            raise AttributeError("interpolator: only chart='scipy' has scipy's piecewise polynomial")
+        if getattr(self, "_interpolator", None) is None:
+            self._interpolator = _start_chart_ppoly(self.times, self.rotations, self(self.times, 1))
+        return self._interpolator
+
     def __call__(self, times: Any, order: int = 0) -> Any:
         """Compute interpolated values.
 
@@ -122,6 +136,34 @@ class RotationSpline:
         if single_time:
             result = result[0]
         return result
+
+
+def _rate_to_rotvec_rate(rotvecs: np.ndarray, rates: np.ndarray) -> np.ndarray:
+    """``d/dt r = J_r(r)⁻¹ ω`` for rotation vectors ``r`` and body angular rates ``ω`` (rows):
+    ``J_r⁻¹(r) = I + ½ [r]× + (1 − (θ/2) cot(θ/2))/θ² [r]×²`` (Barfoot 2017, §7.1.3), the
+    series ``1/12 + θ²/720`` for small ``θ``."""
+    theta = np.linalg.norm(rotvecs, axis=1)
+    small = theta < 1e-3
+    safe = np.where(small, 1.0, theta)
+    k = np.where(small, 1.0 / 12.0 + theta**2 / 720.0, (1.0 - 0.5 * safe / np.tan(0.5 * safe)) / safe**2)
+    cross = np.cross(rotvecs, rates)
+    return rates + 0.5 * cross + k[:, None] * np.cross(rotvecs, cross)
+
+
+def _start_chart_ppoly(times: np.ndarray, rotations: Any, rates: np.ndarray) -> Any:
+    """The Hermite cubic per segment of the rotation vector in the chart of its first key, from
+    the key rates: ``r(0) = 0``, ``r'(0) = ω_i``, ``r(h) = log(R_i⁻¹ R_{i+1})``,
+    ``r'(h) = J_r(r(h))⁻¹ ω_{i+1}``; as a ``PPoly`` (coefficients highest power first)."""
+    from scipy.interpolate import PPoly
+
+    dt = np.diff(times)[:, None]
+    rotvecs = (rotations[:-1].inv() * rotations[1:]).as_rotvec()
+    end_rates = _rate_to_rotvec_rate(rotvecs, rates[1:])
+    coeff = np.zeros((4, len(times) - 1, 3))
+    coeff[0] = (-2.0 * rotvecs + dt * rates[:-1] + dt * end_rates) / dt**3
+    coeff[1] = (3.0 * rotvecs - 2.0 * dt * rates[:-1] - dt * end_rates) / dt**2
+    coeff[2] = rates[:-1]
+    return PPoly(coeff, times)
 
 
 class Slerp:
