@@ -14,7 +14,7 @@ declare -A bin
 for rev in "$before" "$after"; do
   wt="$root/wt-$rev"
   [ -d "$wt" ] || git worktree add -q --detach "$wt" "$rev"
-  out=$(cd "$wt" && CARGO_TARGET_DIR="$root/target-$rev" cargo bench -q -p kinspline --bench evaluate --bench build --no-run 2>&1)
+  out=$(cd "$wt" && CARGO_TARGET_DIR="$root/target-$rev" cargo bench -p kinspline --bench evaluate --bench build --no-run 2>&1)
   bin[$rev-evaluate]=$(echo "$out" | sed -n 's/.*Executable benches\/evaluate.rs (\(.*\))/\1/p')
   bin[$rev-build]=$(echo "$out" | sed -n 's/.*Executable benches\/build.rs (\(.*\))/\1/p')
 done

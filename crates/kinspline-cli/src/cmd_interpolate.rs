@@ -576,7 +576,10 @@ fn format_chunk(spline: &KinematicSpline, chunk: &[f64], rf: &RowFormat<'_>) -> 
         .par_chunks(PAR_ROWS)
         .map(|ts| {
             let mut text = Vec::with_capacity(ts.len() * 160);
-            let mut push = |t: f64, pose: &Isometry3<f64>, velocity: Option<(Vector3<f64>, Vector3<f64>)>| {
+            let mut push = |t: f64,
+                            pose: &Isometry3<f64>,
+                            velocity: Option<(Vector3<f64>, Vector3<f64>)>|
+             -> Result<(), kinspline::Error> {
                 let inside = !rf.gaps.is_empty() && in_gap(rf.gaps, t);
                 let empty = inside && rf.nan_in_gaps;
                 let (pose, velocity) =
@@ -585,24 +588,24 @@ fn format_chunk(spline: &KinematicSpline, chunk: &[f64], rf: &RowFormat<'_>) -> 
                 let velocity = velocity.map(|(w, v)| (to_frame(w), v));
                 append_row(&mut text, rf.form, &WriteRow { body: rf.body, t, pose, velocity });
                 if rf.accelerations {
-                    let acc = if empty { None } else { spline.acceleration(t).ok().flatten() };
+                    let acc = if empty { None } else { spline.acceleration(t)? };
                     let alpha = acc.map_or(nan_vector, |x| to_frame(x.angular));
                     let linear = acc.and_then(|x| x.linear).unwrap_or(nan_vector);
-                    let values: Vec<f64> = alpha.iter().chain(linear.iter()).copied().collect();
-                    extend_row(&mut text, &values);
+                    extend_row(&mut text, &[alpha.x, alpha.y, alpha.z, linear.x, linear.y, linear.z]);
                 }
                 if rf.gap_column {
                     text.pop();
                     text.extend_from_slice(if inside { b",1\n" } else { b",0\n" });
                 }
+                Ok(())
             };
             if rf.velocities {
                 for (s, &t) in spline.samples(ts)?.iter().zip(ts) {
-                    push(t, &s.pose, Some((s.angular_velocity, s.linear_velocity)));
+                    push(t, &s.pose, Some((s.angular_velocity, s.linear_velocity)))?;
                 }
             } else {
                 for (p, &t) in spline.poses(ts)?.iter().zip(ts) {
-                    push(t, p, None);
+                    push(t, p, None)?;
                 }
             }
             Ok(text)
