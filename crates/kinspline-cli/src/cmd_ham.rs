@@ -43,6 +43,11 @@ pub struct Args {
 
 /// `--reference index:N` must be a row of every body.
 fn check_reference(reference: &HamReference, table: &kinspline_io::PoseTable, file: &str) -> Result<(), CliError> {
+    if *reference == HamReference::Ends {
+        return Err(CliError::Usage(format!(
+            "{file}: --reference ends averages the helical translations of a spline (interpolate); ham reports the axes from one pose: use first, identity or index:N"
+        )));
+    }
     let HamReference::Key(k) = *reference else { return Ok(()) };
     match table.bodies.iter().find(|b| k >= b.times.len()) {
         Some(b) => Err(CliError::Usage(format!(

@@ -333,12 +333,7 @@ fn check_budget(
 
 /// The pose the helical axes are measured from (the spline's `--reference`).
 fn reference_pose(reference: &HamReference, poses: &[Isometry3<f64>]) -> Isometry3<f64> {
-    match reference {
-        HamReference::FirstKey => poses[0],
-        HamReference::Key(k) => poses.get(*k).copied().unwrap_or(poses[0]),
-        HamReference::Identity => Isometry3::identity(),
-        HamReference::Pose(p) => *p,
-    }
+    reference.pose_among(poses).unwrap_or(poses[0])
 }
 
 fn pose_floats(p: &Isometry3<f64>, out: &mut Vec<f64>) {

@@ -91,7 +91,7 @@ pub struct SplineArgs {
     /// Time weight of `--sync cumulative` (fraction of the mean angular speed).
     #[arg(long, default_value_t = kinspline::DEFAULT_TIME_WEIGHT)]
     pub time_weight: f64,
-    /// Reference pose of the helical axes: first, identity, or index:N (0-based), e.g. `--reference identity`.
+    /// Reference pose of the helical axes: first, ends (the mean of the curves relative to the first and to the last key), identity, or index:N (0-based), e.g. `--reference identity`.
     #[arg(long, value_parser = parse_reference)]
     pub reference: Option<HamReference>,
     /// Helical-axis conditioning threshold in degrees (keys below it have no trusted axis location).
@@ -102,16 +102,17 @@ pub struct SplineArgs {
     pub clamp: bool,
 }
 
-/// `first`, `identity` or `index:N`.
+/// `first`, `ends`, `identity` or `index:N`.
 pub fn parse_reference(s: &str) -> Result<HamReference, String> {
     match s {
         "first" => Ok(HamReference::FirstKey),
+        "ends" => Ok(HamReference::Ends),
         "identity" => Ok(HamReference::Identity),
         _ => s
             .strip_prefix("index:")
             .and_then(|n| n.parse().ok())
             .map(HamReference::Key)
-            .ok_or_else(|| format!("'{s}' is not first, identity or index:N")),
+            .ok_or_else(|| format!("'{s}' is not first, ends, identity or index:N")),
     }
 }
 

@@ -238,6 +238,51 @@ fn ham_columns_and_reference() {
     assert_eq!(h, ["time", "phi_deg", "nx", "ny", "nz", "t_ham", "qlx", "qly", "qlz", "conditioned"]);
     assert_eq!(rows[2][1].parse::<f64>().unwrap(), 0.0);
     assert_eq!(rows[2][9], "0");
+    // Both ends are a reference of the spline's helical translation, not of one axis each.
+    kinspline()
+        .args(["ham", keys.to_str().unwrap(), "--reference", "ends"])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("--reference ends averages"));
+}
+
+#[test]
+fn the_helical_translation_on_both_ends_reverses_with_the_keys() {
+    let d = Dir::new();
+    let keys = d.file("k.csv", &quaternion_table(&TIMES));
+    let table = std::fs::read_to_string(&keys).unwrap();
+    let mut lines: Vec<&str> = table.lines().collect();
+    let header = lines.remove(0);
+    // The same keys, last first, against the negated parameter.
+    let reversed: Vec<String> = lines
+        .iter()
+        .rev()
+        .map(|l| {
+            let (t, rest) = l.split_once(',').unwrap();
+            format!("{},{rest}", -t.parse::<f64>().unwrap())
+        })
+        .collect();
+    let back = d.file("r.csv", &format!("{header}\n{}\n", reversed.join("\n")));
+    let args = ["--preset", "time-aware", "--translation", "helical", "--sync", "cumulative", "--reference", "ends"];
+    let (start, end) = (TIMES[0], TIMES[TIMES.len() - 1]);
+    let forward =
+        run_ok(&[&["interpolate", keys.to_str().unwrap(), "--step", "0.05"][..], &args[..], &["-o", "-"]].concat());
+    let backward =
+        run_ok(&[&["interpolate", back.to_str().unwrap(), "--step", "0.05"][..], &args[..], &["-o", "-"]].concat());
+    let ((_, f), (_, b)) = (parse(&forward), parse(&backward));
+    assert_eq!(f.len(), b.len());
+    let mut compared = 0;
+    for row in &f {
+        let t: f64 = row[0].parse().unwrap();
+        // The backward grid starts at −end: compare where both grids hold −t.
+        let Some(other) = b.iter().find(|r| (r[0].parse::<f64>().unwrap() + t).abs() < 1e-9) else { continue };
+        for c in 1..row.len() {
+            let (x, y): (f64, f64) = (row[c].parse().unwrap(), other[c].parse().unwrap());
+            assert!((x - y).abs() < 1e-6 * x.abs().max(1.0), "t = {t} (range {start}..{end}), column {c}: {x} vs {y}");
+        }
+        compared += 1;
+    }
+    assert!(compared > 10, "{compared} rows compared");
 }
 
 /// A bad input: exit code, message fragment naming file:row[:col], and no output left behind.

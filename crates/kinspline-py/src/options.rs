@@ -83,15 +83,16 @@ fn reference(value: &Bound<'_, PyAny>) -> PyResult<HamReference> {
     }
     let s: String = value
         .extract()
-        .map_err(|_| bad("reference", &value.to_string(), "'first', 'identity', 'index:N' or an int"))?;
+        .map_err(|_| bad("reference", &value.to_string(), "'first', 'ends', 'identity', 'index:N' or an int"))?;
     match normalised(&s).as_str() {
         "first" => Ok(HamReference::FirstKey),
+        "ends" => Ok(HamReference::Ends),
         "identity" => Ok(HamReference::Identity),
         v => v
             .strip_prefix("index:")
             .and_then(|n| n.parse().ok())
             .map(HamReference::Key)
-            .ok_or_else(|| bad("reference", &s, "'first', 'identity', 'index:N' or an int")),
+            .ok_or_else(|| bad("reference", &s, "'first', 'ends', 'identity', 'index:N' or an int")),
     }
 }
 
@@ -344,6 +345,7 @@ pub fn describe<'py>(py: Python<'py>, o: &SplineOptions) -> PyResult<Bound<'py, 
         HamReference::Identity => "identity".into_pyobject(py)?.into_any().unbind(),
         HamReference::Key(k) => format!("index:{k}").into_pyobject(py)?.into_any().unbind(),
         HamReference::Pose(_) => "pose".into_pyobject(py)?.into_any().unbind(),
+        HamReference::Ends => "ends".into_pyobject(py)?.into_any().unbind(),
     };
     d.set_item("reference", reference)?;
     d.set_item("axis_min_angle", o.axis_min_angle.to_degrees())?;

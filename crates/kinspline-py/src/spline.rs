@@ -34,7 +34,7 @@ use crate::uninit::UninitRows;
 ///     "time-aware", "c2"), ``translation`` ("helical", "direct", "screw"), ``ends``
 ///     ("reflect", "natural", "not-a-knot"), ``closed`` (bool), ``period`` (float),
 ///     ``sync`` ("off", "eq6", "cumulative"), ``time_weight`` (float), ``reference``
-///     ("first", "identity", "index:N" or an int), ``axis_min_angle`` (degrees),
+///     ("first", "ends", "identity", "index:N" or an int), ``axis_min_angle`` (degrees),
 ///     ``clamp`` (bool: queries outside the range get the nearest end instead of an error).
 ///
 /// Raises

@@ -31,7 +31,7 @@ fn reference_of(value: &Bound<'_, PyAny>) -> PyResult<HamReference> {
 ///     As for :class:`Spline`.
 /// translations : array_like, shape (N, 3)
 /// reference : str or int, default "first"
-///     ``"first"``, ``"identity"``, ``"index:N"`` or an int.
+///     ``"first"``, ``"ends"``, ``"identity"``, ``"index:N"`` or an int.
 /// axis_min_angle : float, optional
 ///     Conditioning threshold in degrees (default: the library's ``AXIS_MIN_ANGLE``).
 ///

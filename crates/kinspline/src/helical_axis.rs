@@ -157,11 +157,33 @@ pub enum HamReference {
     Identity,
     /// A pose given by the caller.
     Pose(Isometry3<f64>),
+    /// Both end keys: the helical translation is the mean of the one relative to the first key
+    /// and the one relative to the last. Independent of the keys' order (reversed keys give the
+    /// same curve reversed; the first key alone becomes the last), while each reference stays at
+    /// an end of the motion, where the paper's puts it: a reference in the middle (e.g. the mean
+    /// pose) makes the middle keys' axis locations ill-conditioned, where the curve has to be
+    /// most accurate. The helical axes themselves (`helical_axes`, `kinspline ham`, the viewer)
+    /// are measured from the first key.
+    Ends,
 }
 
 impl HamReference {
-    /// The reference pose for the keys `poses`.
-    pub(crate) fn pose_among(&self, poses: &[Isometry3<f64>]) -> Result<Isometry3<f64>, Error> {
+    /// The reference poses of the helical translation for the keys `poses`, each with the end
+    /// its series of axes is anchored at ([`series_axes_anchored`]): one at the start, or for
+    /// [`HamReference::Ends`] the first key anchored at the start and the last at the end, so
+    /// that reversed keys swap the two.
+    pub(crate) fn poses_among(&self, poses: &[Isometry3<f64>]) -> Result<Vec<(Isometry3<f64>, Anchor)>, Error> {
+        match self {
+            HamReference::Ends if poses.len() > 1 => {
+                Ok(vec![(poses[0], Anchor::Start), (poses[poses.len() - 1], Anchor::End)])
+            }
+            _ => Ok(vec![(self.pose_among(poses)?, Anchor::Start)]),
+        }
+    }
+
+    /// The reference pose of the helical axes for the keys `poses` (the first key for
+    /// [`HamReference::Ends`]).
+    pub fn pose_among(&self, poses: &[Isometry3<f64>]) -> Result<Isometry3<f64>, Error> {
         match self {
             HamReference::FirstKey => poses.first().copied().ok_or(Error::TooFewKeys { found: 0 }),
             HamReference::Key(k) => {
@@ -169,6 +191,7 @@ impl HamReference {
             }
             HamReference::Identity => Ok(Isometry3::identity()),
             HamReference::Pose(p) => Ok(*p),
+            HamReference::Ends => poses.first().copied().ok_or(Error::TooFewKeys { found: 0 }),
         }
     }
 }
@@ -232,6 +255,36 @@ pub(crate) fn residual(axis: &HelicalAxis, well_conditioned: bool, motion: &Isom
     let r = axis.rotation().to_rotation_matrix().into_inner();
     let explained = (Matrix3::identity() - r) * axis.location + axis.direction.into_inner() * axis.translation;
     motion.translation.vector - explained
+}
+
+/// Which end of the keys a series of axes starts from: the quaternion signs, the directions'
+/// sign continuity and the paper's `Q_L1` are taken at the first well-defined key from that end.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Anchor {
+    /// From the first key (the paper's).
+    Start,
+    /// From the last key: the series of the reversed keys, reversed back.
+    End,
+}
+
+/// [`series_axes`] anchored at either end: from the end, the axes of the reversed motions
+/// (parameters negated, which the linear interpolation of rule 3 does not see), reversed back.
+pub(crate) fn series_axes_anchored(
+    motions: &mut [Isometry3<f64>],
+    times: &[f64],
+    min_angle: f64,
+    anchor: Anchor,
+) -> (Vec<HelicalAxis>, Vec<bool>) {
+    if anchor == Anchor::Start {
+        return series_axes(motions, times, min_angle);
+    }
+    motions.reverse();
+    let reversed: Vec<f64> = times.iter().rev().map(|t| -t).collect();
+    let (mut axes, mut good) = series_axes(motions, &reversed, min_angle);
+    motions.reverse();
+    axes.reverse();
+    good.reverse();
+    (axes, good)
 }
 
 /// The axes of [`helical_series`] and whether each is well conditioned, without the residuals

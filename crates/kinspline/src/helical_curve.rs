@@ -48,7 +48,7 @@
 
 use nalgebra::{Isometry3, SVector, UnitQuaternion, Vector3};
 
-use crate::helical_axis::{relative_motion, residual, series_axes, AXIS_DIRECTION_MIN_ANGLE};
+use crate::helical_axis::{relative_motion, residual, series_axes_anchored, Anchor, AXIS_DIRECTION_MIN_ANGLE};
 use crate::hermite::{Order, VectorCurve};
 use crate::kernels::{Quats, Vecs};
 use crate::tangents::EndCondition;
@@ -141,14 +141,15 @@ pub(crate) struct Layout<'a> {
 impl HelicalCurve {
     /// The curve through `keys` (hemisphere-continuous quaternions, as the rotation curve has
     /// them; a closed curve's last key repeats the first) relative to `reference`, with the
-    /// conditioning threshold `min_angle` (rad, by angular distance to the reference).
+    /// conditioning threshold `min_angle` (rad, by angular distance to the reference), its series
+    /// of axes anchored at `anchor`.
     ///
     /// `rotation(i, s)` is the interpolated orientation on segment `i` (the rotation curve the
     /// translation will be evaluated with).
     pub fn new(
         keys: &[Isometry3<f64>],
         knots: &[f64],
-        reference: Isometry3<f64>,
+        (reference, anchor): (Isometry3<f64>, Anchor),
         min_angle: f64,
         layout: Layout<'_>,
         rotation: impl Fn(usize, f64) -> UnitQuaternion<f64>,
@@ -156,7 +157,7 @@ impl HelicalCurve {
         let n = keys.len() - 1;
         let blend = Blend::new(min_angle);
         let mut motions = crate::parallel::map_indices(keys.len(), |i| relative_motion(&keys[i], &reference));
-        let (mut axes, good) = series_axes(&mut motions, knots, min_angle);
+        let (mut axes, good) = series_axes_anchored(&mut motions, knots, min_angle, anchor);
         let key = |i: usize| if layout.closed && i == n { 0 } else { i };
         let v_at = |i: usize, s: f64| (rotation(i, s) * reference.rotation.inverse()).imag();
         // The curve passes through the keys with their signs, so its ends are the keys'.

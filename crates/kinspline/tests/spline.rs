@@ -247,6 +247,42 @@ fn reversing_the_keys_reverses_the_curve() {
     assert!(checked >= 8, "time-aware, C2 (all three ends) and screw modes checked: {checked}");
 }
 
+/// The helical translation relative to both end keys (`HamReference::Ends`) is
+/// direction-independent and moves with the keys under a change of the global frame, inside the
+/// segments as at the keys, on the C¹ and the C² rotation and the rounded one; the paper's
+/// first-key reference is neither.
+#[test]
+fn the_helical_translation_on_both_ends_is_direction_independent_and_frame_invariant() {
+    let times = uneven_times();
+    let keys = keys(&times);
+    let rt: Vec<f64> = times.iter().rev().map(|t| -t).collect();
+    let rk: Vec<Isometry3<f64>> = keys.iter().rev().copied().collect();
+    let g = Isometry3::new(Vector3::new(120.0, -40.0, 7.0), Vector3::new(0.3, -1.1, 0.8));
+    let moved: Vec<Isometry3<f64>> = keys.iter().map(|p| g * p).collect();
+    for base in [SplineOptions::time_aware(), SplineOptions::c2(), kinspline::selection::rounded()] {
+        let o = SplineOptions {
+            translation: TranslationMode::Helical,
+            translation_spline: kinspline::TranslationSpline::CatmullRom,
+            synchronisation: Synchronisation::CumulativeArc { time_weight: kinspline::DEFAULT_TIME_WEIGHT },
+            reference: kinspline::HamReference::Ends,
+            ..base
+        };
+        let (f, b, m) = (build(&times, &keys, &o), build(&rt, &rk, &o), build(&times, &moved, &o));
+        for t in probes(&f) {
+            let (a, d) = pose_error(&f.pose(t).unwrap(), &b.pose(-t).unwrap());
+            assert!(a < 1e-9 && d < 1e-8, "{:?} reversed at {t}: {a} {d}", base.rotation);
+            let (a, d) = pose_error(&(g * f.pose(t).unwrap()), &m.pose(t).unwrap());
+            assert!(a < 1e-9 && d < 1e-8, "{:?} moved at {t}: {a} {d}", base.rotation);
+        }
+        // The first key alone as the reference is not direction-independent.
+        let first = SplineOptions { reference: kinspline::HamReference::FirstKey, ..o };
+        let (f, b) = (build(&times, &keys, &first), build(&rt, &rk, &first));
+        let worst =
+            probes(&f).iter().map(|&t| pose_error(&f.pose(t).unwrap(), &b.pose(-t).unwrap()).1).fold(0.0, f64::max);
+        assert!(worst > 1e-6, "{:?}: first-key reference forward vs backward differ by {worst}", base.rotation);
+    }
+}
+
 /// The paper's Q_L rule takes Q_L1 at the first key: reversed keys give another curve.
 #[test]
 fn the_paper_preset_is_direction_dependent() {

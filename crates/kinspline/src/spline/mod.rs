@@ -128,8 +128,8 @@ impl KinematicSpline {
                 TranslationCurve::Direct(direct_translation(&spline.keys, &spacing, &plan)?)
             }
             (TranslationMode::Helical, _) => {
-                let reference = options.reference.pose_among(poses)?;
-                TranslationCurve::Helical(spline.helical_translation(reference, &spacing, &plan)?)
+                let references = options.reference.poses_among(poses)?;
+                TranslationCurve::Helical(spline.helical_translation(&references, &spacing, &plan)?)
             }
             (TranslationMode::Screw, _) => unreachable!(),
         };
