@@ -52,9 +52,23 @@
     let at = 0;
     for (const el of document.querySelectorAll('script.kinspline-blob')) at += decodeInto(el.textContent, deflated, at);
     if (at !== packed.deflated) throw damaged(at + ' deflated bytes, not ' + packed.deflated);
-    const inflated = new Response(new Blob([deflated]).stream().pipeThrough(new DecompressionStream('deflate-raw')));
-    const stream = new Uint8Array(await inflated.arrayBuffer());
-    if (stream.length !== packed.bytes) throw damaged('the stream inflates to ' + stream.length + ' bytes, not ' + packed.bytes);
+    // Inflated chunk by chunk into the stream's own array: Response.arrayBuffer() of the
+    // inflating stream took twice as long (it gathers the chunks, then copies them once more).
+    const stream = new Uint8Array(packed.bytes);
+    const inflate = new DecompressionStream('deflate-raw');
+    const writer = inflate.writable.getWriter();
+    const written = writer.write(deflated).then(() => writer.close());
+    const reader = inflate.readable.getReader();
+    let n = 0;
+    for (;;) {
+      const { done, value } = await reader.read();
+      if (done) break;
+      if (value.length > stream.length - n) throw damaged('the stream inflates to more than ' + packed.bytes + ' bytes');
+      stream.set(value, n);
+      n += value.length;
+    }
+    await written;
+    if (n !== packed.bytes) throw damaged('the stream inflates to ' + n + ' bytes, not ' + packed.bytes);
     return stream;
   }
   /** The bytes of array reference {offset, bytes, word, columns}, as an ArrayBuffer of their own. */
@@ -81,21 +95,28 @@
     throw new Error('DecompressionStream is not available');
   }
   // ---------------------------------------------------------------- WebGL2 renderer
-  const canvas = document.getElementById('scene');
+  let canvas = document.getElementById('scene');
   // Multisampling (smooth line edges) where the GPU does it; a software renderer (SwiftShader,
   // what Chromium uses without a GPU; llvmpipe) draws the first frame of 50 bodies 2-3x slower
   // with it (1.5 s instead of 0.5 s on this project's machine), so there lines are drawn aliased.
-  function softwareRenderer() {
-    const probe = document.createElement('canvas').getContext('webgl2');
-    if (!probe) return false;
-    const info = probe.getExtension('WEBGL_debug_renderer_info');
-    const name = info ? String(probe.getParameter(info.UNMASKED_RENDERER_WEBGL)) : '';
-    const lose = probe.getExtension('WEBGL_lose_context');
-    if (lose) lose.loseContext();
+  // The context is made without it and asked for its renderer; on a GPU it is replaced by one
+  // with multisampling, on a fresh canvas (a canvas keeps its first context's attributes).
+  const attributes = { antialias: false, preserveDrawingBuffer: true, alpha: false };
+  function softwareRenderer(context) {
+    const info = context.getExtension('WEBGL_debug_renderer_info');
+    const name = info ? String(context.getParameter(info.UNMASKED_RENDERER_WEBGL)) : '';
     return /SwiftShader|llvmpipe|softpipe|software/i.test(name);
   }
-  const software = softwareRenderer();
-  const gl = canvas.getContext('webgl2', { antialias: !software, preserveDrawingBuffer: true, alpha: false });
+  let gl = canvas.getContext('webgl2', attributes);
+  const software = gl ? softwareRenderer(gl) : false;
+  if (gl && !software) {
+    const lose = gl.getExtension('WEBGL_lose_context');
+    if (lose) lose.loseContext();
+    const fresh = canvas.cloneNode(false);
+    canvas.replaceWith(fresh);
+    canvas = fresh;
+    gl = canvas.getContext('webgl2', { ...attributes, antialias: true });
+  }
   if (!gl) {
     const m = document.getElementById('message');
     m.hidden = false;
@@ -171,6 +192,13 @@
   const STREAM = await inflateStream(DATA.packed);
   timings.inflated = performance.now();
   checkPrograms();
+  // The attributes' locations, asked once (each Batch and Polyline binds them).
+  const attribute = (p, names) => Object.fromEntries(names.map((n) => [n, gl.getAttribLocation(p, n)]));
+  const LOCATIONS = new Map([
+    [lineProgram, attribute(lineProgram, ['corner', 'a', 'b', 'colour'])],
+    [pointProgram, attribute(pointProgram, ['a', 'colour'])],
+    [stripProgram, attribute(stripProgram, ['a'])],
+  ]);
   timings.compiled = performance.now();
   const f32 = (ref) => new Float32Array(arrayBytes(STREAM, ref));
   const f64 = (ref) => new Float64Array(arrayBytes(STREAM, ref));
@@ -336,16 +364,23 @@
 
   // Scene extent: every position drawn.
   const lo = [Infinity, Infinity, Infinity], hi = [-Infinity, -Infinity, -Infinity];
-  function grow(x, y, z) {
-    if (!Number.isFinite(x + y + z)) return;
-    lo[0] = Math.min(lo[0], x); lo[1] = Math.min(lo[1], y); lo[2] = Math.min(lo[2], z);
-    hi[0] = Math.max(hi[0], x); hi[1] = Math.max(hi[1], y); hi[2] = Math.max(hi[2], z);
+  /** Grows the extent by `count` points (x, y, z) of `f` from float `at` on, one every `stride` floats; skips non-finite ones. */
+  function grow(f, at, stride, count) {
+    let x0 = lo[0], y0 = lo[1], z0 = lo[2], x1 = hi[0], y1 = hi[1], z1 = hi[2];
+    for (let i = 0, o = at; i < count; i++, o += stride) {
+      const x = f[o], y = f[o + 1], z = f[o + 2], s = x + y + z;
+      if (s - s !== 0) continue; // NaN or infinite
+      if (x < x0) x0 = x; if (x > x1) x1 = x;
+      if (y < y0) y0 = y; if (y > y1) y1 = y;
+      if (z < z0) z0 = z; if (z > z1) z1 = z;
+    }
+    lo[0] = x0; lo[1] = y0; lo[2] = z0; hi[0] = x1; hi[1] = y1; hi[2] = z1;
   }
   for (const b of bodies) {
-    for (let i = 0; i < b.times.length; i++) grow(b.frames[i * FRAME + 1], b.frames[i * FRAME + 2], b.frames[i * FRAME + 3]);
-    for (let k = 0; k < b.keyCount; k++) grow(b.keys[k * KEY], b.keys[k * KEY + 1], b.keys[k * KEY + 2]);
+    grow(b.frames, 1, FRAME, b.times.length);
+    grow(b.keys, 0, KEY, b.keyCount);
   }
-  if (markers) for (let i = 0; i < markers.positions.length; i += 3) grow(markers.positions[i], markers.positions[i + 1], markers.positions[i + 2]);
+  if (markers) grow(markers.positions, 0, 3, markers.positions.length / 3);
   if (!Number.isFinite(lo[0])) { lo.fill(-1); hi.fill(1); }
   const centre = scale(add(lo, hi), 0.5);
   const extent = Math.max(norm(sub(hi, lo)), 1e-9);
@@ -368,7 +403,7 @@
       const buffer = gl.createBuffer();
       gl.bindBuffer(gl.ARRAY_BUFFER, buffer);
       gl.bufferData(gl.ARRAY_BUFFER, points, gl.STATIC_DRAW);
-      const loc = gl.getAttribLocation(stripProgram, 'a');
+      const loc = LOCATIONS.get(stripProgram).a;
       gl.enableVertexAttribArray(loc);
       gl.vertexAttribPointer(loc, 3, gl.FLOAT, false, 0, 0);
       gl.bindVertexArray(null);
@@ -403,7 +438,7 @@
       const stride = (lines ? LINE_VERTEX : 7) * 4;
       const attrs = lines ? [['corner', 2, 0], ['a', 3, 8], ['b', 3, 20], ['colour', 4, 32]] : [['a', 3, 0], ['colour', 4, 12]];
       for (const [name, size, offset] of attrs) {
-        const loc = gl.getAttribLocation(p, name);
+        const loc = LOCATIONS.get(p)[name];
         gl.enableVertexAttribArray(loc);
         gl.vertexAttribPointer(loc, size, gl.FLOAT, false, stride, offset);
       }
@@ -820,6 +855,7 @@
   requestAnimationFrame(() => setTimeout(() => { timings.interactive = performance.now(); }, 0));
 
   // For tests and scripting: the same operations as the controls.
+  let bodiesInfo = null;
   window.kinsplineView = {
     ready: true,
     /** performance.now() (from navigation start) at the script's start, after JSON.parse, after decoding, after building the geometry, after the first frame (run by the GPU), at the first task after it was shown. */
@@ -827,7 +863,8 @@
     get parameter() { return parameter; },
     range: [tMin, tMax],
     keyTimes,
-    bodies: bodies.map((b) => ({ name: b.name, frames: Array.from(b.times) })),
+    /** The bodies' names and frame parameters (made when first asked for: 50 x 10^4 frames as arrays take a while). */
+    get bodies() { return bodiesInfo || (bodiesInfo = bodies.map((b) => ({ name: b.name, frames: Array.from(b.times) }))); },
     seek,
     setView,
     /** The ghost trail's spacing n and, per body, its triads (0 before the trail was first drawn). */
