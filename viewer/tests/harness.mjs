@@ -190,3 +190,61 @@ export async function seek(page, value) {
 export async function setLayer(page, id, on) {
   await page.locator(`#layer-list input[data-layer="${id}"]`).setChecked(on);
 }
+
+// ------------------------------------------------------------------ Firefox
+/**
+ * Debian's Firefox ESR ($FIREFOX, else /usr/bin/firefox-esr), driven by puppeteer-core over
+ * WebDriver BiDi, or null with the reason when it is absent (an error instead when
+ * KINSPLINE_REQUIRE_FIREFOX=1). Headless Firefox has no WebGL without a GPU (its only GL path
+ * on Linux needs a display: "tryNativeGL … FEATURE_FAILURE_WEBGL_EXHAUSTED_DRIVERS"), so it
+ * runs windowed on an Xvfb display of its own, where Mesa's llvmpipe draws WebGL2.
+ */
+export async function launchFirefox() {
+  const firefox = process.env.FIREFOX || '/usr/bin/firefox-esr';
+  const missing = [firefox, '/usr/bin/Xvfb'].filter((f) => !existsSync(f));
+  if (missing.length) {
+    const why = `${missing.join(' and ')} not found (Debian: apt-get install firefox-esr xvfb)`;
+    if (process.env.KINSPLINE_REQUIRE_FIREFOX === '1') throw new Error(`KINSPLINE_REQUIRE_FIREFOX=1 but ${why}`);
+    return { skip: why };
+  }
+  const { spawn } = await import('node:child_process');
+  const puppeteer = (await import('puppeteer-core')).default;
+  // Xvfb picks a free display and writes its number to the pipe (-displayfd).
+  const xvfb = spawn('/usr/bin/Xvfb', ['-displayfd', '3', '-screen', '0', '1400x1000x24', '-nolisten', 'tcp'], { stdio: ['ignore', 'ignore', 'pipe', 'pipe'] });
+  const display = await new Promise((ok, fail) => {
+    let text = '', err = '';
+    xvfb.stdio[2].on('data', (d) => { err += d; });
+    xvfb.stdio[3].on('data', (d) => { text += d; if (text.includes('\n')) ok(':' + text.trim()); });
+    xvfb.on('exit', (code) => fail(new Error(`Xvfb exited (${code}): ${err}`)));
+  });
+  try {
+    const browser = await puppeteer.launch({
+      browser: 'firefox', protocol: 'webDriverBiDi', executablePath: firefox, headless: false,
+      env: { ...process.env, DISPLAY: display },
+      // A clean profile without the first-run pages, updates or telemetry; WebGL on llvmpipe.
+      extraPrefsFirefox: { 'webgl.force-enabled': true },
+    });
+    return { browser, close: async () => { try { await browser.close(); } finally { xvfb.kill(); } } };
+  } catch (e) {
+    xvfb.kill();
+    throw e;
+  }
+}
+
+/** Opens a page file in Firefox (puppeteer), collecting errors and dialogs; resolves when the viewer is ready. */
+export async function openFirefox(browser, file, viewport = { width: 1280, height: 800 }) {
+  const page = await browser.newPage();
+  await page.setViewport(viewport);
+  const log = { errors: [], dialogs: [] };
+  page.on('console', (m) => { if (m.type() === 'error') log.errors.push(m.text()); });
+  page.on('pageerror', (e) => log.errors.push(String(e)));
+  page.on('dialog', async (d) => { log.dialogs.push(d.message()); await d.dismiss(); });
+  await page.goto(pathToFileURL(file).href);
+  try {
+    await page.waitForFunction(() => window.kinsplineView && window.kinsplineView.ready, { timeout: 20000, polling: 50 });
+  } catch (e) {
+    const shown = await page.evaluate(() => document.getElementById('message').textContent).catch(() => '');
+    throw new Error(`the viewer did not become ready in Firefox: ${shown || e.message}; errors: ${log.errors.join('; ')}`);
+  }
+  return { page, log };
+}
