@@ -107,16 +107,24 @@ export function sharedData() {
   return null;
 }
 
+/** The racing trial's rigid technical clusters (complete or nearly, SD under 1.1 mm; ../shared/data/README.md). */
+export const RACING_CLUSTERS = {
+  ArmR: 'ArmR1,ArmR2,ArmR3', ForearmR: 'ForearmR1,ForearmR2,ForearmR3', GloveR: 'GloveR1,GloveR2,GloveR3',
+  ArmL: 'ArmL1,ArmL2,ArmL3', ForearmL: 'ForearmL1,ForearmL2,ForearmL3', GloveL: 'GloveL1,GloveL2,GloveL3',
+  Head: 'Head1,Head2,Head3', Wheelchair: 'WheelchairRearR,WheelchairRearL,WheelchairFront',
+};
+
 /**
- * A marker trial of the shared recordings: the Optotrak wheelchair-racing trial, the right arm
- * and forearm clusters tracked at 70 Hz by `kinspline markers`, every 10th pose kept as keys,
- * the full 70 Hz track as the gold standard and the markers themselves shown.
+ * A marker trial of the shared recordings: the Optotrak wheelchair-racing trial, clusters
+ * tracked at 70 Hz by `kinspline markers` (by default the right arm and forearm), every 10th
+ * pose kept as keys, the full 70 Hz track as the gold standard and the markers themselves shown;
+ * interpolated at 70 Hz, or with `sampling` (e.g. ['--per-segment', '100']).
  */
-export function markerPage(dir, data) {
+export function markerPage(dir, data, { names = ['ArmR', 'ForearmR'], sampling = ['--rate', '70'], name = 'arm' } = {}) {
   const trial = join(data, 'kineticstoolkit', 'kinematics_racing_propulsion.c3d');
-  const clusters = ['ArmR1,ArmR2,ArmR3', 'ForearmR1,ForearmR2,ForearmR3'];
-  const full = join(dir, 'arm-70hz.csv');
-  kinspline(['markers', trial, '--cluster', clusters[0], '--name', 'ArmR', '--cluster', clusters[1], '--name', 'ForearmR', '--rate', '70', '-o', full]);
+  const clusters = names.map((n) => RACING_CLUSTERS[n]);
+  const full = join(dir, `${name}-70hz.csv`);
+  kinspline(['markers', trial, ...names.flatMap((n, i) => ['--cluster', clusters[i], '--name', n]), '--rate', '70', '-o', full]);
   const lines = readFileSync(full, 'utf8').trim().split('\n');
   const perBody = new Map();
   const kept = [lines[0]];
@@ -126,11 +134,11 @@ export function markerPage(dir, data) {
     if (k % 10 === 0) kept.push(l);
     perBody.set(body, k + 1);
   }
-  const keys = join(dir, 'arm-keys.csv');
+  const keys = join(dir, `${name}-keys.csv`);
   writeFileSync(keys, kept.join('\n') + '\n');
-  const page = join(dir, 'arm.html');
-  kinspline(['view', keys, '--rate', '70', '--gold', full, '--markers', trial, '--markers-rate', '70',
-    '--cluster', clusters[0], '--cluster', clusters[1], '--up', 'z', '--unit', 'm', '-o', page]);
+  const page = join(dir, `${name}.html`);
+  kinspline(['view', keys, ...sampling, '--gold', full, '--markers', trial, '--markers-rate', '70',
+    ...clusters.flatMap((c) => ['--cluster', c]), '--up', 'z', '--unit', 'm', '-o', page]);
   return { page, keys, parameter: 'time' };
 }
 
