@@ -205,7 +205,8 @@ export async function setLayer(page, id, on) {
  * WebDriver BiDi, or null with the reason when it is absent (an error instead when
  * KINSPLINE_REQUIRE_FIREFOX=1). Headless Firefox has no WebGL without a GPU (its only GL path
  * on Linux needs a display: "tryNativeGL … FEATURE_FAILURE_WEBGL_EXHAUSTED_DRIVERS"), so it
- * runs windowed on an Xvfb display of its own, where Mesa's llvmpipe draws WebGL2.
+ * runs windowed on an Xvfb display of its own, where Mesa's llvmpipe draws WebGL2 (with
+ * Firefox's default preferences, as puppeteer sets them for automation).
  */
 export async function launchFirefox() {
   const firefox = process.env.FIREFOX || '/usr/bin/firefox-esr';
@@ -229,8 +230,6 @@ export async function launchFirefox() {
     const browser = await puppeteer.launch({
       browser: 'firefox', protocol: 'webDriverBiDi', executablePath: firefox, headless: false,
       env: { ...process.env, DISPLAY: display },
-      // A clean profile without the first-run pages, updates or telemetry; WebGL on llvmpipe.
-      extraPrefsFirefox: { 'webgl.force-enabled': true },
     });
     return { browser, close: async () => { try { await browser.close(); } finally { xvfb.kill(); } } };
   } catch (e) {
