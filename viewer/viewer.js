@@ -126,14 +126,9 @@
 
   // The programs are compiled and linked while the data are decoded (the GPU process compiles
   // them meanwhile); their status is asked only after, which would otherwise wait for them.
-  // Their attributes are bound to locations 0, 1, … in the order given (LOCATIONS): asking a
-  // program for a location would wait for its link.
   const programs = [];
-  const LOCATIONS = new Map();
-  function program(vs, fs, attributes) {
+  function program(vs, fs) {
     const p = gl.createProgram();
-    attributes.forEach((name, i) => gl.bindAttribLocation(p, i, name));
-    LOCATIONS.set(p, Object.fromEntries(attributes.map((name, i) => [name, i])));
     const shaders = [[gl.VERTEX_SHADER, vs], [gl.FRAGMENT_SHADER, fs]].map(([type, src]) => {
       const sh = gl.createShader(type);
       gl.shaderSource(sh, src);
@@ -173,7 +168,7 @@
     }`, `#version 300 es
     precision mediump float;
     in vec4 vColour; out vec4 outColour;
-    void main() { outColour = vColour; }`, ['corner', 'a', 'b', 'colour']);
+    void main() { outColour = vColour; }`);
   const pointProgram = program(`#version 300 es
     in vec3 a; in vec4 colour;
     uniform mat4 viewProj; uniform float size;
@@ -181,7 +176,7 @@
     void main() { gl_Position = viewProj * vec4(a, 1.0); gl_PointSize = size; vColour = colour; }`, `#version 300 es
     precision mediump float;
     in vec4 vColour; out vec4 outColour;
-    void main() { if (length(gl_PointCoord - 0.5) > 0.5) discard; outColour = vColour; }`, ['a', 'colour']);
+    void main() { if (length(gl_PointCoord - 0.5) > 0.5) discard; outColour = vColour; }`);
 
   // Polylines (origin paths) and dashes (gold paths): one vertex per point, one pixel wide;
   // cheap even for 10^4 frames x 50 bodies under a software renderer.
@@ -191,69 +186,19 @@
     void main() { gl_Position = viewProj * vec4(a, 1.0); }`, `#version 300 es
     precision mediump float;
     uniform vec4 colour; out vec4 outColour;
-    void main() { outColour = colour; }`, ['a']);
-
-  // A software renderer (SwiftShader) compiles the routines of a program, primitive and state
-  // when they first draw pixels (0.06-0.2 s on this project's machine), and the first frame
-  // waited for that. So every program draws one small segment now, as render() will (depth test on,
-  // then blended without depth writes), and the canvas is cleared: the GPU process compiles
-  // while this thread inflates and decodes the data.
-  function warmUp() {
-    resize(); // at the canvas's size: a drawing buffer resized after it was drawn in is made anew
-    const vao = gl.createVertexArray();
-    gl.bindVertexArray(vao);
-    const corners = [0, -1, 1, -1, 0, 1, 1, 1];
-    const vertices = new Float32Array(4 * 12); // corner (2), a (3), b (3), colour (4)
-    for (let v = 0; v < 4; v++) vertices.set([corners[2 * v], corners[2 * v + 1], 0, 0, 0, 0.02, 0, 0, 0.5, 0.5, 0.5, 1], 12 * v);
-    const buffer = gl.createBuffer(), indices = gl.createBuffer();
-    gl.bindBuffer(gl.ARRAY_BUFFER, buffer);
-    gl.bufferData(gl.ARRAY_BUFFER, vertices, gl.STATIC_DRAW);
-    gl.bindBuffer(gl.ELEMENT_ARRAY_BUFFER, indices);
-    gl.bufferData(gl.ELEMENT_ARRAY_BUFFER, new Uint32Array([0, 1, 2, 2, 1, 3]), gl.STATIC_DRAW);
-    const identity = new Float32Array([1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]);
-    const use = (p, attributes) => {
-      gl.useProgram(p);
-      gl.uniformMatrix4fv(gl.getUniformLocation(p, 'viewProj'), false, identity);
-      for (let i = 0; i < 4; i++) gl.disableVertexAttribArray(i);
-      for (const [name, size, offset] of attributes) {
-        gl.enableVertexAttribArray(LOCATIONS.get(p)[name]);
-        gl.vertexAttribPointer(LOCATIONS.get(p)[name], size, gl.FLOAT, false, 48, offset);
-      }
-    };
-    gl.viewport(0, 0, canvas.width, canvas.height);
-    gl.enable(gl.DEPTH_TEST);
-    for (const blend of [false, true]) {
-      if (blend) { gl.enable(gl.BLEND); gl.blendFunc(gl.SRC_ALPHA, gl.ONE_MINUS_SRC_ALPHA); gl.depthMask(false); }
-      use(lineProgram, [['corner', 2, 0], ['a', 3, 8], ['b', 3, 20], ['colour', 4, 32]]);
-      gl.uniform2f(gl.getUniformLocation(lineProgram, 'viewport'), canvas.width / 2, canvas.height / 2);
-      gl.uniform1f(gl.getUniformLocation(lineProgram, 'width'), 2);
-      gl.drawElements(gl.TRIANGLES, 6, gl.UNSIGNED_INT, 0);
-      use(stripProgram, [['a', 3, 8]]);
-      gl.uniform4f(gl.getUniformLocation(stripProgram, 'colour'), 0.5, 0.5, 0.5, 1);
-      gl.drawArrays(blend ? gl.LINES : gl.LINE_STRIP, 0, 4);
-      if (!blend) {
-        use(pointProgram, [['a', 3, 8], ['colour', 4, 32]]);
-        gl.uniform1f(gl.getUniformLocation(pointProgram, 'size'), 4);
-        gl.drawArrays(gl.POINTS, 0, 1);
-      }
-    }
-    gl.disable(gl.BLEND);
-    gl.depthMask(true);
-    gl.clearColor(1, 1, 1, 1);
-    gl.clear(gl.COLOR_BUFFER_BIT | gl.DEPTH_BUFFER_BIT);
-    gl.bindVertexArray(null);
-    for (let i = 0; i < 4; i++) gl.disableVertexAttribArray(i);
-    gl.deleteBuffer(buffer);
-    gl.deleteBuffer(indices);
-    gl.deleteVertexArray(vao);
-    gl.flush();
-  }
-  if (software) warmUp();
+    void main() { outColour = colour; }`);
 
   timings.context = performance.now();
   const STREAM = await inflateStream(DATA.packed);
   timings.inflated = performance.now();
   checkPrograms();
+  // The attributes' locations, asked once (each Batch and Polyline binds them).
+  const attribute = (p, names) => Object.fromEntries(names.map((n) => [n, gl.getAttribLocation(p, n)]));
+  const LOCATIONS = new Map([
+    [lineProgram, attribute(lineProgram, ['corner', 'a', 'b', 'colour'])],
+    [pointProgram, attribute(pointProgram, ['a', 'colour'])],
+    [stripProgram, attribute(stripProgram, ['a'])],
+  ]);
   timings.compiled = performance.now();
   const f32 = (ref) => new Float32Array(arrayBytes(STREAM, ref));
   const f64 = (ref) => new Float64Array(arrayBytes(STREAM, ref));
