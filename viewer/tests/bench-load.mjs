@@ -15,7 +15,11 @@
 //     compile (shader status), decode (byte planes to typed arrays), geometry, first draw,
 //   * first frame — navigation start to the first frame drawn and run by the GPU,
 //   * interactive — to the first task run after the next rendering update (input is answered),
-//   * driver — the test driver's wall clock from `page.goto` to seeing `ready`.
+//   * driver — the test driver's wall clock from `page.goto` to seeing `ready`;
+// and, once the page is open, what one later frame costs (seeking and reading one pixel back,
+// which waits for the GPU; mean of 3): with the default layers, with the keys alone, with the
+// origin paths alone and with no layer (the canvas cleared). The first draw minus the later
+// frame is what the first frame costs beyond drawing (compiling, first uploads).
 // Min / median / max over the runs.
 //   cargo build --release -p kinspline-cli && (cd viewer/tests && KINSPLINE_BIN=$PWD/../../target/release/kinspline npm run bench-load)
 // BENCH_CASES=synthetic,racing-8 picks pages. BENCH_BINS=A:B (two or more kinspline binaries)
@@ -69,7 +73,24 @@ for (const name of CASES) {
   }
 }
 
-const stages = ['read', 'script start', 'parse', 'context', 'inflate', 'compile', 'decode', 'geometry', 'first draw', 'first frame', 'interactive', 'driver'];
+const stages = ['read', 'script start', 'parse', 'context', 'inflate', 'compile', 'decode', 'geometry', 'first draw', 'first frame', 'interactive', 'driver',
+  'frame', 'frame keys', 'frame paths', 'frame empty'];
+/** In the page: the mean time of 3 frames (seek, then one pixel read back) with only the given layers on (null: as opened). */
+function laterFrames() {
+  const view = window.kinsplineView, gl = document.getElementById('scene').getContext('webgl2'), px = new Uint8Array(4);
+  const boxes = [...document.querySelectorAll('#layer-list input[data-layer]')];
+  const initial = boxes.map((b) => b.checked);
+  const set = (on) => boxes.forEach((b, i) => { const v = on ? on.includes(b.dataset.layer) : initial[i]; if (b.checked !== v) { b.checked = v; b.dispatchEvent(new Event('change')); } });
+  const time = (on) => {
+    set(on);
+    const [t0, t1] = view.range;
+    gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, px);
+    const start = performance.now();
+    for (let i = 1; i <= 3; i++) { view.seek(t0 + (t1 - t0) * i / 4); gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, px); }
+    return (performance.now() - start) / 3;
+  };
+  return { frame: time(null), 'frame keys': time(['keys']), 'frame paths': time(['path']), 'frame empty': time([]) };
+}
 const browser = await launch();
 try {
   for (let r = 0; r < RUNS; r++) {
@@ -88,7 +109,9 @@ try {
         nav: performance.getEntriesByType('navigation')[0].toJSON(),
       }));
       if (errors.length) throw new Error(errors.join('; '));
+      const frames = await p.evaluate(laterFrames);
       const run = {
+        ...frames,
         read: nav.responseEnd,
         'script start': tm.start,
         parse: tm.parsed - tm.start,
