@@ -170,7 +170,7 @@ describe('the demo page', { timeout: SUITE_TIMEOUT }, () => {
     }
   });
 
-  test('without a native base64 decoder (Firefox ESR, older Safari) the page draws the same', async () => {
+  test('without a native base64 decoder (as in browsers without Uint8Array.prototype.setFromBase64) the page draws the same', async () => {
     const native = await open(browser, made.page);
     const fallback = await open(browser, made.page, undefined, () => { delete Uint8Array.prototype.setFromBase64; });
     try {
