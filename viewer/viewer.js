@@ -53,7 +53,8 @@
     for (const el of document.querySelectorAll('script.kinspline-blob')) at += decodeInto(el.textContent, deflated, at);
     if (at !== packed.deflated) throw damaged(at + ' deflated bytes, not ' + packed.deflated);
     // Inflated chunk by chunk into the stream's own array: Response.arrayBuffer() of the
-    // inflating stream took twice as long (it gathers the chunks, then copies them once more).
+    // inflating stream took 1.7 times as long (it gathers the chunks, then copies them once
+    // more; the "inflate" stage of npm run bench-load in viewer/tests).
     const stream = new Uint8Array(packed.bytes);
     const inflate = new DecompressionStream('deflate-raw');
     const writer = inflate.writable.getWriter();

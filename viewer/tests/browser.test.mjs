@@ -189,6 +189,52 @@ describe('the demo page', { timeout: SUITE_TIMEOUT }, () => {
     }
   });
 
+  test('multisampling off under SwiftShader; on a GPU (its name faked) a fresh canvas with it, drawing the same scene', async () => {
+    const software = await open(browser, made.page);
+    // The renderer's name as a GPU's: the page must replace its context by a multisampled one.
+    const gpu = await open(browser, made.page, undefined, () => {
+      const get = WebGL2RenderingContext.prototype.getParameter;
+      WebGL2RenderingContext.prototype.getParameter = function (name) {
+        const info = this.getExtension('WEBGL_debug_renderer_info');
+        return info && name === info.UNMASKED_RENDERER_WEBGL ? 'ANGLE (Test GPU)' : get.call(this, name);
+      };
+    });
+    try {
+      const state = (page) => page.evaluate(() => ({
+        canvases: document.querySelectorAll('canvas').length,
+        antialias: document.getElementById('scene').getContext('webgl2').getContextAttributes().antialias,
+      }));
+      assert.deepEqual(await state(software.page), { canvases: 1, antialias: false }, 'SwiftShader: one canvas, no multisampling');
+      assert.deepEqual(await state(gpu.page), { canvases: 1, antialias: true }, 'a GPU: the canvas replaced by one with multisampling');
+      for (const p of [0.9, 2.3]) {
+        await seek(software.page, p);
+        await seek(gpu.page, p);
+        const a = await pixels(software.page), b = await pixels(gpu.page);
+        assert.ok(nonBackground(b) > 0.002 * b.width * b.height, `the multisampled canvas is blank at ${p}`);
+        // Multisampling changes the lines' edges, not where they are: each picture's drawn
+        // pixels lie within 2 pixels of the other's.
+        const drawnMask = (img) => { const m = new Uint8Array(img.width * img.height); for (let q = 0; q < m.length; q++) if (img.data[4 * q] !== 255 || img.data[4 * q + 1] !== 255 || img.data[4 * q + 2] !== 255) m[q] = 1; return m; };
+        const ma = drawnMask(a), mb = drawnMask(b);
+        const outside = (m, near) => m.reduce((n, v, q) => n + (v && !near[q] ? 1 : 0), 0);
+        const stray = [outside(mb, dilate(ma, a.width, a.height, 2)), outside(ma, dilate(mb, b.width, b.height, 2))];
+        assert.ok(stray[0] <= 0.01 * count(mb) && stray[1] <= 0.01 * count(ma), `at ${p}, ${stray[0]} of ${count(mb)} multisampled and ${stray[1]} of ${count(ma)} aliased pixels are not near the other picture's`);
+        assert.equal(await software.page.locator('#pose').textContent(), await gpu.page.locator('#pose').textContent());
+      }
+      // The orbit handler is on the canvas in the page.
+      const before = await pixels(gpu.page);
+      const box = await gpu.page.locator('#scene').boundingBox();
+      await gpu.page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
+      await gpu.page.mouse.down();
+      await gpu.page.mouse.move(box.x + box.width / 2 + 80, box.y + box.height / 2 + 10, { steps: 4 });
+      await gpu.page.mouse.up();
+      assert.ok(count(differ(before, await pixels(gpu.page))) > 100, 'dragging on the replaced canvas does not orbit');
+      assert.deepEqual([...software.log.errors, ...gpu.log.errors], []);
+    } finally {
+      await software.context.close();
+      await gpu.context.close();
+    }
+  });
+
   test('PNG export downloads a PNG of the canvas', async () => {
     const { page, log, context } = await open(browser, made.page);
     try {
