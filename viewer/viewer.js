@@ -59,6 +59,7 @@
     const inflate = new DecompressionStream('deflate-raw');
     const writer = inflate.writable.getWriter();
     const written = writer.write(deflated).then(() => writer.close());
+    written.catch(() => {}); // damaged data fail the reads below (and the await of it), not also as an unhandled rejection
     const reader = inflate.readable.getReader();
     let n = 0;
     for (;;) {
