@@ -2,7 +2,7 @@
 //   npm ci && npm test          (in viewer/tests, after `cargo build -p kinspline-cli`)
 import { after, before, describe, test } from 'node:test';
 import assert from 'node:assert/strict';
-import { readFileSync } from 'node:fs';
+import { readFileSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { pathToFileURL } from 'node:url';
 import {
@@ -381,6 +381,37 @@ describe('a hostile body name', { timeout: SUITE_TIMEOUT }, () => {
       assert.equal(await page.locator('#body-list .name').first().textContent(), XSS_NAME);
       assert.equal(await page.locator('#body-select option').first().textContent(), XSS_NAME);
       assert.deepEqual(log.errors, []);
+    } finally {
+      await context.close();
+    }
+  });
+});
+
+describe('damaged data', { timeout: SUITE_TIMEOUT }, () => {
+  test('a page whose deflate stream is invalid says so, with one error, and is not ready', async () => {
+    const made = carpalPage(dir, [], 'damaged.html');
+    const html = readFileSync(made.page, 'utf8');
+    // The stream's first block made of the reserved type (BTYPE 11): its first byte becomes
+    // 0b00000111, i.e. the first base64 character 'B' (000001) and the top two bits of the
+    // second set (its low four bits belong to the next byte).
+    const B64 = 'ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/';
+    const at = html.indexOf('class="kinspline-blob">') + 'class="kinspline-blob">'.length;
+    const second = B64[0b110000 | (B64.indexOf(html[at + 1]) & 0b1111)];
+    writeFileSync(made.page, html.slice(0, at) + 'B' + second + html.slice(at + 2));
+    const context = await browser.newContext({ viewport: { width: 800, height: 600 } });
+    try {
+      const page = await context.newPage();
+      const errors = [];
+      page.on('pageerror', (e) => errors.push(String(e)));
+      page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
+      await page.goto(pathToFileURL(made.page).href);
+      await page.waitForFunction(() => !document.getElementById('message').hidden, null, { timeout: 20000 });
+      await page.waitForTimeout(300); // a second error would come now
+      const message = await page.locator('#message').textContent();
+      assert.ok(message.length > 0, 'no message on the page');
+      assert.equal(errors.length, 1, `errors: ${JSON.stringify(errors)}`);
+      assert.ok(errors[0].includes(message), `the error (${errors[0]}) is not the message shown (${message})`);
+      assert.equal(await page.evaluate(() => typeof window.kinsplineView), 'undefined', 'the viewer says it is ready');
     } finally {
       await context.close();
     }
