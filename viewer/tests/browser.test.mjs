@@ -2,7 +2,7 @@
 //   npm ci && npm test          (in viewer/tests, after `cargo build -p kinspline-cli`)
 import { after, before, describe, test } from 'node:test';
 import assert from 'node:assert/strict';
-import { readFileSync } from 'node:fs';
+import { readFileSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { pathToFileURL } from 'node:url';
 import {
@@ -170,7 +170,7 @@ describe('the demo page', { timeout: SUITE_TIMEOUT }, () => {
     }
   });
 
-  test('without a native base64 decoder (Firefox ESR, older Safari) the page draws the same', async () => {
+  test('without a native base64 decoder (as in browsers without Uint8Array.prototype.setFromBase64) the page draws the same', async () => {
     const native = await open(browser, made.page);
     const fallback = await open(browser, made.page, undefined, () => { delete Uint8Array.prototype.setFromBase64; });
     try {
@@ -186,6 +186,52 @@ describe('the demo page', { timeout: SUITE_TIMEOUT }, () => {
     } finally {
       await native.context.close();
       await fallback.context.close();
+    }
+  });
+
+  test('multisampling off under SwiftShader; on a GPU (its name faked) a fresh canvas with it, drawing the same scene', async () => {
+    const software = await open(browser, made.page);
+    // The renderer's name as a GPU's: the page must replace its context by a multisampled one.
+    const gpu = await open(browser, made.page, undefined, () => {
+      const get = WebGL2RenderingContext.prototype.getParameter;
+      WebGL2RenderingContext.prototype.getParameter = function (name) {
+        const info = this.getExtension('WEBGL_debug_renderer_info');
+        return info && name === info.UNMASKED_RENDERER_WEBGL ? 'ANGLE (Test GPU)' : get.call(this, name);
+      };
+    });
+    try {
+      const state = (page) => page.evaluate(() => ({
+        canvases: document.querySelectorAll('canvas').length,
+        antialias: document.getElementById('scene').getContext('webgl2').getContextAttributes().antialias,
+      }));
+      assert.deepEqual(await state(software.page), { canvases: 1, antialias: false }, 'SwiftShader: one canvas, no multisampling');
+      assert.deepEqual(await state(gpu.page), { canvases: 1, antialias: true }, 'a GPU: the canvas replaced by one with multisampling');
+      for (const p of [0.9, 2.3]) {
+        await seek(software.page, p);
+        await seek(gpu.page, p);
+        const a = await pixels(software.page), b = await pixels(gpu.page);
+        assert.ok(nonBackground(b) > 0.002 * b.width * b.height, `the multisampled canvas is blank at ${p}`);
+        // Multisampling changes the lines' edges, not where they are: each picture's drawn
+        // pixels lie within 2 pixels of the other's.
+        const drawnMask = (img) => { const m = new Uint8Array(img.width * img.height); for (let q = 0; q < m.length; q++) if (img.data[4 * q] !== 255 || img.data[4 * q + 1] !== 255 || img.data[4 * q + 2] !== 255) m[q] = 1; return m; };
+        const ma = drawnMask(a), mb = drawnMask(b);
+        const outside = (m, near) => m.reduce((n, v, q) => n + (v && !near[q] ? 1 : 0), 0);
+        const stray = [outside(mb, dilate(ma, a.width, a.height, 2)), outside(ma, dilate(mb, b.width, b.height, 2))];
+        assert.ok(stray[0] <= 0.01 * count(mb) && stray[1] <= 0.01 * count(ma), `at ${p}, ${stray[0]} of ${count(mb)} multisampled and ${stray[1]} of ${count(ma)} aliased pixels are not near the other picture's`);
+        assert.equal(await software.page.locator('#pose').textContent(), await gpu.page.locator('#pose').textContent());
+      }
+      // The orbit handler is on the canvas in the page.
+      const before = await pixels(gpu.page);
+      const box = await gpu.page.locator('#scene').boundingBox();
+      await gpu.page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
+      await gpu.page.mouse.down();
+      await gpu.page.mouse.move(box.x + box.width / 2 + 80, box.y + box.height / 2 + 10, { steps: 4 });
+      await gpu.page.mouse.up();
+      assert.ok(count(differ(before, await pixels(gpu.page))) > 100, 'dragging on the replaced canvas does not orbit');
+      assert.deepEqual([...software.log.errors, ...gpu.log.errors], []);
+    } finally {
+      await software.context.close();
+      await gpu.context.close();
     }
   });
 
@@ -335,6 +381,37 @@ describe('a hostile body name', { timeout: SUITE_TIMEOUT }, () => {
       assert.equal(await page.locator('#body-list .name').first().textContent(), XSS_NAME);
       assert.equal(await page.locator('#body-select option').first().textContent(), XSS_NAME);
       assert.deepEqual(log.errors, []);
+    } finally {
+      await context.close();
+    }
+  });
+});
+
+describe('damaged data', { timeout: SUITE_TIMEOUT }, () => {
+  test('a page whose deflate stream is invalid says so, with one error, and is not ready', async () => {
+    const made = carpalPage(dir, [], 'damaged.html');
+    const html = readFileSync(made.page, 'utf8');
+    // The stream's first block made of the reserved type (BTYPE 11): its first byte becomes
+    // 0b00000111, i.e. the first base64 character 'B' (000001) and the top two bits of the
+    // second set (its low four bits belong to the next byte).
+    const B64 = 'ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/';
+    const at = html.indexOf('class="kinspline-blob">') + 'class="kinspline-blob">'.length;
+    const second = B64[0b110000 | (B64.indexOf(html[at + 1]) & 0b1111)];
+    writeFileSync(made.page, html.slice(0, at) + 'B' + second + html.slice(at + 2));
+    const context = await browser.newContext({ viewport: { width: 800, height: 600 } });
+    try {
+      const page = await context.newPage();
+      const errors = [];
+      page.on('pageerror', (e) => errors.push(String(e)));
+      page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
+      await page.goto(pathToFileURL(made.page).href);
+      await page.waitForFunction(() => !document.getElementById('message').hidden, null, { timeout: 20000 });
+      await page.waitForTimeout(300); // a second error would come now
+      const message = await page.locator('#message').textContent();
+      assert.ok(message.length > 0, 'no message on the page');
+      assert.equal(errors.length, 1, `errors: ${JSON.stringify(errors)}`);
+      assert.ok(errors[0].includes(message), `the error (${errors[0]}) is not the message shown (${message})`);
+      assert.equal(await page.evaluate(() => typeof window.kinsplineView), 'undefined', 'the viewer says it is ready');
     } finally {
       await context.close();
     }

@@ -107,16 +107,24 @@ export function sharedData() {
   return null;
 }
 
+/** The racing trial's rigid technical clusters (complete or nearly, SD under 1.1 mm; ../shared/data/README.md). */
+export const RACING_CLUSTERS = {
+  ArmR: 'ArmR1,ArmR2,ArmR3', ForearmR: 'ForearmR1,ForearmR2,ForearmR3', GloveR: 'GloveR1,GloveR2,GloveR3',
+  ArmL: 'ArmL1,ArmL2,ArmL3', ForearmL: 'ForearmL1,ForearmL2,ForearmL3', GloveL: 'GloveL1,GloveL2,GloveL3',
+  Head: 'Head1,Head2,Head3', Wheelchair: 'WheelchairRearR,WheelchairRearL,WheelchairFront',
+};
+
 /**
- * A marker trial of the shared recordings: the Optotrak wheelchair-racing trial, the right arm
- * and forearm clusters tracked at 70 Hz by `kinspline markers`, every 10th pose kept as keys,
- * the full 70 Hz track as the gold standard and the markers themselves shown.
+ * A marker trial of the shared recordings: the Optotrak wheelchair-racing trial, clusters
+ * tracked at 70 Hz by `kinspline markers` (by default the right arm and forearm), every 10th
+ * pose kept as keys, the full 70 Hz track as the gold standard and the markers themselves shown;
+ * interpolated at 70 Hz, or with `sampling` (e.g. ['--per-segment', '100']).
  */
-export function markerPage(dir, data) {
+export function markerPage(dir, data, { names = ['ArmR', 'ForearmR'], sampling = ['--rate', '70'], name = 'arm' } = {}) {
   const trial = join(data, 'kineticstoolkit', 'kinematics_racing_propulsion.c3d');
-  const clusters = ['ArmR1,ArmR2,ArmR3', 'ForearmR1,ForearmR2,ForearmR3'];
-  const full = join(dir, 'arm-70hz.csv');
-  kinspline(['markers', trial, '--cluster', clusters[0], '--name', 'ArmR', '--cluster', clusters[1], '--name', 'ForearmR', '--rate', '70', '-o', full]);
+  const clusters = names.map((n) => RACING_CLUSTERS[n]);
+  const full = join(dir, `${name}-70hz.csv`);
+  kinspline(['markers', trial, ...names.flatMap((n, i) => ['--cluster', clusters[i], '--name', n]), '--rate', '70', '-o', full]);
   const lines = readFileSync(full, 'utf8').trim().split('\n');
   const perBody = new Map();
   const kept = [lines[0]];
@@ -126,11 +134,11 @@ export function markerPage(dir, data) {
     if (k % 10 === 0) kept.push(l);
     perBody.set(body, k + 1);
   }
-  const keys = join(dir, 'arm-keys.csv');
+  const keys = join(dir, `${name}-keys.csv`);
   writeFileSync(keys, kept.join('\n') + '\n');
-  const page = join(dir, 'arm.html');
-  kinspline(['view', keys, '--rate', '70', '--gold', full, '--markers', trial, '--markers-rate', '70',
-    '--cluster', clusters[0], '--cluster', clusters[1], '--up', 'z', '--unit', 'm', '-o', page]);
+  const page = join(dir, `${name}.html`);
+  kinspline(['view', keys, ...sampling, '--gold', full, '--markers', trial, '--markers-rate', '70',
+    ...clusters.flatMap((c) => ['--cluster', c]), '--up', 'z', '--unit', 'm', '-o', page]);
   return { page, keys, parameter: 'time' };
 }
 
@@ -189,4 +197,61 @@ export async function seek(page, value) {
 /** Sets a layer's legend checkbox. */
 export async function setLayer(page, id, on) {
   await page.locator(`#layer-list input[data-layer="${id}"]`).setChecked(on);
+}
+
+// ------------------------------------------------------------------ Firefox
+/**
+ * Debian's Firefox ESR ($FIREFOX, else /usr/bin/firefox-esr), driven by puppeteer-core over
+ * WebDriver BiDi, or null with the reason when it is absent (an error instead when
+ * KINSPLINE_REQUIRE_FIREFOX=1). Headless Firefox has no WebGL without a GPU (its only GL path
+ * on Linux needs a display: "tryNativeGL … FEATURE_FAILURE_WEBGL_EXHAUSTED_DRIVERS"), so it
+ * runs windowed on an Xvfb display of its own, where Mesa's llvmpipe draws WebGL2 (with
+ * Firefox's default preferences, as puppeteer sets them for automation).
+ */
+export async function launchFirefox() {
+  const firefox = process.env.FIREFOX || '/usr/bin/firefox-esr';
+  const missing = [firefox, '/usr/bin/Xvfb'].filter((f) => !existsSync(f));
+  if (missing.length) {
+    const why = `${missing.join(' and ')} not found (Debian: apt-get install firefox-esr xvfb)`;
+    if (process.env.KINSPLINE_REQUIRE_FIREFOX === '1') throw new Error(`KINSPLINE_REQUIRE_FIREFOX=1 but ${why}`);
+    return { skip: why };
+  }
+  const { spawn } = await import('node:child_process');
+  const puppeteer = (await import('puppeteer-core')).default;
+  // Xvfb picks a free display and writes its number to the pipe (-displayfd).
+  const xvfb = spawn('/usr/bin/Xvfb', ['-displayfd', '3', '-screen', '0', '1400x1000x24', '-nolisten', 'tcp'], { stdio: ['ignore', 'ignore', 'pipe', 'pipe'] });
+  const display = await new Promise((ok, fail) => {
+    let text = '', err = '';
+    xvfb.stdio[2].on('data', (d) => { err += d; });
+    xvfb.stdio[3].on('data', (d) => { text += d; if (text.includes('\n')) ok(':' + text.trim()); });
+    xvfb.on('exit', (code) => fail(new Error(`Xvfb exited (${code}): ${err}`)));
+  });
+  try {
+    const browser = await puppeteer.launch({
+      browser: 'firefox', protocol: 'webDriverBiDi', executablePath: firefox, headless: false,
+      env: { ...process.env, DISPLAY: display },
+    });
+    return { browser, close: async () => { try { await browser.close(); } finally { xvfb.kill(); } } };
+  } catch (e) {
+    xvfb.kill();
+    throw e;
+  }
+}
+
+/** Opens a page file in Firefox (puppeteer), collecting errors and dialogs; resolves when the viewer is ready. */
+export async function openFirefox(browser, file, viewport = { width: 1280, height: 800 }) {
+  const page = await browser.newPage();
+  await page.setViewport(viewport);
+  const log = { errors: [], dialogs: [] };
+  page.on('console', (m) => { if (m.type() === 'error') log.errors.push(m.text()); });
+  page.on('pageerror', (e) => log.errors.push(String(e)));
+  page.on('dialog', async (d) => { log.dialogs.push(d.message()); await d.dismiss(); });
+  await page.goto(pathToFileURL(file).href);
+  try {
+    await page.waitForFunction(() => window.kinsplineView && window.kinsplineView.ready, { timeout: 20000, polling: 50 });
+  } catch (e) {
+    const shown = await page.evaluate(() => document.getElementById('message').textContent).catch(() => '');
+    throw new Error(`the viewer did not become ready in Firefox: ${shown || e.message}; errors: ${log.errors.join('; ')}`);
+  }
+  return { page, log };
 }
