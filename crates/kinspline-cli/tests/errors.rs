@@ -156,6 +156,18 @@ fn cases() -> Vec<Case> {
             code: 1,
             message: "1 of 3 bodies failed:\n  keys.csv:5: the rotation from row 4 to row 5 is 180.0000° (a half turn): the way round is undetermined; add a pose in between (body 'b')\n(the other 2 are fine: --keep-going writes them)",
         },
+        Case {
+            class: "accelerations: no curve of the body origin",
+            input: Input::Special("accelerations-helical"),
+            code: 2,
+            message: "--accelerations: the linear acceleration is defined for a translation of the body origin without re-timing, and this configuration's translation is Helical with ArcFraction synchronisation: add --translation direct --sync off (or choose another --preset)",
+        },
+        Case {
+            class: "ham: both ends as the reference",
+            input: Input::Special("ham-ends"),
+            code: 2,
+            message: "keys.csv: --reference ends averages the helical translations of a spline (interpolate); ham reports the axes from one pose: use first, identity or index:N",
+        },
         Case { class: "unknown option (usage)", input: Input::Special("usage"), code: 2, message: "unexpected argument '--frobnicate'" },
         Case { class: "plot: empty window", input: Input::Special("plot-empty-window"), code: 2, message: "--from 2 --to 1: the window is empty (--from must be below --to)" },
         Case { class: "plot: window after the last key", input: Input::Special("plot-late-window"), code: 2, message: "--from 50 is at or after the last key (2): nothing to draw" },
@@ -211,6 +223,18 @@ fn run(case: &Case) -> (i32, String, Vec<String>) {
                     cmd.args(["interpolate", "keys.csv", "--at", "q.csv", "-o", "out.csv"])
                 }
                 "ham-reference" => cmd.args(["ham", "keys.csv", "--reference", "index:5000", "-o", "out.csv"]),
+                "ham-ends" => cmd.args(["ham", "keys.csv", "--reference", "ends", "-o", "out.csv"]),
+                "accelerations-helical" => cmd.args([
+                    "interpolate",
+                    "keys.csv",
+                    "--step",
+                    "0.1",
+                    "--preset",
+                    "paper",
+                    "--accelerations",
+                    "-o",
+                    "out.csv",
+                ]),
                 "plot-empty-window" => {
                     cmd.args(["plot", "velocity", "keys.csv", "--from", "2", "--to", "1", "-o", "out.svg"])
                 }
