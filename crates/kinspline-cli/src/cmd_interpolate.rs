@@ -101,7 +101,7 @@ pub struct Args {
     /// the body origin's linear acceleration (ax,ay,az), analytic in every mode: exact inside a
     /// segment; at a key the segment it starts (the C¹ modes' accelerations jump at keys, see
     /// `kinspline continuity`). The linear one needs a translation of the body origin
-    /// (`--translation direct`) without re-timing.
+    /// (`--translation direct`; re-timed by `--sync` or not).
     #[arg(long)]
     pub accelerations: bool,
     /// Angular velocity and acceleration in the body frame (Rᵀω, Rᵀω̇) instead of the space frame.
@@ -380,9 +380,8 @@ fn plan_bodies<'a>(
             failures.push((
                 i,
                 CliError::Usage(format!(
-                    "--accelerations{whose}: the linear acceleration is defined for a translation of the body origin without re-timing, and this configuration's translation is {:?} with {:?} synchronisation: add --translation direct --sync off (or choose another --preset)",
+                    "--accelerations{whose}: the linear acceleration is defined for a translation of the body origin, and this configuration's translation is {:?}: add --translation direct (or choose another --preset)",
                     spline.options().translation,
-                    spline.options().synchronisation
                 )),
             ));
             continue;

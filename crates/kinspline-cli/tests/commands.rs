@@ -292,5 +292,12 @@ fn interpolate_writes_accelerations_in_a_c1_mode() {
         .assert()
         .code(2)
         .stdout("")
-        .stderr(predicate::str::contains("--accelerations: the linear acceleration is defined for a translation of the body origin without re-timing").and(predicate::str::contains("add --translation direct --sync off")));
+        .stderr(predicate::str::contains("--accelerations: the linear acceleration is defined for a translation of the body origin, and this configuration's translation is Helical").and(predicate::str::contains("add --translation direct")));
+    // A re-timed body-origin curve has its linear acceleration.
+    let retimed = kinspline()
+        .args(["interpolate", k, "--rate", "10", "--preset", "time-aware", "--sync", "cumulative", "--accelerations"])
+        .assert()
+        .success();
+    let out = String::from_utf8(retimed.get_output().stdout.clone()).unwrap();
+    assert!(out.lines().next().unwrap().ends_with("alphax,alphay,alphaz,ax,ay,az"), "{}", out.lines().next().unwrap());
 }

@@ -160,7 +160,7 @@ fn cases() -> Vec<Case> {
             class: "accelerations: no curve of the body origin",
             input: Input::Special("accelerations-helical"),
             code: 2,
-            message: "--accelerations: the linear acceleration is defined for a translation of the body origin without re-timing, and this configuration's translation is Helical with ArcFraction synchronisation: add --translation direct --sync off (or choose another --preset)",
+            message: "--accelerations: the linear acceleration is defined for a translation of the body origin, and this configuration's translation is Helical: add --translation direct (or choose another --preset)",
         },
         Case {
             class: "ham: both ends as the reference",

@@ -254,8 +254,8 @@ impl Spline {
     ///     Angular acceleration in the global frame, per parameter unit squared.
     /// linear : ndarray, shape t.shape + (3,), or None
     ///     Acceleration of the body origin: for a translation of the body origin
-    ///     (``translation="direct"``) without re-timing (``sync="off"``); None for the helical
-    ///     and screw translations and with re-timing.
+    ///     (``translation="direct"``), re-timed or not; None for the helical and screw
+    ///     translations.
     fn accelerations<'py>(
         &self,
         py: Python<'py>,

@@ -176,6 +176,37 @@ impl ArcTables {
         (a0 + h * integral, speed)
     }
 
+    /// [`ArcTables::at`] with the derivative of the tabulated speed in `s` (the second
+    /// derivative of the arc length), for the re-timed translation's acceleration. At a break
+    /// of a refined segment it is the one-sided value of the interval the break starts; clamped
+    /// like `at` (its slope is then the end interval's, not zero).
+    pub fn at2(&self, i: usize, s: f64) -> (f64, f64, f64) {
+        let block = &self.blocks[i / BLOCK];
+        let i = i % BLOCK;
+        let s = s.clamp(0.0, 1.0);
+        let (first, end) = (block.offsets[i] as usize, block.offsets[i + 1] as usize);
+        let j = if end - first == 1 {
+            first
+        } else {
+            first + block.breaks[first..end].partition_point(|&b| b <= s).saturating_sub(1)
+        };
+        let a = block.breaks[j];
+        let b = if j + 1 < end { block.breaks[j + 1] } else { 1.0 };
+        let h = b - a;
+        let x = (s - a) / h;
+        let row = &block.data[j];
+        // |ω| = Σ cₘ xᵐ and ∫₀ˣ |ω| dξ = Σ cₘ x^{m+1}/(m+1), by Horner.
+        // and d|ω|/dx = Σ m cₘ x^{m−1}.
+        let (mut speed, mut integral, mut slope) = (0.0, 0.0, 0.0);
+        for m in (0..NODES).rev() {
+            slope = slope * x + speed;
+            speed = speed * x + row[m + 1];
+            integral = integral * x + row[m + 1] / (m + 1) as f64;
+        }
+        let (a0, integral) = (row[0], integral * x);
+        (a0 + h * integral, speed, slope / h)
+    }
+
     /// The number of intervals of segment `i` (1 unless refined).
     #[cfg(test)]
     pub fn intervals(&self, i: usize) -> usize {
@@ -291,5 +322,15 @@ mod tests {
         let (a, da) = t.at(2, 0.2);
         assert!((a - (0.06 - 0.02)).abs() < 1e-9 && (da - 0.1).abs() < 1e-6, "{a} {da}");
         assert!((t.at(2, 1.0).0 - totals[2]).abs() < 1e-15);
+        // The second derivative: the quartic's exactly, 0.3 + 0.8 s³; elsewhere the central
+        // difference of the tabulated speed (inside an interval, away from breaks).
+        for (i, s) in [(0, 0.37), (0, 0.9), (1, 0.41), (2, 0.71)] {
+            let (a, da, dda) = t.at2(i, s);
+            assert_eq!((a, da), t.at(i, s));
+            let h = 1e-6;
+            let fd = (t.at(i, s + h).1 - t.at(i, s - h).1) / (2.0 * h);
+            assert!((dda - fd).abs() < 1e-6 * fd.abs().max(1.0), "segment {i} at {s}: {dda} vs {fd}");
+        }
+        assert!((t.at2(0, 0.5).2 - (0.3 + 0.8 * 0.125)).abs() < 1e-12);
     }
 }

@@ -199,7 +199,7 @@ fn analytic_derivatives_match_central_differences() {
             );
             assert!((x.body_angular_velocity - x.pose.rotation.inverse() * x.angular_velocity).norm() < 1e-12);
             // Accelerations in every mode (issue 15, item 7): the angular one always, the linear
-            // one for a body-origin curve that is not re-timed.
+            // one for a body-origin curve, re-timed (Eq. 6, cumulative arc) or not.
             let acc = s.acceleration(t).unwrap().expect("every mode has accelerations");
             let wa = s.sample(t - h).unwrap().angular_velocity;
             let wb = s.sample(t + h).unwrap().angular_velocity;
@@ -209,12 +209,20 @@ fn analytic_derivatives_match_central_differences() {
                 acc.angular,
                 (wb - wa) / (2.0 * h)
             );
-            let body_origin = o.translation == TranslationMode::Direct && o.synchronisation == Synchronisation::Off;
+            let body_origin = o.translation == TranslationMode::Direct;
             assert_eq!(acc.linear.is_some(), body_origin, "{name}: linear acceleration where defined");
             if let Some(l) = acc.linear {
-                let va = s.sample(t - h).unwrap().linear_velocity;
-                let vb = s.sample(t + h).unwrap().linear_velocity;
-                assert!((l - (vb - va) / (2.0 * h)).norm() < 1e-5 * l.norm().max(1.0), "{name} a at {t}");
+                // A re-timed curve's parameter is a piecewise polynomial in the segment's (the arc
+                // table's intervals, breaks at dyadic fractions where probes can fall); its
+                // acceleration is that of the interval a break starts: held to the second-order
+                // forward difference there.
+                let v = |x: f64| s.sample(x).unwrap().linear_velocity;
+                let fd = if o.synchronisation != Synchronisation::Off {
+                    (4.0 * v(t + h) - 3.0 * v(t) - v(t + 2.0 * h)) / (2.0 * h)
+                } else {
+                    (v(t + h) - v(t - h)) / (2.0 * h)
+                };
+                assert!((l - fd).norm() < 1e-5 * l.norm().max(1.0), "{name} a at {t}: {l} vs {fd}");
             }
         }
     }

@@ -36,8 +36,8 @@ impl KinematicSpline {
     }
 
     /// Angular acceleration (global frame) at `t`, in every rotation mode, and the body origin's
-    /// linear acceleration where the translation is a curve of the body origin that is not
-    /// re-timed (`None` for the helical and screw translations and for Eq. 6 re-timing); per
+    /// linear acceleration where the translation is a curve of the body origin, re-timed or not
+    /// (`None` for the helical and screw translations); per
     /// parameter unit squared. Within a segment it is the exact second derivative; at a knot it
     /// is the one-sided value of the segment the knot starts (the C¹ modes' accelerations jump
     /// at knots: [`crate::continuity`] reports by how much; the C² modes' do not). Always
@@ -68,8 +68,14 @@ impl KinematicSpline {
                 (j.q, j.wd)
             }
         };
-        let linear = match (&self.translation, &self.retiming) {
-            (TranslationCurve::Direct(curve), None) => Some(curve.eval(i, s).2 / (dt * dt)),
+        // The body origin's curve D(u(s)) at the re-timed parameter (u = s without re-timing):
+        // d²/ds² = D''(u) u'² + D'(u) u''.
+        let linear = match &self.translation {
+            TranslationCurve::Direct(curve) => {
+                let (u, du, ddu) = self.retime2(i, s);
+                let (_, xu, xuu) = curve.eval(i, u);
+                Some((xuu * (du * du) + xu * ddu) / (dt * dt))
+            }
             _ => None,
         };
         Some(Acceleration { angular: q * wd / (dt * dt), linear })

@@ -63,6 +63,17 @@ pub fn open_modes() -> Vec<(&'static str, SplineOptions)> {
             SplineOptions { translation: TranslationMode::Helical, synchronisation: cum, ..ta },
         ),
         ("time-aware-direct-cumulative", SplineOptions { synchronisation: cum, ..ta }),
+        ("time-aware-direct-eq6", SplineOptions { synchronisation: Synchronisation::ArcFraction, ..ta }),
+        ("c2-direct-cumulative", SplineOptions { synchronisation: cum, ..SplineOptions::c2() }),
+        (
+            "helical-both-ends",
+            SplineOptions {
+                translation: TranslationMode::Helical,
+                synchronisation: cum,
+                reference: HamReference::Ends,
+                ..ta
+            },
+        ),
         (
             "helical-identity-reference",
             SplineOptions { translation: TranslationMode::Helical, reference: HamReference::Identity, ..ta },
