@@ -77,6 +77,36 @@ fn choice<T: Copy>(key: &str, value: &str, table: &[(&str, T)]) -> PyResult<T> {
         .ok_or_else(|| bad(key, value, &table.iter().map(|(n, _)| format!("'{n}'")).collect::<Vec<_>>().join(", ")))
 }
 
+/// The names of the presets and of each option's values, as Python passes them.
+const PRESETS: &[(&str, Preset)] = &[
+    ("default", Preset::Default),
+    ("auto", Preset::Default),
+    ("paper", Preset::Paper),
+    ("time-aware", Preset::TimeAware),
+    ("c2", Preset::C2),
+    ("screw", Preset::Screw),
+];
+const ROTATIONS: &[(&str, RotationMode)] =
+    &[("shoemake", RotationMode::Shoemake), ("time-aware", RotationMode::TimeAware), ("c2", RotationMode::C2)];
+const TRANSLATIONS: &[(&str, TranslationMode)] =
+    &[("helical", TranslationMode::Helical), ("direct", TranslationMode::Direct), ("screw", TranslationMode::Screw)];
+const ENDS: &[(&str, EndCondition)] =
+    &[("reflect", EndCondition::Reflect), ("natural", EndCondition::Natural), ("not-a-knot", EndCondition::NotAKnot)];
+const SYNCS: &[(&str, Sync)] = &[("off", Sync::Off), ("eq6", Sync::Eq6), ("cumulative", Sync::Cumulative)];
+
+/// `axis_min_angle`: a finite number of degrees, zero or more.
+fn degrees_at_least_zero(value: &Bound<'_, PyAny>) -> PyResult<f64> {
+    let x: f64 = value.extract()?;
+    if !(x.is_finite() && x >= 0.0) {
+        return Err(input_error::<OptionError>(
+            format!("axis_min_angle={x}: must be a non-negative number of degrees"),
+            None,
+            "Option",
+        ));
+    }
+    Ok(x)
+}
+
 fn reference(value: &Bound<'_, PyAny>) -> PyResult<HamReference> {
     if let Ok(k) = value.extract::<usize>() {
         return Ok(HamReference::Key(k));
@@ -110,19 +140,22 @@ impl SplineKeywords {
     /// From the preset name and the keyword dictionary; an unknown keyword is a `TypeError`
     /// (as Python's own), a bad value a `kinspline.OptionError`.
     pub fn parse(preset: &str, options: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
-        let preset = choice(
-            "preset",
-            preset,
-            &[
-                ("default", Preset::Default),
-                ("auto", Preset::Default),
-                ("paper", Preset::Paper),
-                ("time-aware", Preset::TimeAware),
-                ("c2", Preset::C2),
-                ("screw", Preset::Screw),
-            ],
-        )?;
-        let mut k = SplineKeywords {
+        let mut k = SplineKeywords::of_preset(choice("preset", preset, PRESETS)?);
+        for (key, value) in options.into_iter().flat_map(|o| o.iter()) {
+            let key: String = key.extract()?;
+            if !value.is_none() {
+                k.set(&key, &value)?;
+            }
+        }
+        if k.period.is_some() && !k.closed {
+            return Err(input_error::<OptionError>("period= requires closed=True".into(), None, "Option"));
+        }
+        Ok(k)
+    }
+
+    /// The preset's keywords, every option at its default.
+    fn of_preset(preset: Preset) -> Self {
+        SplineKeywords {
             preset,
             rotation: None,
             translation: None,
@@ -134,83 +167,31 @@ impl SplineKeywords {
             reference: None,
             axis_min_angle_deg: kinspline::AXIS_MIN_ANGLE.to_degrees(),
             clamp: false,
-        };
-        let Some(options) = options else { return Ok(k) };
-        for (key, value) in options.iter() {
-            let key: String = key.extract()?;
-            if value.is_none() {
-                continue;
-            }
-            let text = || value.extract::<String>().map_err(|_| bad(&key, &value.to_string(), "a string"));
-            match key.as_str() {
-                "rotation" => {
-                    k.rotation = Some(choice(
-                        &key,
-                        &text()?,
-                        &[
-                            ("shoemake", RotationMode::Shoemake),
-                            ("time-aware", RotationMode::TimeAware),
-                            ("c2", RotationMode::C2),
-                        ],
-                    )?)
-                }
-                "translation" => {
-                    k.translation = Some(choice(
-                        &key,
-                        &text()?,
-                        &[
-                            ("helical", TranslationMode::Helical),
-                            ("direct", TranslationMode::Direct),
-                            ("screw", TranslationMode::Screw),
-                        ],
-                    )?)
-                }
-                "ends" => {
-                    k.ends = Some(choice(
-                        &key,
-                        &text()?,
-                        &[
-                            ("reflect", EndCondition::Reflect),
-                            ("natural", EndCondition::Natural),
-                            ("not-a-knot", EndCondition::NotAKnot),
-                        ],
-                    )?)
-                }
-                "closed" => k.closed = value.is_truthy()?,
-                "period" => k.period = Some(positive(&key, &value)?),
-                "sync" => {
-                    k.sync = Some(choice(
-                        &key,
-                        &text()?,
-                        &[("off", Sync::Off), ("eq6", Sync::Eq6), ("cumulative", Sync::Cumulative)],
-                    )?)
-                }
-                "time_weight" => k.time_weight = positive(&key, &value)?,
-                "reference" => k.reference = Some(reference(&value)?),
-                "axis_min_angle" => {
-                    let x: f64 = value.extract()?;
-                    if !(x.is_finite() && x >= 0.0) {
-                        return Err(input_error::<OptionError>(
-                            format!("axis_min_angle={x}: must be a non-negative number of degrees"),
-                            None,
-                            "Option",
-                        ));
-                    }
-                    k.axis_min_angle_deg = x;
-                }
-                "clamp" => k.clamp = value.is_truthy()?,
-                _ => {
-                    return Err(PyTypeError::new_err(format!(
-                        "Spline() got an unexpected keyword argument '{key}' (spline options: {})",
-                        KEYWORDS.join(", ")
-                    )))
-                }
+        }
+    }
+
+    /// One keyword argument (`None` values are skipped by the caller).
+    fn set(&mut self, key: &str, value: &Bound<'_, PyAny>) -> PyResult<()> {
+        let text = || value.extract::<String>().map_err(|_| bad(key, &value.to_string(), "a string"));
+        match key {
+            "rotation" => self.rotation = Some(choice(key, &text()?, ROTATIONS)?),
+            "translation" => self.translation = Some(choice(key, &text()?, TRANSLATIONS)?),
+            "ends" => self.ends = Some(choice(key, &text()?, ENDS)?),
+            "closed" => self.closed = value.is_truthy()?,
+            "period" => self.period = Some(positive(key, value)?),
+            "sync" => self.sync = Some(choice(key, &text()?, SYNCS)?),
+            "time_weight" => self.time_weight = positive(key, value)?,
+            "reference" => self.reference = Some(reference(value)?),
+            "axis_min_angle" => self.axis_min_angle_deg = degrees_at_least_zero(value)?,
+            "clamp" => self.clamp = value.is_truthy()?,
+            _ => {
+                return Err(PyTypeError::new_err(format!(
+                    "Spline() got an unexpected keyword argument '{key}' (spline options: {})",
+                    KEYWORDS.join(", ")
+                )))
             }
         }
-        if k.period.is_some() && !k.closed {
-            return Err(input_error::<OptionError>("period= requires closed=True".into(), None, "Option"));
-        }
-        Ok(k)
+        Ok(())
     }
 
     fn closure(&self) -> Closure {
