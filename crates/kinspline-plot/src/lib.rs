@@ -335,23 +335,29 @@ pub(crate) fn panel<'a, DB: DrawingBackend>(
     let (_, yd) = ticks(y, Y_TICKS);
     let xf = move |v: &f64| tick_label(*v, xd);
     let yf = move |v: &f64| tick_label(*v, yd);
-    chart
-        .configure_mesh()
-        .x_desc(x_desc)
+    let mut mesh = chart.configure_mesh();
+    mesh.x_desc(x_desc)
         .y_desc(y_desc)
         .x_labels(X_TICKS)
         .y_labels(Y_TICKS)
         .x_label_formatter(&xf)
-        .y_label_formatter(&yf)
-        .label_style(s.text(size::TICK))
+        .y_label_formatter(&yf);
+    house_style(&mut mesh, s).draw().map_err(draw_err)?;
+    Ok(chart)
+}
+
+/// The figures' axes and grid: tick and axis-label text at their sizes, 5 px tick marks, a black
+/// axis line, a faint major grid and no minor one.
+pub(crate) fn house_style<'m, 'a, 'b, X: Ranged, Y: Ranged, DB: DrawingBackend>(
+    mesh: &'m mut plotters::chart::MeshStyle<'a, 'b, X, Y, DB>,
+    s: Scale,
+) -> &'m mut plotters::chart::MeshStyle<'a, 'b, X, Y, DB> {
+    mesh.label_style(s.text(size::TICK))
         .axis_desc_style(s.text(size::AXIS))
         .set_all_tick_mark_size(s.px(5.0))
         .axis_style(s.line(BLACK, 1.0))
         .bold_line_style(s.line(BLACK.mix(0.12), 1.0))
         .light_line_style(TRANSPARENT)
-        .draw()
-        .map_err(draw_err)?;
-    Ok(chart)
 }
 
 /// Widens `x` or `y` about its centre so that both have `pw / ph` units per pixel alike.

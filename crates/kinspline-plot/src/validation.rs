@@ -136,21 +136,9 @@ fn bar_panel<'a, DB: DrawingBackend>(
         .map_err(draw_err)?;
     let (_, yd) = ticks(yr, 6);
     let yf = move |v: &f64| tick_label(*v, yd);
-    chart
-        .configure_mesh()
-        .disable_x_mesh()
-        .x_labels(0)
-        .y_labels(6)
-        .y_label_formatter(&yf)
-        .y_desc(label)
-        .label_style(sc.text(size::TICK))
-        .axis_desc_style(sc.text(size::AXIS))
-        .set_all_tick_mark_size(sc.px(5.0))
-        .axis_style(sc.line(BLACK, 1.0))
-        .bold_line_style(sc.line(BLACK.mix(0.12), 1.0))
-        .light_line_style(TRANSPARENT)
-        .draw()
-        .map_err(draw_err)?;
+    let mut mesh = chart.configure_mesh();
+    mesh.disable_x_mesh().x_labels(0).y_labels(6).y_label_formatter(&yf).y_desc(label);
+    crate::house_style(&mut mesh, sc).draw().map_err(draw_err)?;
     chart.draw_series([PathElement::new(vec![(0.0, 0.0), (n as f64, 0.0)], sc.line(BLACK, 1.0))]).map_err(draw_err)?;
     Ok(chart)
 }
