@@ -149,9 +149,10 @@ impl ArcTables {
         self.blocks.iter().flat_map(|b| b.totals.iter().copied())
     }
 
-    /// `A(s)` and `dA/ds` on segment `i`.
+    /// The interval of segment `i` holding `s` (clamped to `[0, 1]`): its row (`A` at its start
+    /// and the speed's coefficients), the local coordinate `x ∈ [0, 1]` and its width.
     #[inline(always)]
-    pub fn at(&self, i: usize, s: f64) -> (f64, f64) {
+    fn interval(&self, i: usize, s: f64) -> (&[f64; NODES + 1], f64, f64) {
         let block = &self.blocks[i / BLOCK];
         let i = i % BLOCK;
         let s = s.clamp(0.0, 1.0);
@@ -166,6 +167,13 @@ impl ArcTables {
         let h = b - a;
         let x = (s - a) / h;
         let row = &block.data[j];
+        (row, x, h)
+    }
+
+    /// `A(s)` and `dA/ds` on segment `i`.
+    #[inline(always)]
+    pub fn at(&self, i: usize, s: f64) -> (f64, f64) {
+        let (row, x, h) = self.interval(i, s);
         // |ω| = Σ cₘ xᵐ and ∫₀ˣ |ω| dξ = Σ cₘ x^{m+1}/(m+1), by Horner.
         let (mut speed, mut integral) = (0.0, 0.0);
         for m in (0..NODES).rev() {
@@ -181,20 +189,7 @@ impl ArcTables {
     /// of a refined segment it is the one-sided value of the interval the break starts; clamped
     /// like `at` (its slope is then the end interval's, not zero).
     pub fn at2(&self, i: usize, s: f64) -> (f64, f64, f64) {
-        let block = &self.blocks[i / BLOCK];
-        let i = i % BLOCK;
-        let s = s.clamp(0.0, 1.0);
-        let (first, end) = (block.offsets[i] as usize, block.offsets[i + 1] as usize);
-        let j = if end - first == 1 {
-            first
-        } else {
-            first + block.breaks[first..end].partition_point(|&b| b <= s).saturating_sub(1)
-        };
-        let a = block.breaks[j];
-        let b = if j + 1 < end { block.breaks[j + 1] } else { 1.0 };
-        let h = b - a;
-        let x = (s - a) / h;
-        let row = &block.data[j];
+        let (row, x, h) = self.interval(i, s);
         // |ω| = Σ cₘ xᵐ and ∫₀ˣ |ω| dξ = Σ cₘ x^{m+1}/(m+1), by Horner.
         // and d|ω|/dx = Σ m cₘ x^{m−1}.
         let (mut speed, mut integral, mut slope) = (0.0, 0.0, 0.0);
