@@ -556,6 +556,21 @@ mod tests {
     }
 
     #[test]
+    fn many_keys_give_cv_folds_spread_from_end_to_end() {
+        // More starts than CV_FOLDS: exactly CV_FOLDS runs, the first starting at key 1, the
+        // last ending at key n − 2, and no two neighbouring starts further apart than the even
+        // spacing (starts − 1) / (CV_FOLDS − 1), rounded, allows.
+        for (n, run) in [(63, 1), (100, 1), (200, 1), (1001, 1), (130, 3), (200, 5), (1001, 80)] {
+            let f = folds(n, run);
+            let starts = n - 1 - run;
+            assert_eq!(f.len(), CV_FOLDS, "n = {n}, run = {run}");
+            assert_eq!((f[0], f[f.len() - 1]), (1, starts), "n = {n}, run = {run}");
+            let gap = f.windows(2).map(|w| w[1] - w[0]).max().unwrap();
+            assert!(gap <= (starts - 1) / (CV_FOLDS - 1) + 2, "n = {n}, run = {run}: gap {gap}");
+        }
+    }
+
+    #[test]
     fn folds_are_symmetric() {
         for n in [10, 61, 62, 200, 1001] {
             let f = folds(n, 1);
