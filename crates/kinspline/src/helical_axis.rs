@@ -426,6 +426,23 @@ mod tests {
     }
 
     #[test]
+    fn a_location_moved_twice_is_the_foot_of_the_last_point() {
+        // From a Q_L that is not the point nearest the origin (the first move takes it away from
+        // there): the moved Q_L is the foot of the perpendicular from p, on the same axis, and
+        // the motion is unchanged.
+        let m = iso([0.3, -0.2, 0.5], [10.0, -3.0, 2.0]);
+        let (p1, p2) = (Vector3::new(5.0, 5.0, 5.0), Vector3::new(-2.0, 1.0, 7.0));
+        let a = HelicalAxis::of_motion(&m);
+        let n = a.direction.into_inner();
+        let twice = a.with_location_nearest(&p1).with_location_nearest(&p2);
+        let once = a.with_location_nearest(&p2);
+        assert!((twice.location - once.location).norm() < 1e-12, "{twice:?} {once:?}");
+        assert!((p2 - twice.location).dot(&n).abs() < 1e-12);
+        assert!((twice.location - a.location).cross(&n).norm() < 1e-12, "Q_L stays on the axis");
+        assert!((twice.to_isometry().translation.vector - m.translation.vector).norm() < 1e-12);
+    }
+
+    #[test]
     fn series_keeps_axis_continuous_through_the_reference() {
         // Flexion from −30° to +30° about x: n stays +x, φ changes sign, t_ham stays continuous.
         let motions: Vec<_> = [-0.5, -0.25, 0.0, 0.25, 0.5]

@@ -510,6 +510,22 @@ mod tests {
     }
 
     #[test]
+    fn the_candidates_are_distinct_and_named_for_their_rotation() {
+        for list in [candidates(), auto_candidates()] {
+            for (i, (a, oa)) in list.iter().enumerate() {
+                for (b, ob) in &list[..i] {
+                    assert!(a != b && oa != ob, "{a} and {b}: the same candidate twice");
+                }
+            }
+        }
+        let o = time_aware_cubic();
+        assert_eq!(
+            (o.rotation, o.translation_spline, o.ends),
+            (crate::RotationMode::TimeAware, TranslationSpline::Cubic, EndCondition::NotAKnot)
+        );
+    }
+
+    #[test]
     fn runs_are_interior_and_symmetric() {
         for (n, run) in [(10, 3), (40, 20), (200, 5), (1001, 80), (23, 20)] {
             let f = folds(n, run);
