@@ -424,6 +424,8 @@ mod tests {
         let (name, o) = choose(&times, &poses).unwrap();
         // Smooth noise-free data: the cubic translation predicts best.
         assert!(name.ends_with("+cubic"), "{name}");
+        // The name says what the rotation is: "c2+…" exactly when it is the C² one.
+        assert_eq!(name.starts_with("c2+"), o.rotation == crate::RotationMode::C2, "{name}: {o:?}");
         assert!(KinematicSpline::new(&times, &poses, &o).is_ok());
     }
 
@@ -471,6 +473,11 @@ mod tests {
             .collect();
         let c = choose_explained(&times, &poses, crate::Closure::Open).unwrap();
         assert!(is_robust(c.rotation_from), "{c:?}");
+        // A robust rotation is not named C², and with it the ends are not-a-knot only for a
+        // cubic translation.
+        assert_eq!(c.name.starts_with("c2+"), c.options.rotation == crate::RotationMode::C2, "{c:?}");
+        let cubic = c.options.translation_spline == TranslationSpline::Cubic;
+        assert_eq!(c.options.ends == EndCondition::NotAKnot, cubic, "{c:?}");
         assert_eq!(c.scores.len(), auto_candidates().len());
         assert_eq!(c.folds, 5);
     }
