@@ -397,6 +397,18 @@ mod tests {
     }
 
     #[test]
+    fn the_identity_and_a_pure_translation_have_the_documented_axes() {
+        let id = HelicalAxis::of_motion(&Isometry3::identity());
+        assert_eq!(
+            id,
+            HelicalAxis { angle: 0.0, direction: Vector3::x_axis(), translation: 0.0, location: Vector3::zeros() }
+        );
+        let t = HelicalAxis::of_motion(&iso([0.0; 3], [0.0, 3.0, -4.0]));
+        assert_eq!((t.angle, t.translation, t.location), (0.0, 5.0, Vector3::zeros()));
+        assert!((t.direction.into_inner() - Vector3::new(0.0, 0.6, -0.8)).norm() < 1e-15);
+    }
+
+    #[test]
     fn pure_screw_about_an_offset_axis() {
         // Rotation of 90° about z through (1, 0, 0), with 5 along z.
         let q = UnitQuaternion::from_scaled_axis(Vector3::z() * std::f64::consts::FRAC_PI_2);

@@ -576,6 +576,8 @@ mod tests {
         assert!(cross_validate_runs(&times[..8], &poses[..8], &c, 6).is_err());
         let short = choose_for_gaps(&times[..8], &poses[..8], 6).unwrap();
         assert_eq!(short, choose_explained(&times[..8], &poses[..8], crate::Closure::Open).unwrap());
+        // One key more, run + 3, is enough: the two runs 1..7 and 2..8 are left out.
+        assert_eq!(choose_for_gaps(&times[..9], &poses[..9], 6).unwrap().folds, 2);
     }
 
     #[test]
