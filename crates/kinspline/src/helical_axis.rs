@@ -409,6 +409,24 @@ mod tests {
     }
 
     #[test]
+    fn between_gives_the_angle_in_minus_pi_to_pi_whatever_the_sign() {
+        let reference = iso([0.1, 0.2, -0.3], [1.0, 0.0, 2.0]);
+        for r in [[0.3, 0.0, 0.0], [0.0, -2.0, 0.5], [0.0, 0.0, 3.1]] {
+            let m = iso(r, [1.0, 2.0, 3.0]);
+            let negated = Isometry3::from_parts(m.translation, UnitQuaternion::new_unchecked(-m.rotation.into_inner()));
+            let angle = Vector3::from(r).norm();
+            for pose in [m, negated] {
+                let a = HelicalAxis::between(&(pose * reference), &reference);
+                assert!(a.angle > -std::f64::consts::PI && a.angle <= std::f64::consts::PI, "{r:?}: {a:?}");
+                assert!((a.angle.abs() - angle).abs() < 1e-12, "{r:?}: {a:?}");
+                let back = a.to_isometry();
+                assert!(crate::slerp::angle_between(&back.rotation, &m.rotation) < 1e-12, "{r:?}");
+                assert!((back.translation.vector - m.translation.vector).norm() < 1e-12, "{r:?}");
+            }
+        }
+    }
+
+    #[test]
     fn pure_screw_about_an_offset_axis() {
         // Rotation of 90° about z through (1, 0, 0), with 5 along z.
         let q = UnitQuaternion::from_scaled_axis(Vector3::z() * std::f64::consts::FRAC_PI_2);

@@ -456,6 +456,32 @@ mod tests {
     }
 
     #[test]
+    fn with_few_folds_a_clear_win_replaces_the_robust_choice() {
+        let score = |name, folds: Vec<f64>| Score {
+            name,
+            rotation: folds.iter().sum::<f64>() / folds.len() as f64,
+            translation: 1.0,
+            combined: 0.0,
+            rotation_folds: folds,
+            translation_folds: vec![1.0; 5],
+        };
+        let scores = [
+            score("robust", vec![0.9; 5]),
+            score("rounded", vec![0.95; 5]),
+            score("c2", vec![0.5, 0.6, 0.55, 0.5, 0.6]),
+            score("time-aware", vec![1.0, 1.0, 1.0, 1.0, 0.1]),
+        ];
+        assert!(scores[0].rotation_folds.len() < FEW_FOLDS);
+        fn rotation(s: &Score) -> (f64, &[f64]) {
+            (s.rotation, &s.rotation_folds)
+        }
+        assert_eq!(pick(&scores, rotation).unwrap().name, "c2", "lower on every fold: a clear win");
+        // Without c2: time-aware's mean is lower than robust's, but only by one fold's luck.
+        let rest = [scores[0].clone(), scores[1].clone(), scores[3].clone()];
+        assert_eq!(pick(&rest, rotation).unwrap().name, "robust");
+    }
+
+    #[test]
     fn near_repeated_parameters_keep_the_robust_rotation() {
         // Static positions against a measured parameter: two pairs of keys almost on top of each
         // other in the parameter but 10° apart in the other rotation components.

@@ -331,5 +331,16 @@ mod tests {
         let chords = [1.0f64, 0.0, 2.0];
         let v = catmull_rom_velocities(|i| chords[i], &[1.0, 1.0, 1.0], false, &[false, true, false], 0.0);
         assert_eq!((v[1], v[2]), (0.0, 0.0));
+        // A stationary first (last) segment of an open curve rests at its own ends only; on a
+        // closed curve its outer end is the key shared by the first and the last segment.
+        let h = [1.0, 1.0, 1.0];
+        let first = [0.0f64, 2.0, 1.0];
+        let v = catmull_rom_velocities(|i| first[i], &h, false, &[true, false, false], 0.0);
+        assert_eq!(v, [0.0, 0.0, 1.5, 1.0]);
+        let last = [1.0f64, 2.0, 0.0];
+        let v = catmull_rom_velocities(|i| last[i], &h, false, &[false, false, true], 0.0);
+        assert_eq!(v, [1.0, 1.5, 0.0, 0.0]);
+        let v = catmull_rom_velocities(|i| last[i], &h, true, &[false, false, true], 0.0);
+        assert_eq!((v[0], v[1], v[2], v[3]), (0.0, 1.5, 0.0, 0.0));
     }
 }
