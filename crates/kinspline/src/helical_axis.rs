@@ -427,6 +427,15 @@ mod tests {
     }
 
     #[test]
+    fn nearest_is_the_closest_flagged_index_the_lower_first() {
+        assert_eq!(nearest(|k| k == 5, 10, 2), Some(5));
+        assert_eq!(nearest(|k| k % 3 == 0 && k > 0, 10, 8), Some(9));
+        assert_eq!(nearest(|k| k == 2 || k == 6, 10, 4), Some(2), "equal distance: the lower");
+        assert_eq!(nearest(|k| k != 4, 10, 4), Some(3));
+        assert_eq!(nearest(|_| false, 5, 2), None);
+    }
+
+    #[test]
     fn pure_screw_about_an_offset_axis() {
         // Rotation of 90° about z through (1, 0, 0), with 5 along z.
         let q = UnitQuaternion::from_scaled_axis(Vector3::z() * std::f64::consts::FRAC_PI_2);

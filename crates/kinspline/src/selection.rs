@@ -453,6 +453,9 @@ mod tests {
         // is √(0.12/4) = 0.17, so the win is clear at half of it (and would not be against the
         // spread itself, √0.12 = 0.35).
         assert!(wins_clearly(&[0.4, 1.0, 0.4, 1.0], &[0.9; 4]));
+        // Differences −0.4, 0.2, −0.4, 0.2: lower by 0.1, more than half the standard error
+        // (0.087) but less than half the spread (0.17): clear.
+        assert!(wins_clearly(&[0.5, 1.1, 0.5, 1.1], &[0.9; 4]));
     }
 
     #[test]
