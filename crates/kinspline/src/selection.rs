@@ -421,6 +421,13 @@ mod tests {
         assert!(s.iter().all(|x| x.rotation_folds.len() == 28));
         assert_eq!(s.len(), auto_candidates().len());
         assert!(s.iter().all(|x| x.rotation.is_finite() && x.translation.is_finite()));
+        // The combined score: each error relative to the best candidate's, summed; best first.
+        let best_r = s.iter().map(|x| x.rotation).fold(f64::INFINITY, f64::min);
+        let best_t = s.iter().map(|x| x.translation).fold(f64::INFINITY, f64::min);
+        for x in &s {
+            assert!((x.combined - (x.rotation / best_r + x.translation / best_t)).abs() < 1e-12, "{x:?}");
+        }
+        assert!(s.windows(2).all(|w| w[0].combined <= w[1].combined));
         let (name, o) = choose(&times, &poses).unwrap();
         // Smooth noise-free data: the cubic translation predicts best.
         assert!(name.ends_with("+cubic"), "{name}");
