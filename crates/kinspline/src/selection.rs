@@ -433,6 +433,8 @@ mod tests {
         assert!(name.ends_with("+cubic"), "{name}");
         // The name says what the rotation is: "c2+…" exactly when it is the C² one.
         assert_eq!(name.starts_with("c2+"), o.rotation == crate::RotationMode::C2, "{name}: {o:?}");
+        // The C² part has not-a-knot ends.
+        assert_eq!((o.translation_spline, o.ends), (TranslationSpline::Cubic, EndCondition::NotAKnot));
         assert!(KinematicSpline::new(&times, &poses, &o).is_ok());
     }
 
