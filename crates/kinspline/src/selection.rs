@@ -465,6 +465,13 @@ mod tests {
         // Differences −0.4, 0.2, −0.4, 0.2: lower by 0.1, more than half the standard error
         // (0.087) but less than half the spread (0.17): clear.
         assert!(wins_clearly(&[0.5, 1.1, 0.5, 1.1], &[0.9; 4]));
+        // Differences −1.27, 0.73, −1.27, 0.73: lower by 0.27, their sample standard deviation
+        // (divisor k − 1) 1.15, the standard error 0.577: 0.47 of it, just short of clear (with
+        // the divisor k it would be 0.54).
+        assert!(!wins_clearly(&[0.73, 2.73, 0.73, 2.73], &[2.0; 4]));
+        // Unpaired lengths are no win.
+        assert!(!wins_clearly(&[0.1, 0.1, 0.1], &[0.9, 0.9]));
+        assert!(!wins_clearly(&[], &[]));
     }
 
     #[test]
