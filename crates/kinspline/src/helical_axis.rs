@@ -482,6 +482,25 @@ mod tests {
     }
 
     #[test]
+    fn the_quaternions_signs_do_not_change_the_series() {
+        let motions: Vec<_> =
+            [-0.5, -0.25, 0.1, 0.25, 0.5].iter().map(|&a| iso([a, 0.2 * a, 0.0], [a, 1.0 - a, 2.0 * a])).collect();
+        let mut flipped = motions.clone();
+        for i in [0, 3] {
+            flipped[i].rotation = UnitQuaternion::new_unchecked(-flipped[i].rotation.into_inner());
+        }
+        let times = [0.0, 1.0, 2.0, 3.0, 4.0];
+        let (a, b) =
+            (helical_series(&motions, &times, AXIS_MIN_ANGLE), helical_series(&flipped, &times, AXIS_MIN_ANGLE));
+        assert!((0.0..=std::f64::consts::PI).contains(&b[0].axis.angle), "{:?}", b[0]);
+        for (x, y) in a.iter().zip(&b) {
+            assert!((x.axis.angle - y.axis.angle).abs() < 1e-12, "{x:?} {y:?}");
+            assert!((x.axis.direction.into_inner() - y.axis.direction.into_inner()).norm() < 1e-12, "{x:?} {y:?}");
+            assert!((x.axis.translation - y.axis.translation).abs() < 1e-12, "{x:?} {y:?}");
+        }
+    }
+
+    #[test]
     fn series_keeps_axis_continuous_through_the_reference() {
         // Flexion from −30° to +30° about x: n stays +x, φ changes sign, t_ham stays continuous.
         let motions: Vec<_> = [-0.5, -0.25, 0.0, 0.25, 0.5]

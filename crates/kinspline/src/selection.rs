@@ -570,6 +570,12 @@ mod tests {
                 }
             }
         }
+        // The robust candidate: guarded rotation tangents, the span rule for the body origin.
+        let r = robust(0.3);
+        assert_eq!(
+            (r.rotation_tangents, r.translation_tangents),
+            (crate::Tangents::guarded(0.3), crate::Tangents::span(0.3))
+        );
         let o = time_aware_cubic();
         assert_eq!(
             (o.rotation, o.translation_spline, o.ends),
