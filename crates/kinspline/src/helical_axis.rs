@@ -433,6 +433,8 @@ mod tests {
         assert_eq!(nearest(|k| k == 2 || k == 6, 10, 4), Some(2), "equal distance: the lower");
         assert_eq!(nearest(|k| k != 4, 10, 4), Some(3));
         assert_eq!(nearest(|_| false, 5, 2), None);
+        // Only indices of 0..len are looked at, whatever the flag says beyond.
+        assert_eq!(nearest(|k| k == 0 || k >= 8, 8, 7), Some(0));
     }
 
     #[test]
