@@ -9,9 +9,11 @@
 #
 # Runs in place (mutating the tree it is run in, restoring each file after its mutant), so run it
 # in a worktree of its own: `git worktree add ../kinspline-mutants && cd ../kinspline-mutants`.
-# Builds with the `mutants` cargo profile (Cargo.toml: the crate at opt-level 1, no debug info)
-# and tests with the `mutants` nextest profile (.config/nextest.toml: the five long sweeps left
-# out, fail-fast); `recheck` uses the whole suite. Results: OUT (default target/mutants-RUN),
+# Builds with the `mutants` cargo profile (Cargo.toml: the crate at opt-level 0, no debug info,
+# the dependencies optimised) and tests with the `mutants` nextest profile (.config/nextest.toml:
+# the ten tests that are long at opt-level 0 left out, fail-fast); `recheck` rebuilds the crate at
+# opt-level 1 and runs the whole suite (nextest's default profile, which stops at the first
+# failure too). Results: OUT (default target/mutants-RUN),
 # mutants.out/{caught,missed,unviable,timeout}.txt and outcomes.json; counts are printed.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -40,7 +42,7 @@ case "$run" in
       res+=(-F "$(printf '%s' "$line" | sed 's/[][\.*^$(){}+?|/]/\\&/g')")
     done < "$dir/mutants.out/missed.txt"
     [ ${#res[@]} -gt 0 ] || { echo "nothing missed in $dir"; exit 0; }
-    NEXTEST_PROFILE=default cargo mutants "${common[@]}" "${res[@]}" -o "$out" || true
+    CARGO_PROFILE_MUTANTS_OPT_LEVEL=1 NEXTEST_PROFILE=default cargo mutants "${common[@]}" "${res[@]}" -o "$out" || true
     ;;
   *) echo "unknown run: $run" >&2; exit 2 ;;
 esac
