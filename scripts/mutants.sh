@@ -35,14 +35,50 @@ case "$run" in
     NEXTEST_PROFILE=mutants cargo mutants "${common[@]}" "${files[@]}" -o "$out" || true
     ;;
   recheck)
+    # Each missed mutant's diff (cargo-mutants' DIR/mutants.out/diff/) applied by hand, the crate
+    # rebuilt at opt-level 1 and the whole suite run (nextest's default profile: every test,
+    # stopping at the first failure), the diff reverted. cargo-mutants' own -F selection is not
+    # used: 27.1.0 lets every struct-field deletion of the crate through it (48 mutants listed
+    # for 21 names). Results: OUT/recheck.tsv (mutant, outcome, build s, test s, the first test
+    # that failed); a mutant already in it is not rerun, so a recheck can be resumed.
+    # RECHECK_FILTER (a nextest filter expression) narrows the tests and RECHECK_OPT_LEVEL
+    # changes the crate's opt-level: a quick way to confirm that a given test catches a mutant;
+    # a mutant that such a run does not catch is "uncaught by FILTER", not "missed".
     dir=${1:?the directory of a run}
     out=${OUT:-$dir-recheck}
-    res=()
-    while IFS= read -r line; do
-      res+=(-F "$(printf '%s' "$line" | sed 's/[][\.*^$(){}+?|/]/\\&/g')")
-    done < "$dir/mutants.out/missed.txt"
-    [ ${#res[@]} -gt 0 ] || { echo "nothing missed in $dir"; exit 0; }
-    CARGO_PROFILE_MUTANTS_OPT_LEVEL=1 NEXTEST_PROFILE=default cargo mutants "${common[@]}" "${res[@]}" -o "$out" || true
+    mkdir -p "$out"
+    opt=${RECHECK_OPT_LEVEL:-1}
+    filter=() nocatch=missed
+    [ -z "${RECHECK_FILTER:-}" ] || { filter=(-E "$RECHECK_FILTER"); nocatch="uncaught by $RECHECK_FILTER"; }
+    git diff --quiet -- crates || { echo "the tree has changes: recheck needs a clean one" >&2; exit 1; }
+    [ -f "$out/recheck.tsv" ] || printf 'mutant\toutcome\tbuild_s\ttest_s\tfailed\n' > "$out/recheck.tsv"
+    python3 -c 'import json, sys
+for o in json.load(open(sys.argv[1]))["outcomes"]:
+    if o["summary"] == "MissedMutant":
+        print(o["scenario"]["Mutant"]["name"] + "\t" + o["diff_path"])' "$dir/mutants.out/outcomes.json" |
+    while IFS=$'\t' read -r name diff; do
+      cut -f1 "$out/recheck.tsv" | grep -qxF "$name" && continue
+      first=
+      patch -s -p0 < "$dir/mutants.out/$diff"
+      t0=$(date +%s.%N)
+      if CARGO_PROFILE_MUTANTS_OPT_LEVEL=$opt cargo nextest run --no-run --cargo-profile mutants -p kinspline \
+          > "$out/build.log" 2>&1 < /dev/null; then
+        t1=$(date +%s.%N)
+        rc=0
+        CARGO_PROFILE_MUTANTS_OPT_LEVEL=$opt timeout 900 cargo nextest run --cargo-profile mutants -p kinspline \
+          --profile default "${filter[@]}" > "$out/test.log" 2>&1 < /dev/null || rc=$?
+        t2=$(date +%s.%N)
+        case $rc in 0) r=$nocatch ;; 124) r=timeout ;; *) r=caught ;; esac
+        first=$(grep -m1 -E '^ +(FAIL|SIGSEGV|SIGABRT|TIMEOUT) ' "$out/test.log" | sed 's/.*\] *([^)]*) *//' || true)
+      else
+        t1=$(date +%s.%N); t2=$t1; r=unviable
+      fi
+      patch -s -R -p0 < "$dir/mutants.out/$diff"
+      printf '%s\t%s\t%.1f\t%.1f\t%s\n' "$name" "$r" "$(echo "$t1 - $t0" | bc)" "$(echo "$t2 - $t1" | bc)" "$first" \
+        | tee -a "$out/recheck.tsv"
+    done
+    git diff --quiet -- crates || { echo "a diff was not reverted" >&2; exit 1; }
+    exit 0
     ;;
   *) echo "unknown run: $run" >&2; exit 2 ;;
 esac
