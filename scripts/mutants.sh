@@ -44,6 +44,7 @@ case "$run" in
     # RECHECK_FILTER (a nextest filter expression) narrows the tests and RECHECK_OPT_LEVEL
     # changes the crate's opt-level: a quick way to confirm that a given test catches a mutant;
     # a mutant that such a run does not catch is "uncaught by FILTER", not "missed".
+    # RECHECK_ONLY=FILE: only the mutants named by FILE's lines (to split a recheck).
     dir=${1:?the directory of a run}
     out=${OUT:-$dir-recheck}
     mkdir -p "$out"
@@ -58,6 +59,7 @@ for o in json.load(open(sys.argv[1]))["outcomes"]:
         print(o["scenario"]["Mutant"]["name"] + "\t" + o["diff_path"])' "$dir/mutants.out/outcomes.json" |
     while IFS=$'\t' read -r name diff; do
       cut -f1 "$out/recheck.tsv" | grep -qxF "$name" && continue
+      [ -z "${RECHECK_ONLY:-}" ] || grep -qxF "$name" "$RECHECK_ONLY" || continue
       first=
       patch -s -p0 < "$dir/mutants.out/$diff"
       t0=$(date +%s.%N)
@@ -69,6 +71,7 @@ for o in json.load(open(sys.argv[1]))["outcomes"]:
           --profile default "${filter[@]}" > "$out/test.log" 2>&1 < /dev/null || rc=$?
         t2=$(date +%s.%N)
         case $rc in 0) r=$nocatch ;; 124) r=timeout ;; *) r=caught ;; esac
+        [ -z "${RECHECK_FILTER:-}" ] || first="$first (run: $RECHECK_FILTER, opt-level $opt)"
         first=$(grep -m1 -E '^ +(FAIL|SIGSEGV|SIGABRT|TIMEOUT) ' "$out/test.log" | sed 's/.*\] *([^)]*) *//' || true)
       else
         t1=$(date +%s.%N); t2=$t1; r=unviable
