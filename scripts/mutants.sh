@@ -71,8 +71,8 @@ for o in json.load(open(sys.argv[1]))["outcomes"]:
           --profile default "${filter[@]}" > "$out/test.log" 2>&1 < /dev/null || rc=$?
         t2=$(date +%s.%N)
         case $rc in 0) r=$nocatch ;; 124) r=timeout ;; *) r=caught ;; esac
-        [ -z "${RECHECK_FILTER:-}" ] || first="$first (run: $RECHECK_FILTER, opt-level $opt)"
         first=$(grep -m1 -E '^ +(FAIL|SIGSEGV|SIGABRT|TIMEOUT) ' "$out/test.log" | sed 's/.*\] *([^)]*) *//' || true)
+        [ -z "${RECHECK_FILTER:-}" ] || first="$first (run: $RECHECK_FILTER, opt-level $opt)"
       else
         t1=$(date +%s.%N); t2=$t1; r=unviable
       fi
