@@ -157,6 +157,18 @@ mod tests {
     }
 
     #[test]
+    fn sinc_is_sin_x_over_x_on_both_sides_of_the_series() {
+        assert_eq!(sinc(0.0), 1.0);
+        // Away from 0, sin x / x is accurate to a couple of roundings, so the series must agree
+        // with it to a few on either side of the switch (the series' x² term is 1.7e-11 at
+        // x = 1e-5, far above rounding).
+        for x in [1e-5f64, -3e-5, 5e-5, 9.99e-5, 1e-4, 1.01e-4, 0.3, -2.0] {
+            let want = x.sin() / x;
+            assert!((sinc(x) - want).abs() < 4e-16, "{x}: {} vs {want}", sinc(x));
+        }
+    }
+
+    #[test]
     fn double_is_q_pbar_q() {
         let p = quat([0.3, 0.2, -0.1]);
         let q = quat([-0.1, 0.5, 0.2]);
