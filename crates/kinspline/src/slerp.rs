@@ -169,6 +169,16 @@ mod tests {
     }
 
     #[test]
+    fn only_a_negative_dot_product_flips_a_key() {
+        // The identity, a half turn about x (dot product exactly 0: either sign is as near),
+        // then its negative (dot −1 with the half turn): only the last is flipped.
+        let half = UnitQuaternion::new_unchecked(nalgebra::Quaternion::new(0.0, 1.0, 0.0, 0.0));
+        let mut keys = vec![UnitQuaternion::identity(), half, UnitQuaternion::new_unchecked(-half.into_inner())];
+        assert_eq!(make_hemisphere_continuous(&mut keys), 1);
+        assert_eq!((keys[1].coords, keys[2].coords), (half.coords, half.coords));
+    }
+
+    #[test]
     fn double_is_q_pbar_q() {
         let p = quat([0.3, 0.2, -0.1]);
         let q = quat([-0.1, 0.5, 0.2]);
