@@ -450,6 +450,47 @@ mod tests {
     }
 
     #[test]
+    fn the_identity_and_a_pure_translation_have_the_documented_axes() {
+        let id = HelicalAxis::of_motion(&Isometry3::identity());
+        assert_eq!(
+            id,
+            HelicalAxis { angle: 0.0, direction: Vector3::x_axis(), translation: 0.0, location: Vector3::zeros() }
+        );
+        let t = HelicalAxis::of_motion(&iso([0.0; 3], [0.0, 3.0, -4.0]));
+        assert_eq!((t.angle, t.translation, t.location), (0.0, 5.0, Vector3::zeros()));
+        assert!((t.direction.into_inner() - Vector3::new(0.0, 0.6, -0.8)).norm() < 1e-15);
+    }
+
+    #[test]
+    fn between_gives_the_angle_in_minus_pi_to_pi_whatever_the_sign() {
+        let reference = iso([0.1, 0.2, -0.3], [1.0, 0.0, 2.0]);
+        for r in [[0.3, 0.0, 0.0], [0.0, -2.0, 0.5], [0.0, 0.0, 3.1]] {
+            let m = iso(r, [1.0, 2.0, 3.0]);
+            let negated = Isometry3::from_parts(m.translation, UnitQuaternion::new_unchecked(-m.rotation.into_inner()));
+            let angle = Vector3::from(r).norm();
+            for pose in [m, negated] {
+                let a = HelicalAxis::between(&(pose * reference), &reference);
+                assert!(a.angle > -std::f64::consts::PI && a.angle <= std::f64::consts::PI, "{r:?}: {a:?}");
+                assert!((a.angle.abs() - angle).abs() < 1e-12, "{r:?}: {a:?}");
+                let back = a.to_isometry();
+                assert!(crate::slerp::angle_between(&back.rotation, &m.rotation) < 1e-12, "{r:?}");
+                assert!((back.translation.vector - m.translation.vector).norm() < 1e-12, "{r:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn nearest_is_the_closest_flagged_index_the_lower_first() {
+        assert_eq!(nearest(|k| k == 5, 10, 2), Some(5));
+        assert_eq!(nearest(|k| k % 3 == 0 && k > 0, 10, 8), Some(9));
+        assert_eq!(nearest(|k| k == 2 || k == 6, 10, 4), Some(2), "equal distance: the lower");
+        assert_eq!(nearest(|k| k != 4, 10, 4), Some(3));
+        assert_eq!(nearest(|_| false, 5, 2), None);
+        // Only indices of 0..len are looked at, whatever the flag says beyond.
+        assert_eq!(nearest(|k| k == 0 || k >= 8, 8, 7), Some(0));
+    }
+
+    #[test]
     fn pure_screw_about_an_offset_axis() {
         // Rotation of 90° about z through (1, 0, 0), with 5 along z.
         let q = UnitQuaternion::from_scaled_axis(Vector3::z() * std::f64::consts::FRAC_PI_2);
@@ -475,6 +516,42 @@ mod tests {
             assert!((back.rotation.coords - m.rotation.coords).norm() < 1e-15);
             let moved = HelicalAxis::of_motion(&m).with_location_nearest(&Vector3::new(5.0, 5.0, 5.0)).to_isometry();
             assert!((moved.translation.vector - m.translation.vector).norm() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn a_location_moved_twice_is_the_foot_of_the_last_point() {
+        // From a Q_L that is not the point nearest the origin (the first move takes it away from
+        // there): the moved Q_L is the foot of the perpendicular from p, on the same axis, and
+        // the motion is unchanged.
+        let m = iso([0.3, -0.2, 0.5], [10.0, -3.0, 2.0]);
+        let (p1, p2) = (Vector3::new(5.0, 5.0, 5.0), Vector3::new(-2.0, 1.0, 7.0));
+        let a = HelicalAxis::of_motion(&m);
+        let n = a.direction.into_inner();
+        let twice = a.with_location_nearest(&p1).with_location_nearest(&p2);
+        let once = a.with_location_nearest(&p2);
+        assert!((twice.location - once.location).norm() < 1e-12, "{twice:?} {once:?}");
+        assert!((p2 - twice.location).dot(&n).abs() < 1e-12);
+        assert!((twice.location - a.location).cross(&n).norm() < 1e-12, "Q_L stays on the axis");
+        assert!((twice.to_isometry().translation.vector - m.translation.vector).norm() < 1e-12);
+    }
+
+    #[test]
+    fn the_quaternions_signs_do_not_change_the_series() {
+        let motions: Vec<_> =
+            [-0.5, -0.25, 0.1, 0.25, 0.5].iter().map(|&a| iso([a, 0.2 * a, 0.0], [a, 1.0 - a, 2.0 * a])).collect();
+        let mut flipped = motions.clone();
+        for i in [0, 3] {
+            flipped[i].rotation = UnitQuaternion::new_unchecked(-flipped[i].rotation.into_inner());
+        }
+        let times = [0.0, 1.0, 2.0, 3.0, 4.0];
+        let (a, b) =
+            (helical_series(&motions, &times, AXIS_MIN_ANGLE), helical_series(&flipped, &times, AXIS_MIN_ANGLE));
+        assert!((0.0..=std::f64::consts::PI).contains(&b[0].axis.angle), "{:?}", b[0]);
+        for (x, y) in a.iter().zip(&b) {
+            assert!((x.axis.angle - y.axis.angle).abs() < 1e-12, "{x:?} {y:?}");
+            assert!((x.axis.direction.into_inner() - y.axis.direction.into_inner()).norm() < 1e-12, "{x:?} {y:?}");
+            assert!((x.axis.translation - y.axis.translation).abs() < 1e-12, "{x:?} {y:?}");
         }
     }
 

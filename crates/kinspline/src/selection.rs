@@ -421,9 +421,20 @@ mod tests {
         assert!(s.iter().all(|x| x.rotation_folds.len() == 28));
         assert_eq!(s.len(), auto_candidates().len());
         assert!(s.iter().all(|x| x.rotation.is_finite() && x.translation.is_finite()));
+        // The combined score: each error relative to the best candidate's, summed; best first.
+        let best_r = s.iter().map(|x| x.rotation).fold(f64::INFINITY, f64::min);
+        let best_t = s.iter().map(|x| x.translation).fold(f64::INFINITY, f64::min);
+        for x in &s {
+            assert!((x.combined - (x.rotation / best_r + x.translation / best_t)).abs() < 1e-12, "{x:?}");
+        }
+        assert!(s.windows(2).all(|w| w[0].combined <= w[1].combined));
         let (name, o) = choose(&times, &poses).unwrap();
         // Smooth noise-free data: the cubic translation predicts best.
         assert!(name.ends_with("+cubic"), "{name}");
+        // The name says what the rotation is: "c2+…" exactly when it is the C² one.
+        assert_eq!(name.starts_with("c2+"), o.rotation == crate::RotationMode::C2, "{name}: {o:?}");
+        // The C² part has not-a-knot ends.
+        assert_eq!((o.translation_spline, o.ends), (TranslationSpline::Cubic, EndCondition::NotAKnot));
         assert!(KinematicSpline::new(&times, &poses, &o).is_ok());
     }
 
@@ -451,6 +462,42 @@ mod tests {
         // is √(0.12/4) = 0.17, so the win is clear at half of it (and would not be against the
         // spread itself, √0.12 = 0.35).
         assert!(wins_clearly(&[0.4, 1.0, 0.4, 1.0], &[0.9; 4]));
+        // Differences −0.4, 0.2, −0.4, 0.2: lower by 0.1, more than half the standard error
+        // (0.087) but less than half the spread (0.17): clear.
+        assert!(wins_clearly(&[0.5, 1.1, 0.5, 1.1], &[0.9; 4]));
+        // Differences −1.27, 0.73, −1.27, 0.73: lower by 0.27, their sample standard deviation
+        // (divisor k − 1) 1.15, the standard error 0.577: 0.47 of it, just short of clear (with
+        // the divisor k it would be 0.54).
+        assert!(!wins_clearly(&[0.73, 2.73, 0.73, 2.73], &[2.0; 4]));
+        // Unpaired lengths are no win.
+        assert!(!wins_clearly(&[0.1, 0.1, 0.1], &[0.9, 0.9]));
+        assert!(!wins_clearly(&[], &[]));
+    }
+
+    #[test]
+    fn with_few_folds_a_clear_win_replaces_the_robust_choice() {
+        let score = |name, folds: Vec<f64>| Score {
+            name,
+            rotation: folds.iter().sum::<f64>() / folds.len() as f64,
+            translation: 1.0,
+            combined: 0.0,
+            rotation_folds: folds,
+            translation_folds: vec![1.0; 5],
+        };
+        let scores = [
+            score("robust", vec![0.9; 5]),
+            score("rounded", vec![0.95; 5]),
+            score("c2", vec![0.5, 0.6, 0.55, 0.5, 0.6]),
+            score("time-aware", vec![1.0, 1.0, 1.0, 1.0, 0.1]),
+        ];
+        assert!(scores[0].rotation_folds.len() < FEW_FOLDS);
+        fn rotation(s: &Score) -> (f64, &[f64]) {
+            (s.rotation, &s.rotation_folds)
+        }
+        assert_eq!(pick(&scores, rotation).unwrap().name, "c2", "lower on every fold: a clear win");
+        // Without c2: time-aware's mean is lower than robust's, but only by one fold's luck.
+        let rest = [scores[0].clone(), scores[1].clone(), scores[3].clone()];
+        assert_eq!(pick(&rest, rotation).unwrap().name, "robust");
     }
 
     #[test]
@@ -471,6 +518,11 @@ mod tests {
             .collect();
         let c = choose_explained(&times, &poses, crate::Closure::Open).unwrap();
         assert!(is_robust(c.rotation_from), "{c:?}");
+        // A robust rotation is not named C², and with it the ends are not-a-knot only for a
+        // cubic translation.
+        assert_eq!(c.name.starts_with("c2+"), c.options.rotation == crate::RotationMode::C2, "{c:?}");
+        let cubic = c.options.translation_spline == TranslationSpline::Cubic;
+        assert_eq!(c.options.ends == EndCondition::NotAKnot, cubic, "{c:?}");
         assert_eq!(c.scores.len(), auto_candidates().len());
         assert_eq!(c.folds, 5);
     }
@@ -507,6 +559,28 @@ mod tests {
         assert!((p.translation.vector - want_d).norm() < 1e-12);
         let (a, b) = (r.sample(times[1] - 1e-7).unwrap(), s.sample(times[1] - 1e-7).unwrap());
         assert!((a.linear_velocity - b.linear_velocity).norm() > 1e-3, "rounded at the key, not linear");
+    }
+
+    #[test]
+    fn the_candidates_are_distinct_and_named_for_their_rotation() {
+        for list in [candidates(), auto_candidates()] {
+            for (i, (a, oa)) in list.iter().enumerate() {
+                for (b, ob) in &list[..i] {
+                    assert!(a != b && oa != ob, "{a} and {b}: the same candidate twice");
+                }
+            }
+        }
+        // The robust candidate: guarded rotation tangents, the span rule for the body origin.
+        let r = robust(0.3);
+        assert_eq!(
+            (r.rotation_tangents, r.translation_tangents),
+            (crate::Tangents::guarded(0.3), crate::Tangents::span(0.3))
+        );
+        let o = time_aware_cubic();
+        assert_eq!(
+            (o.rotation, o.translation_spline, o.ends),
+            (crate::RotationMode::TimeAware, TranslationSpline::Cubic, EndCondition::NotAKnot)
+        );
     }
 
     #[test]
@@ -553,6 +627,23 @@ mod tests {
         assert!(cross_validate_runs(&times[..8], &poses[..8], &c, 6).is_err());
         let short = choose_for_gaps(&times[..8], &poses[..8], 6).unwrap();
         assert_eq!(short, choose_explained(&times[..8], &poses[..8], crate::Closure::Open).unwrap());
+        // One key more, run + 3, is enough: the two runs 1..7 and 2..8 are left out.
+        assert_eq!(choose_for_gaps(&times[..9], &poses[..9], 6).unwrap().folds, 2);
+    }
+
+    #[test]
+    fn many_keys_give_cv_folds_spread_from_end_to_end() {
+        // More starts than CV_FOLDS: exactly CV_FOLDS runs, the first starting at key 1, the
+        // last ending at key n − 2, and no two neighbouring starts further apart than the even
+        // spacing (starts − 1) / (CV_FOLDS − 1), rounded, allows.
+        for (n, run) in [(63, 1), (100, 1), (200, 1), (1001, 1), (130, 3), (200, 5), (1001, 80)] {
+            let f = folds(n, run);
+            let starts = n - 1 - run;
+            assert_eq!(f.len(), CV_FOLDS, "n = {n}, run = {run}");
+            assert_eq!((f[0], f[f.len() - 1]), (1, starts), "n = {n}, run = {run}");
+            let gap = f.windows(2).map(|w| w[1] - w[0]).max().unwrap();
+            assert!(gap <= (starts - 1) / (CV_FOLDS - 1) + 2, "n = {n}, run = {run}: gap {gap}");
+        }
     }
 
     #[test]
