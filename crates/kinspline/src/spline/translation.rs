@@ -2,35 +2,39 @@
 //! paper's helical curve reconstructed from the interpolated rotation (`crate::helical_curve`).
 //! The screw mode's translation is the dual part of its rotation curve.
 
-use std::borrow::Cow;
-
 use nalgebra::{Isometry3, UnitQuaternion, Vector3};
 
 use super::plan::Plan;
 use super::KinematicSpline;
+use crate::helical_axis::Anchor;
 use crate::helical_curve::{HelicalCurve, Layout};
 use crate::hermite::VectorCurve;
 use crate::kernels::{Quats, Vecs};
 use crate::Error;
 
-/// The helical translation relative to one reference, or the mean of the curves relative to the
-/// two end keys ([`crate::HamReference::Ends`]): each evaluation averages its curves' values.
-/// Each curve is built in coordinates whose origin is `origin` (added back to its values): the
-/// global origin for the paper's single reference (its `Q_L` rule picks the axis point nearest
-/// the global origin), the reference's own origin for the two ends, which makes them move with
-/// the keys under a change of the global frame.
+/// The helical translation: the paper's, relative to one reference, or the mean of the curves
+/// relative to the two end keys ([`crate::HamReference::Ends`]). Each end's curve is built in
+/// coordinates whose origin is its reference's origin (added back to its values), which makes
+/// it move with the keys under a change of the global frame; the paper's single curve keeps the
+/// global origin, which its `Q_L` rule (the axis point nearest the origin) refers to.
 #[derive(Clone, Debug)]
-pub(super) struct Helical(Vec<(HelicalCurve, Vector3<f64>)>);
+pub(super) enum Helical {
+    /// One reference.
+    One(HelicalCurve),
+    /// Both end keys: each curve with the origin it was built about.
+    Ends(Box<[(HelicalCurve, Vector3<f64>); 2]>),
+}
 
 impl Helical {
     /// The body origin ([`HelicalCurve::value`]).
     #[inline(always)]
     pub fn value(&self, q: &UnitQuaternion<f64>, i: usize, s: f64, u: f64) -> Vector3<f64> {
-        let one = |(c, o): &(HelicalCurve, Vector3<f64>)| c.value(q, i, s, u) + o;
-        match &self.0[..] {
-            [a, b] => (one(a) + one(b)) * 0.5,
-            [a, ..] => one(a),
-            [] => unreachable!("a helical translation has a curve"),
+        match self {
+            Helical::One(c) => c.value(q, i, s, u),
+            Helical::Ends(e) => {
+                let [(a, oa), (b, ob)] = &**e;
+                (a.value(q, i, s, u) + oa + b.value(q, i, s, u) + ob) * 0.5
+            }
         }
     }
 
@@ -44,37 +48,32 @@ impl Helical {
         u: f64,
         du: f64,
     ) -> (Vector3<f64>, Vector3<f64>) {
-        let one = |(c, o): &(HelicalCurve, Vector3<f64>)| {
-            let (p, v) = c.value_and_rate(q, w, i, s, u, du);
-            (p + o, v)
-        };
-        match &self.0[..] {
-            [a, b] => {
-                let ((pa, va), (pb, vb)) = (one(a), one(b));
-                ((pa + pb) * 0.5, (va + vb) * 0.5)
+        match self {
+            Helical::One(c) => c.value_and_rate(q, w, i, s, u, du),
+            Helical::Ends(e) => {
+                let [(a, oa), (b, ob)] = &**e;
+                let ((pa, va), (pb, vb)) = (a.value_and_rate(q, w, i, s, u, du), b.value_and_rate(q, w, i, s, u, du));
+                ((pa + oa + pb + ob) * 0.5, (va + vb) * 0.5)
             }
-            [a, ..] => one(a),
-            [] => unreachable!("a helical translation has a curve"),
         }
     }
 
     /// The body origins at `L` parameters ([`HelicalCurve::value_lanes`]).
     #[inline(always)]
     pub fn value_lanes<const L: usize>(&self, q: &Quats<L>, i: usize, s: &[f64; L], u: &[f64; L]) -> Vecs<L> {
-        let weight = 1.0 / self.0.len() as f64;
-        let mut d = Vecs { x: [0.0; L], y: [0.0; L], z: [0.0; L] };
-        for (c, o) in &self.0 {
-            let e = c.value_lanes(q, i, s, u);
-            for l in 0..L {
-                let (x, y, z) = (e.x[l] + o.x, e.y[l] + o.y, e.z[l] + o.z);
-                if self.0.len() == 1 {
-                    (d.x[l], d.y[l], d.z[l]) = (x, y, z);
-                } else {
-                    (d.x[l], d.y[l], d.z[l]) = (d.x[l] + x * weight, d.y[l] + y * weight, d.z[l] + z * weight);
+        match self {
+            Helical::One(c) => c.value_lanes(q, i, s, u),
+            Helical::Ends(e) => {
+                let [(a, oa), (b, ob)] = &**e;
+                let (mut d, f) = (a.value_lanes(q, i, s, u), b.value_lanes(q, i, s, u));
+                for l in 0..L {
+                    d.x[l] = (d.x[l] + oa.x + f.x[l] + ob.x) * 0.5;
+                    d.y[l] = (d.y[l] + oa.y + f.y[l] + ob.y) * 0.5;
+                    d.z[l] = (d.z[l] + oa.z + f.z[l] + ob.z) * 0.5;
                 }
+                d
             }
         }
-        d
     }
 }
 
@@ -106,26 +105,26 @@ impl KinematicSpline {
     /// before it).
     pub(super) fn helical_translation(
         &self,
-        references: &[(Isometry3<f64>, crate::helical_axis::Anchor)],
+        references: &[(Isometry3<f64>, Anchor)],
         spacing: &[f64],
         plan: &Plan,
     ) -> Result<Helical, Error> {
+        let layout = || Layout { spacing, order: plan.order, ends: plan.translation_ends, closed: plan.closed };
         let rotation = |i: usize, s: f64| self.rotation_jet(i, s).0;
-        let two = references.len() > 1;
-        let curves = references
-            .iter()
-            .map(|&(reference, anchor)| {
-                let layout = Layout { spacing, order: plan.order, ends: plan.translation_ends, closed: plan.closed };
-                let origin = if two { reference.translation.vector } else { Vector3::zeros() };
-                let shift =
-                    |p: &Isometry3<f64>| Isometry3::from_parts((p.translation.vector - origin).into(), p.rotation);
-                let keys: Cow<[Isometry3<f64>]> =
-                    if two { Cow::Owned(self.keys.iter().map(shift).collect()) } else { Cow::Borrowed(&self.keys) };
-                let reference = (shift(&reference), anchor);
-                let min_angle = self.options.axis_min_angle;
-                Ok((HelicalCurve::new(&keys, &self.knots, reference, min_angle, layout, rotation)?, origin))
-            })
-            .collect::<Result<_, Error>>()?;
-        Ok(Helical(curves))
+        let min_angle = self.options.axis_min_angle;
+        // One end's curve, about its reference's origin.
+        let about_origin = |&(reference, anchor): &(Isometry3<f64>, Anchor)| -> Result<_, Error> {
+            let origin = reference.translation.vector;
+            let shift = |p: &Isometry3<f64>| Isometry3::from_parts((p.translation.vector - origin).into(), p.rotation);
+            let keys: Vec<Isometry3<f64>> = self.keys.iter().map(shift).collect();
+            let curve =
+                HelicalCurve::new(&keys, &self.knots, (shift(&reference), anchor), min_angle, layout(), rotation)?;
+            Ok((curve, origin))
+        };
+        match references {
+            [one] => Ok(Helical::One(HelicalCurve::new(&self.keys, &self.knots, *one, min_angle, layout(), rotation)?)),
+            [first, last] => Ok(Helical::Ends(Box::new([about_origin(first)?, about_origin(last)?]))),
+            _ => unreachable!("one reference, or the two ends"),
+        }
     }
 }
