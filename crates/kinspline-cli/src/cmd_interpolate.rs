@@ -100,8 +100,8 @@ pub struct Args {
     /// Add angular acceleration (alphax,alphay,alphaz; space frame, rad per parameter unit²) and
     /// the body origin's linear acceleration (ax,ay,az), analytic in every mode: exact inside a
     /// segment; at a key the segment it starts (the C¹ modes' accelerations jump at keys, see
-    /// `kinspline continuity`). The linear one needs a translation of the body origin
-    /// (`--translation direct`; re-timed by `--sync` or not).
+    /// `kinspline continuity`). The linear one is there for the direct and the helical
+    /// translations (re-timed by `--sync` or not), not for the screw translation.
     #[arg(long)]
     pub accelerations: bool,
     /// Angular velocity and acceleration in the body frame (Rᵀω, Rᵀω̇) instead of the space frame.
@@ -380,8 +380,7 @@ fn plan_bodies<'a>(
             failures.push((
                 i,
                 CliError::Usage(format!(
-                    "--accelerations{whose}: the linear acceleration is defined for a translation of the body origin, and this configuration's translation is {:?}: add --translation direct (or choose another --preset)",
-                    spline.options().translation,
+                    "--accelerations{whose}: the screw translation has no analytic linear acceleration (its angular one is): add --translation direct or helical (or choose another --preset)",
                 )),
             ));
             continue;

@@ -231,8 +231,9 @@ fn bvh_rate_gives_exact_times() {
 
 /// Issue 15, item 7: `interpolate --accelerations` writes the analytic angular and linear
 /// accelerations, which agree with the differences of the written velocities inside the
-/// segments in a C¹ mode; `--body-frame` gives `Rᵀω` and `Rᵀω̇`; a configuration without a
-/// body-origin curve (the paper's helical translation) is refused with the way out.
+/// segments in a C¹ mode with the direct translation and in the paper's (helical translation,
+/// Eq. 6); `--body-frame` gives `Rᵀω` and `Rᵀω̇`; the screw translation, without an analytic
+/// linear acceleration, is refused with the way out.
 #[test]
 fn interpolate_writes_accelerations_in_a_c1_mode() {
     let d = tempfile::tempdir().unwrap();
@@ -246,39 +247,56 @@ fn interpolate_writes_accelerations_in_a_c1_mode() {
     }
     std::fs::write(&keys, text).unwrap();
     let k = keys.to_str().unwrap();
-    let rows = |extra: &[&str]| -> Vec<Vec<f64>> {
-        let mut args =
-            vec!["interpolate", k, "--rate", "10000", "--preset", "time-aware", "--velocities", "--accelerations"];
+    let rows = |preset: &str, extra: &[&str]| -> Vec<Vec<f64>> {
+        let mut args = vec!["interpolate", k, "--rate", "10000", "--preset", preset, "--velocities", "--accelerations"];
         args.extend_from_slice(extra);
         let out = stdout(&args);
         let mut lines = out.lines();
         assert_eq!(lines.next().unwrap(), "time,qw,qx,qy,qz,x,y,z,wx,wy,wz,vx,vy,vz,alphax,alphay,alphaz,ax,ay,az");
         lines.map(|l| l.split(',').map(|x| x.parse().unwrap()).collect()).collect()
     };
-    let space = rows(&[]);
     let h = 1e-4;
     let knots: Vec<f64> = (0..8).map(|i| i as f64 * 0.25 + if i % 2 == 1 { 0.05 } else { 0.0 }).collect();
-    let mut checked = 0;
-    for w in space.windows(3) {
-        let (a, b, c) = (&w[0], &w[1], &w[2]);
-        // Central differences only where the three rows lie in one segment.
-        if knots.iter().any(|&k| a[0] < k + 1e-9 && k < c[0] + 1e-9) {
-            continue;
+    // The helical translation's acceleration also jumps where the rotation crosses 1° and 2°
+    // from its reference, the first key (the ends of its blend band, README).
+    let reference = motion(0.0).rotation;
+    let from_reference = |r: &[f64]| {
+        let q = UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(r[1], r[2], r[3], r[4]));
+        q.angle_to(&reference).to_degrees()
+    };
+    let crosses = |a: f64, c: f64, edge: f64| (a - edge) * (c - edge) <= 0.0;
+    for preset in ["time-aware", "paper"] {
+        let mut checked = 0;
+        for w in rows(preset, &[]).windows(3) {
+            let (a, b, c) = (&w[0], &w[1], &w[2]);
+            // Central differences only where the three rows lie in one segment.
+            if knots.iter().any(|&k| a[0] < k + 1e-9 && k < c[0] + 1e-9) {
+                continue;
+            }
+            let (ra, rc) = (from_reference(a), from_reference(c));
+            if preset == "paper" && (crosses(ra, rc, 1.0) || crosses(ra, rc, 2.0)) {
+                continue;
+            }
+            for j in 0..6 {
+                let fd = (c[8 + j] - a[8 + j]) / (2.0 * h);
+                let analytic = b[14 + j];
+                // The central difference is off by h²/6 times the acceleration's second
+                // derivative, which the written accelerations' second difference estimates (it
+                // matters in the helical blend band, where the acceleration turns quickly).
+                let truncation = (c[14 + j] - 2.0 * analytic + a[14 + j]).abs() / 6.0;
+                assert!(
+                    (fd - analytic).abs() < 1e-3 * analytic.abs().max(1.0) + 2.0 * truncation,
+                    "{preset} t = {}: column {j}: {fd} vs {analytic}",
+                    b[0]
+                );
+            }
+            checked += 1;
         }
-        for j in 0..6 {
-            let fd = (c[8 + j] - a[8 + j]) / (2.0 * h);
-            let analytic = b[14 + j];
-            assert!(
-                (fd - analytic).abs() < 1e-3 * analytic.abs().max(1.0),
-                "t = {}: column {j}: {fd} vs {analytic}",
-                b[0]
-            );
-        }
-        checked += 1;
+        assert!(checked > 15_000, "{preset}: {checked} rows checked");
     }
-    assert!(checked > 15_000, "{checked} rows checked");
+    let space = rows("time-aware", &[]);
     // Body frame: Rᵀω and Rᵀω̇.
-    let body = rows(&["--body-frame"]);
+    let body = rows("time-aware", &["--body-frame"]);
     for (s, b) in space.iter().zip(&body).step_by(997) {
         let q = UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(s[1], s[2], s[3], s[4]));
         for (col, name) in [(8, "ω"), (14, "ω̇")] {
@@ -288,11 +306,14 @@ fn interpolate_writes_accelerations_in_a_c1_mode() {
         }
     }
     kinspline()
-        .args(["interpolate", k, "--rate", "10", "--preset", "paper", "--accelerations"])
+        .args(["interpolate", k, "--rate", "10", "--preset", "screw", "--accelerations"])
         .assert()
         .code(2)
         .stdout("")
-        .stderr(predicate::str::contains("--accelerations: the linear acceleration is defined for a translation of the body origin, and this configuration's translation is Helical").and(predicate::str::contains("add --translation direct")));
+        .stderr(
+            predicate::str::contains("--accelerations: the screw translation has no analytic linear acceleration")
+                .and(predicate::str::contains("add --translation direct or helical")),
+        );
     // A re-timed body-origin curve has its linear acceleration.
     let retimed = kinspline()
         .args(["interpolate", k, "--rate", "10", "--preset", "time-aware", "--sync", "cumulative", "--accelerations"])

@@ -157,10 +157,10 @@ fn cases() -> Vec<Case> {
             message: "1 of 3 bodies failed:\n  keys.csv:5: the rotation from row 4 to row 5 is 180.0000° (a half turn): the way round is undetermined; add a pose in between (body 'b')\n(the other 2 are fine: --keep-going writes them)",
         },
         Case {
-            class: "accelerations: no curve of the body origin",
-            input: Input::Special("accelerations-helical"),
+            class: "accelerations: the screw translation",
+            input: Input::Special("accelerations-screw"),
             code: 2,
-            message: "--accelerations: the linear acceleration is defined for a translation of the body origin, and this configuration's translation is Helical: add --translation direct (or choose another --preset)",
+            message: "--accelerations: the screw translation has no analytic linear acceleration (its angular one is): add --translation direct or helical (or choose another --preset)",
         },
         Case {
             class: "ham: both ends as the reference",
@@ -224,13 +224,13 @@ fn run(case: &Case) -> (i32, String, Vec<String>) {
                 }
                 "ham-reference" => cmd.args(["ham", "keys.csv", "--reference", "index:5000", "-o", "out.csv"]),
                 "ham-ends" => cmd.args(["ham", "keys.csv", "--reference", "ends", "-o", "out.csv"]),
-                "accelerations-helical" => cmd.args([
+                "accelerations-screw" => cmd.args([
                     "interpolate",
                     "keys.csv",
                     "--step",
                     "0.1",
                     "--preset",
-                    "paper",
+                    "screw",
                     "--accelerations",
                     "-o",
                     "out.csv",

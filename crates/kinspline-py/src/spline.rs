@@ -253,9 +253,8 @@ impl Spline {
     /// angular : ndarray, shape t.shape + (3,)
     ///     Angular acceleration in the global frame, per parameter unit squared.
     /// linear : ndarray, shape t.shape + (3,), or None
-    ///     Acceleration of the body origin: for a translation of the body origin
-    ///     (``translation="direct"``), re-timed or not; None for the helical and screw
-    ///     translations.
+    ///     Acceleration of the body origin, for the direct and the helical translations,
+    ///     re-timed or not; None for the screw translation.
     fn accelerations<'py>(
         &self,
         py: Python<'py>,

@@ -142,12 +142,16 @@ def test_accelerations_where_defined(keys):
         wp, _, vp = c1.velocities(t + h)
         wm, _, vm = c1.velocities(t - h)
         np.testing.assert_allclose(alpha1, (wp - wm) / (2 * h), rtol=1e-4, atol=1e-4, err_msg=preset)
-        if preset in ("time-aware", "default"):
+        if preset != "screw":
             np.testing.assert_allclose(a1, (vp - vm) / (2 * h), rtol=1e-4, atol=1e-3, err_msg=preset)
         else:
             assert a1 is None, preset
-    alpha_h, linear = kinspline.Spline(times, q, d, preset="c2", translation="helical").accelerations(t)
-    assert linear is None and alpha_h.shape == (len(t), 3)
+    helical = kinspline.Spline(times, q, d, preset="c2", translation="helical")
+    alpha_h, linear = helical.accelerations(t)
+    _, _, vp = helical.velocities(t + h)
+    _, _, vm = helical.velocities(t - h)
+    assert alpha_h.shape == (len(t), 3)
+    np.testing.assert_allclose(linear, (vp - vm) / (2 * h), rtol=1e-4, atol=1e-3)
 
 
 def test_rotation_returns_scipy_rotations(keys):

@@ -78,17 +78,18 @@ impl Blend {
         Blend { low: half(min_angle), high: half(HELICAL_BLEND_RATIO * min_angle) }
     }
 
-    /// `(β, dβ/d|v|)`.
+    /// `(β, dβ/d|v|, d²β/d|v|²)`: the smoothstep `x²(3 − 2x)` and its derivatives `6x(1 − x)`
+    /// and `6 − 12x`, divided by the width once and twice.
     #[inline(always)]
-    fn weight(&self, vn: f64) -> (f64, f64) {
+    fn weight(&self, vn: f64) -> (f64, f64, f64) {
         if vn <= self.low {
-            (0.0, 0.0)
+            (0.0, 0.0, 0.0)
         } else if vn >= self.high {
-            (1.0, 0.0)
+            (1.0, 0.0, 0.0)
         } else {
             let width = self.high - self.low;
             let x = (vn - self.low) / width;
-            (x * x * (3.0 - 2.0 * x), 6.0 * x * (1.0 - x) / width)
+            (x * x * (3.0 - 2.0 * x), 6.0 * x * (1.0 - x) / width, (6.0 - 12.0 * x) / (width * width))
         }
     }
 }
@@ -260,7 +261,7 @@ impl HelicalCurve {
         let vn = v.norm();
         let direct = Vector3::new(y[7], y[8], y[9]);
         let direct_rate = Vector3::new(yd[7], yd[8], yd[9]);
-        let (beta, dbeta) = self.blend.weight(vn);
+        let (beta, dbeta, _) = self.blend.weight(vn);
         if beta == 0.0 {
             return (direct, direct_rate);
         }
@@ -281,12 +282,82 @@ impl HelicalCurve {
         (direct + gap * beta, direct_rate + (helical_rate - direct_rate) * beta + gap * (dbeta * vn_rate))
     }
 
+    /// The body origin with its first and second derivatives on segment `i` at `u`, per unit
+    /// `s`: [`HelicalCurve::value_and_rate`] differentiated once more. `(u, du, ddu)` is the
+    /// re-timing with its derivatives in `s`; `w` and `wd` are the space angular velocity and
+    /// acceleration per unit `s`. With `q_rel = [w₀, v]`, `m = |v|`, `v̂ = v/m`, `L = d_ref − Q_L`:
+    ///
+    /// ```text
+    /// v̇ = ½ (w₀ ω + ω × v)                 ẇ₀ = −½ ω·v
+    /// v̈ = ½ (ẇ₀ ω + w₀ ω̇ + ω̇ × v + ω × v̇)
+    /// ṁ = v̂·v̇    v̂̇ = (v̇ − v̂ ṁ)/m    m̈ = v̂̇·v̇ + v̂·v̈    v̂̈ = (v̈ − 2 v̂̇ ṁ − v̂ m̈)/m
+    /// T = R_rel L:  Ṫ = ω × T − R_rel Q̇_L
+    ///               T̈ = ω̇ × T + ω × (ω × T) − 2 ω × (R_rel Q̇_L) − R_rel Q̈_L
+    /// h = T + Q_L + t_ham n + e            (n = σ v̂; each of Q_L, t_ham, e twice differentiated)
+    /// d = D + β(m) (h − D)                 d̈ = D̈ + β̈ (h − D) + 2 β̇ (ḣ − Ḋ) + β (ḧ − D̈)
+    /// ```
+    ///
+    /// with `β̇ = β' ṁ`, `β̈ = β'' ṁ² + β' m̈`, and every curve coordinate `y(u(s))` differentiated
+    /// by the chain rule `ÿ = y_uu u̇² + y_u ü`.
+    pub fn jet2(
+        &self,
+        q: &UnitQuaternion<f64>,
+        (w, wd): (&Vector3<f64>, &Vector3<f64>),
+        i: usize,
+        s: f64,
+        (u, du, ddu): (f64, f64, f64),
+    ) -> [Vector3<f64>; 3] {
+        let (y, yu, yuu) = self.curve.eval(i, u);
+        let (y1, y2) = (yu * du, yuu * (du * du) + yu * ddu);
+        let part = |y: &SVector<f64, DIM>, k: usize| Vector3::new(y[k], y[k + 1], y[k + 2]);
+        let direct = [part(&y, 7), part(&y1, 7), part(&y2, 7)];
+        let q_rel = q * self.reference.rotation.inverse();
+        let (w0, v) = (q_rel.w, q_rel.imag());
+        let m = v.norm();
+        let (beta, dbeta, ddbeta) = self.blend.weight(m);
+        if beta == 0.0 {
+            return direct;
+        }
+        let vd = (w * w0 + w.cross(&v)) * 0.5;
+        let w0d = -0.5 * w.dot(&v);
+        let vdd = (w * w0d + wd * w0 + wd.cross(&v) + w.cross(&vd)) * 0.5;
+        let hat = v / m;
+        let md = hat.dot(&vd);
+        let hat_d = (vd - hat * md) / m;
+        let mdd = hat_d.dot(&vd) + hat.dot(&vdd);
+        let hat_dd = (vdd - hat_d * (2.0 * md) - hat * mdd) / m;
+        let sigma = self.signs[i].at(s);
+        let n = [hat * sigma, hat_d * sigma, hat_dd * sigma];
+        let ql = [part(&y, 0), part(&y1, 0), part(&y2, 0)];
+        let e = [part(&y, 4), part(&y1, 4), part(&y2, 4)];
+        let t = [y[3], y1[3], y2[3]];
+        let turned = rotate(w0, &v, &(self.reference.translation.vector - ql[0]));
+        let (r_ql1, r_ql2) = (rotate(w0, &v, &ql[1]), rotate(w0, &v, &ql[2]));
+        let turned_d = w.cross(&turned) - r_ql1;
+        let turned_dd = wd.cross(&turned) + w.cross(&w.cross(&turned)) - w.cross(&r_ql1) * 2.0 - r_ql2;
+        let h = [
+            turned + ql[0] + n[0] * t[0] + e[0],
+            turned_d + ql[1] + n[0] * t[1] + n[1] * t[0] + e[1],
+            turned_dd + ql[2] + n[0] * t[2] + n[1] * (2.0 * t[1]) + n[2] * t[0] + e[2],
+        ];
+        if beta == 1.0 {
+            return h;
+        }
+        let (beta_d, beta_dd) = (dbeta * md, ddbeta * md * md + dbeta * mdd);
+        let gap = [h[0] - direct[0], h[1] - direct[1], h[2] - direct[2]];
+        [
+            direct[0] + gap[0] * beta,
+            direct[1] + gap[1] * beta + gap[0] * beta_d,
+            direct[2] + gap[2] * beta + gap[1] * (2.0 * beta_d) + gap[0] * beta_dd,
+        ]
+    }
+
     /// The blended origin from the relative rotation `[w, v]` and the curve's coordinates `y`.
     #[inline(always)]
     fn origin(&self, w: f64, v: Vector3<f64>, sigma: f64, y: &SVector<f64, DIM>) -> Vector3<f64> {
         let direct = Vector3::new(y[7], y[8], y[9]);
         let vn = (v.x * v.x + v.y * v.y + v.z * v.z).sqrt();
-        let (beta, _) = self.blend.weight(vn);
+        let (beta, _, _) = self.blend.weight(vn);
         if beta == 0.0 {
             return direct;
         }

@@ -7,7 +7,7 @@ use kinspline::continuity::report;
 use kinspline::slerp::{angle_between, rotvec};
 use kinspline::{
     Closure, EndCondition, Error, HamReference, KinematicSpline, OutOfRange, RotationMode, SplineOptions,
-    Synchronisation, TranslationMode,
+    Synchronisation, TranslationMode, AXIS_MIN_ANGLE,
 };
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 
@@ -199,7 +199,8 @@ fn analytic_derivatives_match_central_differences() {
             );
             assert!((x.body_angular_velocity - x.pose.rotation.inverse() * x.angular_velocity).norm() < 1e-12);
             // Accelerations in every mode (issue 15, item 7): the angular one always, the linear
-            // one for a body-origin curve, re-timed (Eq. 6, cumulative arc) or not.
+            // one for the body-origin and the helical curves, re-timed (Eq. 6, cumulative arc)
+            // or not.
             let acc = s.acceleration(t).unwrap().expect("every mode has accelerations");
             let wa = s.sample(t - h).unwrap().angular_velocity;
             let wb = s.sample(t + h).unwrap().angular_velocity;
@@ -209,8 +210,8 @@ fn analytic_derivatives_match_central_differences() {
                 acc.angular,
                 (wb - wa) / (2.0 * h)
             );
-            let body_origin = o.translation == TranslationMode::Direct;
-            assert_eq!(acc.linear.is_some(), body_origin, "{name}: linear acceleration where defined");
+            let has_linear = o.translation != TranslationMode::Screw;
+            assert_eq!(acc.linear.is_some(), has_linear, "{name}: linear acceleration where defined");
             if let Some(l) = acc.linear {
                 // A re-timed curve's parameter is a piecewise polynomial in the segment's (the arc
                 // table's intervals, breaks at dyadic fractions where probes can fall); its
@@ -225,6 +226,56 @@ fn analytic_derivatives_match_central_differences() {
                 assert!((l - fd).norm() < 1e-5 * l.norm().max(1.0), "{name} a at {t}: {l} vs {fd}");
             }
         }
+    }
+}
+
+/// The helical translation's linear acceleration where the rotation is near the reference
+/// (issue 15, item 7): the keys turn away from the first key by 0.6° per unit, so the
+/// reconstruction's blend with the direct curve (1° to 2° from the reference with the default
+/// threshold) lies inside segments, with its weight's first and second derivatives in play; the
+/// acceleration is held to differences of the analytic velocity densely there, for
+/// the paper's preset, its Eq. 6 re-timing switched off, and the two-ends reference.
+#[test]
+fn helical_acceleration_holds_through_the_blend_near_the_reference() {
+    let times: Vec<f64> = (0..6).map(|i| i as f64).collect();
+    let step = 0.6_f64.to_radians();
+    let keys: Vec<Isometry3<f64>> = times
+        .iter()
+        .map(|&t| {
+            let axis = Vector3::new(1.0, 0.3 * t.sin(), 0.2 * t).normalize();
+            let d = Vector3::new(40.0 + 3.0 * t, -20.0 + t * t, 10.0 * (0.5 * t).cos());
+            Isometry3::from_parts(Translation3::from(d), UnitQuaternion::from_scaled_axis(axis * (step * t)))
+        })
+        .collect();
+    let paper = SplineOptions::paper();
+    let configurations = [
+        ("paper", paper),
+        ("paper-unsynchronised", SplineOptions { synchronisation: Synchronisation::Off, ..paper }),
+        ("paper-ends", SplineOptions { reference: HamReference::Ends, ..paper }),
+    ];
+    /// Probes per segment: about 0.006° of rotation apart, so the blend's band is crossed by
+    /// well over a hundred of them.
+    const DENSE: usize = 100;
+    let (low, high) = (AXIS_MIN_ANGLE, 2.0 * AXIS_MIN_ANGLE);
+    for (name, o) in configurations {
+        let s = build(&times, &keys, &o);
+        let (h, mut in_blend) = (1e-6, 0);
+        for k in 0..5 * DENSE {
+            let t = (k as f64 + 0.5) / DENSE as f64;
+            let a = s.acceleration(t).unwrap().unwrap().linear.expect("the helical translation has it");
+            let v = |x: f64| s.sample(x).unwrap().linear_velocity;
+            // Eq. 6's arc tables break at dyadic fractions of a segment (0.125 is a probe):
+            // the one-sided difference of the interval a break starts, as above.
+            let fd = if o.synchronisation != Synchronisation::Off {
+                (4.0 * v(t + h) - 3.0 * v(t) - v(t + 2.0 * h)) / (2.0 * h)
+            } else {
+                (v(t + h) - v(t - h)) / (2.0 * h)
+            };
+            assert!((a - fd).norm() < 1e-5 * a.norm().max(1.0), "{name} a at {t}: {a} vs {fd}");
+            let angle = angle_between(&s.pose(t).unwrap().rotation, &keys[0].rotation);
+            in_blend += usize::from(angle > low && angle < high);
+        }
+        assert!(in_blend > 100, "{name}: {in_blend} probes in the blend");
     }
 }
 

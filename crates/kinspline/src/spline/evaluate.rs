@@ -36,12 +36,11 @@ impl KinematicSpline {
     }
 
     /// Angular acceleration (global frame) at `t`, in every rotation mode, and the body origin's
-    /// linear acceleration where the translation is a curve of the body origin, re-timed or not
-    /// (`None` for the helical and screw translations); per
-    /// parameter unit squared. Within a segment it is the exact second derivative; at a knot it
-    /// is the one-sided value of the segment the knot starts (the C¹ modes' accelerations jump
-    /// at knots: [`crate::continuity`] reports by how much; the C² modes' do not). Always
-    /// `Some`: the `Option` is kept for compatibility.
+    /// linear acceleration for the direct and the helical translations, re-timed or not (`None`
+    /// for the screw translation); per parameter unit squared. Within a segment it is the exact
+    /// second derivative; at a knot it is the one-sided value of the segment the knot starts
+    /// (the C¹ modes' accelerations jump at knots: [`crate::continuity`] reports by how much;
+    /// the C² modes' do not). Always `Some`: the `Option` is kept for compatibility.
     pub fn acceleration(&self, t: f64) -> Result<Option<Acceleration>, Error> {
         let (i, s) = self.locate(t)?;
         Ok(self.acceleration_on_segment(i, s))
@@ -50,35 +49,36 @@ impl KinematicSpline {
     /// [`KinematicSpline::acceleration`] on segment `i` at `s ∈ [0, 1]` (one-sided at knots).
     pub fn acceleration_on_segment(&self, i: usize, s: f64) -> Option<Acceleration> {
         let dt = self.knots[i + 1] - self.knots[i];
-        let (q, wd) = match &self.rotation {
+        let (q, w, wd) = match &self.rotation {
             RotationCurve::Cubic(c) => {
                 let j = c[i].jet(s);
-                (j.q, j.wd)
+                (j.q, j.w, j.wd)
             }
             RotationCurve::Bezier(c) => {
                 let j = c[i].rotation_jet2(s);
-                (j.q, j.wd)
+                (j.q, j.w, j.wd)
             }
-            RotationCurve::Rounded(c) => {
-                let (q, _, wd) = c.jet2(i, s);
-                (q, wd)
-            }
+            RotationCurve::Rounded(c) => c.jet2(i, s),
             RotationCurve::Screw(c) => {
                 let j = bezier::rotation_jet2(&c[i].map(|x| x.rotation), s);
-                (j.q, j.wd)
+                (j.q, j.w, j.wd)
             }
         };
+        // Space-frame rates per unit s: ω = R w, and ω̇ = R ẇ (since d(R w)/ds = R (w × w) + R ẇ).
+        let (omega, alpha) = (q * w, q * wd);
         // The body origin's curve D(u(s)) at the re-timed parameter (u = s without re-timing):
-        // d²/ds² = D''(u) u'² + D'(u) u''.
+        // d²/ds² = D''(u) u'² + D'(u) u''; the helical curve differentiates its reconstruction
+        // from the rotation in the same way (HelicalCurve::jet2).
         let linear = match &self.translation {
             TranslationCurve::Direct(curve) => {
                 let (u, du, ddu) = self.retime2(i, s);
                 let (_, xu, xuu) = curve.eval(i, u);
-                Some((xuu * (du * du) + xu * ddu) / (dt * dt))
+                Some(xuu * (du * du) + xu * ddu)
             }
-            _ => None,
+            TranslationCurve::Helical(curve) => Some(curve.jet2(&q, (&omega, &alpha), i, s, self.retime2(i, s))[2]),
+            TranslationCurve::Screw => None,
         };
-        Some(Acceleration { angular: q * wd / (dt * dt), linear })
+        Some(Acceleration { angular: alpha / (dt * dt), linear: linear.map(|a| a / (dt * dt)) })
     }
 
     /// The pose and its first derivatives at segment `i`, parameter `s ∈ [0, 1]`: the one-sided

@@ -60,9 +60,8 @@ pub struct Sample {
 pub struct Acceleration {
     /// Angular acceleration in the global frame, `ω̇` (every rotation mode).
     pub angular: Vector3<f64>,
-    /// Acceleration of the body origin: for a translation that is a curve of the body origin
-    /// (`TranslationMode::Direct`) without re-timing; `None` for the helical and screw
-    /// translations and with Eq. 6 re-timing.
+    /// Acceleration of the body origin, for the direct and the helical translations, re-timed
+    /// or not; `None` for the screw translation.
     pub linear: Option<Vector3<f64>>,
 }
 
