@@ -100,8 +100,7 @@ pub struct Args {
     /// Add angular acceleration (alphax,alphay,alphaz; space frame, rad per parameter unit²) and
     /// the body origin's linear acceleration (ax,ay,az), analytic in every mode: exact inside a
     /// segment; at a key the segment it starts (the C¹ modes' accelerations jump at keys, see
-    /// `kinspline continuity`). The linear one is there for the direct and the helical
-    /// translations (re-timed by `--sync` or not), not for the screw translation.
+    /// `kinspline continuity`), in every mode (re-timed by `--sync` or not).
     #[arg(long)]
     pub accelerations: bool,
     /// Angular velocity and acceleration in the body frame (Rᵀω, Rᵀω̇) instead of the space frame.
@@ -374,16 +373,6 @@ fn plan_bodies<'a>(
                 failures.push((i, query_error(&e, queries, track.name.as_deref())));
                 continue;
             }
-        }
-        if a.accelerations && spline.acceleration_on_segment(0, 0.0).and_then(|x| x.linear).is_none() {
-            let whose = track.name.as_deref().map(|n| format!(" (body {n})")).unwrap_or_default();
-            failures.push((
-                i,
-                CliError::Usage(format!(
-                    "--accelerations{whose}: the screw translation has no analytic linear acceleration (its angular one is): add --translation direct or helical (or choose another --preset)",
-                )),
-            ));
-            continue;
         }
         let limit = a.max_gap.unwrap_or(GAP_FACTOR * median_spacing(&track.times));
         let gaps = find_gaps(&track.times, &track.rows, limit);

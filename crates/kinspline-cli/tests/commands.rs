@@ -231,9 +231,8 @@ fn bvh_rate_gives_exact_times() {
 
 /// Issue 15, item 7: `interpolate --accelerations` writes the analytic angular and linear
 /// accelerations, which agree with the differences of the written velocities inside the
-/// segments in a C¹ mode with the direct translation and in the paper's (helical translation,
-/// Eq. 6); `--body-frame` gives `Rᵀω` and `Rᵀω̇`; the screw translation, without an analytic
-/// linear acceleration, is refused with the way out.
+/// segments in a C¹ mode with the direct translation, in the paper's (helical translation,
+/// Eq. 6) and in the screw mode; `--body-frame` gives `Rᵀω` and `Rᵀω̇`.
 #[test]
 fn interpolate_writes_accelerations_in_a_c1_mode() {
     let d = tempfile::tempdir().unwrap();
@@ -265,7 +264,7 @@ fn interpolate_writes_accelerations_in_a_c1_mode() {
         q.angle_to(&reference).to_degrees()
     };
     let crosses = |a: f64, c: f64, edge: f64| (a - edge) * (c - edge) <= 0.0;
-    for preset in ["time-aware", "paper"] {
+    for preset in ["time-aware", "paper", "screw"] {
         let mut checked = 0;
         for w in rows(preset, &[]).windows(3) {
             let (a, b, c) = (&w[0], &w[1], &w[2]);
@@ -305,15 +304,6 @@ fn interpolate_writes_accelerations_in_a_c1_mode() {
             assert!((want - got).norm() < 1e-9 * want.norm().max(1.0), "{name} at {}", s[0]);
         }
     }
-    kinspline()
-        .args(["interpolate", k, "--rate", "10", "--preset", "screw", "--accelerations"])
-        .assert()
-        .code(2)
-        .stdout("")
-        .stderr(
-            predicate::str::contains("--accelerations: the screw translation has no analytic linear acceleration")
-                .and(predicate::str::contains("add --translation direct or helical")),
-        );
     // A re-timed body-origin curve has its linear acceleration.
     let retimed = kinspline()
         .args(["interpolate", k, "--rate", "10", "--preset", "time-aware", "--sync", "cumulative", "--accelerations"])

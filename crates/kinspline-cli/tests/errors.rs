@@ -157,12 +157,6 @@ fn cases() -> Vec<Case> {
             message: "1 of 3 bodies failed:\n  keys.csv:5: the rotation from row 4 to row 5 is 180.0000° (a half turn): the way round is undetermined; add a pose in between (body 'b')\n(the other 2 are fine: --keep-going writes them)",
         },
         Case {
-            class: "accelerations: the screw translation",
-            input: Input::Special("accelerations-screw"),
-            code: 2,
-            message: "--accelerations: the screw translation has no analytic linear acceleration (its angular one is): add --translation direct or helical (or choose another --preset)",
-        },
-        Case {
             class: "ham: both ends as the reference",
             input: Input::Special("ham-ends"),
             code: 2,
@@ -224,17 +218,6 @@ fn run(case: &Case) -> (i32, String, Vec<String>) {
                 }
                 "ham-reference" => cmd.args(["ham", "keys.csv", "--reference", "index:5000", "-o", "out.csv"]),
                 "ham-ends" => cmd.args(["ham", "keys.csv", "--reference", "ends", "-o", "out.csv"]),
-                "accelerations-screw" => cmd.args([
-                    "interpolate",
-                    "keys.csv",
-                    "--step",
-                    "0.1",
-                    "--preset",
-                    "screw",
-                    "--accelerations",
-                    "-o",
-                    "out.csv",
-                ]),
                 "plot-empty-window" => {
                     cmd.args(["plot", "velocity", "keys.csv", "--from", "2", "--to", "1", "-o", "out.svg"])
                 }

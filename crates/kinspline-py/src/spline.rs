@@ -253,8 +253,8 @@ impl Spline {
     /// angular : ndarray, shape t.shape + (3,)
     ///     Angular acceleration in the global frame, per parameter unit squared.
     /// linear : ndarray, shape t.shape + (3,), or None
-    ///     Acceleration of the body origin, for the direct and the helical translations,
-    ///     re-timed or not; None for the screw translation.
+    ///     Acceleration of the body origin, in every mode (re-timed or not); never None (the
+    ///     Optional is kept for compatibility).
     fn accelerations<'py>(
         &self,
         py: Python<'py>,

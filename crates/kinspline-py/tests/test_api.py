@@ -142,10 +142,7 @@ def test_accelerations_where_defined(keys):
         wp, _, vp = c1.velocities(t + h)
         wm, _, vm = c1.velocities(t - h)
         np.testing.assert_allclose(alpha1, (wp - wm) / (2 * h), rtol=1e-4, atol=1e-4, err_msg=preset)
-        if preset != "screw":
-            np.testing.assert_allclose(a1, (vp - vm) / (2 * h), rtol=1e-4, atol=1e-3, err_msg=preset)
-        else:
-            assert a1 is None, preset
+        np.testing.assert_allclose(a1, (vp - vm) / (2 * h), rtol=1e-4, atol=1e-3, err_msg=preset)
     helical = kinspline.Spline(times, q, d, preset="c2", translation="helical")
     alpha_h, linear = helical.accelerations(t)
     _, _, vp = helical.velocities(t + h)

@@ -25,8 +25,8 @@ use crate::kernels::{
     slerp_lanes, Quats, Vecs,
 };
 use crate::lie::{
-    left_jacobian, left_jacobian_derivative, left_jacobian_inverse, right_jacobian, right_jacobian_derivative_along,
-    right_jacobian_inverse, rotate_inv,
+    left_jacobian, left_jacobian_derivative, left_jacobian_inverse, left_jacobian_second_derivative_along,
+    right_jacobian, right_jacobian_derivative_along, right_jacobian_inverse, rotate_inv,
 };
 use crate::slerp::{from_rotvec, rotvec, slerp};
 
@@ -103,6 +103,12 @@ pub(crate) struct RotationJet2 {
 /// with `ω_u = J_r(u) u̇` the body rate of `exp(u)` (`Ṙᵀ = −[ω]× Rᵀ` for a body rate `ω`;
 /// `d(J⁻¹) = −J⁻¹ dJ J⁻¹`; Barfoot 2017, §7.1.3, for the Jacobians).
 fn interpolate_rotation_jet2(a: &RotationJet2, b: &RotationJet2, s: f64) -> RotationJet2 {
+    interpolate_rotation_jet2_with_leg(a, b, s).0
+}
+
+/// [`interpolate_rotation_jet2`], with the leg `l = log(a⁻¹ b)` and its first two derivatives
+/// `(l, l̇, l̈)` (the screw interpolation's translation is built on them).
+fn interpolate_rotation_jet2_with_leg(a: &RotationJet2, b: &RotationJet2, s: f64) -> (RotationJet2, [Vector3<f64>; 3]) {
     let qc = a.q.inverse() * b.q;
     let wa_c = rotate_inv(&qc, &a.w);
     let wc = b.w - wa_c;
@@ -118,11 +124,12 @@ fn interpolate_rotation_jet2(a: &RotationJet2, b: &RotationJet2, s: f64) -> Rota
     let jr = right_jacobian(&u);
     let wu = jr * ud;
     let wa_u = rotate_inv(&eu, &a.w);
-    RotationJet2 {
+    let jet = RotationJet2 {
         q: a.q * eu,
         w: wa_u + wu,
         wd: rotate_inv(&eu, &a.wd) - wu.cross(&wa_u) + right_jacobian_derivative_along(&u, &ud) + jr * udd,
-    }
+    };
+    (jet, [l, ld, ldd])
 }
 
 /// de Casteljau evaluation of a rotation Bézier segment (Eq. 5) with the first and second
@@ -297,6 +304,86 @@ pub(crate) fn jet(c: &[Isometry3<f64>; 4], s: f64, with_translation: bool) -> Je
     interpolate_jet(&p4, &p5, s, with_translation)
 }
 
+/// A point of a screw curve with its first two derivatives in `s`: the rotation's
+/// ([`RotationJet2`]) and the position `p` with its velocity `v` and acceleration `a` (space
+/// frame).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Jet2 {
+    pub rotation: RotationJet2,
+    pub p: Vector3<f64>,
+    pub v: Vector3<f64>,
+    pub a: Vector3<f64>,
+}
+
+/// ScLERP `a exp(s log(a⁻¹ b))` of two moving rigid motions with its first and second
+/// derivatives in `s`: the translation part of [`interpolate_jet`] differentiated once more,
+/// the rotation by [`interpolate_rotation_jet2`]. With `p_c = R_aᵀ (p_b − p_a)`, the leg
+/// `l = log(R_a⁻¹ R_b)`, `ρ = J_l⁻¹(l) p_c`, `u = s l`, `x = s ρ` and `t = J_l(u) x` (the
+/// translation of `exp(s (l, ρ))`; [`crate::lie`]):
+///
+/// ```text
+/// ṗ_c = −ω_a × p_c + R_aᵀ Δ̇                     p̈_c = −ω̇_a × p_c − ω_a × ṗ_c − ω_a × (R_aᵀ Δ̇) + R_aᵀ Δ̈
+/// ρ̇ = J_l⁻¹(l) (ṗ_c − dJ_l(l)[l̇] ρ)
+/// ρ̈ = J_l⁻¹(l) (p̈_c − d²J_l(l)[l̇, l̇] ρ − dJ_l(l)[l̈] ρ − 2 dJ_l(l)[l̇] ρ̇)
+/// ẗ = d²J_l(u)[u̇, u̇] x + dJ_l(u)[ü] x + 2 dJ_l(u)[u̇] ẋ + J_l(u) ẍ
+/// p = p_a + R_a t    ṗ = ṗ_a + R_a (ω_a × t + ṫ)
+/// p̈ = p̈_a + R_a (ω_a × (ω_a × t) + 2 ω_a × ṫ + ω̇_a × t + ẗ)
+/// ```
+///
+/// with `Δ = p_b − p_a` and `ω_a` the body angular velocity of `a`.
+fn interpolate_jet2(a: &Jet2, b: &Jet2, s: f64) -> Jet2 {
+    let (rotation, [l, ld, ldd]) = interpolate_rotation_jet2_with_leg(&a.rotation, &b.rotation, s);
+    let RotationJet2 { q: qa, w: wa, wd: wda } = a.rotation;
+    let pc = rotate_inv(&qa, &(b.p - a.p));
+    let dv = rotate_inv(&qa, &(b.v - a.v));
+    let pc1 = dv - wa.cross(&pc);
+    let pc2 = rotate_inv(&qa, &(b.a - a.a)) - wda.cross(&pc) - wa.cross(&pc1) - wa.cross(&dv);
+    let jinv = left_jacobian_inverse(&l);
+    let dj = left_jacobian_derivative(&l, &ld);
+    let rho = jinv * pc;
+    let rho1 = jinv * (pc1 - dj * rho);
+    let rho2 = jinv
+        * (pc2
+            - left_jacobian_second_derivative_along(&l, &ld, &rho)
+            - left_jacobian_derivative(&l, &ldd) * rho
+            - dj * rho1 * 2.0);
+    let (u, u1, u2) = (l * s, l + ld * s, ld * 2.0 + ldd * s);
+    let (x, x1, x2) = (rho * s, rho + rho1 * s, rho1 * 2.0 + rho2 * s);
+    let jl = left_jacobian(&u);
+    let dju = left_jacobian_derivative(&u, &u1);
+    let t = jl * x;
+    let t1 = dju * x + jl * x1;
+    let t2 = left_jacobian_second_derivative_along(&u, &u1, &x)
+        + left_jacobian_derivative(&u, &u2) * x
+        + dju * x1 * 2.0
+        + jl * x2;
+    let turn = wa.cross(&t) + t1;
+    Jet2 {
+        rotation,
+        p: a.p + qa * t,
+        v: a.v + qa * turn,
+        a: a.a + qa * (wa.cross(&turn) + wda.cross(&t) + wa.cross(&t1) + t2),
+    }
+}
+
+/// de Casteljau evaluation of a screw Bézier segment with the first and second derivatives in
+/// `s` ([`interpolate_jet2`] at every level; the control points are fixed).
+pub(crate) fn screw_jet2(c: &[Isometry3<f64>; 4], s: f64) -> Jet2 {
+    let fixed = |x: &Isometry3<f64>| Jet2 {
+        rotation: RotationJet2 { q: x.rotation, w: Vector3::zeros(), wd: Vector3::zeros() },
+        p: x.translation.vector,
+        v: Vector3::zeros(),
+        a: Vector3::zeros(),
+    };
+    let [c0, c1, c2, c3] = c.map(|x| fixed(&x));
+    let p1 = interpolate_jet2(&c0, &c1, s);
+    let p2 = interpolate_jet2(&c1, &c2, s);
+    let p3 = interpolate_jet2(&c2, &c3, s);
+    let p4 = interpolate_jet2(&p1, &p2, s);
+    let p5 = interpolate_jet2(&p2, &p3, s);
+    interpolate_jet2(&p4, &p5, s)
+}
+
 /// Screw linear interpolation `x (x⁻¹ y)^s` on SE(3) (ScLERP), value only.
 pub fn sclerp(x: &Isometry3<f64>, y: &Isometry3<f64>, s: f64) -> Isometry3<f64> {
     let c = x.inverse() * y;
@@ -349,6 +436,23 @@ mod tests {
             let v = screw_value(&c, s);
             assert!((v.rotation.coords - j.q.coords).norm() < 1e-14);
             assert!((v.translation.vector - j.p).norm() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn second_order_jet_matches_differences_of_the_first() {
+        let c = controls();
+        for &s in &[0.0, 0.17, 0.5, 0.93, 1.0] {
+            let j = screw_jet2(&c, s);
+            let one = jet(&c, s, true);
+            assert!((j.rotation.q.coords - one.q.coords).norm() < 1e-14 && (j.rotation.w - one.w).norm() < 1e-12);
+            assert!((j.p - one.p).norm() < 1e-12 && (j.v - one.v).norm() < 1e-11, "s={s}");
+            let h = 1e-6;
+            let (a, b) = (jet(&c, s - h, true), jet(&c, s + h, true));
+            let a_fd = (b.v - a.v) / (2.0 * h);
+            assert!((j.a - a_fd).norm() < 1e-6 * a_fd.norm().max(1.0), "s={s} {} {}", j.a, a_fd);
+            let wd_fd = (b.w - a.w) / (2.0 * h);
+            assert!((j.rotation.wd - wd_fd).norm() < 1e-6 * wd_fd.norm().max(1.0), "s={s}");
         }
     }
 

@@ -63,6 +63,28 @@ fn coef_db(t: f64) -> f64 {
     }
 }
 
+/// `(a'(θ)/θ)'/θ = (θ² cos θ − 5θ sin θ + 8(1 − cos θ))/θ⁶`, the second-derivative coefficient
+/// of `a`.
+fn coef_dda(t: f64) -> f64 {
+    if t < SERIES_BELOW {
+        series::series_dda(t * t)
+    } else {
+        let t2 = t * t;
+        (t2 * t.cos() - 5.0 * t * t.sin() + 8.0 * (1.0 - t.cos())) / (t2 * t2 * t2)
+    }
+}
+
+/// `(b'(θ)/θ)'/θ = sin θ/θ⁵ − 7(1 − cos θ)/θ⁶ + 15(θ − sin θ)/θ⁷`.
+fn coef_ddb(t: f64) -> f64 {
+    if t < SERIES_BELOW {
+        series::series_ddb(t * t)
+    } else {
+        let t2 = t * t;
+        let t5 = t2 * t2 * t;
+        (t.sin() - 7.0 * (1.0 - t.cos()) / t + 15.0 * (t - t.sin()) / t2) / t5
+    }
+}
+
 /// `c(θ) = (1 − (θ/2) cot(θ/2))/θ²`, the `[φ]×²` coefficient of `J⁻¹`, from its series in `θ²`
 /// (Bernoulli numbers; `crate::series`) below 1 rad, where twelve terms are exact to
 /// rounding; above, the direct formula loses at most `12 ε/θ² ≈ 3e-15` relative.
@@ -113,6 +135,31 @@ pub fn left_jacobian_derivative(phi: &Vector3<f64>, delta: &Vector3<f64>) -> Mat
     kp * (coef_da(t) * pd) + kd * coef_a(t) + kp * kp * (coef_db(t) * pd) + (kd * kp + kp * kd) * coef_b(t)
 }
 
+/// The second directional derivative `d²/dε² J_l(φ + ε δ)` at `ε = 0`, applied to `z`, without
+/// forming matrices: [`left_jacobian_derivative`] differentiated once more along `δ`, with
+/// `p = φ·δ`, `f = a'/θ`, `g = f'/θ` (and the same for `b`), since `d/dε p = |δ|²` and
+/// `d/dε f(θ) = g p`:
+///
+/// ```text
+/// (g_a p² + f_a |δ|²) φ×z + 2 f_a p δ×z + (g_b p² + f_b |δ|²) φ×(φ×z)
+///   + 2 f_b p (δ×(φ×z) + φ×(δ×z)) + 2 b δ×(δ×z)
+/// ```
+pub fn left_jacobian_second_derivative_along(
+    phi: &Vector3<f64>,
+    delta: &Vector3<f64>,
+    z: &Vector3<f64>,
+) -> Vector3<f64> {
+    let t = phi.norm();
+    let (p, dd) = (phi.dot(delta), delta.norm_squared());
+    let (fa, fb) = (coef_da(t), coef_db(t));
+    let (pz, dz) = (phi.cross(z), delta.cross(z));
+    pz * (coef_dda(t) * p * p + fa * dd)
+        + dz * (2.0 * fa * p)
+        + phi.cross(&pz) * (coef_ddb(t) * p * p + fb * dd)
+        + (delta.cross(&pz) + phi.cross(&dz)) * (2.0 * fb * p)
+        + delta.cross(&dz) * (2.0 * coef_b(t))
+}
+
 /// Directional derivative of the right Jacobian, `d/dε J_r(φ + ε δ) = −dJ_l(−φ)[δ]`.
 pub fn right_jacobian_derivative(phi: &Vector3<f64>, delta: &Vector3<f64>) -> Matrix3<f64> {
     -left_jacobian_derivative(&-phi, delta)
@@ -159,7 +206,7 @@ mod tests {
 
     #[test]
     fn series_and_direct_agree_at_the_switch() {
-        for f in [coef_a, coef_b, coef_da, coef_db, coef_c] {
+        for f in [coef_a, coef_b, coef_da, coef_db, coef_dda, coef_ddb, coef_c] {
             let lo = f(SERIES_BELOW * (1.0 - 1e-15));
             let hi = f(SERIES_BELOW * (1.0 + 1e-15));
             // The direct formulas lose ~ε·(term size / value) ≈ 1e-13 to cancellation at the switch.
@@ -195,6 +242,27 @@ mod tests {
         for phi in [Vector3::new(0.01, 0.02, -0.01), Vector3::new(0.3, -1.0, 2.0), Vector3::new(0.2, 0.3, 0.1)] {
             let delta = Vector3::new(0.7, -0.2, 0.4);
             let e = left_jacobian_derivative(&phi, &delta) - fd_jl(phi, delta);
+            assert!(e.norm() < 1e-8, "{phi:?} {e}");
+        }
+    }
+
+    #[test]
+    fn second_derivative_matches_differences_of_the_first() {
+        let z = Vector3::new(-0.3, 0.8, 0.5);
+        // Small (series), around the switch at 2 rad, and large (direct formulas) angles.
+        for phi in [
+            Vector3::new(0.01, 0.02, -0.01),
+            Vector3::new(0.2, 0.3, 0.1),
+            Vector3::new(1.2, -1.5, 0.4),
+            Vector3::new(0.3, -1.0, 2.0),
+        ] {
+            let delta = Vector3::new(0.7, -0.2, 0.4);
+            let h = 1e-5;
+            let fd = (left_jacobian_derivative(&(phi + delta * h), &delta)
+                - left_jacobian_derivative(&(phi - delta * h), &delta))
+                * z
+                / (2.0 * h);
+            let e = left_jacobian_second_derivative_along(&phi, &delta, &z) - fd;
             assert!(e.norm() < 1e-8, "{phi:?} {e}");
         }
     }

@@ -1,7 +1,7 @@
 //! Power series near zero, shared by the fast kernels ([`crate::kernels`]) and the Jacobians
 //! ([`crate::lie`]): Estrin's evaluation of a polynomial, and the Taylor series in `θ²` of the
-//! coefficients `a`, `b`, `c` of the exponential-map Jacobians and of the derivatives of `a` and
-//! `b` (their closed forms and where each is used: [`crate::lie`]).
+//! coefficients `a`, `b`, `c` of the exponential-map Jacobians and of the first and second
+//! derivatives of `a` and `b` (their closed forms and where each is used: [`crate::lie`]).
 //!
 //! Sources: the Taylor series of `sin`, `cos` and `x cot x` (Bernoulli numbers): Abramowitz &
 //! Stegun, *Handbook of Mathematical Functions*, §4.3; Estrin's scheme: Knuth, *The Art of
@@ -115,6 +115,38 @@ const COEF_DB: [f64; 12] = [
     2.204085567310931e-27,
 ];
 
+/// `(a'(θ)/θ)'/θ` in `θ²`: `(−1)ᵐ (2m+4)(2m+2)/(2m+6)!`.
+const COEF_DDA: [f64; 12] = [
+    0.011111111111111112,
+    -0.0005952380952380953,
+    1.3227513227513228e-05,
+    -1.670140559029448e-07,
+    1.376489471727567e-09,
+    -8.029521918410807e-12,
+    3.498702360963315e-14,
+    -1.1837714755139035e-16,
+    3.2028449012822063e-19,
+    -7.091645312822921e-22,
+    1.309226826982693e-24,
+    -2.046650883931579e-27,
+];
+
+/// `(b'(θ)/θ)'/θ` in `θ²`: `(−1)ᵐ (2m+4)(2m+2)/(2m+7)!`.
+const COEF_DDB: [f64; 12] = [
+    0.0015873015873015873,
+    -6.613756613756614e-05,
+    1.2025012025012026e-06,
+    -1.2847235069457292e-08,
+    9.17659647818378e-11,
+    -4.723248187300475e-13,
+    1.8414222952438498e-15,
+    -5.6370070262566834e-18,
+    1.3925412614270462e-20,
+    -2.836658125129168e-23,
+    4.848988248084048e-26,
+    -7.057416841143375e-29,
+];
+
 /// `a(θ) = (1 − cos θ)/θ²` from its series at `θ² = t2 ≤` [`JACOBIAN_AB_MAX_ANGLE_SQ`].
 #[inline(always)]
 pub(crate) fn series_a(t2: f64) -> f64 {
@@ -137,6 +169,18 @@ pub(crate) fn series_da(t2: f64) -> f64 {
 #[inline(always)]
 pub(crate) fn series_db(t2: f64) -> f64 {
     poly(&COEF_DB, t2)
+}
+
+/// `(a'(θ)/θ)'/θ` from its series, as [`series_a`].
+#[inline(always)]
+pub(crate) fn series_dda(t2: f64) -> f64 {
+    poly(&COEF_DDA, t2)
+}
+
+/// `(b'(θ)/θ)'/θ` from its series, as [`series_a`].
+#[inline(always)]
+pub(crate) fn series_ddb(t2: f64) -> f64 {
+    poly(&COEF_DDB, t2)
 }
 
 /// `c(θ)` from its series at `θ² = t2 ≤` [`JACOBIAN_C_MAX_ANGLE_SQ`].

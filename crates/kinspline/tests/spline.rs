@@ -198,9 +198,8 @@ fn analytic_derivatives_match_central_differences() {
                 v_fd
             );
             assert!((x.body_angular_velocity - x.pose.rotation.inverse() * x.angular_velocity).norm() < 1e-12);
-            // Accelerations in every mode (issue 15, item 7): the angular one always, the linear
-            // one for the body-origin and the helical curves, re-timed (Eq. 6, cumulative arc)
-            // or not.
+            // Accelerations in every mode (issue 15, item 7), angular and linear, re-timed (Eq. 6,
+            // cumulative arc) or not.
             let acc = s.acceleration(t).unwrap().expect("every mode has accelerations");
             let wa = s.sample(t - h).unwrap().angular_velocity;
             let wb = s.sample(t + h).unwrap().angular_velocity;
@@ -210,9 +209,8 @@ fn analytic_derivatives_match_central_differences() {
                 acc.angular,
                 (wb - wa) / (2.0 * h)
             );
-            let has_linear = o.translation != TranslationMode::Screw;
-            assert_eq!(acc.linear.is_some(), has_linear, "{name}: linear acceleration where defined");
-            if let Some(l) = acc.linear {
+            let l = acc.linear.expect("every mode has a linear acceleration");
+            {
                 // A re-timed curve's parameter is a piecewise polynomial in the segment's (the arc
                 // table's intervals, breaks at dyadic fractions where probes can fall); its
                 // acceleration is that of the interval a break starts: held to the second-order

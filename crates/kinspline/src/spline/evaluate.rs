@@ -35,9 +35,8 @@ impl KinematicSpline {
         Ok(self.sample_on_segment(i, s))
     }
 
-    /// Angular acceleration (global frame) at `t`, in every rotation mode, and the body origin's
-    /// linear acceleration for the direct and the helical translations, re-timed or not (`None`
-    /// for the screw translation); per parameter unit squared. Within a segment it is the exact
+    /// Angular acceleration (global frame) and the body origin's linear acceleration at `t`, in
+    /// every mode (re-timed or not), per parameter unit squared. Within a segment it is the exact
     /// second derivative; at a knot it is the one-sided value of the segment the knot starts
     /// (the C¹ modes' accelerations jump at knots: [`crate::continuity`] reports by how much;
     /// the C² modes' do not). Always `Some`: the `Option` is kept for compatibility.
@@ -49,6 +48,12 @@ impl KinematicSpline {
     /// [`KinematicSpline::acceleration`] on segment `i` at `s ∈ [0, 1]` (one-sided at knots).
     pub fn acceleration_on_segment(&self, i: usize, s: f64) -> Option<Acceleration> {
         let dt = self.knots[i + 1] - self.knots[i];
+        let per_time = |x: Vector3<f64>| x / (dt * dt);
+        if let RotationCurve::Screw(c) = &self.rotation {
+            let j = bezier::screw_jet2(&c[i], s);
+            let linear = Some(per_time(j.a));
+            return Some(Acceleration { angular: per_time(j.rotation.q * j.rotation.wd), linear });
+        }
         let (q, w, wd) = match &self.rotation {
             RotationCurve::Cubic(c) => {
                 let j = c[i].jet(s);
@@ -59,10 +64,7 @@ impl KinematicSpline {
                 (j.q, j.w, j.wd)
             }
             RotationCurve::Rounded(c) => c.jet2(i, s),
-            RotationCurve::Screw(c) => {
-                let j = bezier::rotation_jet2(&c[i].map(|x| x.rotation), s);
-                (j.q, j.w, j.wd)
-            }
+            RotationCurve::Screw(_) => unreachable!("evaluated above"),
         };
         // Space-frame rates per unit s: ω = R w, and ω̇ = R ẇ (since d(R w)/ds = R (w × w) + R ẇ).
         let (omega, alpha) = (q * w, q * wd);
@@ -73,12 +75,12 @@ impl KinematicSpline {
             TranslationCurve::Direct(curve) => {
                 let (u, du, ddu) = self.retime2(i, s);
                 let (_, xu, xuu) = curve.eval(i, u);
-                Some(xuu * (du * du) + xu * ddu)
+                xuu * (du * du) + xu * ddu
             }
-            TranslationCurve::Helical(curve) => Some(curve.jet2(&q, (&omega, &alpha), i, s, self.retime2(i, s))[2]),
-            TranslationCurve::Screw => None,
+            TranslationCurve::Helical(curve) => curve.jet2(&q, (&omega, &alpha), i, s, self.retime2(i, s))[2],
+            TranslationCurve::Screw => unreachable!("the screw rotation carries it"),
         };
-        Some(Acceleration { angular: alpha / (dt * dt), linear: linear.map(|a| a / (dt * dt)) })
+        Some(Acceleration { angular: per_time(alpha), linear: Some(per_time(linear)) })
     }
 
     /// The pose and its first derivatives at segment `i`, parameter `s ∈ [0, 1]`: the one-sided

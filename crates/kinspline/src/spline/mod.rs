@@ -60,8 +60,8 @@ pub struct Sample {
 pub struct Acceleration {
     /// Angular acceleration in the global frame, `ω̇` (every rotation mode).
     pub angular: Vector3<f64>,
-    /// Acceleration of the body origin, for the direct and the helical translations, re-timed
-    /// or not; `None` for the screw translation.
+    /// Acceleration of the body origin (every mode). Always `Some`: the `Option` is kept for
+    /// compatibility.
     pub linear: Option<Vector3<f64>>,
 }
 
