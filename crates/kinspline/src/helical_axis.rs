@@ -340,16 +340,7 @@ fn continuous_directions(axes: &mut [HelicalAxis], motions: &[Isometry3<f64>]) {
             prev = axes[i].direction;
         }
     }
-    let mut next = axes[first].direction;
-    for i in (0..first).rev() {
-        if defined(&motions[i]) {
-            if axes[i].direction.dot(&next) < 0.0 {
-                axes[i] = axes[i].flipped();
-            }
-            next = axes[i].direction;
-        }
-    }
-    // Keys without a rotation borrow the nearest defined key's direction (their rotation is
+    // (No key before `first` has a defined direction.) Keys without a rotation borrow the nearest defined key's direction (their rotation is
     // the identity, so the direction only carries t_ham = n·d).
     for i in 0..axes.len() {
         if !defined(&motions[i]) {
@@ -419,6 +410,65 @@ mod tests {
 
     fn iso(r: [f64; 3], p: [f64; 3]) -> Isometry3<f64> {
         Isometry3::from_parts(Translation3::new(p[0], p[1], p[2]), UnitQuaternion::from_scaled_axis(Vector3::from(r)))
+    }
+
+    /// `between` keeps `φ` in `(−π, π]`: a half turn (`w = 0` exactly) is `+π`, a turn past it
+    /// comes back negative.
+    #[test]
+    fn a_half_turn_between_two_poses_is_plus_pi() {
+        let half = Isometry3::from_parts(
+            Translation3::new(1.0, 2.0, 0.0),
+            UnitQuaternion::new_unchecked(nalgebra::Quaternion::new(0.0, 0.0, 0.0, 1.0)),
+        );
+        assert_eq!(HelicalAxis::between(&half, &Isometry3::identity()).angle, std::f64::consts::PI);
+        let past = HelicalAxis::between(&iso([0.0, 0.0, 3.5], [0.0; 3]), &Isometry3::identity());
+        assert!((past.angle - (3.5 - std::f64::consts::TAU)).abs() < 1e-12, "{}", past.angle);
+    }
+
+    /// The two ends are two references only when there are two ends: one key is its own single
+    /// reference, anchored at the start.
+    #[test]
+    fn both_ends_of_one_key_are_one_reference() {
+        let k = iso([0.1, 0.2, 0.3], [1.0, 2.0, 3.0]);
+        let one = HamReference::Ends.poses_among(&[k]).unwrap();
+        assert_eq!(one.len(), 1);
+        assert_eq!(one[0].1, Anchor::Start);
+        let two = HamReference::Ends.poses_among(&[k, iso([0.0; 3], [0.0; 3])]).unwrap();
+        assert_eq!(two.iter().map(|r| r.1).collect::<Vec<_>>(), [Anchor::Start, Anchor::End]);
+    }
+
+    /// `helical_axes` (`kinspline ham`): screw motions of a base pose about a fixed axis (`z`
+    /// through `c`) report their angle, slide and axis for every key; the reference key and a
+    /// key that only slides along the axis (the reference's orientation exactly) have no axis
+    /// direction of their own and borrow the nearest key's, with `t_ham = n·d`; times and poses
+    /// of different lengths are an error.
+    #[test]
+    fn helical_axes_report_every_key_from_the_reference() {
+        let base = iso([0.4, -0.2, 0.9], [10.0, -5.0, 2.0]);
+        let c = Vector3::new(1.0, 2.0, 0.0);
+        let screw = |angle: f64, slide: f64| {
+            let q = UnitQuaternion::from_scaled_axis(Vector3::z() * angle);
+            Isometry3::from_parts(Translation3::from(c - q * c + Vector3::z() * slide), q)
+        };
+        let steps = [(0.0, 0.0), (0.3, 1.0), (0.7, 2.5), (0.0, 5.0), (-0.4, 3.0)];
+        let poses: Vec<Isometry3<f64>> = steps.iter().map(|&(a, h)| screw(a, h) * base).collect();
+        let times = [0.0, 1.0, 2.0, 3.0, 4.0];
+        let axes = helical_axes(&times, &poses, &HamReference::FirstKey, AXIS_MIN_ANGLE).unwrap();
+        assert_eq!(axes.len(), poses.len());
+        // Rounding of composing and dividing the poses, at these magnitudes.
+        const CLOSE: f64 = 1e-9;
+        for (k, (&(angle, slide), a)) in steps.iter().zip(&axes).enumerate() {
+            let a = a.axis;
+            assert!((a.direction.into_inner() - Vector3::z()).norm() < CLOSE, "key {k}: {}", a.direction.into_inner());
+            assert!((a.angle - angle).abs() < CLOSE && (a.translation - slide).abs() < CLOSE, "key {k}: {a:?}");
+            if angle != 0.0 {
+                assert!((a.location.xy() - c.xy()).norm() < CLOSE, "key {k}: {}", a.location);
+            }
+        }
+        assert!(matches!(
+            helical_axes(&times[..4], &poses, &HamReference::FirstKey, AXIS_MIN_ANGLE),
+            Err(Error::LengthMismatch { times: 4, poses: 5 })
+        ));
     }
 
     #[test]
