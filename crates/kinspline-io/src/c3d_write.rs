@@ -424,18 +424,47 @@ pub fn append_group(
     parameters: &[NewParameter],
 ) -> Result<Vec<u8>, C3dError> {
     let err = |m: String| C3dError { file: c.file.clone(), message: m };
-    let proc_ = c.processor;
     let pstart = (bytes[0] as usize - 1) * 512;
-    let (recs, end) = records(bytes, pstart, proc_, &c.file)?;
+    let (recs, end) = records(bytes, pstart, c.processor, &c.file)?;
     let group = group.to_uppercase();
     if recs.iter().any(|r| r.gid < 0 && r.name == group) {
         return Err(err(format!("the file already has a parameter group {group}")));
     }
     let used: Vec<u8> = recs.iter().filter(|r| r.gid < 0).map(|r| r.gid.unsigned_abs()).collect();
     let id = (1..=127u8).find(|i| !used.contains(i)).ok_or_else(|| err("no free parameter group id".into()))? as i8;
-    let i16b = |v: i16| encode_i16(proc_, v);
-    // The new records, each with a forward offset to the next; a terminator (name length 0)
-    // after the last.
+    let new = group_records(&group, id, description, parameters, c.processor, &err)?;
+    let blocks = (bytes[pstart + 2] as usize).max(1);
+    let needed = (end + new.len() + 2 - pstart).div_ceil(512);
+    if needed > 255 {
+        return Err(err(format!("the parameter section would need {needed} blocks (at most 255)")));
+    }
+    let extra = needed.saturating_sub(blocks);
+    let mut out = with_blocks_inserted(bytes, pstart + blocks * 512, extra);
+    out[end..end + new.len()].copy_from_slice(&new);
+    out[end + new.len()..end + new.len() + 2].fill(0);
+    // The previous last record points to the new group.
+    if let Some(last) = recs.last() {
+        let offset = i16::try_from(end - last.offset_at)
+            .map_err(|_| err("the parameter section's last record is too far from its end".into()))?;
+        out[last.offset_at..last.offset_at + 2].copy_from_slice(&encode_i16(c.processor, offset));
+    }
+    if extra > 0 {
+        out[pstart + 2] = needed as u8;
+        shift_data_start(&mut out, &recs, (pstart / 512 + blocks, extra), c.processor, &err)?;
+    }
+    Ok(out)
+}
+
+/// The records of a new parameter group `group` (id `id`) and its `parameters`, each with its
+/// forward offset to the next, encoded for `proc_`; the terminator after them is the caller's.
+fn group_records(
+    group: &str,
+    id: i8,
+    description: &str,
+    parameters: &[NewParameter],
+    proc_: Processor,
+    err: &impl Fn(String) -> C3dError,
+) -> Result<Vec<u8>, C3dError> {
     let mut new = Vec::new();
     let mut record = |name: &str, gid: i8, body: Vec<u8>, desc: &str| -> Result<(), C3dError> {
         if name.is_empty() || name.len() > 127 || desc.len() > 255 {
@@ -446,13 +475,13 @@ pub fn append_group(
         new.push(name.len() as u8);
         new.push(gid as u8);
         new.extend_from_slice(name.as_bytes());
-        new.extend_from_slice(&i16b(offset));
+        new.extend_from_slice(&encode_i16(proc_, offset));
         new.extend(body);
         new.push(desc.len() as u8);
         new.extend_from_slice(desc.as_bytes());
         Ok(())
     };
-    record(&group, -id, Vec::new(), description)?;
+    record(group, -id, Vec::new(), description)?;
     for p in parameters {
         let (kind, dims, data): (i8, Vec<usize>, Vec<u8>) = match &p.value {
             ParameterValue::Text(s) => (-1, vec![s.len()], s.as_bytes().to_vec()),
@@ -468,57 +497,55 @@ pub fn append_group(
         body.extend(data);
         record(&p.name.to_uppercase(), id, body, &p.description)?;
     }
-    let insert = end;
-    let blocks = (bytes[pstart + 2] as usize).max(1);
-    let needed = (insert + new.len() + 2 - pstart).div_ceil(512);
-    if needed > 255 {
-        return Err(err(format!("the parameter section would need {needed} blocks (at most 255)")));
-    }
-    let extra = needed.saturating_sub(blocks);
-    let section_end = pstart + blocks * 512;
+    Ok(new)
+}
+
+/// `bytes` with `extra` zeroed 512-byte blocks inserted at `at`.
+fn with_blocks_inserted(bytes: &[u8], at: usize, extra: usize) -> Vec<u8> {
     let mut out = Vec::with_capacity(bytes.len() + extra * 512);
-    out.extend_from_slice(&bytes[..section_end]);
-    out.resize(section_end + extra * 512, 0);
-    out.extend_from_slice(&bytes[section_end..]);
-    out[insert..insert + new.len()].copy_from_slice(&new);
-    out[insert + new.len()..insert + new.len() + 2].fill(0);
-    // The previous last record points to the new group.
-    if let Some(last) = recs.last() {
-        let offset = i16::try_from(insert - last.offset_at)
-            .map_err(|_| err("the parameter section's last record is too far from its end".into()))?;
-        out[last.offset_at..last.offset_at + 2].copy_from_slice(&i16b(offset));
+    out.extend_from_slice(&bytes[..at]);
+    out.resize(at + extra * 512, 0);
+    out.extend_from_slice(&bytes[at..]);
+    out
+}
+
+/// Moves the data start (header word 9 and `POINT:DATA_START`) by `extra` blocks where it lies
+/// after the parameter section, whose last block is `section_end` (block numbers from 1).
+fn shift_data_start(
+    out: &mut [u8],
+    recs: &[RecordAt],
+    (section_end, extra): (usize, usize),
+    proc_: Processor,
+    err: &impl Fn(String) -> C3dError,
+) -> Result<(), C3dError> {
+    let data_start = |b: &[u8], at: usize| match proc_ {
+        Processor::Mips => u16::from_be_bytes([b[at], b[at + 1]]),
+        _ => u16::from_le_bytes([b[at], b[at + 1]]),
+    };
+    let shift = |v: u16| -> Result<[u8; 2], C3dError> {
+        let n = u16::try_from(v as usize + extra).map_err(|_| err("the data start passes block 65535".into()))?;
+        Ok(encode_i16(proc_, n as i16))
+    };
+    // Header word 9, when the data are after the section (they always are in practice).
+    let h = data_start(out, 16);
+    if h as usize > section_end {
+        out[16..18].copy_from_slice(&shift(h)?);
     }
-    if extra > 0 {
-        out[pstart + 2] = needed as u8;
-        let data_start = |b: &[u8], at: usize| match proc_ {
-            Processor::Mips => u16::from_be_bytes([b[at], b[at + 1]]),
-            _ => u16::from_le_bytes([b[at], b[at + 1]]),
-        };
-        let shift = |v: u16| -> Result<[u8; 2], C3dError> {
-            let n = u16::try_from(v as usize + extra).map_err(|_| err("the data start passes block 65535".into()))?;
-            Ok(encode_i16(proc_, n as i16))
-        };
-        // Header word 9, when the data are after the section (they always are in practice).
-        let h = data_start(&out, 16);
-        if h as usize > pstart / 512 + blocks {
-            out[16..18].copy_from_slice(&shift(h)?);
-        }
-        let point = recs.iter().find(|r| r.gid < 0 && r.name == "POINT").map(|r| r.gid.unsigned_abs() as i8);
-        if let Some(r) = recs.iter().find(|r| Some(r.gid) == point && r.name == "DATA_START") {
-            // type (2), no dimensions or one, then the value.
-            let at = r.offset_at + 2;
-            let (kind, nd) = (out[at] as i8, out[at + 1] as usize);
-            if kind == 2 {
-                let v = at + 2 + nd;
-                let old = data_start(&out, v);
-                if old as usize > pstart / 512 + blocks {
-                    let w = shift(old)?;
-                    out[v..v + 2].copy_from_slice(&w);
-                }
+    let point = recs.iter().find(|r| r.gid < 0 && r.name == "POINT").map(|r| r.gid.unsigned_abs() as i8);
+    if let Some(r) = recs.iter().find(|r| Some(r.gid) == point && r.name == "DATA_START") {
+        // type (2), no dimensions or one, then the value.
+        let at = r.offset_at + 2;
+        let (kind, nd) = (out[at] as i8, out[at + 1] as usize);
+        if kind == 2 {
+            let v = at + 2 + nd;
+            let old = data_start(out, v);
+            if old as usize > section_end {
+                let w = shift(old)?;
+                out[v..v + 2].copy_from_slice(&w);
             }
         }
     }
-    Ok(out)
+    Ok(())
 }
 
 #[cfg(test)]
