@@ -6,8 +6,10 @@
 #   3. Browser: `kinspline view` pages in headless Chromium (viewer/tests, playwright-core from
 #      viewer/tests/package-lock.json). Needs Chromium (/usr/bin/chromium, or set CHROMIUM) and
 #      Node.js 20+. Smoke tests in Firefox (puppeteer-core, same lock file) when firefox-esr and
-#      Xvfb are installed (skipped with the reason otherwise; KINSPLINE_REQUIRE_FIREFOX=1 makes
-#      that an error).
+#      Xvfb are installed, and in WebKit (selenium-webdriver, same lock file) when
+#      webkit2gtk-driver (WebKitWebDriver) and Xvfb are installed: that is WebKitGTK, Safari's
+#      engine, not Safari itself. Each skipped with the reason otherwise; KINSPLINE_REQUIRE_FIREFOX=1
+#      and KINSPLINE_REQUIRE_WEBKIT=1 make that an error.
 # Usage: scripts/test-all.sh            (KINSPLINE_VENV=DIR to use another virtual environment)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -36,5 +38,5 @@ KINSPLINE_BIN="${KINSPLINE_BIN:-$PWD/target/release/kinspline}" \
 
 # ---- 3. Browser (kinspline view) -------------------------------------------------------
 # The release binary built for section 2 writes the pages.
-(cd viewer/tests && { [ -d node_modules/playwright-core ] && [ -d node_modules/puppeteer-core ] || npm ci --no-audit --no-fund; } \
+(cd viewer/tests && { [ -d node_modules/playwright-core ] && [ -d node_modules/puppeteer-core ] && [ -d node_modules/selenium-webdriver ] || npm ci --no-audit --no-fund; } \
   && KINSPLINE_BIN="$PWD/../../target/release/kinspline" npm test)

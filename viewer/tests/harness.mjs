@@ -1,5 +1,7 @@
 // Shared by the browser tests, the screenshot script and the load benchmark: the kinspline
-// binary, the pages made from the project's own data, and headless Chromium.
+// binary, the pages made from the project's own data, headless Chromium, and the smoke tests'
+// Firefox and WebKit with the checks they share.
+import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
 import { existsSync, mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
@@ -199,6 +201,23 @@ export async function setLayer(page, id, on) {
   await page.locator(`#layer-list input[data-layer="${id}"]`).setChecked(on);
 }
 
+// ------------------------------------------------------------------ an X display (Firefox, WebKit)
+/**
+ * An Xvfb display of its own (Xvfb picks a free display number and writes it to the pipe,
+ * -displayfd): `display` (":N") and `kill()`.
+ */
+export async function startXvfb() {
+  const { spawn } = await import('node:child_process');
+  const xvfb = spawn('/usr/bin/Xvfb', ['-displayfd', '3', '-screen', '0', '1400x1000x24', '-nolisten', 'tcp'], { stdio: ['ignore', 'ignore', 'pipe', 'pipe'] });
+  const display = await new Promise((ok, fail) => {
+    let text = '', err = '';
+    xvfb.stdio[2].on('data', (d) => { err += d; });
+    xvfb.stdio[3].on('data', (d) => { text += d; if (text.includes('\n')) ok(':' + text.trim()); });
+    xvfb.on('exit', (code) => fail(new Error(`Xvfb exited (${code}): ${err}`)));
+  });
+  return { display, kill: () => xvfb.kill() };
+}
+
 // ------------------------------------------------------------------ Firefox
 /**
  * Debian's Firefox ESR ($FIREFOX, else /usr/bin/firefox-esr), driven by puppeteer-core over
@@ -216,20 +235,12 @@ export async function launchFirefox() {
     if (process.env.KINSPLINE_REQUIRE_FIREFOX === '1') throw new Error(`KINSPLINE_REQUIRE_FIREFOX=1 but ${why}`);
     return { skip: why };
   }
-  const { spawn } = await import('node:child_process');
   const puppeteer = (await import('puppeteer-core')).default;
-  // Xvfb picks a free display and writes its number to the pipe (-displayfd).
-  const xvfb = spawn('/usr/bin/Xvfb', ['-displayfd', '3', '-screen', '0', '1400x1000x24', '-nolisten', 'tcp'], { stdio: ['ignore', 'ignore', 'pipe', 'pipe'] });
-  const display = await new Promise((ok, fail) => {
-    let text = '', err = '';
-    xvfb.stdio[2].on('data', (d) => { err += d; });
-    xvfb.stdio[3].on('data', (d) => { text += d; if (text.includes('\n')) ok(':' + text.trim()); });
-    xvfb.on('exit', (code) => fail(new Error(`Xvfb exited (${code}): ${err}`)));
-  });
+  const xvfb = await startXvfb();
   try {
     const browser = await puppeteer.launch({
       browser: 'firefox', protocol: 'webDriverBiDi', executablePath: firefox, headless: false,
-      env: { ...process.env, DISPLAY: display },
+      env: { ...process.env, DISPLAY: xvfb.display },
     });
     return { browser, close: async () => { try { await browser.close(); } finally { xvfb.kill(); } } };
   } catch (e) {
@@ -254,4 +265,158 @@ export async function openFirefox(browser, file, viewport = { width: 1280, heigh
     throw new Error(`the viewer did not become ready in Firefox: ${shown || e.message}; errors: ${log.errors.join('; ')}`);
   }
   return { page, log };
+}
+
+// ------------------------------------------------------------------ WebKit
+/**
+ * WebKitGTK (the engine of Safari, not Safari itself: Safari does not run on Linux), driven by
+ * selenium-webdriver over classic WebDriver through Debian's webkit2gtk-driver
+ * (WebKitWebDriver, or $WEBKIT_WEBDRIVER), whose default browser is WebKitGTK's MiniBrowser;
+ * windowed on an Xvfb display of its own, where Mesa's llvmpipe draws WebGL2. Or { skip } with
+ * the reason when the driver or Xvfb is missing (an error instead when KINSPLINE_REQUIRE_WEBKIT=1).
+ * `log` is the file the driver and the browser write their output to.
+ */
+export async function launchWebKit({ viewport = { width: 1280, height: 800 } } = {}) {
+  const driverBin = process.env.WEBKIT_WEBDRIVER || '/usr/bin/WebKitWebDriver';
+  const missing = [driverBin, '/usr/bin/Xvfb'].filter((f) => !existsSync(f));
+  if (missing.length) {
+    const why = `${missing.join(' and ')} not found (Debian: apt-get install --no-install-recommends webkit2gtk-driver xvfb)`;
+    if (process.env.KINSPLINE_REQUIRE_WEBKIT === '1') throw new Error(`KINSPLINE_REQUIRE_WEBKIT=1 but ${why}`);
+    return { skip: why };
+  }
+  const { openSync, closeSync } = await import('node:fs');
+  const { Builder } = await import('selenium-webdriver');
+  const { DriverService } = await import('selenium-webdriver/remote/index.js');
+  const xvfb = await startXvfb();
+  const log = join(workDir(), 'webkit.log');
+  const fd = openSync(log, 'w');
+  let service = null;
+  try {
+    service = new DriverService.Builder(driverBin).setLoopback(true)
+      .setEnvironment({ ...process.env, DISPLAY: xvfb.display }).setStdio(['ignore', fd, fd]).build();
+    const url = await service.start(20000);
+    const driver = await new Builder().usingServer(url).withCapabilities({ browserName: 'MiniBrowser' }).build();
+    await driver.manage().window().setRect({ x: 0, y: 0, ...viewport });
+    const close = async () => {
+      try { await driver.quit(); } finally { await service.kill(); xvfb.kill(); closeSync(fd); }
+    };
+    return { driver, log, close };
+  } catch (e) {
+    await service?.kill();
+    xvfb.kill();
+    closeSync(fd);
+    throw new Error(`${e.message} (WebKitWebDriver's output: ${readFileSync(log, 'utf8').slice(-2000)})`);
+  }
+}
+
+/**
+ * Collects what the page reports, for a driver that cannot: WebKitWebDriver speaks classic
+ * WebDriver only (no log endpoint; Debian's build refuses BiDi's webSocketUrl), and MiniBrowser
+ * does not write an automated view's console to its output. Put first in the page's <head>, it
+ * records console.error calls, uncaught errors (and failed loads of elements), unhandled
+ * rejections, Content-Security-Policy violations, and alert/confirm/prompt calls (as dialogs,
+ * not shown).
+ */
+const WEBKIT_LOG_SCRIPT = `<script>(() => {
+  const log = window.__kinsplineTestLog = { errors: [], dialogs: [] };
+  const error = console.error.bind(console);
+  console.error = (...a) => { log.errors.push(a.map(String).join(' ')); error(...a); };
+  addEventListener('error', (e) => log.errors.push(e.error ? String(e.error) : e.message || 'failed to load ' + (e.target.src || e.target.href || e.target.tagName)), true);
+  addEventListener('unhandledrejection', (e) => log.errors.push('unhandled rejection: ' + String(e.reason)));
+  addEventListener('securitypolicyviolation', (e) => log.errors.push('CSP violation: ' + e.violatedDirective + ' ' + e.blockedURI));
+  for (const d of ['alert', 'confirm', 'prompt']) window[d] = (m) => { log.dialogs.push(d + ': ' + String(m)); };
+})();</script>
+`;
+
+/**
+ * Opens a copy of the page file (WEBKIT_LOG_SCRIPT added to its <head>) in WebKit; resolves when
+ * the viewer is ready, to `page` (`evaluate(fn, ...args)` and `$$(selector)`, as puppeteer's)
+ * and `readLog()` (the errors and dialogs reported so far).
+ */
+export async function openWebKit(webkit, file) {
+  const { By } = await import('selenium-webdriver');
+  const html = readFileSync(file, 'utf8');
+  const head = html.indexOf('</head>');
+  if (head < 0) throw new Error(`${file}: no </head>`);
+  const copy = file.replace(/\.html$/, '') + '.webkit.html';
+  writeFileSync(copy, html.slice(0, head) + WEBKIT_LOG_SCRIPT + html.slice(head));
+  const { driver } = webkit;
+  await driver.get(pathToFileURL(copy).href);
+  const page = { evaluate: (fn, ...args) => driver.executeScript(fn, ...args), $$: (selector) => driver.findElements(By.css(selector)) };
+  const readLog = () => page.evaluate(() => window.__kinsplineTestLog);
+  try {
+    await driver.wait(() => page.evaluate(() => !!(window.kinsplineView && window.kinsplineView.ready)), 20000, 'viewer not ready', 50);
+  } catch (e) {
+    const shown = await page.evaluate(() => document.getElementById('message').textContent).catch(() => '');
+    const log = await readLog().catch(() => null);
+    throw new Error(`the viewer did not become ready in WebKit: ${shown || e.message}; errors: ${log ? log.errors.join('; ') : '(none read)'}`);
+  }
+  return { page, readLog };
+}
+
+// ------------------------------------------------------------------ the smoke tests' checks
+// Shared by firefox.test.mjs and webkit.test.mjs. `page` has puppeteer's `evaluate(fn, ...args)`
+// and `$$(selector)` (puppeteer's page, or openWebKit's); `readLog()` resolves to the errors and
+// dialogs the page reported ({ errors: [...], dialogs: [...] }).
+
+/** Pixels of an image that are not pure white (the viewer's background). */
+export function drawn(img) {
+  let n = 0;
+  for (let i = 0; i < img.data.length; i += 4) if (img.data[i] !== 255 || img.data[i + 1] !== 255 || img.data[i + 2] !== 255) n++;
+  return n;
+}
+
+/** Pixels that differ between two images of one size. */
+export function differing(a, b) {
+  assert.equal(a.data.length, b.data.length);
+  let n = 0;
+  for (let i = 0; i < a.data.length; i += 4) if (a.data[i] !== b.data[i] || a.data[i + 1] !== b.data[i + 1] || a.data[i + 2] !== b.data[i + 2]) n++;
+  return n;
+}
+
+/** Sets the parameter through the timeline slider's input event, with `page.evaluate`. */
+export function slide(page, value) {
+  return page.evaluate((v) => {
+    const el = document.getElementById('time');
+    el.value = String(v);
+    el.dispatchEvent(new Event('input', { bubbles: true }));
+  }, value);
+}
+
+/**
+ * A page made by demoPage, carpalPage…, open in `engine` (its user agent matches `agent`): the
+ * canvas is drawn at the parameter value at[0], the timeline marks every distinct key value,
+ * seeking to at[1] changes the picture, and no error was reported.
+ */
+export async function smokeChecks(page, readLog, made, at, { engine, agent }) {
+  assert.match(await page.evaluate(() => navigator.userAgent), agent, `the browser is ${engine}`);
+  await slide(page, at[0]);
+  const a = await pixels(page);
+  assert.ok(drawn(a) > 0.002 * a.width * a.height, `the canvas is blank in ${engine} (${drawn(a)} drawn pixels)`);
+  const marks = await page.evaluate(() => document.querySelectorAll('#marks .mark').length);
+  assert.equal(marks, distinctColumn(made.keys, made.parameter), 'timeline marks vs distinct key values');
+  await slide(page, at[1]);
+  const b = await pixels(page);
+  assert.ok(differing(a, b) > 50, `seeking from ${at[0]} to ${at[1]} changed ${differing(a, b)} pixels only`);
+  assert.deepEqual((await readLog()).errors, [], `console errors in ${engine}`);
+}
+
+/** Clicking every body's legend checkbox off leaves an empty canvas, without errors. */
+export async function bodiesOffChecks(page, readLog) {
+  const boxes = await page.$$('#body-list input[data-body]');
+  assert.ok(boxes.length > 0, 'no body checkbox');
+  for (const box of boxes) await box.click();
+  const img = await pixels(page);
+  assert.equal(drawn(img), 0, 'bodies toggled off are still drawn');
+  assert.deepEqual((await readLog()).errors, []);
+}
+
+/** xssPage's hostile body name shows as text; no script runs, no element is injected. */
+export async function xssChecks(page, readLog) {
+  const names = await page.evaluate(() => [...document.querySelectorAll('#body-list .name')].map((e) => e.textContent));
+  assert.ok(names.includes(XSS_NAME), `legend names: ${JSON.stringify(names)}`);
+  assert.equal(await page.evaluate(() => document.querySelectorAll('img').length), 0, 'an <img> was injected');
+  const log = await readLog();
+  assert.deepEqual(log.dialogs, [], 'a dialog opened');
+  assert.deepEqual(log.errors, []);
 }

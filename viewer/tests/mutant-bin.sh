@@ -3,7 +3,7 @@
 # one ($KINSPLINE_REAL_BIN) and then alters every page `kinspline view` writes in two places:
 # body names set with innerHTML instead of textContent, and body toggles ignored. The tests that
 # must catch this (the hostile name, the toggles) then fail; the others pass.
-#   KINSPLINE_REAL_BIN=$PWD/../../target/release/kinspline KINSPLINE_BIN=$PWD/mutant-bin.sh node --test firefox.test.mjs
+#   KINSPLINE_REAL_BIN=$PWD/../../target/release/kinspline KINSPLINE_BIN=$PWD/mutant-bin.sh node --test firefox.test.mjs webkit.test.mjs
 set -euo pipefail
 "${KINSPLINE_REAL_BIN:?set KINSPLINE_REAL_BIN to the kinspline binary}" "$@"
 [ "${1:-}" = view ] || exit 0
