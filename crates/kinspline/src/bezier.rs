@@ -137,13 +137,7 @@ fn interpolate_rotation_jet2_with_leg(a: &RotationJet2, b: &RotationJet2, s: f64
 /// fixed).
 pub(crate) fn rotation_jet2(c: &[UnitQuaternion<f64>; 4], s: f64) -> RotationJet2 {
     let fixed = |q: &UnitQuaternion<f64>| RotationJet2 { q: *q, w: Vector3::zeros(), wd: Vector3::zeros() };
-    let [c0, c1, c2, c3] = c.map(|q| fixed(&q));
-    let p1 = interpolate_rotation_jet2(&c0, &c1, s);
-    let p2 = interpolate_rotation_jet2(&c1, &c2, s);
-    let p3 = interpolate_rotation_jet2(&c2, &c3, s);
-    let p4 = interpolate_rotation_jet2(&p1, &p2, s);
-    let p5 = interpolate_rotation_jet2(&p2, &p3, s);
-    interpolate_rotation_jet2(&p4, &p5, s)
+    de_casteljau(&c.map(|q| fixed(&q)), |a, b| interpolate_rotation_jet2(a, b, s))
 }
 
 /// The rotation part of [`interpolate_jet`] (the same formulas) through the fast kernels, lane
@@ -282,26 +276,21 @@ pub(crate) fn speeds_gathered<const L: usize>(segs: &[&BezierSegment; L], s: &[f
 /// de Casteljau evaluation of a rotation Bézier segment, value only (six slerps, Eq. 5): the
 /// straightforward form, against which the precomputed [`BezierSegment::value`] is tested.
 pub(crate) fn rotation_value(c: &[UnitQuaternion<f64>; 4], s: f64) -> UnitQuaternion<f64> {
-    let p1 = slerp(&c[0], &c[1], s);
-    let p2 = slerp(&c[1], &c[2], s);
-    let p3 = slerp(&c[2], &c[3], s);
-    let p4 = slerp(&p1, &p2, s);
-    let p5 = slerp(&p2, &p3, s);
-    slerp(&p4, &p5, s)
+    de_casteljau(c, |x, y| slerp(x, y, s))
+}
+
+/// Eq. 5's construction over a geodesic interpolation `lerp` (taken at the caller's `s`): the
+/// three levels, six interpolations, from the control points `c` to the point of the curve.
+#[inline(always)]
+fn de_casteljau<T>(c: &[T; 4], lerp: impl Fn(&T, &T) -> T) -> T {
+    let (p1, p2, p3) = (lerp(&c[0], &c[1]), lerp(&c[1], &c[2]), lerp(&c[2], &c[3]));
+    let (p4, p5) = (lerp(&p1, &p2), lerp(&p2, &p3));
+    lerp(&p4, &p5)
 }
 
 /// de Casteljau evaluation (Eq. 5) with the exact derivative in `s`.
 pub(crate) fn jet(c: &[Isometry3<f64>; 4], s: f64, with_translation: bool) -> Jet {
-    let c0 = Jet::fixed(&c[0]);
-    let c1 = Jet::fixed(&c[1]);
-    let c2 = Jet::fixed(&c[2]);
-    let c3 = Jet::fixed(&c[3]);
-    let p1 = interpolate_jet(&c0, &c1, s, with_translation);
-    let p2 = interpolate_jet(&c1, &c2, s, with_translation);
-    let p3 = interpolate_jet(&c2, &c3, s, with_translation);
-    let p4 = interpolate_jet(&p1, &p2, s, with_translation);
-    let p5 = interpolate_jet(&p2, &p3, s, with_translation);
-    interpolate_jet(&p4, &p5, s, with_translation)
+    de_casteljau(&c.map(|x| Jet::fixed(&x)), |a, b| interpolate_jet(a, b, s, with_translation))
 }
 
 /// A point of a screw curve with its first two derivatives in `s`: the rotation's
@@ -375,13 +364,7 @@ pub(crate) fn screw_jet2(c: &[Isometry3<f64>; 4], s: f64) -> Jet2 {
         v: Vector3::zeros(),
         a: Vector3::zeros(),
     };
-    let [c0, c1, c2, c3] = c.map(|x| fixed(&x));
-    let p1 = interpolate_jet2(&c0, &c1, s);
-    let p2 = interpolate_jet2(&c1, &c2, s);
-    let p3 = interpolate_jet2(&c2, &c3, s);
-    let p4 = interpolate_jet2(&p1, &p2, s);
-    let p5 = interpolate_jet2(&p2, &p3, s);
-    interpolate_jet2(&p4, &p5, s)
+    de_casteljau(&c.map(|x| fixed(&x)), |a, b| interpolate_jet2(a, b, s))
 }
 
 /// Screw linear interpolation `x (x⁻¹ y)^s` on SE(3) (ScLERP), value only.
@@ -396,12 +379,7 @@ pub fn sclerp(x: &Isometry3<f64>, y: &Isometry3<f64>, s: f64) -> Isometry3<f64> 
 
 /// de Casteljau evaluation of a screw Bézier segment, value only (six ScLERPs).
 pub(crate) fn screw_value(c: &[Isometry3<f64>; 4], s: f64) -> Isometry3<f64> {
-    let p1 = sclerp(&c[0], &c[1], s);
-    let p2 = sclerp(&c[1], &c[2], s);
-    let p3 = sclerp(&c[2], &c[3], s);
-    let p4 = sclerp(&p1, &p2, s);
-    let p5 = sclerp(&p2, &p3, s);
-    sclerp(&p4, &p5, s)
+    de_casteljau(c, |x, y| sclerp(x, y, s))
 }
 
 #[cfg(test)]

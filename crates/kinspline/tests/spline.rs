@@ -210,20 +210,23 @@ fn analytic_derivatives_match_central_differences() {
                 (wb - wa) / (2.0 * h)
             );
             let l = acc.linear.expect("every mode has a linear acceleration");
-            {
-                // A re-timed curve's parameter is a piecewise polynomial in the segment's (the arc
-                // table's intervals, breaks at dyadic fractions where probes can fall); its
-                // acceleration is that of the interval a break starts: held to the second-order
-                // forward difference there.
-                let v = |x: f64| s.sample(x).unwrap().linear_velocity;
-                let fd = if o.synchronisation != Synchronisation::Off {
-                    (4.0 * v(t + h) - 3.0 * v(t) - v(t + 2.0 * h)) / (2.0 * h)
-                } else {
-                    (v(t + h) - v(t - h)) / (2.0 * h)
-                };
-                assert!((l - fd).norm() < 1e-5 * l.norm().max(1.0), "{name} a at {t}: {l} vs {fd}");
-            }
+            let fd = linear_acceleration_by_differences(&s, &o, t, h);
+            assert!((l - fd).norm() < 1e-5 * l.norm().max(1.0), "{name} a at {t}: {l} vs {fd}");
         }
+    }
+}
+
+/// The body origin's acceleration at `t` by differences of the analytic velocity, step `h`: the
+/// central difference, or for a re-timed curve the second-order forward one. A re-timed curve's
+/// parameter is a piecewise polynomial in the segment's (the arc table's intervals, with breaks
+/// at dyadic fractions where probes can fall, e.g. 0.125); its acceleration is that of the
+/// interval a break starts.
+fn linear_acceleration_by_differences(s: &KinematicSpline, o: &SplineOptions, t: f64, h: f64) -> Vector3<f64> {
+    let v = |x: f64| s.sample(x).unwrap().linear_velocity;
+    if o.synchronisation != Synchronisation::Off {
+        (4.0 * v(t + h) - 3.0 * v(t) - v(t + 2.0 * h)) / (2.0 * h)
+    } else {
+        (v(t + h) - v(t - h)) / (2.0 * h)
     }
 }
 
@@ -261,14 +264,7 @@ fn helical_acceleration_holds_through_the_blend_near_the_reference() {
         for k in 0..5 * DENSE {
             let t = (k as f64 + 0.5) / DENSE as f64;
             let a = s.acceleration(t).unwrap().unwrap().linear.expect("the helical translation has it");
-            let v = |x: f64| s.sample(x).unwrap().linear_velocity;
-            // Eq. 6's arc tables break at dyadic fractions of a segment (0.125 is a probe):
-            // the one-sided difference of the interval a break starts, as above.
-            let fd = if o.synchronisation != Synchronisation::Off {
-                (4.0 * v(t + h) - 3.0 * v(t) - v(t + 2.0 * h)) / (2.0 * h)
-            } else {
-                (v(t + h) - v(t - h)) / (2.0 * h)
-            };
+            let fd = linear_acceleration_by_differences(&s, &o, t, h);
             assert!((a - fd).norm() < 1e-5 * a.norm().max(1.0), "{name} a at {t}: {a} vs {fd}");
             let angle = angle_between(&s.pose(t).unwrap().rotation, &keys[0].rotation);
             in_blend += usize::from(angle > low && angle < high);
