@@ -282,8 +282,8 @@ impl HelicalCurve {
         (direct + gap * beta, direct_rate + (helical_rate - direct_rate) * beta + gap * (dbeta * vn_rate))
     }
 
-    /// The body origin with its first and second derivatives on segment `i` at `u`, per unit
-    /// `s`: [`HelicalCurve::value_and_rate`] differentiated once more. `(u, du, ddu)` is the
+    /// The body origin's second derivative on segment `i` at `u`, per unit `s²`:
+    /// [`HelicalCurve::value_and_rate`] differentiated once more. `(u, du, ddu)` is the
     /// re-timing with its derivatives in `s`; `w` and `wd` are the space angular velocity and
     /// acceleration per unit `s`. With `q_rel = [w₀, v]`, `m = |v|`, `v̂ = v/m`, `L = d_ref − Q_L`:
     ///
@@ -299,14 +299,14 @@ impl HelicalCurve {
     ///
     /// with `β̇ = β' ṁ`, `β̈ = β'' ṁ² + β' m̈`, and every curve coordinate `y(u(s))` differentiated
     /// by the chain rule `ÿ = y_uu u̇² + y_u ü`.
-    pub fn jet2(
+    pub fn acceleration(
         &self,
         q: &UnitQuaternion<f64>,
         (w, wd): (&Vector3<f64>, &Vector3<f64>),
         i: usize,
         s: f64,
         (u, du, ddu): (f64, f64, f64),
-    ) -> [Vector3<f64>; 3] {
+    ) -> Vector3<f64> {
         let (y, yu, yuu) = self.curve.eval(i, u);
         let (y1, y2) = (yu * du, yuu * (du * du) + yu * ddu);
         let part = |y: &SVector<f64, DIM>, k: usize| Vector3::new(y[k], y[k + 1], y[k + 2]);
@@ -316,7 +316,7 @@ impl HelicalCurve {
         let m = v.norm();
         let (beta, dbeta, ddbeta) = self.blend.weight(m);
         if beta == 0.0 {
-            return direct;
+            return direct[2];
         }
         let vd = (w * w0 + w.cross(&v)) * 0.5;
         let w0d = -0.5 * w.dot(&v);
@@ -341,15 +341,11 @@ impl HelicalCurve {
             turned_dd + ql[2] + n[0] * t[2] + n[1] * (2.0 * t[1]) + n[2] * t[0] + e[2],
         ];
         if beta == 1.0 {
-            return h;
+            return h[2];
         }
         let (beta_d, beta_dd) = (dbeta * md, ddbeta * md * md + dbeta * mdd);
         let gap = [h[0] - direct[0], h[1] - direct[1], h[2] - direct[2]];
-        [
-            direct[0] + gap[0] * beta,
-            direct[1] + gap[1] * beta + gap[0] * beta_d,
-            direct[2] + gap[2] * beta + gap[1] * (2.0 * beta_d) + gap[0] * beta_dd,
-        ]
+        direct[2] + gap[2] * beta + gap[1] * (2.0 * beta_d) + gap[0] * beta_dd
     }
 
     /// The blended origin from the relative rotation `[w, v]` and the curve's coordinates `y`.

@@ -70,14 +70,14 @@ impl KinematicSpline {
         let (omega, alpha) = (q * w, q * wd);
         // The body origin's curve D(u(s)) at the re-timed parameter (u = s without re-timing):
         // d²/ds² = D''(u) u'² + D'(u) u''; the helical curve differentiates its reconstruction
-        // from the rotation in the same way (HelicalCurve::jet2).
+        // from the rotation in the same way (HelicalCurve::acceleration).
         let linear = match &self.translation {
             TranslationCurve::Direct(curve) => {
                 let (u, du, ddu) = self.retime2(i, s);
                 let (_, xu, xuu) = curve.eval(i, u);
                 xuu * (du * du) + xu * ddu
             }
-            TranslationCurve::Helical(curve) => curve.jet2(&q, (&omega, &alpha), i, s, self.retime2(i, s))[2],
+            TranslationCurve::Helical(curve) => curve.acceleration(&q, (&omega, &alpha), i, s, self.retime2(i, s)),
             TranslationCurve::Screw => unreachable!("the screw rotation carries it"),
         };
         Some(Acceleration { angular: per_time(alpha), linear: Some(per_time(linear)) })

@@ -58,21 +58,20 @@ impl Helical {
         }
     }
 
-    /// The body origin with its first and second derivatives ([`HelicalCurve::jet2`]).
-    pub fn jet2(
+    /// The body origin's second derivative ([`HelicalCurve::acceleration`]).
+    pub fn acceleration(
         &self,
         q: &UnitQuaternion<f64>,
         rates: (&Vector3<f64>, &Vector3<f64>),
         i: usize,
         s: f64,
         retiming: (f64, f64, f64),
-    ) -> [Vector3<f64>; 3] {
+    ) -> Vector3<f64> {
         match self {
-            Helical::One(c) => c.jet2(q, rates, i, s, retiming),
+            Helical::One(c) => c.acceleration(q, rates, i, s, retiming),
             Helical::Ends(e) => {
-                let [(a, oa), (b, ob)] = &**e;
-                let (x, y) = (a.jet2(q, rates, i, s, retiming), b.jet2(q, rates, i, s, retiming));
-                [(x[0] + oa + y[0] + ob) * 0.5, (x[1] + y[1]) * 0.5, (x[2] + y[2]) * 0.5]
+                let [(a, _), (b, _)] = &**e;
+                (a.acceleration(q, rates, i, s, retiming) + b.acceleration(q, rates, i, s, retiming)) * 0.5
             }
         }
     }
