@@ -29,9 +29,9 @@ Examples:
   kinspline fill arm.csv --max-gap 20f -o arm-filled.csv
   kinspline markers trial.c3d --cluster A,B,C | kinspline fill - --rate 120";
 
-/// Default longest gap filled, in missing frames: ten frames is the gap length that
-/// marker-based gap fillers commonly accept without a model (e.g. Vicon Nexus' default).
-pub const DEFAULT_MAX_GAP_FRAMES: u64 = 10;
+/// Default longest gap filled, in missing frames: the marker fill's
+/// ([`kinspline_io::marker_fill::DEFAULT_MAX_GAP_FRAMES`], ten frames).
+pub const DEFAULT_MAX_GAP_FRAMES: u64 = kinspline_io::marker_fill::DEFAULT_MAX_GAP_FRAMES as u64;
 
 /// A filled pose whose translation leaves the body's measured range (per axis) by more than
 /// this fraction of the range's extent gets a warning: a fill between two measured neighbours

@@ -4,9 +4,8 @@
 use std::io::Write;
 
 use kinspline::SplineOptions;
-use kinspline_io::c3d::read_c3d;
-use kinspline_io::marker_fill::{fill_cluster, write_filled_c3d, ClusterFill, FillOptions, FilledSample};
-use kinspline_io::markers::{read_markers, write_trc, MarkerTrial, MIN_SUBSET_ASPECT};
+use kinspline_io::marker_fill::{fill_cluster, fill_method, ClusterFill, FillInput, FillOptions, FilledSample};
+use kinspline_io::markers::{MarkerTrial, MIN_SUBSET_ASPECT};
 use kinspline_io::{Input, Output};
 use nalgebra::Isometry3;
 
@@ -75,17 +74,12 @@ pub fn run(a: Args) -> Result<(), CliError> {
     }
     let clusters = parse_clusters(&a.cluster)?;
     let bytes = input.read_all()?;
-    let is_c3d = bytes.len() >= 2 && bytes[1] == 0x50 && !bytes.starts_with(b"PathFileType");
-    let c3d = if is_c3d { Some(read_c3d(&bytes, &file).map_err(|e| CliError::Data(e.to_string()))?) } else { None };
-    let mut trial = match &c3d {
-        Some(c) => MarkerTrial::from_c3d(c, None),
-        None => read_markers(&bytes, &file, None).map_err(|e| CliError::Data(e.to_string()))?,
-    };
-    for w in &trial.warnings {
+    let mut read = FillInput::read(&bytes, &file).map_err(|e| CliError::Data(e.to_string()))?;
+    for w in &read.trial.warnings {
         eprintln!("kinspline: warning: {file}: {w}");
     }
     let ext = |p: &str| std::path::Path::new(p).extension().map(|e| e.to_string_lossy().to_ascii_lowercase());
-    let wanted = if is_c3d { "c3d" } else { "trc" };
+    let wanted = read.extension();
     if let Some(e) = ext(&a.output).filter(|e| (e == "c3d" || e == "trc") && e != wanted) {
         return Err(CliError::Usage(format!(
             "{}: a {} input is written as {wanted}, not {e}: name the output .{wanted}",
@@ -94,7 +88,7 @@ pub fn run(a: Args) -> Result<(), CliError> {
         )));
     }
     let out = Output::create(&a.output, &[&input])?;
-    let step = 1.0 / trial.rate;
+    let step = 1.0 / read.trial.rate;
     let max_gap = match a.max_gap {
         None => DEFAULT_MAX_GAP_FRAMES as usize,
         Some(MaxGap::Frames(n)) => n as usize,
@@ -108,31 +102,19 @@ pub fn run(a: Args) -> Result<(), CliError> {
     let mut fills = Vec::new();
     for labels in &clusters {
         let name = labels.first().cloned().unwrap_or_default();
-        let fill = fill_cluster(&trial, labels, &options, &build)
+        let fill = fill_cluster(&read.trial, labels, &options, &build)
             .map_err(|e| CliError::Data(format!("{file}: cluster {}: {e}", labels.join(","))))?;
-        report(&file, &name, labels.len(), &fill, max_gap, &trial);
+        report(&file, &name, labels.len(), &fill, max_gap, &read.trial);
         fills.push(fill);
     }
     let samples: Vec<_> = fills.iter().flat_map(|f| f.samples.iter().copied()).collect();
-    let bytes_out = match &c3d {
-        Some(c) => {
-            let method = format!(
-                "kinspline {} fill-markers: rigid-body pose spline across gaps of up to {max_gap} frames{}",
-                env!("CARGO_PKG_VERSION"),
-                if a.no_blend { "" } else { ", end offsets blended" }
-            );
-            write_filled_c3d(&bytes, c, &samples, &method).map_err(|e| CliError::Data(e.to_string()))?
-        }
-        None => {
-            for s in &samples {
-                trial.positions[s.frame][s.marker] = Some(s.position);
-            }
-            let name = std::path::Path::new(&a.output).file_name().map(|n| n.to_string_lossy().into_owned());
-            write_trc(&trial, &name.unwrap_or_default()).into_bytes()
-        }
-    };
+    let name = std::path::Path::new(&a.output).file_name().map(|n| n.to_string_lossy().into_owned());
+    let bytes_out = read
+        .filled_bytes(&bytes, &samples, &fill_method(max_gap, !a.no_blend), &name.unwrap_or_default())
+        .map_err(|e| CliError::Data(e.to_string()))?;
+    let trial = &read.trial;
     let list = match &a.list {
-        Some(path) => Some(write_list(path, &input, &trial, &samples)?),
+        Some(path) => Some(write_list(path, &input, trial, &samples)?),
         None => None,
     };
     let mut out = out;

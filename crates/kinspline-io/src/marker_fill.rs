@@ -13,11 +13,76 @@
 
 use nalgebra::{Isometry3, Point3, Vector3};
 
-use crate::c3d::{C3d, C3dError};
+use crate::c3d::{read_c3d, C3d, C3dError};
 use crate::c3d_write::{append_group, replace_points, NewParameter, ParameterValue, PointSample};
 use crate::gap_splines::GapSplines;
 pub use crate::gap_splines::{default_spline, SplineBuilder};
-use crate::markers::{track_partial_cluster, ClusterError, ClusterTrack, MarkerTrial};
+use crate::markers::{
+    read_markers, track_partial_cluster, write_trc, ClusterError, ClusterTrack, MarkerError, MarkerTrial,
+};
+
+/// Default longest run of frames without a pose that the fill bridges: ten frames, the gap
+/// length that marker-based gap fillers commonly accept without a model (e.g. Vicon Nexus'
+/// default).
+pub const DEFAULT_MAX_GAP_FRAMES: usize = 10;
+
+/// A marker file read for filling: its trial, and the C3D itself when it is one, kept so that
+/// the filled copy is that file with only the filled samples changed ([`write_filled_c3d`]).
+pub struct FillInput {
+    /// The markers, frame by frame.
+    pub trial: MarkerTrial,
+    /// The C3D file as read, or `None` for a TRC file.
+    pub c3d: Option<C3d>,
+}
+
+impl FillInput {
+    /// Reads a C3D file (recognised by its header, whose second byte is 0x50) or a TRC file.
+    pub fn read(bytes: &[u8], file: &str) -> Result<Self, MarkerError> {
+        let is_c3d = bytes.len() >= 2 && bytes[1] == 0x50 && !bytes.starts_with(b"PathFileType");
+        if !is_c3d {
+            return Ok(FillInput { trial: read_markers(bytes, file, None)?, c3d: None });
+        }
+        let c = read_c3d(bytes, file).map_err(|e| MarkerError { file: e.file, line: None, message: e.message })?;
+        Ok(FillInput { trial: MarkerTrial::from_c3d(&c, None), c3d: Some(c) })
+    }
+
+    /// The extension of the filled file: a C3D input is written as C3D, a TRC input as TRC.
+    pub fn extension(&self) -> &'static str {
+        if self.c3d.is_some() {
+            "c3d"
+        } else {
+            "trc"
+        }
+    }
+
+    /// The filled file from the input's bytes `original`: a C3D with `samples` written in and
+    /// `method` recorded ([`write_filled_c3d`]), or a TRC of the trial with the samples put in
+    /// (`name`, the output file's name, goes into its header). The trial keeps the samples.
+    pub fn filled_bytes(
+        &mut self,
+        original: &[u8],
+        samples: &[FilledSample],
+        method: &str,
+        name: &str,
+    ) -> Result<Vec<u8>, C3dError> {
+        for s in samples {
+            self.trial.positions[s.frame][s.marker] = Some(s.position);
+        }
+        match &self.c3d {
+            Some(c) => write_filled_c3d(original, c, samples, method),
+            None => Ok(write_trc(&self.trial, name).into_bytes()),
+        }
+    }
+}
+
+/// The `METHOD` text of a filled C3D file.
+pub fn fill_method(max_gap_frames: usize, blend_ends: bool) -> String {
+    format!(
+        "kinspline {} fill-markers: rigid-body pose spline across gaps of up to {max_gap_frames} frames{}",
+        env!("CARGO_PKG_VERSION"),
+        if blend_ends { ", end offsets blended" } else { "" }
+    )
+}
 
 /// A run of frames, first and last (inclusive).
 type FrameRun = (usize, usize);

@@ -7,6 +7,7 @@ use pyo3::prelude::*;
 mod arrays;
 mod dropin;
 mod errors;
+mod fill;
 mod io;
 mod options;
 mod scipy_chart;
@@ -26,6 +27,7 @@ fn _kinspline(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(io::write_table, m)?)?;
     m.add_function(wrap_pyfunction!(io::markers_to_poses, m)?)?;
     m.add_function(wrap_pyfunction!(io::read_bvh, m)?)?;
+    m.add_function(wrap_pyfunction!(fill::fill_markers, m)?)?;
     m.add_class::<dropin::StartChart>()?;
     m.add_class::<dropin::MidpointChart>()?;
     m.add_class::<dropin::SlerpCore>()?;

@@ -17,6 +17,8 @@ validate
     The paper's gold-standard study (keep every K-th pose, interpolate the rest, compare).
 read_table, write_table, markers_to_poses, read_bvh
     Pose tables (CSV), C3D/TRC marker clusters to poses, BVH joints.
+fill_markers
+    Marker gaps of a C3D/TRC trial filled from each cluster's rigid-body pose spline.
 map_trials
     A function over many trials on a Dask cluster (``dask.distributed``).
 kinspline.scipy
@@ -54,6 +56,7 @@ from ._kinspline import (
     UnsupportedError,
     ZeroQuaternionError,
     __version__,
+    fill_markers,
     helical_axes,
     markers_to_poses,
     read_bvh,
@@ -90,6 +93,7 @@ __all__ = [
     "UnsupportedError",
     "ZeroQuaternionError",
     "__version__",
+    "fill_markers",
     "helical_axes",
     "map_trials",
     "markers_to_poses",

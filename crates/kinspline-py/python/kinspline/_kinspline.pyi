@@ -109,6 +109,14 @@ def markers_to_poses(
     reference_frame: Optional[int] = None,
 ) -> Dict[str, Dict[str, Any]]: ...
 def read_bvh(path: _Path, joint: Optional[str] = None) -> Dict[str, Any]: ...
+def fill_markers(
+    path: _Path,
+    clusters: Mapping[str, Sequence[str]],
+    max_gap: int = 10,
+    blend_ends: bool = True,
+    reference_frame: Optional[int] = None,
+    output: Optional[_Path] = None,
+) -> Dict[str, Any]: ...
 
 class StartChart:
     def __init__(self, times: npt.ArrayLike, quats: npt.ArrayLike) -> None: ...

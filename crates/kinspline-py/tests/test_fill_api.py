@@ -1,0 +1,96 @@
+"""`kinspline.fill_markers`: a generated TRC trial of a rigid cluster with known motion, with
+one marker hidden (the pose is still measured from the other three, so the fill is exact) and
+the whole cluster hidden (the pose is interpolated); the file written equals the command
+line's, bit for bit; and its errors."""
+
+from __future__ import annotations
+
+import subprocess
+
+import numpy as np
+import pytest
+
+import kinspline
+from conftest import quat_to_matrix
+from test_markers import write_trc
+
+LABELS = ["A", "B", "C", "D"]
+BODY = np.array([[0.0, 0.0, 0.0], [100.0, 0.0, 0.0], [0.0, 60.0, 0.0], [20.0, 30.0, 40.0]])
+# Frames of the two gaps: marker D alone, then the whole cluster.
+ONE = slice(10, 15)
+ALL = slice(30, 36)
+
+
+def motion(t):
+    """A smooth motion (rad, mm, s): quaternions (N, 4) scalar first and translations (N, 3)."""
+    r = np.stack([0.5 * np.sin(2 * t), 0.3 * np.cos(1.5 * t), 0.4 * t], axis=-1)
+    angle = np.linalg.norm(r, axis=-1, keepdims=True)
+    q = np.concatenate([np.cos(angle / 2), np.sin(angle / 2) * r / angle], axis=-1)
+    d = np.stack([100 * np.sin(t), 50 * t, 20 * np.cos(2 * t)], axis=-1)
+    return q, d
+
+
+@pytest.fixture
+def trial(tmp_path):
+    times = np.arange(60) / 100.0
+    q, d = motion(times)
+    truth = np.einsum("fij,mj->fmi", quat_to_matrix(q), BODY) + d[:, None, :]
+    hidden = truth.copy()
+    hidden[ONE, 3] = np.nan
+    hidden[ALL] = np.nan
+    path = tmp_path / "trial.trc"
+    write_trc(path, times, hidden, LABELS)
+    return path, truth
+
+
+def test_the_gaps_are_filled_from_the_cluster_pose(trial):
+    path, truth = trial
+    out = kinspline.fill_markers(path, {"plate": LABELS})
+    assert out["labels"] == LABELS and out["positions"].shape == (60, 4, 3) and out["rate"] == 100.0
+    filled = np.zeros((60, 4), bool)
+    filled[ONE, 3] = True
+    filled[ALL] = True
+    np.testing.assert_array_equal(out["filled"], filled)
+    assert not np.isnan(out["positions"]).any()
+    # One marker hidden: the pose from the other three is exact (a rigid cluster).
+    np.testing.assert_allclose(out["positions"][ONE, 3], truth[ONE, 3], atol=1e-9)
+    # The whole cluster hidden for six frames of a smooth motion: the pose spline's error,
+    # well under a micrometre at this rate.
+    err = np.linalg.norm(out["positions"][ALL] - truth[ALL], axis=-1)
+    assert 0 < err.max() < 1e-3, err.max()
+    # Measured samples are returned as read.
+    keep = ~filled
+    np.testing.assert_allclose(out["positions"][keep], truth[keep], rtol=1e-15, atol=1e-12)
+    c = out["clusters"]["plate"]
+    assert c["filled"] == 5 + 6 * 4 and c["interpolated_frames"] == 6 and c["refused"] == [] and c["outside"] == 0
+    # A gap over max_gap stays empty and is reported.
+    short = kinspline.fill_markers(path, {"plate": LABELS}, max_gap=5)
+    assert short["clusters"]["plate"]["refused"] == [(30, 35)]
+    assert np.isnan(short["positions"][ALL]).all() and not short["filled"][ALL].any()
+
+
+def test_the_written_file_is_the_command_line_s(trial, tmp_path, cli):
+    path, _ = trial
+    mine = tmp_path / "python.trc"
+    theirs = tmp_path / "cli.trc"
+    kinspline.fill_markers(path, {"plate": LABELS}, output=mine)
+    subprocess.run([cli, "fill-markers", str(path), "--cluster", ",".join(LABELS), "-o", str(theirs)], check=True, capture_output=True)
+    # The TRC header names its own file: compare after it.
+    assert mine.read_text().split("\n", 1)[1] == theirs.read_text().split("\n", 1)[1]
+    again = kinspline.fill_markers(mine, {"plate": LABELS})
+    assert not again["filled"].any() and not np.isnan(again["positions"]).any()
+
+
+def test_bad_requests_are_refused_with_the_reason(trial, tmp_path):
+    path, _ = trial
+    before = path.read_bytes()
+    with pytest.raises(OSError, match="refusing to overwrite an input"):
+        kinspline.fill_markers(path, {"plate": LABELS}, output=path)
+    assert path.read_bytes() == before
+    with pytest.raises(kinspline.OptionError, match="a TRC input is written as trc"):
+        kinspline.fill_markers(path, {"plate": LABELS}, output=tmp_path / "out.c3d")
+    with pytest.raises(kinspline.OptionError, match="marker 'C' is in clusters p and q"):
+        kinspline.fill_markers(path, {"p": ["A", "B", "C"], "q": ["C", "D", "A"]})
+    with pytest.raises(kinspline.ReadError, match="cluster plate: marker 'E' is not in the file"):
+        kinspline.fill_markers(path, {"plate": ["A", "B", "E"]})
+    assert not (tmp_path / "out.c3d").exists()
