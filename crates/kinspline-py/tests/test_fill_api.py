@@ -94,3 +94,18 @@ def test_bad_requests_are_refused_with_the_reason(trial, tmp_path):
     with pytest.raises(kinspline.ReadError, match="cluster plate: marker 'E' is not in the file"):
         kinspline.fill_markers(path, {"plate": ["A", "B", "E"]})
     assert not (tmp_path / "out.c3d").exists()
+
+
+def test_a_real_c3d_is_filled_as_the_command_line_fills_it(tmp_path, cli):
+    from test_fill_markers import CASES, shared
+
+    name, clusters, max_gap = CASES[1]  # the gappy OptiTrack sprint
+    path = shared(name)
+    mine, theirs = tmp_path / "python.c3d", tmp_path / "cli.c3d"
+    out = kinspline.fill_markers(path, {c[0]: c for c in clusters}, max_gap=int(max_gap[:-1]), output=mine)
+    args = [cli, "fill-markers", str(path), "--max-gap", max_gap, "-o", str(theirs)]
+    for c in clusters:
+        args += ["--cluster", ",".join(c)]
+    subprocess.run(args, check=True, capture_output=True)
+    assert mine.read_bytes() == theirs.read_bytes()
+    assert out["filled"].sum() == sum(c["filled"] for c in out["clusters"].values()) > 0
