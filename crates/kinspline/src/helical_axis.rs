@@ -340,8 +340,9 @@ fn continuous_directions(axes: &mut [HelicalAxis], motions: &[Isometry3<f64>]) {
             prev = axes[i].direction;
         }
     }
-    // (No key before `first` has a defined direction.) Keys without a rotation borrow the nearest defined key's direction (their rotation is
-    // the identity, so the direction only carries t_ham = n·d).
+    // (No key before `first` has a defined direction.) Keys without a rotation borrow the
+    // nearest defined key's direction (their rotation is the identity, so the direction only
+    // carries t_ham = n·d).
     for i in 0..axes.len() {
         if !defined(&motions[i]) {
             let j = nearest(|k| defined(&motions[k]), axes.len(), i).unwrap_or(first);

@@ -102,8 +102,6 @@ impl KinematicSpline {
         }
     }
 
-    /// Segment `i`'s re-timing `u(s) = (A(s) + c s)/den` as `(tables of A, c, den)`; `None`
-    /// where `u = s` (no synchronisation, or Eq. 6 on a segment that does not rotate).
     /// [`KinematicSpline::retime`] with the second derivative: `(u, du/ds, d²u/ds²)`.
     pub(super) fn retime2(&self, i: usize, s: f64) -> (f64, f64, f64) {
         match self.retiming_of(i) {
@@ -115,6 +113,8 @@ impl KinematicSpline {
         }
     }
 
+    /// Segment `i`'s re-timing `u(s) = (A(s) + c s)/den` as `(tables of A, c, den)`; `None`
+    /// where `u = s` (no synchronisation, or Eq. 6 on a segment that does not rotate).
     #[inline(always)]
     fn retiming_of(&self, i: usize) -> Option<(&ArcTables, f64, f64)> {
         let r = self.retiming.as_ref()?;

@@ -14,15 +14,16 @@ use crate::Error;
 
 /// The helical translation: the paper's, relative to one reference, or the mean of the curves
 /// relative to the two end keys ([`crate::HamReference::Ends`]). Each end's curve is built in
-/// coordinates whose origin is its reference's origin (added back to its values), which makes
-/// it move with the keys under a change of the global frame; the paper's single curve keeps the
-/// global origin, which its `Q_L` rule (the axis point nearest the origin) refers to.
+/// coordinates whose origin is its reference's origin (added back to its values: the mean of the
+/// two curves is theirs plus the mean of the two origins), which makes it move with the keys
+/// under a change of the global frame; the paper's single curve keeps the global origin, which
+/// its `Q_L` rule (the axis point nearest the origin) refers to.
 #[derive(Clone, Debug)]
 pub(super) enum Helical {
     /// One reference.
     One(HelicalCurve),
-    /// Both end keys: each curve with the origin it was built about.
-    Ends(Box<[(HelicalCurve, Vector3<f64>); 2]>),
+    /// Both end keys: the two curves, and the mean of the origins they were built about.
+    Ends(Box<[HelicalCurve; 2]>, Vector3<f64>),
 }
 
 impl Helical {
@@ -31,10 +32,7 @@ impl Helical {
     pub fn value(&self, q: &UnitQuaternion<f64>, i: usize, s: f64, u: f64) -> Vector3<f64> {
         match self {
             Helical::One(c) => c.value(q, i, s, u),
-            Helical::Ends(e) => {
-                let [(a, oa), (b, ob)] = &**e;
-                (a.value(q, i, s, u) + oa + b.value(q, i, s, u) + ob) * 0.5
-            }
+            Helical::Ends(e, origin) => (e[0].value(q, i, s, u) + e[1].value(q, i, s, u)) * 0.5 + origin,
         }
     }
 
@@ -50,10 +48,10 @@ impl Helical {
     ) -> (Vector3<f64>, Vector3<f64>) {
         match self {
             Helical::One(c) => c.value_and_rate(q, w, i, s, u, du),
-            Helical::Ends(e) => {
-                let [(a, oa), (b, ob)] = &**e;
-                let ((pa, va), (pb, vb)) = (a.value_and_rate(q, w, i, s, u, du), b.value_and_rate(q, w, i, s, u, du));
-                ((pa + oa + pb + ob) * 0.5, (va + vb) * 0.5)
+            Helical::Ends(e, origin) => {
+                let ((pa, va), (pb, vb)) =
+                    (e[0].value_and_rate(q, w, i, s, u, du), e[1].value_and_rate(q, w, i, s, u, du));
+                ((pa + pb) * 0.5 + origin, (va + vb) * 0.5)
             }
         }
     }
@@ -69,9 +67,8 @@ impl Helical {
     ) -> Vector3<f64> {
         match self {
             Helical::One(c) => c.acceleration(q, rates, i, s, retiming),
-            Helical::Ends(e) => {
-                let [(a, _), (b, _)] = &**e;
-                (a.acceleration(q, rates, i, s, retiming) + b.acceleration(q, rates, i, s, retiming)) * 0.5
+            Helical::Ends(e, _) => {
+                (e[0].acceleration(q, rates, i, s, retiming) + e[1].acceleration(q, rates, i, s, retiming)) * 0.5
             }
         }
     }
@@ -81,13 +78,12 @@ impl Helical {
     pub fn value_lanes<const L: usize>(&self, q: &Quats<L>, i: usize, s: &[f64; L], u: &[f64; L]) -> Vecs<L> {
         match self {
             Helical::One(c) => c.value_lanes(q, i, s, u),
-            Helical::Ends(e) => {
-                let [(a, oa), (b, ob)] = &**e;
-                let (mut d, f) = (a.value_lanes(q, i, s, u), b.value_lanes(q, i, s, u));
+            Helical::Ends(e, origin) => {
+                let (mut d, f) = (e[0].value_lanes(q, i, s, u), e[1].value_lanes(q, i, s, u));
                 for l in 0..L {
-                    d.x[l] = (d.x[l] + oa.x + f.x[l] + ob.x) * 0.5;
-                    d.y[l] = (d.y[l] + oa.y + f.y[l] + ob.y) * 0.5;
-                    d.z[l] = (d.z[l] + oa.z + f.z[l] + ob.z) * 0.5;
+                    d.x[l] = (d.x[l] + f.x[l]) * 0.5 + origin.x;
+                    d.y[l] = (d.y[l] + f.y[l]) * 0.5 + origin.y;
+                    d.z[l] = (d.z[l] + f.z[l]) * 0.5 + origin.z;
                 }
                 d
             }
@@ -135,13 +131,14 @@ impl KinematicSpline {
             let origin = reference.translation.vector;
             let shift = |p: &Isometry3<f64>| Isometry3::from_parts((p.translation.vector - origin).into(), p.rotation);
             let keys: Vec<Isometry3<f64>> = self.keys.iter().map(shift).collect();
-            let curve =
-                HelicalCurve::new(&keys, &self.knots, (shift(&reference), anchor), min_angle, layout(), rotation)?;
-            Ok((curve, origin))
+            HelicalCurve::new(&keys, &self.knots, (shift(&reference), anchor), min_angle, layout(), rotation)
         };
         match references {
             [one] => Ok(Helical::One(HelicalCurve::new(&self.keys, &self.knots, *one, min_angle, layout(), rotation)?)),
-            [first, last] => Ok(Helical::Ends(Box::new([about_origin(first)?, about_origin(last)?]))),
+            [first, last] => {
+                let origin = (first.0.translation.vector + last.0.translation.vector) * 0.5;
+                Ok(Helical::Ends(Box::new([about_origin(first)?, about_origin(last)?]), origin))
+            }
             _ => unreachable!("one reference, or the two ends"),
         }
     }
