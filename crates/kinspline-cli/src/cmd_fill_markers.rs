@@ -4,7 +4,9 @@
 use std::io::Write;
 
 use kinspline::SplineOptions;
-use kinspline_io::marker_fill::{fill_cluster, fill_method, ClusterFill, FillInput, FillOptions, FilledSample};
+use kinspline_io::marker_fill::{
+    fill_cluster, fill_method, shared_marker, ClusterFill, FillInput, FillOptions, FilledSample,
+};
 use kinspline_io::markers::{MarkerTrial, MIN_SUBSET_ASPECT};
 use kinspline_io::{Input, Output};
 use nalgebra::Isometry3;
@@ -78,14 +80,8 @@ pub fn run(a: Args) -> Result<(), CliError> {
     for w in &read.trial.warnings {
         eprintln!("kinspline: warning: {file}: {w}");
     }
-    let ext = |p: &str| std::path::Path::new(p).extension().map(|e| e.to_string_lossy().to_ascii_lowercase());
-    let wanted = read.extension();
-    if let Some(e) = ext(&a.output).filter(|e| (e == "c3d" || e == "trc") && e != wanted) {
-        return Err(CliError::Usage(format!(
-            "{}: a {} input is written as {wanted}, not {e}: name the output .{wanted}",
-            a.output,
-            wanted.to_uppercase()
-        )));
+    if let Some(message) = read.output_name_error(std::path::Path::new(&a.output)) {
+        return Err(CliError::Usage(message));
     }
     let out = Output::create(&a.output, &[&input])?;
     let step = 1.0 / read.trial.rate;
@@ -145,18 +141,14 @@ fn write_list(path: &str, input: &Input, trial: &MarkerTrial, samples: &[FilledS
 fn parse_clusters(args: &[String]) -> Result<Vec<Vec<String>>, CliError> {
     let clusters: Vec<Vec<String>> =
         args.iter().map(|c| c.split(',').map(|s| s.trim().to_string()).filter(|s| !s.is_empty()).collect()).collect();
-    for (i, c) in clusters.iter().enumerate() {
-        for m in c {
-            if let Some(j) = clusters[..i].iter().position(|o| o.contains(m)) {
-                return Err(CliError::Usage(format!(
-                    "marker '{m}' is in clusters {} and {}: a marker is filled from one cluster",
-                    j + 1,
-                    i + 1
-                )));
-            }
-        }
+    match shared_marker(&clusters) {
+        Some((m, j, i)) => Err(CliError::Usage(format!(
+            "marker '{m}' is in clusters {} and {}: a marker is filled from one cluster",
+            j + 1,
+            i + 1
+        ))),
+        None => Ok(clusters),
     }
-    Ok(clusters)
 }
 
 /// One cluster's summary on standard error.

@@ -55,6 +55,21 @@ impl FillInput {
         }
     }
 
+    /// Why `output` cannot hold the filled file, if it cannot: a C3D input is written as C3D and
+    /// a TRC input as TRC, so an output named `.c3d` or `.trc` must be the input's kind (other
+    /// names are the caller's choice).
+    pub fn output_name_error(&self, output: &std::path::Path) -> Option<String> {
+        let ext = output.extension().map(|e| e.to_string_lossy().to_ascii_lowercase())?;
+        let want = self.extension();
+        ((ext == "c3d" || ext == "trc") && ext != want).then(|| {
+            format!(
+                "{}: a {} input is written as {want}, not {ext}: name the output .{want}",
+                output.display(),
+                want.to_uppercase()
+            )
+        })
+    }
+
     /// The filled file from the input's bytes `original`: a C3D with `samples` written in and
     /// `method` recorded ([`write_filled_c3d`]), or a TRC of the trial with the samples put in
     /// (`name`, the output file's name, goes into its header). The trial keeps the samples.
@@ -73,6 +88,14 @@ impl FillInput {
             None => Ok(write_trc(&self.trial, name).into_bytes()),
         }
     }
+}
+
+/// The first marker that two of `clusters` share, with the two clusters' indices: a marker is
+/// filled from one cluster only.
+pub fn shared_marker(clusters: &[Vec<String>]) -> Option<(&str, usize, usize)> {
+    clusters.iter().enumerate().find_map(|(i, c)| {
+        c.iter().find_map(|m| clusters[..i].iter().position(|o| o.contains(m)).map(|j| (m.as_str(), j, i)))
+    })
 }
 
 /// The `METHOD` text of a filled C3D file.

@@ -3,7 +3,8 @@
 //! arrays and, when asked, writing the filled file the way the command line does.
 
 use kinspline_io::marker_fill::{
-    default_spline, fill_cluster, fill_method, FillInput, FillOptions, FilledSample, DEFAULT_MAX_GAP_FRAMES,
+    default_spline, fill_cluster, fill_method, shared_marker, FillInput, FillOptions, FilledSample,
+    DEFAULT_MAX_GAP_FRAMES,
 };
 use kinspline_io::output::write_atomically;
 use kinspline_io::Input;
@@ -15,6 +16,7 @@ use pyo3::types::{PyDict, PyList};
 
 use crate::arrays::output;
 use crate::errors::{input_error, read_error, OptionError};
+use crate::io::read_file;
 
 /// Fills the gaps of marker clusters from each cluster's rigid-body pose, as
 /// ``kinspline fill-markers``: the pose in every frame with three or more visible,
@@ -56,7 +58,8 @@ use crate::errors::{input_error, read_error, OptionError};
 ///     A file that cannot be read, or a cluster that cannot be tracked (a label not in the
 ///     file, fewer than three markers ever visible together).
 /// OptionError
-///     A marker in two clusters, or ``output`` with the wrong extension.
+///     A marker in two clusters, or ``output`` named ``.c3d`` for a TRC input or ``.trc`` for a
+///     C3D one.
 /// OSError
 ///     The output cannot be written, or is the input.
 #[pyfunction]
@@ -71,19 +74,11 @@ pub fn fill_markers<'py>(
     output: Option<std::path::PathBuf>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let name = path.display().to_string();
-    let bytes = std::fs::read(&path).map_err(|e| PyOSError::new_err(format!("{name}: {e}")))?;
+    let bytes = read_file(&name)?;
     let mut read = FillInput::read(&bytes, &name).map_err(|e| read_error(&e.file, e.line, None, e.to_string()))?;
     let named = cluster_labels(clusters)?;
-    if let Some(out) = &output {
-        let ext = out.extension().map(|e| e.to_string_lossy().to_ascii_lowercase()).unwrap_or_default();
-        if ext != read.extension() {
-            let want = read.extension();
-            return Err(option_error(format!(
-                "output={}: a {} input is written as {want}: name the output .{want}",
-                out.display(),
-                want.to_uppercase()
-            )));
-        }
+    if let Some(message) = output.as_deref().and_then(|o| read.output_name_error(o)) {
+        return Err(option_error(format!("output={message}")));
     }
     let options = FillOptions { max_gap_frames: max_gap, blend_ends, reference_frame };
     let fills = py.allow_threads(|| {
@@ -121,19 +116,16 @@ pub fn fill_markers<'py>(
 
 /// The clusters as (name, labels), a marker in two of them refused.
 fn cluster_labels(clusters: &Bound<'_, PyDict>) -> PyResult<Vec<(String, Vec<String>)>> {
-    let mut named: Vec<(String, Vec<String>)> = Vec::new();
-    for (body, labels) in clusters.iter() {
-        let (body, labels): (String, Vec<String>) = (body.extract()?, labels.extract()?);
-        for m in &labels {
-            if let Some((other, _)) = named.iter().find(|(_, l)| l.contains(m)) {
-                return Err(option_error(format!(
-                    "marker '{m}' is in clusters {other} and {body}: a marker is filled from one cluster"
-                )));
-            }
-        }
-        named.push((body, labels));
+    let named: Vec<(String, Vec<String>)> =
+        clusters.iter().map(|(body, labels)| Ok((body.extract()?, labels.extract()?))).collect::<PyResult<_>>()?;
+    let labels: Vec<Vec<String>> = named.iter().map(|(_, l)| l.clone()).collect();
+    match shared_marker(&labels) {
+        Some((m, j, i)) => Err(option_error(format!(
+            "marker '{m}' is in clusters {} and {}: a marker is filled from one cluster",
+            named[j].0, named[i].0
+        ))),
+        None => Ok(named),
     }
-    Ok(named)
 }
 
 fn option_error(message: String) -> PyErr {

@@ -13,7 +13,8 @@ use pyo3::types::{PyDict, PyList};
 use crate::arrays::{output, values, Keys};
 use crate::errors::{input_error, read_error, OptionError, ShapeError};
 
-fn read_file(path: &str) -> PyResult<Vec<u8>> {
+/// The bytes of `path`, or an `OSError` naming it.
+pub(crate) fn read_file(path: &str) -> PyResult<Vec<u8>> {
     std::fs::read(path).map_err(|e| PyOSError::new_err(format!("{path}: {e}")))
 }
 
