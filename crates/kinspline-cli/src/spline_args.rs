@@ -41,6 +41,8 @@ pub enum Translation {
     Direct,
     /// Rotation and translation together on SE(3).
     Screw,
+    /// The body origin along a screw curve of its own, beside any rotation.
+    ScrewPath,
 }
 
 #[derive(Clone, Copy, Debug, ValueEnum)]
@@ -211,6 +213,7 @@ impl SplineArgs {
                 Translation::Helical => TranslationMode::Helical,
                 Translation::Direct => TranslationMode::Direct,
                 Translation::Screw => TranslationMode::Screw,
+                Translation::ScrewPath => TranslationMode::ScrewPath,
             };
         }
         if let Some(e) = self.ends {

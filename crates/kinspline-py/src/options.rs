@@ -88,8 +88,12 @@ const PRESETS: &[(&str, Preset)] = &[
 ];
 const ROTATIONS: &[(&str, RotationMode)] =
     &[("shoemake", RotationMode::Shoemake), ("time-aware", RotationMode::TimeAware), ("c2", RotationMode::C2)];
-const TRANSLATIONS: &[(&str, TranslationMode)] =
-    &[("helical", TranslationMode::Helical), ("direct", TranslationMode::Direct), ("screw", TranslationMode::Screw)];
+const TRANSLATIONS: &[(&str, TranslationMode)] = &[
+    ("helical", TranslationMode::Helical),
+    ("direct", TranslationMode::Direct),
+    ("screw", TranslationMode::Screw),
+    ("screw-path", TranslationMode::ScrewPath),
+];
 const ENDS: &[(&str, EndCondition)] =
     &[("reflect", EndCondition::Reflect), ("natural", EndCondition::Natural), ("not-a-knot", EndCondition::NotAKnot)];
 const SYNCS: &[(&str, Sync)] = &[("off", Sync::Off), ("eq6", Sync::Eq6), ("cumulative", Sync::Cumulative)];
@@ -290,6 +294,7 @@ pub fn describe<'py>(py: Python<'py>, o: &SplineOptions) -> PyResult<Bound<'py, 
             TranslationMode::Helical => "helical",
             TranslationMode::Direct => "direct",
             TranslationMode::Screw => "screw",
+            TranslationMode::ScrewPath => "screw-path",
         },
     )?;
     d.set_item(

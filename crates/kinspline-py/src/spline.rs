@@ -31,7 +31,7 @@ use crate::uninit::UninitRows;
 ///     paper's method exactly), ``"time-aware"``, ``"c2"`` or ``"screw"``.
 /// **options
 ///     The command line's spline options by the same names: ``rotation`` ("shoemake",
-///     "time-aware", "c2"), ``translation`` ("helical", "direct", "screw"), ``ends``
+///     "time-aware", "c2"), ``translation`` ("helical", "direct", "screw", "screw-path"), ``ends``
 ///     ("reflect", "natural", "not-a-knot"), ``closed`` (bool), ``period`` (float),
 ///     ``sync`` ("off", "eq6", "cumulative"), ``time_weight`` (float), ``reference``
 ///     ("first", "ends", "identity", "index:N" or an int), ``axis_min_angle`` (degrees),

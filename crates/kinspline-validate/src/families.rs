@@ -156,6 +156,8 @@ pub fn fixed_configurations() -> Vec<Configuration> {
             v.push(Configuration::fixed(n, o));
         }
     }
+    // The automatic choice's fallback with fewer than four keys.
+    v.push(Configuration::fixed("c2+screw-path", kinspline::selection::screw_path(kinspline::SplineOptions::c2())));
     v
 }
 

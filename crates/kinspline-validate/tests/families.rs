@@ -7,12 +7,12 @@
 //!
 //! Margins: the 2 % (`MARGIN`). The floor (item 1) holds on every family without
 //! exception. "Within 2 % of the best" (item 2) holds for the rotation everywhere and for the
-//! translation against every body-origin and screw configuration and every peer; the paper's
-//! helical translation, which predicts static bone positions better (bones rotating about a
-//! joint centre), is compared and printed but not required: it is built from the rotation
-//! curve, so the default cannot choose it apart from the rotation, and it amplifies noise at
-//! small rotations (docs/validation.md). The one family where the translation is outside 2 % of the best is named in
-//! `TRANSLATION_GAP` with the reason; docs/validation.md states it too.
+//! translation against every fixed configuration and every peer, with one exception named in
+//! `HELICAL_GAP` with the reason (docs/validation.md states it too): the paper's helical
+//! translation, which predicts static bone positions better (bones rotating about a joint
+//! centre), is not a candidate of the default: it is built from the rotation curve, so the
+//! default cannot choose it apart from the rotation, and it amplifies noise at small rotations.
+//! A listed gap that closes fails the test too, so the list stays true.
 
 use kinspline::TranslationMode;
 use kinspline_validate::families::{all, evaluate, fixed_configurations, Method, Outcome};
@@ -26,11 +26,10 @@ const MARGIN: f64 = 1.02;
 /// formulas, so they differ by rounding only (relative).
 const SAME_DATA: f64 = 1e-6;
 
-/// Families whose translation may be more than 2 % worse than the best compared translation,
-/// with the reason. Three keys leave nothing to cross-validate; the fallback (the C² spline)
-/// has the most accurate rotation there, and the screw mode's coupled translation (which needs
-/// the C¹ rotation) is better than any body-origin curve.
-const TRANSLATION_GAP: &[(&str, &str)] = &[("few-keys-3", "three keys: no cross-validation, C² fallback")];
+/// Families whose translation may be more than 2 % worse than the best helical configuration's
+/// (it stays within 2 % of every other), with the reason.
+const HELICAL_GAP: &[(&str, &str)] =
+    &[("ct-like-11", "the helical translation is not a candidate; the default is 3.4 % behind the paper's")];
 
 fn ledger() -> Vec<PeerRow> {
     parse(include_str!("data/families_peers.csv")).expect("the committed ledger parses")
@@ -101,12 +100,15 @@ fn the_default_holds_on_every_generated_family() {
         if auto.rotation_deg > MARGIN * best_r {
             failures.push(format!("{}: rotation {} vs best {best_r}", f.name, auto.rotation_deg));
         }
-        let gap = TRANSLATION_GAP.iter().any(|g| g.0 == f.name);
-        if auto.translation > MARGIN * best_t && !gap {
+        if auto.translation > MARGIN * best_t {
             failures.push(format!("{}: translation {} vs best {best_t}", f.name, auto.translation));
         }
-        if gap && auto.translation <= MARGIN * best_t {
-            failures.push(format!("{}: the translation gap closed: remove it from TRANSLATION_GAP", f.name));
+        let gap = HELICAL_GAP.iter().any(|g| g.0 == f.name);
+        if auto.translation > MARGIN * best_helical && !gap {
+            failures.push(format!("{}: translation {} vs best helical {best_helical}", f.name, auto.translation));
+        }
+        if gap && auto.translation <= MARGIN * best_helical {
+            failures.push(format!("{}: the helical gap closed: remove it from HELICAL_GAP", f.name));
         }
     }
     assert!(failures.is_empty(), "{failures:#?}");

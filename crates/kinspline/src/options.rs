@@ -28,6 +28,12 @@ pub enum TranslationMode {
     /// Rotation and translation together as one Bézier curve on SE(3) with screw interpolation
     /// (ScLERP, unit dual quaternions): independent of both the global and the body frame.
     Screw,
+    /// The body origin along the path of the screw curve through the keys (the same SE(3)
+    /// Catmull–Rom construction as [`TranslationMode::Screw`], with the translation tangent
+    /// rule), combined with any rotation mode: the screw motion's coupling of the origin to the
+    /// rotation (an origin carried on an arc about a remote axis, straight at no rotation)
+    /// without its rotation curve. C¹; invariant to the global frame.
+    ScrewPath,
 }
 
 /// Which curve interpolates the translation parameters (body origin, or `Q_L` and `t_ham`).
@@ -120,8 +126,9 @@ pub struct SplineOptions {
     /// Tangent estimate of a [`RotationMode::TimeAware`] rotation (ignored by the other
     /// rotation modes and by [`TranslationMode::Screw`]).
     pub rotation_tangents: Tangents,
-    /// Tangent estimate of a Catmull–Rom translation curve (ignored by the cubic spline and
-    /// by [`TranslationMode::Screw`]).
+    /// Tangent estimate of a Catmull–Rom translation curve and of the
+    /// [`TranslationMode::ScrewPath`] curve (ignored by the cubic spline and by
+    /// [`TranslationMode::Screw`]).
     pub translation_tangents: Tangents,
 }
 

@@ -136,6 +136,14 @@ pub fn auto_candidates() -> Vec<(&'static str, SplineOptions)> {
     ]
 }
 
+/// `base` with the body origin along the screw path ([`TranslationMode::ScrewPath`]) built with
+/// its translation tangents: for a body that turns about a remote axis (a joint), the screw
+/// motion carries the origin on an arc where the origin's own curve cuts the chord. The
+/// three-key fallback of the automatic choice ([`choose`]) takes it with the C² rotation.
+pub fn screw_path(base: SplineOptions) -> SplineOptions {
+    SplineOptions { translation: TranslationMode::ScrewPath, ..base }
+}
+
 /// Whether a candidate of [`auto_candidates`] belongs to the robust family (preferred unless
 /// another wins clearly): the spacing-robust tangents with their tensions, and plain
 /// interpolation with rounded corners, the least sensitive to scattered keys.
@@ -306,8 +314,13 @@ impl Choice {
 }
 
 /// The automatic choice ([`choose_explained`] for an open motion): the name and the options.
-/// With fewer than four keys: [`SplineOptions::default`] (the C² spline, natural ends on three
-/// keys: the most accurate rotation of the few-keys family with three keys).
+/// With fewer than four keys (nothing to cross-validate): the C² rotation of
+/// [`SplineOptions::default`] (natural ends on three keys: the most accurate rotation of the
+/// few-keys family with three keys) with the body origin along the screw path
+/// ([`screw_path`]): with so few keys the origin's own curve (a parabola through three points)
+/// knows nothing of the rotation, while the screw motion carries an origin that turns about a
+/// remote axis on its arc, and follows the chord where the body does not turn (on two keys it is
+/// ScLERP, the constant screw motion between the two poses).
 pub fn choose(times: &[f64], poses: &[Isometry3<f64>]) -> Result<(String, SplineOptions), Error> {
     choose_for(times, poses, crate::Closure::Open)
 }
@@ -351,7 +364,10 @@ fn choose_with(times: &[f64], poses: &[Isometry3<f64>], closure: crate::Closure,
         ));
     }
     if times.len() < 4 {
-        return Ok(Choice::fixed("c2 (too few keys to cross-validate)", SplineOptions::default()));
+        return Ok(Choice::fixed(
+            "c2+screw-path (too few keys to cross-validate)",
+            screw_path(SplineOptions::default()),
+        ));
     }
     let c = auto_candidates();
     let scores = cross_validate_runs(times, poses, &c, run)?;
@@ -369,6 +385,7 @@ fn choose_with(times: &[f64], poses: &[Isometry3<f64>], closure: crate::Closure,
     let options = SplineOptions {
         rotation: ro.rotation,
         rotation_tangents: ro.rotation_tangents,
+        translation: to.translation,
         translation_spline: if translation_cubic { TranslationSpline::Cubic } else { TranslationSpline::CatmullRom },
         translation_tangents: to.translation_tangents,
         ends: if rotation_c2 || translation_cubic { EndCondition::NotAKnot } else { EndCondition::Reflect },
@@ -383,6 +400,8 @@ fn choose_with(times: &[f64], poses: &[Isometry3<f64>], closure: crate::Closure,
     };
     let translation_part = if translation_cubic {
         "cubic"
+    } else if to.translation == TranslationMode::ScrewPath {
+        t
     } else if t == "rounded" {
         "rounded-linear"
     } else if is_robust(t) {

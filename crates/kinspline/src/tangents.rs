@@ -127,13 +127,8 @@ impl Default for Tangents {
     }
 }
 
-/// Velocities at the knots from the chord rates `chord(i) = log(x_{i+1} x_i⁻¹)/h_i` of the
-/// `h.len()` segments (a function, so that no array of them need be stored).
-///
-/// `closed` wraps around (the last key repeats the first); `stationary[i]` marks segment `i` as
-/// a stationary one: the velocity at both its ends is set to zero, so the curve rests there.
-/// Natural ends are not handled here (they are a property of the control points, see
-/// [`natural_end_controls`]); for them the reflected velocity is returned at the ends.
+/// The time-aware Catmull–Rom velocities ([`velocities_with`] and [`Tangents::CATMULL_ROM`]).
+#[cfg(test)]
 pub(crate) fn catmull_rom_velocities<T>(
     chord: impl Fn(usize) -> T,
     h: &[f64],
@@ -147,7 +142,14 @@ where
     velocities_with(chord, h, closed, stationary, zero, Tangents::CATMULL_ROM)
 }
 
-/// [`catmull_rom_velocities`] with the given [`Tangents`] (rule and tension).
+/// Velocities at the knots from the chord rates `chord(i) = log(x_{i+1} x_i⁻¹)/h_i` of the
+/// `h.len()` segments (a function, so that no array of them need be stored).
+///
+/// `closed` wraps around (the last key repeats the first); `stationary[i]` marks segment `i` as
+/// a stationary one: the velocity at both its ends is set to zero, so the curve rests there.
+/// Natural ends are not handled here (they are a property of the control points, see
+/// [`natural_end_controls`]); for them the reflected velocity is returned at the ends.
+/// The tangent estimate is `tangents` (rule and tension).
 pub(crate) fn velocities_with<T>(
     chord: impl Fn(usize) -> T,
     h: &[f64],

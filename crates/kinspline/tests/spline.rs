@@ -494,7 +494,7 @@ fn two_keys_give_a_constant_rate_screw_motion() {
         if o.reference == kinspline::HamReference::Key(3) {
             continue; // needs more than two keys
         }
-        if matches!(o.translation, TranslationMode::Screw)
+        if matches!(o.translation, TranslationMode::Screw | TranslationMode::ScrewPath)
             || o.translation == TranslationMode::Helical && o.reference == kinspline::HamReference::FirstKey
         {
             for j in 0..=10 {

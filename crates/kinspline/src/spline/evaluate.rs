@@ -78,6 +78,11 @@ impl KinematicSpline {
                 xuu * (du * du) + xu * ddu
             }
             TranslationCurve::Helical(curve) => curve.acceleration(&q, (&omega, &alpha), i, s, self.retime2(i, s)),
+            TranslationCurve::ScrewPath(c) => {
+                let (u, du, ddu) = self.retime2(i, s);
+                let (_, xu) = TranslationCurve::screw_path_jet(c, i, u);
+                bezier::screw_jet2(&c[i], u).a * (du * du) + xu * ddu
+            }
             TranslationCurve::Screw => unreachable!("the screw rotation carries it"),
         };
         Some(Acceleration { angular: per_time(alpha), linear: Some(per_time(linear)) })
@@ -102,6 +107,10 @@ impl KinematicSpline {
                         (x, xu * du)
                     }
                     TranslationCurve::Helical(curve) => curve.value_and_rate(&q, &(q * w), i, s, u, du),
+                    TranslationCurve::ScrewPath(c) => {
+                        let (x, xu) = TranslationCurve::screw_path_jet(c, i, u);
+                        (x, xu * du)
+                    }
                     TranslationCurve::Screw => unreachable!(),
                 };
                 (q, w, p, v)
@@ -173,6 +182,7 @@ impl KinematicSpline {
         match &self.translation {
             TranslationCurve::Direct(curve) => curve.value(i, u),
             TranslationCurve::Helical(curve) => curve.value(q, i, s, u),
+            TranslationCurve::ScrewPath(c) => bezier::screw_value(&c[i], u).translation.vector,
             TranslationCurve::Screw => unreachable!(),
         }
     }
@@ -201,6 +211,14 @@ impl KinematicSpline {
                 Vecs { x, y, z }
             }
             TranslationCurve::Helical(curve) => curve.value_lanes(&q, i, s, &u),
+            TranslationCurve::ScrewPath(c) => {
+                let mut d = Vecs { x: [0.0; L], y: [0.0; L], z: [0.0; L] };
+                for (l, &ul) in u.iter().enumerate() {
+                    let p = bezier::screw_value(&c[i], ul).translation.vector;
+                    (d.x[l], d.y[l], d.z[l]) = (p.x, p.y, p.z);
+                }
+                d
+            }
             TranslationCurve::Screw => unreachable!(),
         };
         for (l, o) in out.iter_mut().enumerate().take(L) {

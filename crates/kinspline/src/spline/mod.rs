@@ -38,7 +38,7 @@ pub use keys::{CLOSING_TOLERANCE, HALF_TURN_TOLERANCE, STATIONARY_ANGLE, UNIT_NO
 use keys::Keys;
 use plan::Plan;
 use retiming::Retiming;
-use rotation::{rotation_curve, RotationCurve};
+use rotation::{rotation_curve, screw_controls, RotationCurve};
 use translation::{direct_translation, TranslationCurve};
 
 /// A pose of the interpolated motion with its first derivatives, in units per unit of the
@@ -130,6 +130,14 @@ impl KinematicSpline {
                 let references = options.reference.poses_among(poses)?;
                 TranslationCurve::Helical(spline.helical_translation(&references, &spacing, &plan)?)
             }
+            (TranslationMode::ScrewPath, _) => TranslationCurve::ScrewPath(screw_controls(
+                &spline.keys,
+                &spacing,
+                plan.translation_ends,
+                plan.closed,
+                &keys.still_rotation,
+                options.translation_tangents,
+            )),
             (TranslationMode::Screw, _) => unreachable!(),
         };
         Ok(spline)

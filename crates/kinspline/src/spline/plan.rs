@@ -6,7 +6,7 @@ use std::borrow::Cow;
 
 use crate::hermite::Order;
 use crate::options::{RotationMode, SplineOptions, TranslationMode, TranslationSpline};
-use crate::tangents::EndCondition;
+use crate::tangents::{EndCondition, TangentRule};
 use crate::Error;
 
 /// How each part of the spline is built.
@@ -14,7 +14,7 @@ pub(super) struct Plan<'k> {
     /// The spacing the rotation curve and an unsynchronised translation are built on: the knot
     /// spacings, or unit spacing for [`RotationMode::Shoemake`] (C¹ in the key index).
     pub spacing: Cow<'k, [f64]>,
-    /// The translation curve's order (Catmull–Rom or C² cubic).
+    /// The translation curve's order (Catmull–Rom or C² cubic; the screw path is Catmull–Rom).
     pub order: Order,
     /// The rotation curve's end condition.
     pub rotation_ends: EndCondition,
@@ -32,6 +32,7 @@ impl<'k> Plan<'k> {
         let spacing =
             if options.rotation == RotationMode::Shoemake { Cow::Owned(vec![1.0; n]) } else { Cow::Borrowed(dt) };
         let order = match options.translation_spline {
+            _ if options.translation == TranslationMode::ScrewPath => Order::CatmullRom(options.translation_tangents),
             TranslationSpline::Matching if options.rotation == RotationMode::C2 => Order::Cubic,
             TranslationSpline::Matching | TranslationSpline::CatmullRom => {
                 Order::CatmullRom(options.translation_tangents)
@@ -48,6 +49,11 @@ impl<'k> Plan<'k> {
         }
         if options.translation == TranslationMode::Screw && options.rotation == RotationMode::C2 {
             return Err(Error::Unsupported("the screw mode with the C² rotation mode"));
+        }
+        if options.translation == TranslationMode::ScrewPath
+            && matches!(options.translation_tangents.rule, TangentRule::Chord | TangentRule::Rounded)
+        {
+            return Err(Error::Unsupported("the screw path with piecewise or rounded tangents"));
         }
         let two_keys = n == 1;
         let ends = if two_keys { EndCondition::Reflect } else { options.ends };

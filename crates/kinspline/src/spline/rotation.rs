@@ -16,8 +16,7 @@ use crate::rotation_c2::{self, CubicSegment};
 use crate::rounded::RoundedRotation;
 use crate::slerp::{bisect, double, from_rotvec, rotvec, same_hemisphere};
 use crate::tangents::{
-    catmull_rom_velocities, natural_end_controls, shoemake_controls, velocities_with, EndCondition, KeyControls,
-    TangentRule, Tangents,
+    natural_end_controls, shoemake_controls, velocities_with, EndCondition, KeyControls, TangentRule, Tangents,
 };
 use crate::Error;
 
@@ -44,6 +43,7 @@ pub(super) fn rotation_curve(keys: &Keys, plan: &Plan, options: &SplineOptions) 
             plan.rotation_ends,
             keys.closed,
             &keys.still_rotation,
+            crate::Tangents::CATMULL_ROM,
         )),
         (_, RotationMode::TimeAware) if options.rotation_tangents.rule == TangentRule::Rounded => {
             RotationCurve::Rounded(RoundedRotation::new(&keys.quats, &keys.dt, keys.closed, &keys.still_rotation))
@@ -161,13 +161,15 @@ fn bisect_controls(q: &[UnitQuaternion<f64>], dt: &[f64], closed: bool, still: &
 }
 
 /// Screw controls: the same Catmull–Rom construction in the tangent space of SE(3),
-/// `aᵢ = exp(hᵢ ξᵢ/3) Xᵢ`, `bᵢ = exp(−hᵢ₋₁ ξᵢ/3) Xᵢ`, chords `log(Xᵢ₊₁ Xᵢ⁻¹)/hᵢ`.
-fn screw_controls(
+/// `aᵢ = exp(hᵢ ξᵢ/3) Xᵢ`, `bᵢ = exp(−hᵢ₋₁ ξᵢ/3) Xᵢ`, chords `log(Xᵢ₊₁ Xᵢ⁻¹)/hᵢ`, the velocities
+/// `ξᵢ` by the tangent rule `tangents` (the screw mode's is the time-aware Catmull–Rom).
+pub(super) fn screw_controls(
     keys: &[Isometry3<f64>],
     h: &[f64],
     ends: EndCondition,
     closed: bool,
     still_rotation: &[bool],
+    tangents: crate::Tangents,
 ) -> Vec<[Isometry3<f64>; 4]> {
     let n = h.len();
     let chords: Vec<Vector6<f64>> = (0..n).map(|i| se3_log(&(keys[i + 1] * keys[i].inverse())) / h[i]).collect();
@@ -177,7 +179,7 @@ fn screw_controls(
             still_rotation[i] && (b - a).norm() <= STATIONARY_RELATIVE_DISTANCE * a.norm().max(b.norm()).max(1.0)
         })
         .collect();
-    let v = catmull_rom_velocities(|i| chords[i], h, closed, &still, Vector6::zeros());
+    let v = velocities_with(|i| chords[i], h, closed, &still, Vector6::zeros(), tangents);
     let mut c: Vec<[Isometry3<f64>; 4]> = (0..n)
         .map(|i| {
             let a = se3_exp(&(v[i] * (h[i] / 3.0))) * keys[i];

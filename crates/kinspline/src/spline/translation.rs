@@ -1,6 +1,7 @@
 //! The translation curve, one builder per kind: the body origin's own curve (direct), or the
 //! paper's helical curve reconstructed from the interpolated rotation (`crate::helical_curve`).
-//! The screw mode's translation is the dual part of its rotation curve.
+//! The screw mode's translation is the dual part of its rotation curve; the screw path is the
+//! origin's path of a screw curve of its own, beside any rotation curve.
 
 use nalgebra::{Isometry3, UnitQuaternion, Vector3};
 
@@ -100,6 +101,17 @@ pub(super) enum TranslationCurve {
     Helical(Helical),
     /// Carried by the rotation curve's screw controls.
     Screw,
+    /// The origin's path of a screw curve of its own ([`crate::TranslationMode::ScrewPath`]):
+    /// the four SE(3) controls per segment.
+    ScrewPath(Vec<[Isometry3<f64>; 4]>),
+}
+
+impl TranslationCurve {
+    /// The screw path's origin and its first derivative in `u` on segment `i`.
+    pub fn screw_path_jet(c: &[[Isometry3<f64>; 4]], i: usize, u: f64) -> (Vector3<f64>, Vector3<f64>) {
+        let j = crate::bezier::jet(&c[i], u, true);
+        (j.p, j.v)
+    }
 }
 
 /// The body origin's own curve through the keys' positions, on `spacing` (the plan's, or the

@@ -89,6 +89,14 @@ pub fn open_modes() -> Vec<(&'static str, SplineOptions)> {
         ("screw", SplineOptions::screw()),
         ("screw-natural", SplineOptions { ends: EndCondition::Natural, ..SplineOptions::screw() }),
         ("screw-uniform", SplineOptions { rotation: RotationMode::Shoemake, ..SplineOptions::screw() }),
+        ("c2-screw-path", kinspline::selection::screw_path(SplineOptions::c2())),
+        (
+            "robust-screw-path-synchronised",
+            SplineOptions {
+                synchronisation: cum,
+                ..kinspline::selection::screw_path(kinspline::selection::robust(0.0))
+            },
+        ),
     ]
 }
 
@@ -108,6 +116,10 @@ pub fn closed_modes(period: f64) -> Vec<(&'static str, SplineOptions)> {
         ),
         ("closed-shoemake-adjusted", SplineOptions { closure, ..kinspline::selection::shoemake() }),
         ("closed-screw", SplineOptions { closure, ..SplineOptions::screw() }),
+        (
+            "closed-screw-path",
+            SplineOptions { closure, ..kinspline::selection::screw_path(SplineOptions::time_aware()) },
+        ),
         (
             "closed-helical",
             SplineOptions { closure, translation: TranslationMode::Helical, ..SplineOptions::time_aware() },
