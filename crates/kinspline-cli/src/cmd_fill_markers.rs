@@ -165,6 +165,9 @@ fn report(file: &str, name: &str, markers: usize, f: &ClusterFill, max_gap: usiz
         if f.spline.is_empty() { String::new() } else { format!(" ({})", f.spline) },
         f.samples.len(),
     );
+    if let Some(line) = own_track_summary(f) {
+        eprintln!("kinspline: {file}: cluster {name}: {line}");
+    }
     if !f.refused.is_empty() {
         let list: Vec<String> = f
             .refused
@@ -186,4 +189,22 @@ fn report(file: &str, name: &str, markers: usize, f: &ClusterFill, max_gap: usiz
             f.outside
         );
     }
+}
+
+/// How much the gaps with a measured pose leaned on each marker's own track
+/// ([`ClusterFill::own_track`]): `None` without such gaps.
+fn own_track_summary(f: &ClusterFill) -> Option<String> {
+    let o = &f.own_track;
+    if o.is_empty() {
+        return None;
+    }
+    let (lo, hi) =
+        o.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| (lo.min(x.weight), hi.max(x.weight)));
+    let mean = o.iter().map(|x| x.weight).sum::<f64>() / o.len() as f64;
+    let estimated = o.iter().filter(|x| x.runs > 0).count();
+    Some(format!(
+        "gaps with a measured pose: {} marker and gap length pairs, each marker's own straight line weighted {mean:.2} on average ({lo:.2}–{hi:.2}) against the rigid prediction, the weights cross-validated on the trial's complete stretches ({estimated} of {} with enough of them, the others rigid)",
+        o.len(),
+        o.len()
+    ))
 }

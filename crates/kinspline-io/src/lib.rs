@@ -12,6 +12,7 @@ pub mod gap_splines;
 pub mod marker_fill;
 pub mod markers;
 pub mod output;
+pub mod own_track;
 pub mod table;
 
 pub use output::{Input, Output, OutputError};

@@ -10,8 +10,18 @@
 //! filled track then joins the measured one without a step at either end, and the reference
 //! frame's own noise and a slow drift of the marker on the body (skin) are taken out. With a
 //! perfectly rigid cluster the offsets are zero and both forms agree.
+//!
+//! Where the pose is bridged by the spline but one or two of the cluster's markers are still
+//! visible (a three-marker cluster with one marker hidden), the bridged pose is first moved onto
+//! them by the least rigid motion that puts them where they were measured
+//! (`Filler::constrained`): only what they cannot fix is left to the spline.
+//!
+//! Where the cluster's pose is measured in every frame of a marker's gap (three or more other
+//! markers visible), the blended prediction is combined with the marker's own straight line
+//! between the gap's ends, with the weight that cross-validation on the trial's own samples
+//! gives for gaps of that length ([`crate::own_track`]).
 
-use nalgebra::{Isometry3, Point3, Vector3};
+use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 
 use crate::c3d::{read_c3d, C3d, C3dError};
 use crate::c3d_write::{append_group, replace_points, NewParameter, ParameterValue, PointSample};
@@ -103,7 +113,11 @@ pub fn fill_method(max_gap_frames: usize, blend_ends: bool) -> String {
     format!(
         "kinspline {} fill-markers: rigid-body pose spline across gaps of up to {max_gap_frames} frames{}",
         env!("CARGO_PKG_VERSION"),
-        if blend_ends { ", end offsets blended" } else { "" }
+        if blend_ends {
+            ", end offsets blended, gaps with a measured pose combined with the marker's own line (cross-validated weight)"
+        } else {
+            ""
+        }
     )
 }
 
@@ -161,6 +175,24 @@ pub struct ClusterFill {
     /// The spline's configuration name (the automatic choice's, or the builder's); with several
     /// configurations (one per gap length), each with its gap lengths, `; `-separated.
     pub spline: String,
+    /// Per cluster marker and length of its gaps whose every frame has a measured pose: the
+    /// weight of the marker's own linear track there ([`crate::own_track::own_track_weight`]).
+    /// Empty without such gaps or without [`FillOptions::blend_ends`].
+    pub own_track: Vec<OwnTrack>,
+}
+
+/// The weight of one marker's own linear track in its gaps of one length where the cluster's
+/// pose is measured throughout ([`crate::own_track`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct OwnTrack {
+    /// The marker's index in the cluster.
+    pub marker: usize,
+    /// The gap length (frames).
+    pub length: usize,
+    /// The weight `a` of `(1 − a) · rigid + a · linear`.
+    pub weight: f64,
+    /// Hidden runs it was estimated from (0: too few places, weight 0).
+    pub runs: usize,
 }
 
 /// Why a cluster could not be filled.
@@ -192,15 +224,47 @@ pub fn fill_cluster(
     for &f in &track.frames {
         measured_pose[f] = true;
     }
-    let filler = Filler { trial, track: &track, pose: &bridge.pose, measured_pose, blend: options.blend_ends };
+    let gaps: Vec<Vec<std::ops::Range<usize>>> = track.markers.iter().map(|&m| marker_gaps(trial, m)).collect();
+    let own_track =
+        if options.blend_ends { own_track_weights(trial, &track, &gaps, &measured_pose) } else { Vec::new() };
+
+    let filler = Filler {
+        trial,
+        track: &track,
+        pose: &bridge.pose,
+        measured_pose,
+        blend: options.blend_ends,
+        own_track: &own_track,
+    };
     let mut samples = Vec::new();
-    for k in 0..track.markers.len() {
-        for gap in marker_gaps(trial, track.markers[k]) {
+    for (k, marker_gaps) in gaps.into_iter().enumerate() {
+        for gap in marker_gaps {
             filler.fill_gap(k, gap, &mut samples);
         }
     }
     let Bridge { interpolated, refused, name, .. } = bridge;
-    Ok(ClusterFill { track, samples, interpolated_frames: interpolated, refused, outside, spline: name })
+    Ok(ClusterFill { track, samples, interpolated_frames: interpolated, refused, outside, spline: name, own_track })
+}
+
+/// [`crate::own_track::own_track_weight`] for each marker and each distinct length of its
+/// `gaps` whose every frame has a measured pose: (marker, length, weight, hidden runs), by
+/// marker then length.
+fn own_track_weights(
+    trial: &MarkerTrial,
+    track: &ClusterTrack,
+    gaps: &[Vec<std::ops::Range<usize>>],
+    measured_pose: &[bool],
+) -> Vec<OwnTrack> {
+    let mut out = Vec::new();
+    for (k, gaps) in gaps.iter().enumerate() {
+        let lengths: std::collections::BTreeSet<usize> =
+            gaps.iter().filter(|g| (g.start..g.end).all(|f| measured_pose[f])).map(|g| g.len()).collect();
+        for run in lengths {
+            let (weight, runs) = crate::own_track::own_track_weight(trial, track, k, run);
+            out.push(OwnTrack { marker: k, length: run, weight, runs });
+        }
+    }
+    out
 }
 
 /// The cluster's pose at every frame where it is known: measured, or from the spline through
@@ -281,6 +345,8 @@ struct Filler<'a> {
     measured_pose: Vec<bool>,
     /// [`FillOptions::blend_ends`].
     blend: bool,
+    /// [`ClusterFill::own_track`].
+    own_track: &'a [OwnTrack],
 }
 
 impl Filler<'_> {
@@ -319,18 +385,24 @@ impl Filler<'_> {
         let mut by_subset: Vec<(Vec<usize>, EndOffsets)> = Vec::new();
         for g in gap.clone() {
             let Some(p) = self.pose[g] else { continue };
-            let mut x = self.predicted(&p, k);
+            let subset: Vec<usize> = (0..self.track.markers.len()).filter(|&j| self.sample(g, j).is_some()).collect();
+            // A bridged pose is moved onto the one or two markers still visible.
+            let constrain = !self.measured_pose[g] && !subset.is_empty();
+            let pose = if constrain { self.constrained(&p, g, &subset).unwrap_or(p) } else { p };
+            let mut x = self.predicted(&pose, k);
             if self.blend {
-                let (b, a) = if self.measured_pose[g] {
-                    let subset: Vec<usize> =
-                        (0..self.track.markers.len()).filter(|&j| self.sample(g, j).is_some()).collect();
+                let (b, a) = if self.measured_pose[g] || constrain {
                     match by_subset.iter().find(|(s, _)| *s == subset) {
                         Some((_, e)) => *e,
                         None => {
-                            let e = (
-                                before.and_then(|f| self.subset_offset(f, k, &subset)).or(ends.0),
-                                after.and_then(|f| self.subset_offset(f, k, &subset)).or(ends.1),
-                            );
+                            let end = |f: usize| {
+                                if constrain {
+                                    self.constrained_offset(f, k, &subset)
+                                } else {
+                                    self.subset_offset(f, k, &subset)
+                                }
+                            };
+                            let e = (before.and_then(end).or(ends.0), after.and_then(end).or(ends.1));
                             by_subset.push((subset, e));
                             e
                         }
@@ -338,12 +410,85 @@ impl Filler<'_> {
                 } else {
                     ends
                 };
-                x += blend(b, a, (g + 1 - gap.start) as f64 / (gap.end + 1 - gap.start) as f64);
+                let w = (g + 1 - gap.start) as f64 / (gap.end + 1 - gap.start) as f64;
+                x += blend(b, a, w);
+                x = self.with_own_track(k, &gap, w, x);
             }
             out.push(FilledSample { frame: g, marker: self.track.markers[k], position: x });
         }
     }
+
+    /// `pose` moved by the least rigid motion that puts the markers `subset` (one or two, all
+    /// visible at frame `f`) where they were measured: with one marker the translation between
+    /// its predicted and measured positions; with two the rotation taking the predicted segment
+    /// between them to the measured one's direction by the smallest angle (about the axis
+    /// perpendicular to both), about the segments' midpoints. What the markers cannot fix (the
+    /// turn about the line through two markers, every rotation for one) stays the spline's.
+    /// `None` with three or more markers (a near-collinear subset, whose pose was refused) or
+    /// where a marker is missing at `f`.
+    fn constrained(&self, pose: &Isometry3<f64>, f: usize, subset: &[usize]) -> Option<Isometry3<f64>> {
+        let predicted: Vec<Vector3<f64>> = subset.iter().map(|&j| self.predicted(pose, j)).collect();
+        let measured: Vec<Vector3<f64>> = subset.iter().map(|&j| self.sample(f, j)).collect::<Option<_>>()?;
+        let (cp, cm) = match subset.len() {
+            1 => (predicted[0], measured[0]),
+            2 => ((predicted[0] + predicted[1]) * 0.5, (measured[0] + measured[1]) * 0.5),
+            _ => return None,
+        };
+        let turn = if subset.len() == 2 {
+            smallest_turn(&(predicted[1] - predicted[0]), &(measured[1] - measured[0]))
+        } else {
+            UnitQuaternion::identity()
+        };
+        // x ↦ turn (x − cp) + cm, applied after the pose.
+        let correction = Isometry3::from_parts(Translation3::from(cm - turn * cp), turn);
+        Some(correction * pose)
+    }
+
+    /// The offset measured − predicted of marker `k` at frame `f` (where its pose is measured)
+    /// with that pose [`Filler::constrained`] to `subset`, as inside a gap where only those
+    /// markers are visible: the constraint's own error then cancels at the gap's ends.
+    fn constrained_offset(&self, f: usize, k: usize, subset: &[usize]) -> Option<Vector3<f64>> {
+        let pose = self.constrained(self.pose[f].as_ref()?, f, subset)?;
+        Some(self.sample(f, k)? - self.predicted(&pose, k))
+    }
 }
+
+impl Filler<'_> {
+    /// `x` combined with marker `k`'s own straight line across `gap` (at fraction `w`) by the
+    /// gap length's weight, where the gap has one ([`ClusterFill::own_track`]) and the marker
+    /// is measured at both ends.
+    fn with_own_track(&self, k: usize, gap: &std::ops::Range<usize>, w: f64, x: Vector3<f64>) -> Vector3<f64> {
+        let Some(a) = self.own_track.iter().find(|o| o.marker == k && o.length == gap.len()).map(|o| o.weight) else {
+            return x;
+        };
+        let frames = self.trial.positions.len();
+        let ends = (
+            gap.start.checked_sub(1).and_then(|f| self.sample(f, k)),
+            (gap.end < frames).then(|| self.sample(gap.end, k)).flatten(),
+        );
+        match ends {
+            (Some(b), Some(e)) if a > 0.0 => x * (1.0 - a) + (b * (1.0 - w) + e * w) * a,
+            _ => x,
+        }
+    }
+}
+
+/// The rotation by the smallest angle taking the direction of `a` to that of `b`: the unit
+/// quaternion `(1 + â·b̂, â × b̂)` normalised, the half-way construction, accurate for the small
+/// angles met here (an angle from `acos(â·b̂)` loses half the digits near zero); the identity
+/// for opposite or zero vectors, which a correction of a bridged pose never meets.
+fn smallest_turn(a: &Vector3<f64>, b: &Vector3<f64>) -> UnitQuaternion<f64> {
+    let (Some(a), Some(b)) = (a.try_normalize(0.0), b.try_normalize(0.0)) else { return UnitQuaternion::identity() };
+    let (w, v) = (1.0 + a.dot(&b), a.cross(&b));
+    if w <= OPPOSITE_DIRECTIONS {
+        return UnitQuaternion::identity();
+    }
+    UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(w, v.x, v.y, v.z))
+}
+
+/// `1 + â·b̂` at or below which two directions count as opposite in [`smallest_turn`] (the
+/// axis of a half turn is undefined): about 0.01° from opposite.
+const OPPOSITE_DIRECTIONS: f64 = 1e-8;
 
 /// The end offsets blended linearly (`w` from 0 at the frame before the gap to 1 at the frame
 /// after it); one end's offset alone where the other is unknown.

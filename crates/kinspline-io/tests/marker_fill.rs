@@ -382,3 +382,76 @@ fn each_gap_length_is_bridged_by_the_spline_chosen_for_it() {
     let want = if a == b { a } else { format!("{a} (gaps of 3 frames); {b} (gaps of 12 frames)") };
     assert_eq!(default.spline, want);
 }
+
+/// Where the pose is measured in a marker's gap, the fill leans on the marker's own straight line
+/// as far as the trial's complete stretches say it predicts better: with marker noise, short gaps
+/// lean on it and long ones on the pose.
+#[test]
+fn gaps_with_a_measured_pose_lean_on_the_markers_own_track_by_gap_length() {
+    let (short, long) = (100..103, 300..340);
+    let hidden = |f: usize, k: usize| k == 1 && (short.contains(&f) || long.contains(&f));
+    let noisy = trial(600, 0.5, motion, hidden);
+    let truth = trial(600, 0.5, motion, |_, _| false);
+    let options = FillOptions { max_gap_frames: 10, blend_ends: true, reference_frame: None };
+    let fill = fill_cluster(&noisy, &labels(), &options, &default_spline).unwrap();
+    let weight = |len: usize| fill.own_track.iter().find(|o| o.marker == 1 && o.length == len).unwrap();
+    let (w3, w40) = (weight(3), weight(40));
+    assert_eq!(
+        (w3.runs, w40.runs),
+        (kinspline_io::own_track::OWN_TRACK_FOLDS, kinspline_io::own_track::OWN_TRACK_FOLDS)
+    );
+    assert!(w3.weight > w40.weight, "short gaps {} against long {}", w3.weight, w40.weight);
+    assert!(w3.weight > 0.3, "three frames of a 0.5 mm noisy cluster at 100 Hz: weight {}", w3.weight);
+    // The filled samples against the recorded ones (themselves noisy by 0.5 mm per coordinate,
+    // 0.8 mm in distance on average): the line over three frames has no motion error to speak
+    // of, so the fill stays at the noise's size.
+    let err: f64 = fill
+        .samples
+        .iter()
+        .filter(|s| short.contains(&s.frame))
+        .map(|s| (s.position - truth.positions[s.frame][1].unwrap()).norm())
+        .sum::<f64>()
+        / short.len() as f64;
+    println!("weights {} (3 frames), {} (40 frames); error over the short gap {err} mm", w3.weight, w40.weight);
+    assert!(err < 1.5, "short gap: {err} mm");
+    assert_eq!(fill.samples.len(), 43);
+}
+
+/// Where the pose is bridged by the spline but one or two of the cluster's markers are still
+/// visible, the bridged pose is moved onto them: the rebuilt markers then err only by what those
+/// markers cannot fix (the turn about the line through two, the rotation for one), far less than
+/// with the whole cluster hidden over as many frames. A fast turning motion, so that the spline
+/// alone errs by millimetres across 60 frames.
+#[test]
+fn a_bridged_pose_is_moved_onto_the_markers_still_visible() {
+    let fast = |f: usize| {
+        let t = f as f64 / RATE;
+        Isometry3::from_parts(
+            Translation3::new(400.0 + 300.0 * (3.0 * t).sin(), 200.0 * (2.0 * t).cos(), 900.0),
+            UnitQuaternion::from_euler_angles(1.5 * (2.5 * t).sin(), -1.2 * (1.7 * t).sin(), 2.0 * t),
+        )
+    };
+    let (two, one, none) = (100..160, 250..310, 400..460);
+    let hidden = |f: usize, k: usize| (two.contains(&f) && k >= 2) || (one.contains(&f) && k >= 1) || none.contains(&f);
+    let trial = trial(600, 0.0, fast, hidden);
+    let options = FillOptions { max_gap_frames: 60, blend_ends: true, reference_frame: Some(0) };
+    let fill = fill_cluster(&trial, &labels(), &options, &default_spline).unwrap();
+    assert_eq!(fill.interpolated_frames, 180);
+    let mean_error = |range: &std::ops::Range<usize>| {
+        let e: Vec<f64> = fill
+            .samples
+            .iter()
+            .filter(|s| range.contains(&s.frame))
+            .map(|s| {
+                let truth = (fast(s.frame) * Point3::from(cluster()[s.marker])).coords;
+                (s.position - truth).norm()
+            })
+            .collect();
+        e.iter().sum::<f64>() / e.len() as f64
+    };
+    let (e2, e1, e0) = (mean_error(&two), mean_error(&one), mean_error(&none));
+    println!("mean error with two markers visible {e2} mm, one {e1} mm, none {e0} mm");
+    assert!(e0 > 0.5, "the spline alone should err across 60 fast frames: {e0} mm");
+    assert!(e2 < e0 / 5.0, "two visible markers: {e2} against {e0} mm");
+    assert!(e1 < e0, "one visible marker: {e1} against {e0} mm");
+}

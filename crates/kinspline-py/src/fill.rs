@@ -49,8 +49,11 @@ use crate::io::read_file;
 ///     (F, M, 3) with NaN where a marker is still missing, ``filled`` (F, M) bool, the samples
 ///     kinspline filled, and ``clusters``: per cluster a dict of ``spline`` (the chosen
 ///     configurations), ``filled`` (samples), ``interpolated_frames``, ``refused`` (list of
-///     (first, last) frame runs over ``max_gap``) and ``outside`` (frames before the first or
-///     after the last pose, never extrapolated).
+///     (first, last) frame runs over ``max_gap``), ``outside`` (frames before the first or
+///     after the last pose, never extrapolated) and ``own_track`` (list of (marker label, gap
+///     length, weight, hidden runs): in gaps where the pose is measured from the other markers,
+///     the weight of the marker's own straight line against the rigid prediction, chosen by
+///     hiding runs of that length in the trial's complete stretches).
 ///
 /// Raises
 /// ------
@@ -108,6 +111,9 @@ pub fn fill_markers<'py>(
         c.set_item("interpolated_frames", f.interpolated_frames)?;
         c.set_item("refused", PyList::new(py, f.refused.iter().map(|g| (g.first, g.last)))?)?;
         c.set_item("outside", f.outside)?;
+        let label = |k: usize| read.trial.labels[f.track.markers[k]].clone();
+        let own = f.own_track.iter().map(|o| (label(o.marker), o.length, o.weight, o.runs));
+        c.set_item("own_track", PyList::new(py, own)?)?;
         per_cluster.set_item(body, c)?;
     }
     d.set_item("clusters", per_cluster)?;
