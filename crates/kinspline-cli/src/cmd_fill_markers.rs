@@ -23,8 +23,12 @@ and every missing marker of the cluster rebuilt from its frame's pose (measured 
 interpolated) and the reference configuration (the first frame with every cluster marker, or
 --reference-frame). The offset between the measured marker and its rigid prediction at the two
 frames around the marker's gap is blended linearly across it, so a filled track joins the
-measured one without a step (--no-blend: the rigid prediction alone). Frames before the
-cluster's first pose or after its last are never filled.
+measured one without a step (--no-blend: the rigid prediction alone). Where the pose is
+interpolated but one or two cluster markers are visible, it is first moved onto them (the least
+rigid motion that puts them where they were measured). Where the pose is measured throughout a
+marker's gap, the prediction is combined with the marker's own straight line across the gap by
+a weight chosen per marker and gap length by hiding runs of that length in the trial's complete
+stretches. Frames before the cluster's first pose or after its last are never filled.
 
 A C3D file is written as the input was, byte for byte — header, parameters, analog data,
 events, every other sample, the processor type and float or integer storage — except the
