@@ -17,6 +17,16 @@ use crate::{EndCondition, Error, KinematicSpline};
 /// Largest number of left-out keys.
 pub const CV_FOLDS: usize = 60;
 
+/// Largest number of left-out runs of more than one key ([`choose_for_gaps`]). Across a run of
+/// many missing samples the errors spread over two orders of magnitude (fast hand motion, 10–20
+/// frames at 70 Hz: the 95th percentile three times the mean), so the candidates' means differ by
+/// less than their standard errors with [`CV_FOLDS`] runs; four times as many halve those. On the
+/// fill study (docs/validation.md), 60 runs chose worse than the C² spline at the Optotrak 10- and
+/// 20-frame gaps of the whole cluster; 240 and 480 both chose better than it, and agreed with each
+/// other to 8 % on every cell of the study. The cost stays bounded: each run is predicted from its
+/// [`CV_WINDOW`] neighbours.
+pub const GAP_FOLDS: usize = 240;
+
 /// Keys on each side of a left-out key used to predict it: the influence of a key on a cubic
 /// spline decays by a factor ~3.7 per knot (the C² spline; less for the local C¹ ones), so eight
 /// neighbours make the window's prediction equal to the whole spline's to ~1e-4 relative.
@@ -169,15 +179,17 @@ pub struct Score {
 }
 
 /// The first keys of the left-out runs of `run` consecutive keys: every start whose run lies in
-/// the interior, or [`CV_FOLDS`] of them spread symmetrically (the set is its own mirror image,
+/// the interior, or [`CV_FOLDS`] of them ([`GAP_FOLDS`] for runs of more than one key) spread
+/// symmetrically (the set is its own mirror image,
 /// the run starting at `j` mirrored onto the one ending at `n − 1 − j`, so reversed keys are
 /// scored alike). With `run = 1` these are the left-out keys of leave-one-out.
 fn folds(n: usize, run: usize) -> Vec<usize> {
     let starts = n - 1 - run;
-    if starts <= CV_FOLDS {
+    let cap = if run > 1 { GAP_FOLDS } else { CV_FOLDS };
+    if starts <= cap {
         return (1..=starts).collect();
     }
-    let half = CV_FOLDS / 2;
+    let half = cap / 2;
     let mut f: Vec<usize> = (0..half)
         .flat_map(|k| {
             let j = 1 + k * (starts - 1) / (2 * half - 1);
@@ -608,7 +620,8 @@ mod tests {
             let f = folds(n, run);
             let mirrored: Vec<usize> = f.iter().rev().map(|j| n - run - j).collect();
             assert_eq!(f, mirrored, "n = {n}, run = {run}");
-            assert!(!f.is_empty() && f.len() <= CV_FOLDS, "n = {n}, run = {run}");
+            let cap = if run > 1 { GAP_FOLDS } else { CV_FOLDS };
+            assert!(!f.is_empty() && f.len() <= cap, "n = {n}, run = {run}");
             assert!(f.iter().all(|&j| j >= 1 && j + run < n), "n = {n}, run = {run}: {f:?}");
         }
     }
@@ -652,17 +665,21 @@ mod tests {
 
     #[test]
     fn many_keys_give_cv_folds_spread_from_end_to_end() {
-        // More starts than CV_FOLDS: exactly CV_FOLDS runs, the first starting at key 1, the
-        // last ending at key n − 2, and no two neighbouring starts further apart than the even
-        // spacing (starts − 1) / (CV_FOLDS − 1), rounded, allows.
-        for (n, run) in [(63, 1), (100, 1), (200, 1), (1001, 1), (130, 3), (200, 5), (1001, 80)] {
+        // More starts than the cap (CV_FOLDS for single keys, GAP_FOLDS for longer runs):
+        // exactly that many runs, the first starting at key 1, the last ending at key n − 2, and
+        // no two neighbouring starts further apart than the even spacing
+        // (starts − 1) / (cap − 1), rounded, allows.
+        for (n, run) in [(63, 1), (100, 1), (200, 1), (1001, 1), (500, 3), (800, 5), (1001, 80)] {
             let f = folds(n, run);
             let starts = n - 1 - run;
-            assert_eq!(f.len(), CV_FOLDS, "n = {n}, run = {run}");
+            let cap = if run > 1 { GAP_FOLDS } else { CV_FOLDS };
+            assert_eq!(f.len(), cap, "n = {n}, run = {run}");
             assert_eq!((f[0], f[f.len() - 1]), (1, starts), "n = {n}, run = {run}");
             let gap = f.windows(2).map(|w| w[1] - w[0]).max().unwrap();
-            assert!(gap <= (starts - 1) / (CV_FOLDS - 1) + 2, "n = {n}, run = {run}: gap {gap}");
+            assert!(gap <= (starts - 1) / (cap - 1) + 2, "n = {n}, run = {run}: gap {gap}");
         }
+        // Fewer starts than GAP_FOLDS: every one.
+        assert_eq!(folds(130, 3), (1..=126).collect::<Vec<_>>());
     }
 
     #[test]
