@@ -312,3 +312,35 @@ fn interpolate_writes_accelerations_in_a_c1_mode() {
     let out = String::from_utf8(retimed.get_output().stdout.clone()).unwrap();
     assert!(out.lines().next().unwrap().ends_with("alphax,alphay,alphaz,ax,ay,az"), "{}", out.lines().next().unwrap());
 }
+
+/// Three keys leave nothing to cross-validate: the default says so and takes the C² rotation
+/// with the screw path, the same curve as `--rotation c2 --translation screw-path`.
+#[test]
+fn three_keys_take_the_c2_rotation_with_the_screw_path() {
+    let d = tempfile::tempdir().unwrap();
+    let keys = d.path().join("keys.csv");
+    let mut text = String::from("time,qw,qx,qy,qz,x,y,z\n");
+    for t in [0.0, 0.4, 1.0] {
+        let m = motion(t);
+        let (q, p) = (m.rotation, m.translation.vector);
+        text += &format!("{t},{},{},{},{},{},{},{}\n", q.w, q.i, q.j, q.k, p.x, p.y, p.z);
+    }
+    std::fs::write(&keys, text).unwrap();
+    let k = keys.to_str().unwrap();
+    kinspline()
+        .args(["interpolate", k, "--rate", "20", "-o", "-"])
+        .assert()
+        .success()
+        .stderr(predicate::str::contains("c2+screw-path (too few keys to cross-validate)"));
+    let default = stdout(&["interpolate", k, "--rate", "20", "--quiet"]);
+    let fixed = stdout(&["interpolate", k, "--rate", "20", "--rotation", "c2", "--translation", "screw-path"]);
+    let body_origin = stdout(&["interpolate", k, "--rate", "20", "--preset", "c2"]);
+    assert_eq!(default, fixed);
+    // The screw path is not the body origin's cubic: the translation columns differ inside the
+    // segments, the rotation columns do not.
+    assert_ne!(default, body_origin);
+    let column = |out: &str, c: usize| -> Vec<String> {
+        out.lines().map(|l| l.split(',').nth(c).unwrap().to_string()).collect()
+    };
+    assert_eq!(column(&default, 1), column(&body_origin, 1));
+}

@@ -133,3 +133,25 @@ fn values_beyond_the_magnitude_limit_are_refused() {
         Error::TooLarge { index: 1 }
     );
 }
+
+/// The screw path takes its velocities from one per key: the piecewise and rounded rules, which
+/// the curves handle themselves, are refused with the reason, not treated as another rule.
+#[test]
+fn the_screw_path_refuses_piecewise_and_rounded_tangents() {
+    let times = [0.0, 1.0, 2.0, 3.0];
+    let keys: Vec<Isometry3<f64>> =
+        times.iter().map(|&t| Isometry3::new(Vector3::new(t, t * t, 0.0), Vector3::new(0.0, 0.0, 0.3 * t))).collect();
+    for tangents in [kinspline::Tangents::CHORD, kinspline::Tangents::ROUNDED] {
+        let o =
+            SplineOptions { translation_tangents: tangents, ..kinspline::selection::screw_path(SplineOptions::c2()) };
+        match KinematicSpline::new(&times, &keys, &o) {
+            Err(Error::Unsupported(m)) => assert!(m.contains("screw path"), "{m}"),
+            other => panic!("{tangents:?}: {other:?}"),
+        }
+    }
+    let span = SplineOptions {
+        translation_tangents: kinspline::Tangents::span(0.0),
+        ..kinspline::selection::screw_path(SplineOptions::c2())
+    };
+    assert!(KinematicSpline::new(&times, &keys, &span).is_ok());
+}
