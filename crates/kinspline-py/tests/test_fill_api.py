@@ -109,3 +109,10 @@ def test_a_real_c3d_is_filled_as_the_command_line_fills_it(tmp_path, cli):
     subprocess.run(args, check=True, capture_output=True)
     assert mine.read_bytes() == theirs.read_bytes()
     assert out["filled"].sum() == sum(c["filled"] for c in out["clusters"].values()) > 0
+    # Where the pose is measured through a marker's gap, the weight of the marker's own line:
+    # one entry per cluster marker and gap length, each estimated from hidden runs.
+    own = out["clusters"]["ArmL:Marker1"]["own_track"]
+    assert own, "the sprint's ArmL cluster has gaps of one marker with a measured pose"
+    for label, length, weight, runs in own:
+        assert label.startswith("ArmL:Marker") and length >= 1 and 0.0 <= weight <= 1.0 and runs >= 0
+    assert any(runs > 0 and weight > 0.0 for _, _, weight, runs in own)
