@@ -383,6 +383,7 @@ impl Filler<'_> {
         let ends = (before.and_then(|f| self.offset(f, k)), after.and_then(|f| self.offset(f, k)));
         // The subset ends, per subset of visible markers met in this gap.
         let mut by_subset: Vec<(Vec<usize>, EndOffsets)> = Vec::new();
+        let own_line = self.own_line(k, &gap);
         for g in gap.clone() {
             let Some(p) = self.pose[g] else { continue };
             let subset: Vec<usize> = (0..self.track.markers.len()).filter(|&j| self.sample(g, j).is_some()).collect();
@@ -412,7 +413,9 @@ impl Filler<'_> {
                 };
                 let w = (g + 1 - gap.start) as f64 / (gap.end + 1 - gap.start) as f64;
                 x += blend(b, a, w);
-                x = self.with_own_track(k, &gap, w, x);
+                if let Some((a, start, end)) = own_line {
+                    x = x * (1.0 - a) + (start * (1.0 - w) + end * w) * a;
+                }
             }
             out.push(FilledSample { frame: g, marker: self.track.markers[k], position: x });
         }
@@ -451,25 +454,15 @@ impl Filler<'_> {
         let pose = self.constrained(self.pose[f].as_ref()?, f, subset)?;
         Some(self.sample(f, k)? - self.predicted(&pose, k))
     }
-}
 
-impl Filler<'_> {
-    /// `x` combined with marker `k`'s own straight line across `gap` (at fraction `w`) by the
-    /// gap length's weight, where the gap has one ([`ClusterFill::own_track`]) and the marker
-    /// is measured at both ends.
-    fn with_own_track(&self, k: usize, gap: &std::ops::Range<usize>, w: f64, x: Vector3<f64>) -> Vector3<f64> {
-        let Some(a) = self.own_track.iter().find(|o| o.marker == k && o.length == gap.len()).map(|o| o.weight) else {
-            return x;
-        };
-        let frames = self.trial.positions.len();
-        let ends = (
-            gap.start.checked_sub(1).and_then(|f| self.sample(f, k)),
-            (gap.end < frames).then(|| self.sample(gap.end, k)).flatten(),
-        );
-        match ends {
-            (Some(b), Some(e)) if a > 0.0 => x * (1.0 - a) + (b * (1.0 - w) + e * w) * a,
-            _ => x,
-        }
+    /// The weight of marker `k`'s own straight line across `gap` and the line's two ends, where
+    /// the gap length has a positive weight ([`ClusterFill::own_track`]) and the marker is
+    /// measured at both ends.
+    fn own_line(&self, k: usize, gap: &std::ops::Range<usize>) -> Option<(f64, Vector3<f64>, Vector3<f64>)> {
+        let a = self.own_track.iter().find(|o| o.marker == k && o.length == gap.len())?.weight;
+        let start = self.sample(gap.start.checked_sub(1)?, k)?;
+        let end = (gap.end < self.trial.positions.len()).then(|| self.sample(gap.end, k)).flatten()?;
+        (a > 0.0).then_some((a, start, end))
     }
 }
 

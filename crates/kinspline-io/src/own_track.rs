@@ -85,9 +85,10 @@ fn others_define_pose(trial: &MarkerTrial, track: &ClusterTrack, k: usize, f: us
     others.len() >= 3 && subset_aspect(&others) >= MIN_SUBSET_ASPECT
 }
 
-/// For a run of marker `k` hidden from `start` for `run` frames: per hidden frame, the error of
-/// the rigid prediction (the pose from the other visible markers, with the end offsets measured
-/// from the same markers blended across, as the fill does) and of the marker's own linear track.
+/// For a run of marker `k` hidden from `start` for `run` frames (the cluster complete from the
+/// frame before to the frame after, [`eligible_starts`]): per hidden frame, the error of the
+/// rigid prediction (the pose from the other markers, with the end offsets measured from the
+/// same markers blended across, as the fill does) and of the marker's own linear track.
 fn hidden_run_errors(
     trial: &MarkerTrial,
     track: &ClusterTrack,
@@ -95,39 +96,26 @@ fn hidden_run_errors(
     start: usize,
     run: usize,
 ) -> Option<Vec<(Vector3<f64>, Vector3<f64>)>> {
-    let m = track.markers[k];
+    let (m, others): (usize, Vec<usize>) = (track.markers[k], (0..track.markers.len()).filter(|&j| j != k).collect());
+    let reference: Vec<Vector3<f64>> = others.iter().map(|&j| track.body[j]).collect();
+    let predict = |f: usize| -> Option<Vector3<f64>> {
+        let b: Vec<Vector3<f64>> =
+            others.iter().map(|&j| trial.positions[f][track.markers[j]]).collect::<Option<_>>()?;
+        let r = kinspline::registration::register(&reference, &b)?;
+        Some((r.pose * nalgebra::Point3::from(track.body[k])).coords)
+    };
     let (before, after) = (start - 1, start + run);
     let (xb, xa) = (trial.positions[before][m]?, trial.positions[after][m]?);
-    let mut out = Vec::with_capacity(run);
-    for g in start..start + run {
-        let subset: Vec<usize> =
-            (0..track.markers.len()).filter(|&j| j != k && trial.positions[g][track.markers[j]].is_some()).collect();
-        let predict = |f: usize, from: &[usize]| -> Option<Vector3<f64>> {
-            let a: Vec<Vector3<f64>> = from.iter().map(|&j| track.body[j]).collect();
-            let b: Vec<Vector3<f64>> =
-                from.iter().map(|&j| trial.positions[f][track.markers[j]]).collect::<Option<_>>()?;
-            let r = kinspline::registration::register(&a, &b)?;
-            Some((r.pose * nalgebra::Point3::from(track.body[k])).coords)
-        };
-        // At an end, as the fill: the pose from the gap frame's markers, or where one of them is
-        // missing there, from every marker visible at the end.
-        let end_offset = |f: usize, x: Vector3<f64>| -> Option<Vector3<f64>> {
-            let visible: Vec<usize> =
-                (0..track.markers.len()).filter(|&j| trial.positions[f][track.markers[j]].is_some()).collect();
-            Some(x - predict(f, &subset).or_else(|| predict(f, &visible))?)
-        };
-        let w = (g - before) as f64 / (after - before) as f64;
-        let offset = match (end_offset(before, xb), end_offset(after, xa)) {
-            (Some(ob), Some(oa)) => ob * (1.0 - w) + oa * w,
-            (Some(o), None) | (None, Some(o)) => o,
-            (None, None) => Vector3::zeros(),
-        };
-        let truth = trial.positions[g][m]?;
-        let rigid = predict(g, &subset)? + offset;
-        let linear = xb * (1.0 - w) + xa * w;
-        out.push((rigid - truth, linear - truth));
-    }
-    Some(out)
+    let (ob, oa) = (xb - predict(before)?, xa - predict(after)?);
+    (start..after)
+        .map(|g| {
+            let w = (g - before) as f64 / (after - before) as f64;
+            let truth = trial.positions[g][m]?;
+            let rigid = predict(g)? + ob * (1.0 - w) + oa * w;
+            let linear = xb * (1.0 - w) + xa * w;
+            Some((rigid - truth, linear - truth))
+        })
+        .collect()
 }
 
 #[cfg(test)]
