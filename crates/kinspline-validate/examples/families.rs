@@ -43,7 +43,60 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 println!();
             }
         }
-        _ => return Err("usage: families write DIR | families table LEDGER".into()),
+        ["seeds", n] => fresh_seeds(n.parse()?)?,
+        _ => return Err("usage: families write DIR | families table LEDGER | families seeds N".into()),
+    }
+    Ok(())
+}
+
+/// Every family generator with `n` seeds it was never tuned on: the default's ratio to the
+/// floor (slerp + linear; the paper's rotation) and to the best fixed configuration.
+fn fresh_seeds(n: u64) -> Result<(), Box<dyn std::error::Error>> {
+    use kinspline_validate::families::*;
+    let gens: Vec<(&str, Box<dyn Fn(u64) -> Family>)> = vec![
+        ("ct-like-7", Box::new(|s| ct_like("ct-like-7", 7, 2, 8, s))),
+        ("ct-like-11", Box::new(|s| ct_like("ct-like-11", 11, 3, 8, s))),
+        ("ct-like-5", Box::new(|s| ct_like("ct-like-5", 5, 2, 8, s))),
+        ("heavy-tailed-jitter", Box::new(heavy_tailed_jitter)),
+        ("noisy-dense", Box::new(noisy_dense)),
+        ("few-keys-3", Box::new(|s| few_keys("few-keys-3", 3, s))),
+        ("few-keys-4", Box::new(|s| few_keys("few-keys-4", 4, s))),
+        ("few-keys-5", Box::new(|s| few_keys("few-keys-5", 5, s))),
+        ("few-keys-6", Box::new(|s| few_keys("few-keys-6", 6, s))),
+        ("long-gaps", Box::new(long_gaps)),
+    ];
+    println!("family seed | auto/slerp-lin rot tr | auto/paper rot | auto/best rot (best) tr (best) | choice");
+    for (name, g) in &gens {
+        for s in 0..n {
+            let f = g(90_000 + s);
+            let auto = evaluate(&f, &Method::Spline(Configuration::auto()))?;
+            let floor = evaluate(&f, &Method::SlerpLinear)?;
+            let (mut br, mut bt) = ((f64::INFINITY, String::new()), (f64::INFINITY, String::new()));
+            let mut paper = f64::NAN;
+            for c in fixed_configurations() {
+                let o = evaluate(&f, &Method::Spline(c.clone()))?;
+                if c.name == "paper" {
+                    paper = o.rotation_deg;
+                }
+                if o.rotation_deg < br.0 {
+                    br = (o.rotation_deg, c.name.clone());
+                }
+                if o.translation < bt.0 {
+                    bt = (o.translation, c.name.clone());
+                }
+            }
+            println!(
+                "{name} {s} | {:.3} {:.3} | {:.3} | {:.3} ({}) {:.3} ({}) | {}",
+                auto.rotation_deg / floor.rotation_deg,
+                auto.translation / floor.translation,
+                auto.rotation_deg / paper,
+                auto.rotation_deg / br.0,
+                br.1,
+                auto.translation / bt.0,
+                bt.1,
+                auto.choices.join(", ")
+            );
+        }
     }
     Ok(())
 }

@@ -80,13 +80,21 @@ pub struct Outcome {
     pub choices: Vec<String>,
 }
 
-/// Piecewise slerp + linear translation at `t` between the keys (the floor of issue 12).
+/// Piecewise slerp + linear translation at `t` between the keys (the floor of issue 12). The
+/// slerp takes the shorter arc between two keys (Shoemake 1985, §3: `q` and `−q` are the same
+/// rotation), as every library's slerp + linear does: a pose table may store consecutive
+/// orientations in opposite hemispheres (a registration's quaternion has either sign).
 pub fn slerp_linear(times: &[f64], poses: &[Isometry3<f64>], t: f64) -> Isometry3<f64> {
     let i = times.partition_point(|&x| x <= t).clamp(1, times.len() - 1) - 1;
     let u = ((t - times[i]) / (times[i + 1] - times[i])).clamp(0.0, 1.0);
     let (a, b) = (&poses[i], &poses[i + 1]);
     let d = a.translation.vector * (1.0 - u) + b.translation.vector * u;
-    Isometry3::from_parts(Translation3::from(d), slerp(&a.rotation, &b.rotation, u))
+    let qb = if a.rotation.coords.dot(&b.rotation.coords) < 0.0 {
+        UnitQuaternion::new_unchecked(-b.rotation.into_inner())
+    } else {
+        b.rotation
+    };
+    Isometry3::from_parts(Translation3::from(d), slerp(&a.rotation, &qb, u))
 }
 
 /// Predictions of `method` at `queries` from the keys; the name of the configuration.
@@ -417,5 +425,14 @@ mod tests {
         let mid = slerp_linear(&b.times, &b.poses, 0.5 * (b.times[0] + b.times[1]));
         let want = 0.5 * (b.poses[0].translation.vector + b.poses[1].translation.vector);
         assert!((mid.translation.vector - want).norm() < 1e-12);
+    }
+
+    #[test]
+    fn slerp_linear_takes_the_shorter_arc_whatever_the_stored_sign() {
+        let a = Isometry3::identity();
+        let r = UnitQuaternion::from_scaled_axis(Vector3::new(0.0, 0.0, 0.4));
+        let flipped = Isometry3::from_parts(Translation3::identity(), UnitQuaternion::new_unchecked(-r.into_inner()));
+        let mid = slerp_linear(&[0.0, 1.0], &[a, flipped], 0.5);
+        assert!((mid.rotation.angle() - 0.2).abs() < 1e-12, "{}", mid.rotation.angle());
     }
 }

@@ -114,6 +114,7 @@ mod auto;
 mod banded;
 mod bezier;
 pub mod continuity;
+pub mod excursion;
 mod error;
 pub mod helical_axis;
 mod helical_curve;

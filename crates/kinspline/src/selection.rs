@@ -5,11 +5,16 @@
 //! family is preferred and a candidate outside it is taken only when it wins clearly
 //! ([`CLEAR_WIN`]).
 //!
+//! Leave-one-out cannot see the segments it does not test; where the spacing is uneven a
+//! candidate whose curve strays far from the geodesic between two keys is not chosen for that
+//! part ([`crate::excursion`]).
+//!
 //! To stay O(N) the left-out keys are at most [`CV_FOLDS`], evenly spread over the interior,
 //! and each prediction uses the [`CV_WINDOW`] keys on either side of the left-out one.
 
 use nalgebra::Isometry3;
 
+use crate::excursion::{excursion, uneven_segments, Excursion};
 use crate::options::{SplineOptions, Synchronisation, TranslationMode, TranslationSpline};
 use crate::slerp::angle_between;
 use crate::{EndCondition, Error, KinematicSpline};
@@ -176,6 +181,9 @@ pub struct Score {
     pub rotation_folds: Vec<f64>,
     /// Per fold: the translation error.
     pub translation_folds: Vec<f64>,
+    /// How far the candidate's curve strays from the geodesic between keys at uneven spacing
+    /// ([`crate::excursion`]); all zero where nothing was checked.
+    pub excursion: Excursion,
 }
 
 /// The first keys of the left-out runs of `run` consecutive keys: every start whose run lies in
@@ -267,6 +275,7 @@ pub fn cross_validate_runs(
                 combined: r / best_r + t / best_t,
                 rotation_folds: er,
                 translation_folds: et,
+                excursion: Excursion::default(),
             }
         })
         .collect();
@@ -290,15 +299,43 @@ fn wins_clearly(a: &[f64], b: &[f64]) -> bool {
 /// The rule of one part (rotation or translation): the best mean; with fewer than
 /// [`FEW_FOLDS`] folds, the robust family's best mean unless a candidate outside the family beats
 /// it clearly ([`wins_clearly`]), and among those the best mean.
-fn pick(scores: &[Score], part: fn(&Score) -> (f64, &[f64])) -> Option<&Score> {
+///
+/// Only candidates whose curve stays near the geodesic between the keys for that part
+/// (`eligible`, [`crate::excursion`]) compete; if none does, all do.
+fn pick(scores: &[Score], part: fn(&Score) -> (f64, &[f64]), eligible: fn(&Excursion) -> bool) -> Option<&Score> {
     let by_mean = |a: &&Score, b: &&Score| part(a).0.total_cmp(&part(b).0);
-    let few = scores.first().is_some_and(|s| s.rotation_folds.len() < FEW_FOLDS);
-    if !few {
-        return scores.iter().min_by(by_mean);
+    let mut pool: Vec<&Score> = scores.iter().filter(|s| eligible(&s.excursion)).collect();
+    if pool.is_empty() {
+        pool = scores.iter().collect();
     }
-    let base = scores.iter().filter(|s| is_robust(s.name)).min_by(by_mean);
-    let Some(base) = base else { return scores.iter().min_by(by_mean) };
-    scores.iter().filter(|s| !is_robust(s.name) && wins_clearly(part(s).1, part(base).1)).min_by(by_mean).or(Some(base))
+    let few = pool.first().is_some_and(|s| s.rotation_folds.len() < FEW_FOLDS);
+    if !few {
+        return pool.into_iter().min_by(by_mean);
+    }
+    let base = pool.iter().copied().filter(|s| is_robust(s.name)).min_by(by_mean);
+    let Some(base) = base else { return pool.into_iter().min_by(by_mean) };
+    pool.into_iter()
+        .filter(|s| !is_robust(s.name) && wins_clearly(part(s).1, part(base).1))
+        .min_by(by_mean)
+        .or(Some(base))
+}
+
+/// Fills in each score's [`Excursion`] over the keys' uneven segments.
+fn check_excursions(
+    times: &[f64],
+    poses: &[Isometry3<f64>],
+    candidates: &[(&'static str, SplineOptions)],
+    scores: &mut [Score],
+) -> Result<(), Error> {
+    let segments = uneven_segments(times);
+    if segments.is_empty() {
+        return Ok(());
+    }
+    for s in scores.iter_mut() {
+        let o = candidates.iter().find(|c| c.0 == s.name).map(|c| c.1).expect("a scored candidate");
+        s.excursion = excursion(times, poses, &o, &segments)?;
+    }
+    Ok(())
 }
 
 /// The automatic choice with its evidence: the options, a name, the cross-validation table.
@@ -382,10 +419,15 @@ fn choose_with(times: &[f64], poses: &[Isometry3<f64>], closure: crate::Closure,
         ));
     }
     let c = auto_candidates();
-    let scores = cross_validate_runs(times, poses, &c, run)?;
+    let mut scores = cross_validate_runs(times, poses, &c, run)?;
+    if run == 1 {
+        // Left-out runs test the curve across gaps of their own length; single left-out keys
+        // leave untested segments, which the excursion check covers.
+        check_excursions(times, poses, &c, &mut scores)?;
+    }
     let folds = scores.first().map_or(0, |s| s.rotation_folds.len());
-    let r = pick(&scores, |s| (s.rotation, &s.rotation_folds)).map(|s| s.name);
-    let t = pick(&scores, |s| (s.translation, &s.translation_folds)).map(|s| s.name);
+    let r = pick(&scores, |s| (s.rotation, &s.rotation_folds), Excursion::rotation_ok).map(|s| s.name);
+    let t = pick(&scores, |s| (s.translation, &s.translation_folds), Excursion::translation_ok).map(|s| s.name);
     let (Some(r), Some(t)) = (r, t) else {
         return Ok(Choice::fixed("robust (no candidate built)", robust(0.0)));
     };
@@ -514,6 +556,7 @@ mod tests {
             combined: 0.0,
             rotation_folds: folds,
             translation_folds: vec![1.0; 5],
+            excursion: Excursion::default(),
         };
         let scores = [
             score("robust", vec![0.9; 5]),
@@ -525,10 +568,14 @@ mod tests {
         fn rotation(s: &Score) -> (f64, &[f64]) {
             (s.rotation, &s.rotation_folds)
         }
-        assert_eq!(pick(&scores, rotation).unwrap().name, "c2", "lower on every fold: a clear win");
+        assert_eq!(pick(&scores, rotation, |_| true).unwrap().name, "c2", "lower on every fold: a clear win");
         // Without c2: time-aware's mean is lower than robust's, but only by one fold's luck.
         let rest = [scores[0].clone(), scores[1].clone(), scores[3].clone()];
-        assert_eq!(pick(&rest, rotation).unwrap().name, "robust");
+        assert_eq!(pick(&rest, rotation, |_| true).unwrap().name, "robust");
+        // A clear winner whose curve strays between the keys is not chosen.
+        let mut stray = scores.clone();
+        stray[2].excursion.rotation = 2.0 * crate::excursion::EXCURSION_LIMIT;
+        assert_eq!(pick(&stray, rotation, Excursion::rotation_ok).unwrap().name, "robust");
     }
 
     #[test]

@@ -1,0 +1,231 @@
+//! How far a curve strays from plain interpolation between its keys, where leave-one-out cannot
+//! see it: the guard of the automatic choice against ringing at uneven spacing.
+//!
+//! Leave-one-out scores a candidate at the keys it leaves out, so it tests the curve only
+//! across the segments around those keys. A spline with spacing-driven tangents or global (C²)
+//! stiffness turns a near-repeated pair of parameter values with different poses into a huge
+//! velocity, which it carries into the long neighbouring segments; when those segments are not
+//! tested (an end segment, or every left-out key is one of a near-repeated pair and is predicted
+//! from its twin) the choice can take a candidate that misses the poses in between by more than
+//! 100° (issue 12: CT-like scans, 7 keys, one left out; `families seeds`). The norm of spline
+//! interpolation grows with the mesh ratio (de Boor, *A Practical Guide to Splines*, 1978,
+//! ch. IV–V: bounded on quasi-uniform meshes only), so the segments checked are those whose
+//! neighbourhood is uneven, and there the curve is compared with the geodesic between the
+//! segment's keys (shorter-arc slerp, straight line), relative to the largest step the keys make
+//! nearby.
+//!
+//! Cost: at most [`EXCURSION_SEGMENTS`] segments per candidate, each built from the
+//! [`CV_WINDOW`](crate::selection::CV_WINDOW) keys on either side: a constant, like the
+//! leave-one-out's.
+
+use nalgebra::{Isometry3, UnitQuaternion};
+
+use crate::selection::CV_WINDOW;
+use crate::slerp::{angle_between, slerp};
+use crate::{Error, KinematicSpline, SplineOptions};
+
+/// A candidate whose curve strays from the geodesic between two keys by more than this many
+/// times the largest step of the keys nearby (the segment's and its neighbours') cannot be
+/// chosen for that part. On the shared recordings every candidate stays below 1 (largest 0.91,
+/// the C² rotation on the gappy OptiTrack arm; dense capture below 0.3: `--explain`), while the
+/// candidates that missed CT-like poses by 55–175° strayed 6.8–8× (rotation) and 7–19×
+/// (translation); 2 leaves room for real motion on both sides.
+pub const EXCURSION_LIMIT: f64 = 1.0;
+
+/// A segment is checked when the longest and the shortest of it and its neighbours differ by
+/// more than this ratio: the same ratio up to which the guarded tangents keep the weighted rule
+/// ([`SPACING_GUARD`](crate::SPACING_GUARD)), below which every candidate's tangents
+/// stay bounded by the neighbouring chords.
+pub const SPACING_CONTRAST: f64 = 3.0;
+
+/// Most segments checked per candidate, spread symmetrically over those with uneven spacing
+/// (as many as leave-one-out's folds, [`CV_FOLDS`](crate::selection::CV_FOLDS)).
+pub const EXCURSION_SEGMENTS: usize = 60;
+
+/// Interior samples per checked segment (at `k / (n + 1)` of the segment): the excursion of a
+/// cubic segment peaks once or twice, and seven samples find its peak to a few per cent.
+pub const EXCURSION_SAMPLES: usize = 7;
+
+/// Deviations below this (relative to the size of the quantity: radians, or the larger distance
+/// of the two keys' origins from the frame's origin plus their step) are rounding, not
+/// excursion: far above a spline evaluation's rounding (~1e-15) and far below any motion a
+/// recording resolves.
+const ROUNDING: f64 = 1e-9;
+
+/// The largest excursion of a curve over the checked segments, each relative to the largest
+/// step nearby (0 when no segment needed a check).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Excursion {
+    /// Rotation: angle from the slerp between the segment's keys over the largest key-to-key
+    /// angle nearby.
+    pub rotation: f64,
+    /// Translation: distance from the straight line between the segment's origins over the
+    /// largest step of the origin nearby.
+    pub translation: f64,
+}
+
+impl Excursion {
+    /// Whether the rotation stays within [`EXCURSION_LIMIT`].
+    pub fn rotation_ok(&self) -> bool {
+        self.rotation <= EXCURSION_LIMIT
+    }
+
+    /// Whether the translation stays within [`EXCURSION_LIMIT`].
+    pub fn translation_ok(&self) -> bool {
+        self.translation <= EXCURSION_LIMIT
+    }
+}
+
+/// The segments (segment `i` between keys `i` and `i + 1`) whose spacing, with their
+/// neighbours', is uneven by more than [`SPACING_CONTRAST`]; at most [`EXCURSION_SEGMENTS`],
+/// spread symmetrically (the set of a reversed parameter is the mirror image).
+pub fn uneven_segments(times: &[f64]) -> Vec<usize> {
+    let n = times.len();
+    if n < 3 {
+        return Vec::new();
+    }
+    let h: Vec<f64> = times.windows(2).map(|w| w[1] - w[0]).collect();
+    let uneven: Vec<usize> = (0..h.len())
+        .filter(|&i| {
+            let near = &h[i.saturating_sub(1)..(i + 2).min(h.len())];
+            let (lo, hi) = near.iter().fold((f64::INFINITY, 0.0f64), |(a, b), &x| (a.min(x), b.max(x)));
+            hi > SPACING_CONTRAST * lo
+        })
+        .collect();
+    spread(&uneven, EXCURSION_SEGMENTS)
+}
+
+/// At most `cap` of `items`, evenly spread and closed under the mirror `k ↦ len − 1 − k` of
+/// their positions (so that reversed keys check the mirrored segments).
+fn spread(items: &[usize], cap: usize) -> Vec<usize> {
+    let m = items.len();
+    if m <= cap {
+        return items.to_vec();
+    }
+    let half = cap / 2;
+    let mut at: Vec<usize> = (0..half).flat_map(|k| [k * (m - 1) / (2 * half - 1), m - 1 - k * (m - 1) / (2 * half - 1)]).collect();
+    at.sort_unstable();
+    at.dedup();
+    at.into_iter().map(|k| items[k]).collect()
+}
+
+/// The excursion of the curve `options` builds on the keys, over `segments` (from
+/// [`uneven_segments`]); each segment's curve is built from the [`CV_WINDOW`] keys on either
+/// side of it. A candidate that fails to build there strays without bound (infinite excursion).
+pub fn excursion(
+    times: &[f64],
+    poses: &[Isometry3<f64>],
+    options: &SplineOptions,
+    segments: &[usize],
+) -> Result<Excursion, Error> {
+    let n = times.len();
+    let mut worst = Excursion::default();
+    for &i in segments {
+        let lo = i.saturating_sub(CV_WINDOW);
+        let hi = (i + 2 + CV_WINDOW).min(n);
+        let Ok(s) = KinematicSpline::new(&times[lo..hi], &poses[lo..hi], options) else {
+            return Ok(Excursion { rotation: f64::INFINITY, translation: f64::INFINITY });
+        };
+        let (a, b) = (&poses[i], &poses[i + 1]);
+        let scale = largest_step_near(poses, i);
+        let q: Vec<f64> = (1..=EXCURSION_SAMPLES)
+            .map(|k| times[i] + (times[i + 1] - times[i]) * k as f64 / (EXCURSION_SAMPLES + 1) as f64)
+            .collect();
+        for (u, p) in q.iter().map(|&t| (t - times[i]) / (times[i + 1] - times[i])).zip(s.poses(&q)?) {
+            let geodesic = shorter_slerp(&a.rotation, &b.rotation, u);
+            let line = a.translation.vector.lerp(&b.translation.vector, u);
+            let dr = angle_between(&p.rotation, &geodesic);
+            let dt = (p.translation.vector - line).norm();
+            let size = a.translation.vector.norm().max(b.translation.vector.norm()) + scale.1;
+            worst.rotation = worst.rotation.max(relative(dr, scale.0, ROUNDING));
+            worst.translation = worst.translation.max(relative(dt, scale.1, ROUNDING * size));
+        }
+    }
+    Ok(worst)
+}
+
+/// `deviation / scale`, 0 for a deviation below `negligible` (rounding).
+fn relative(deviation: f64, scale: f64, negligible: f64) -> f64 {
+    if deviation <= negligible {
+        0.0
+    } else {
+        deviation / scale.max(f64::MIN_POSITIVE)
+    }
+}
+
+/// The largest rotation angle and origin step between consecutive keys over segment `i` and its
+/// two neighbours.
+fn largest_step_near(poses: &[Isometry3<f64>], i: usize) -> (f64, f64) {
+    (i.saturating_sub(1)..(i + 2).min(poses.len() - 1)).fold((0.0f64, 0.0f64), |(r, t), k| {
+        let (a, b) = (&poses[k], &poses[k + 1]);
+        (r.max(angle_between(&a.rotation, &b.rotation)), t.max((a.translation.vector - b.translation.vector).norm()))
+    })
+}
+
+/// Slerp along the shorter arc (`q` and `−q` are one rotation; Shoemake 1985, §3).
+fn shorter_slerp(a: &UnitQuaternion<f64>, b: &UnitQuaternion<f64>, u: f64) -> UnitQuaternion<f64> {
+    if a.coords.dot(&b.coords) < 0.0 {
+        slerp(a, &UnitQuaternion::new_unchecked(-b.into_inner()), u)
+    } else {
+        slerp(a, b, u)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::{Translation3, Vector3};
+
+    fn keys(times: &[f64], angle: impl Fn(usize) -> f64) -> Vec<Isometry3<f64>> {
+        (0..times.len())
+            .map(|i| {
+                let r = UnitQuaternion::from_scaled_axis(Vector3::new(0.0, 0.0, angle(i)));
+                Isometry3::from_parts(Translation3::new(10.0 * angle(i), 0.0, 0.0), r)
+            })
+            .collect()
+    }
+
+    #[test]
+    fn even_spacing_is_not_checked_and_a_near_repeat_is() {
+        assert!(uneven_segments(&[0.0, 1.0, 2.0, 3.1, 4.0]).is_empty());
+        // The pair 2.0, 2.05: the segment between them and both neighbours.
+        assert_eq!(uneven_segments(&[0.0, 1.0, 2.0, 2.05, 3.0, 4.0]), vec![1, 2, 3]);
+    }
+
+    #[test]
+    fn the_check_is_mirrored_for_reversed_keys() {
+        let t: Vec<f64> = (0..400).map(|i| i as f64 + if i % 7 == 3 { 0.9 } else { 0.0 }).collect();
+        let s = uneven_segments(&t);
+        assert!(s.len() <= EXCURSION_SEGMENTS && s.len() > EXCURSION_SEGMENTS / 2, "{}", s.len());
+        let r: Vec<f64> = t.iter().rev().map(|x| -x).collect();
+        let mut mirrored: Vec<usize> = uneven_segments(&r).iter().map(|&i| t.len() - 2 - i).collect();
+        mirrored.sort_unstable();
+        assert_eq!(s, mirrored);
+    }
+
+    #[test]
+    fn a_near_repeated_pair_with_different_poses_makes_the_c2_spline_stray() {
+        // Flexion-like keys: a pair 0.4 apart whose poses differ by 10°, long segments around.
+        let t = [-34.0, -0.2, 0.2, 11.2, 11.6, 35.1];
+        let deg = [-30.0, 2.0, -8.0, 14.0, 6.0, 30.0];
+        let p = keys(&t, |i| f64::to_radians(deg[i]));
+        let seg = uneven_segments(&t);
+        let c2 = excursion(&t, &p, &SplineOptions::c2(), &seg).unwrap();
+        assert!(!c2.rotation_ok() && !c2.translation_ok(), "{c2:?}");
+        let plain = excursion(&t, &p, &crate::selection::rounded(), &seg).unwrap();
+        assert!(plain.rotation < 0.2 && plain.translation < 0.2, "{plain:?}");
+    }
+
+    #[test]
+    fn smooth_motion_at_uneven_spacing_stays_within_its_steps() {
+        // A quadratic motion sampled unevenly (gaps): every candidate follows it closely.
+        let t = [0.0, 0.1, 0.2, 0.9, 1.0, 1.1, 1.2, 2.0, 2.1];
+        let p = keys(&t, |i| 0.5 * t[i] * t[i]);
+        let seg = uneven_segments(&t);
+        assert!(!seg.is_empty());
+        for (name, o) in crate::selection::auto_candidates() {
+            let e = excursion(&t, &p, &o, &seg).unwrap();
+            assert!(e.rotation < 0.5 && e.translation < 0.5, "{name}: {e:?}");
+        }
+    }
+}
