@@ -634,8 +634,15 @@ fn explain_table(c: &kinspline::selection::Choice) -> String {
     if c.scores.is_empty() {
         return "  (no cross-validation: fixed choice)\n".into();
     }
-    let mut s =
-        format!("  {} left-out keys\n  {:<18} {:>14} {:>14}\n", c.folds, "candidate", "rotation (°)", "translation");
+    let mut s = format!(
+        "  {} left-out keys; excursion: the curve's largest distance from the geodesic between keys around near-repeated parameter values, over the largest key step nearby (above {} a part is not chosen)\n  {:<18} {:>14} {:>14} {:>11}\n",
+        c.folds,
+        kinspline::excursion::EXCURSION_LIMIT,
+        "candidate",
+        "rotation (°)",
+        "translation",
+        "excursion"
+    );
     for sc in &c.scores {
         let mut mark = String::new();
         if sc.name == c.rotation_from {
@@ -644,7 +651,15 @@ fn explain_table(c: &kinspline::selection::Choice) -> String {
         if sc.name == c.translation_from {
             mark.push_str("  ← translation");
         }
-        s.push_str(&format!("  {:<18} {:>14.6} {:>14.6e}{mark}\n", sc.name, sc.rotation.to_degrees(), sc.translation));
+        let e = sc.excursion;
+        s.push_str(&format!(
+            "  {:<18} {:>14.6} {:>14.6e} {:>5.2}/{:<5.2}{mark}\n",
+            sc.name,
+            sc.rotation.to_degrees(),
+            sc.translation,
+            e.rotation,
+            e.translation
+        ));
     }
     s
 }

@@ -30,7 +30,7 @@ use crate::{Error, KinematicSpline, SplineOptions};
 /// the C² rotation on the gappy OptiTrack arm; dense capture below 0.3: `--explain`), while the
 /// candidates that missed CT-like poses by 55–175° strayed 6.8–8× (rotation) and 7–19×
 /// (translation); 2 leaves room for real motion on both sides.
-pub const EXCURSION_LIMIT: f64 = 1.0;
+pub const EXCURSION_LIMIT: f64 = 0.5;
 
 /// A segment is checked when the longest and the shortest of it and its neighbours differ by
 /// more than this ratio: the same ratio up to which the guarded tangents keep the weighted rule
@@ -76,23 +76,50 @@ impl Excursion {
     }
 }
 
-/// The segments (segment `i` between keys `i` and `i + 1`) whose spacing, with their
-/// neighbours', is uneven by more than [`SPACING_CONTRAST`]; at most [`EXCURSION_SEGMENTS`],
-/// spread symmetrically (the set of a reversed parameter is the mirror image).
-pub fn uneven_segments(times: &[f64]) -> Vec<usize> {
-    let n = times.len();
-    if n < 3 {
+/// The segments (segment `i` between keys `i` and `i + 1`) around every near-repeated pair of
+/// parameter values whose poses differ as if the parameter had not been the motion's: a segment
+/// shorter by more than [`SPACING_CONTRAST`] than each of its neighbours, across which the pose
+/// changes (rotation angle or origin distance) at more than [`SPACING_CONTRAST`] times the rate
+/// of either neighbour; with those neighbours. At most [`EXCURSION_SEGMENTS`], spread
+/// symmetrically (the set of a reversed parameter is the mirror image).
+///
+/// Not checked: a long segment between short ones (a gap in dense capture: its tangents come
+/// from the dense keys on either side, whose steps are motion, and the curve across it may bulge
+/// as the motion did), and a short interval whose rate matches its neighbours' (timing jitter of
+/// a continuous motion: the short step is a small piece of the same motion). A near-repeated
+/// pair of scans with different postures has a "rate" that is the difference of two postures
+/// over a tiny step of the parameter, which spacing-driven tangents carry into the long segments
+/// around it.
+pub fn uneven_segments(times: &[f64], poses: &[Isometry3<f64>]) -> Vec<usize> {
+    let h: Vec<f64> = times.windows(2).map(|w| w[1] - w[0]).collect();
+    let m = h.len();
+    if m < 2 {
         return Vec::new();
     }
-    let h: Vec<f64> = times.windows(2).map(|w| w[1] - w[0]).collect();
-    let uneven: Vec<usize> = (0..h.len())
-        .filter(|&i| {
-            let near = &h[i.saturating_sub(1)..(i + 2).min(h.len())];
-            let (lo, hi) = near.iter().fold((f64::INFINITY, 0.0f64), |(a, b), &x| (a.min(x), b.max(x)));
-            hi > SPACING_CONTRAST * lo
-        })
-        .collect();
-    spread(&uneven, EXCURSION_SEGMENTS)
+    let rate = |i: usize| {
+        let (a, b) = (&poses[i], &poses[i + 1]);
+        let r = angle_between(&a.rotation, &b.rotation) / h[i];
+        let t = (a.translation.vector - b.translation.vector).norm() / h[i];
+        (r, t)
+    };
+    let mut checked = vec![false; m];
+    for i in 0..m {
+        let (before, after) = (i.checked_sub(1), (i + 1 < m).then_some(i + 1));
+        let (ri, ti) = rate(i);
+        let near_repeat = |j: Option<usize>| {
+            j.is_none_or(|j| {
+                let (rj, tj) = rate(j);
+                h[j] > SPACING_CONTRAST * h[i] && (ri > SPACING_CONTRAST * rj || ti > SPACING_CONTRAST * tj)
+            })
+        };
+        if near_repeat(before) && near_repeat(after) {
+            for j in [before, Some(i), after].into_iter().flatten() {
+                checked[j] = true;
+            }
+        }
+    }
+    let near: Vec<usize> = (0..m).filter(|&i| checked[i]).collect();
+    spread(&near, EXCURSION_SEGMENTS)
 }
 
 /// At most `cap` of `items`, evenly spread and closed under the mirror `k ↦ len − 1 − k` of
@@ -186,19 +213,36 @@ mod tests {
     }
 
     #[test]
-    fn even_spacing_is_not_checked_and_a_near_repeat_is() {
-        assert!(uneven_segments(&[0.0, 1.0, 2.0, 3.1, 4.0]).is_empty());
-        // The pair 2.0, 2.05: the segment between them and both neighbours.
-        assert_eq!(uneven_segments(&[0.0, 1.0, 2.0, 2.05, 3.0, 4.0]), vec![1, 2, 3]);
+    fn even_spacing_gaps_and_jitter_are_not_checked_and_a_near_repeat_is() {
+        // Keys of one steady motion (angle = parameter): no rate stands out.
+        let steady = |t: &[f64]| keys(t, |i| 0.1 * t[i]);
+        let even = [0.0, 1.0, 2.0, 3.1, 4.0];
+        assert!(uneven_segments(&even, &steady(&even)).is_empty());
+        // A gap: one long segment between short ones.
+        let gap = [0.0, 1.0, 2.0, 9.0, 10.0, 11.0];
+        assert!(uneven_segments(&gap, &steady(&gap)).is_empty());
+        // A short interval of the same motion (timing jitter).
+        let pair = [0.0, 1.0, 2.0, 2.05, 3.0, 4.0];
+        assert!(uneven_segments(&pair, &steady(&pair)).is_empty());
+        // The same pair with postures 10° apart: the segment between them and both neighbours.
+        let posture = [0.0, 0.1, 0.2, 0.2 + 0.17, 0.3, 0.4];
+        assert_eq!(uneven_segments(&pair, &keys(&pair, |i| posture[i])), vec![1, 2, 3]);
+        // A near-repeated pair at the start.
+        let start = [0.0, 0.1, 2.0, 3.0];
+        assert_eq!(uneven_segments(&start, &keys(&start, |i| [0.0, 0.2, 0.3, 0.4][i])), vec![0, 1]);
     }
 
     #[test]
     fn the_check_is_mirrored_for_reversed_keys() {
+        // Near-repeats every seventh key, each a posture 10° off the steady motion.
         let t: Vec<f64> = (0..400).map(|i| i as f64 + if i % 7 == 3 { 0.9 } else { 0.0 }).collect();
-        let s = uneven_segments(&t);
+        let angle = |i: usize| 0.01 * i as f64 + if i % 7 == 3 { 0.17 } else { 0.0 };
+        let p = keys(&t, angle);
+        let s = uneven_segments(&t, &p);
         assert!(s.len() <= EXCURSION_SEGMENTS && s.len() > EXCURSION_SEGMENTS / 2, "{}", s.len());
         let r: Vec<f64> = t.iter().rev().map(|x| -x).collect();
-        let mut mirrored: Vec<usize> = uneven_segments(&r).iter().map(|&i| t.len() - 2 - i).collect();
+        let rp: Vec<_> = p.iter().rev().copied().collect();
+        let mut mirrored: Vec<usize> = uneven_segments(&r, &rp).iter().map(|&i| t.len() - 2 - i).collect();
         mirrored.sort_unstable();
         assert_eq!(s, mirrored);
     }
@@ -209,7 +253,7 @@ mod tests {
         let t = [-34.0, -0.2, 0.2, 11.2, 11.6, 35.1];
         let deg = [-30.0, 2.0, -8.0, 14.0, 6.0, 30.0];
         let p = keys(&t, |i| f64::to_radians(deg[i]));
-        let seg = uneven_segments(&t);
+        let seg = uneven_segments(&t, &p);
         let c2 = excursion(&t, &p, &SplineOptions::c2(), &seg).unwrap();
         assert!(!c2.rotation_ok() && !c2.translation_ok(), "{c2:?}");
         let plain = excursion(&t, &p, &crate::selection::rounded(), &seg).unwrap();
@@ -218,11 +262,11 @@ mod tests {
 
     #[test]
     fn smooth_motion_at_uneven_spacing_stays_within_its_steps() {
-        // A quadratic motion sampled unevenly (gaps): every candidate follows it closely.
-        let t = [0.0, 0.1, 0.2, 0.9, 1.0, 1.1, 1.2, 2.0, 2.1];
+        // A quadratic motion sampled unevenly (close pairs), every segment checked: every
+        // candidate follows it closely.
+        let t = [0.0, 0.1, 0.9, 1.0, 1.8, 1.85, 2.6, 3.4];
         let p = keys(&t, |i| 0.5 * t[i] * t[i]);
-        let seg = uneven_segments(&t);
-        assert!(!seg.is_empty());
+        let seg: Vec<usize> = (0..t.len() - 1).collect();
         for (name, o) in crate::selection::auto_candidates() {
             let e = excursion(&t, &p, &o, &seg).unwrap();
             assert!(e.rotation < 0.5 && e.translation < 0.5, "{name}: {e:?}");

@@ -327,7 +327,7 @@ fn check_excursions(
     candidates: &[(&'static str, SplineOptions)],
     scores: &mut [Score],
 ) -> Result<(), Error> {
-    let segments = uneven_segments(times);
+    let segments = uneven_segments(times, poses);
     if segments.is_empty() {
         return Ok(());
     }
