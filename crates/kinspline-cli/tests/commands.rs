@@ -344,3 +344,30 @@ fn three_keys_take_the_c2_rotation_with_the_screw_path() {
     };
     assert_eq!(column(&default, 1), column(&body_origin, 1));
 }
+
+#[test]
+fn explain_shows_the_excursion_that_keeps_a_straying_candidate_out() {
+    // Scans against a measured angle: a near-repeated pair 0.4 apart whose postures differ by
+    // 10°, long segments around it, where the C² spline strays far from the keys' geodesic.
+    let d = tempfile::tempdir().unwrap();
+    let keys = d.path().join("scans.csv");
+    let mut text = String::from("flexion,qw,qx,qy,qz,x,y,z\n");
+    for (t, deg) in [(-34.0, -30.0), (-0.2, 2.0), (0.2, -8.0), (11.2, 14.0), (11.6, 6.0), (35.1, 30.0)] {
+        let a = f64::to_radians(deg);
+        text += &format!("{t},{},0,0,{},{},0,0\n", (a / 2.0).cos(), (a / 2.0).sin(), 10.0 * a);
+    }
+    std::fs::write(&keys, text).unwrap();
+    let out = kinspline()
+        .args(["interpolate", keys.to_str().unwrap(), "--by", "flexion", "--step", "1", "-o", "-", "--explain"])
+        .assert()
+        .success()
+        .get_output()
+        .stderr
+        .clone();
+    let err = String::from_utf8(out).unwrap();
+    assert!(err.contains("excursion"), "{err}");
+    let c2 = err.lines().find(|l| l.trim_start().starts_with("c2 ")).expect("a c2 row");
+    let excursion: f64 = c2.split_whitespace().nth(3).unwrap().split('/').next().unwrap().parse().unwrap();
+    assert!(excursion > kinspline::excursion::EXCURSION_LIMIT, "{c2}");
+    assert!(!c2.contains('←'), "{c2}");
+}

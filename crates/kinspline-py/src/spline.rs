@@ -277,20 +277,28 @@ impl Spline {
     }
 
     /// What the configuration is: for ``preset="default"`` the automatic choice's name and its
-    /// cross-validation table (mean rotation error in rad, mean translation error, and the
-    /// combined score, best first, one row per candidate); for a fixed preset the preset's name
-    /// and ``table`` None.
+    /// cross-validation table (mean rotation error in rad, mean translation error, the combined
+    /// score, best first, one row per candidate; each candidate's excursion around near-repeated
+    /// parameter values, relative to the largest key step nearby, above which it cannot be
+    /// chosen; and which candidate each part was taken from); for a fixed preset the preset's
+    /// name and ``table`` None.
     #[getter]
     fn choice<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let d = PyDict::new(py);
         d.set_item("name", self.choice.clone().unwrap_or_else(|| self.preset.clone()))?;
         d.set_item("options", describe(py, self.inner.options())?)?;
         let table = if self.choice.is_some() && self.keys.times.len() >= 4 {
-            let c = kinspline::selection::auto_candidates();
-            let scores = py
-                .allow_threads(|| kinspline::selection::cross_validate(&self.keys.times, &self.keys.poses, &c))
+            let choice = py
+                .allow_threads(|| {
+                    kinspline::selection::choose_explained(
+                        &self.keys.times,
+                        &self.keys.poses,
+                        self.inner.options().closure,
+                    )
+                })
                 .map_err(to_py)?;
-            let rows = scores
+            let rows = choice
+                .scores
                 .iter()
                 .map(|s| {
                     let r = PyDict::new(py);
@@ -298,6 +306,10 @@ impl Spline {
                     r.set_item("rotation_error", s.rotation)?;
                     r.set_item("translation_error", s.translation)?;
                     r.set_item("combined", s.combined)?;
+                    r.set_item("rotation_excursion", s.excursion.rotation)?;
+                    r.set_item("translation_excursion", s.excursion.translation)?;
+                    r.set_item("rotation_chosen", s.name == choice.rotation_from)?;
+                    r.set_item("translation_chosen", s.name == choice.translation_from)?;
                     Ok(r)
                 })
                 .collect::<PyResult<Vec<_>>>()?;

@@ -173,6 +173,10 @@ def test_choice_knots_range_len_and_options(keys):
     assert names == {"robust", "rounded", "time-aware", "shoemake", "time-aware+cubic", "c2+catmull-rom", "c2"}
     combined = [row["combined"] for row in c["table"]]
     assert combined == sorted(combined)
+    # One candidate gives each part, and its name is in the choice's name.
+    assert sum(row["rotation_chosen"] for row in c["table"]) == 1
+    assert sum(row["translation_chosen"] for row in c["table"]) == 1
+    assert all(row["rotation_excursion"] >= 0 and row["translation_excursion"] >= 0 for row in c["table"])
     assert s.options["rotation"] in {"c2", "time-aware"}
     paper = kinspline.Spline(times, q, d, preset="paper")
     assert paper.choice["name"] == "paper" and paper.choice["table"] is None
@@ -194,6 +198,20 @@ def test_pickling_rebuilds_the_same_spline(keys, keywords):
     assert np.array_equal(s(t)[0], r(t)[0]) and np.array_equal(s(t)[1], r(t)[1])
     assert np.array_equal(s.velocities(t)[0], r.velocities(t)[0])
     assert s.options == r.options and s.choice["name"] == r.choice["name"]
+
+
+def test_choice_refuses_a_candidate_that_strays_around_near_repeated_values():
+    # Scans against a measured angle: a near-repeated pair 0.4 apart whose postures differ by
+    # 10°, long segments around it. The C² spline strays far between the keys there.
+    times = np.array([-34.0, -0.2, 0.2, 11.2, 11.6, 35.1])
+    deg = np.array([-30.0, 2.0, -8.0, 14.0, 6.0, 30.0])
+    half = np.radians(deg) / 2
+    q = np.stack([np.cos(half), 0 * half, 0 * half, np.sin(half)], -1)
+    d = np.stack([10 * np.radians(deg), 0 * deg, 0 * deg], -1)
+    c = kinspline.Spline(times, q, d).choice
+    rows = {row["name"]: row for row in c["table"]}
+    assert rows["c2"]["rotation_excursion"] > 0.5 and not rows["c2"]["rotation_chosen"]
+    assert rows["rounded"]["rotation_excursion"] < 0.5
 
 
 def test_threads_evaluating_one_spline_get_the_serial_results(keys):

@@ -3,9 +3,11 @@
 //! * `families write DIR` writes each family as a pose table `DIR/NAME.csv` and prints
 //!   `NAME PEERS-ARGS` per line (the protocol in `scripts/peers.py`'s flags);
 //! * `families table LEDGER` prints, per family, the Markdown table of the default (with its
-//!   choice), every fixed kinspline configuration, slerp + linear and the peers of the ledger.
+//!   choice), every fixed kinspline configuration, slerp + linear and the peers of the ledger;
+//! * `families seeds N` prints, for every generator at `N` seeds the default was not tuned on,
+//!   the default's ratios to the floor and to the best fixed configuration (Markdown).
 
-use kinspline_validate::families::{all, evaluate, fixed_configurations, to_csv, Method};
+use kinspline_validate::families::{all, evaluate, fixed_configurations, fresh, to_csv, Method, FRESH_SEED};
 use kinspline_validate::Configuration;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -49,26 +51,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     Ok(())
 }
 
-/// Every family generator with `n` seeds it was never tuned on: the default's ratio to the
-/// floor (slerp + linear; the paper's rotation) and to the best fixed configuration.
+/// Every family generator at `n` seeds it was never tuned on ([`fresh`]): the default's ratio
+/// to the floor (slerp + linear, rotation and translation; the paper's rotation) and to the best
+/// fixed configuration of each part.
 fn fresh_seeds(n: u64) -> Result<(), Box<dyn std::error::Error>> {
-    use kinspline_validate::families::*;
-    let gens: Vec<(&str, Box<dyn Fn(u64) -> Family>)> = vec![
-        ("ct-like-7", Box::new(|s| ct_like("ct-like-7", 7, 2, 8, s))),
-        ("ct-like-11", Box::new(|s| ct_like("ct-like-11", 11, 3, 8, s))),
-        ("ct-like-5", Box::new(|s| ct_like("ct-like-5", 5, 2, 8, s))),
-        ("heavy-tailed-jitter", Box::new(heavy_tailed_jitter)),
-        ("noisy-dense", Box::new(noisy_dense)),
-        ("few-keys-3", Box::new(|s| few_keys("few-keys-3", 3, s))),
-        ("few-keys-4", Box::new(|s| few_keys("few-keys-4", 4, s))),
-        ("few-keys-5", Box::new(|s| few_keys("few-keys-5", 5, s))),
-        ("few-keys-6", Box::new(|s| few_keys("few-keys-6", 6, s))),
-        ("long-gaps", Box::new(long_gaps)),
-    ];
-    println!("family seed | auto/slerp-lin rot tr | auto/paper rot | auto/best rot (best) tr (best) | choice");
-    for (name, g) in &gens {
-        for s in 0..n {
-            let f = g(90_000 + s);
+    println!("| family | seed | default / slerp + linear (rotation, translation) | default / paper (rotation) | default / best fixed: rotation (best) | translation (best) | the default's choices |");
+    println!("|---|---|---|---|---|---|---|");
+    for k in 0..n {
+        for f in fresh(k) {
             let auto = evaluate(&f, &Method::Spline(Configuration::auto()))?;
             let floor = evaluate(&f, &Method::SlerpLinear)?;
             let (mut br, mut bt) = ((f64::INFINITY, String::new()), (f64::INFINITY, String::new()));
@@ -86,7 +76,9 @@ fn fresh_seeds(n: u64) -> Result<(), Box<dyn std::error::Error>> {
                 }
             }
             println!(
-                "{name} {s} | {:.3} {:.3} | {:.3} | {:.3} ({}) {:.3} ({}) | {}",
+                "| {} | {} | {:.3}, {:.3} | {:.3} | {:.3} ({}) | {:.3} ({}) | {} |",
+                f.name,
+                FRESH_SEED + k,
                 auto.rotation_deg / floor.rotation_deg,
                 auto.translation / floor.translation,
                 auto.rotation_deg / paper,
@@ -94,7 +86,7 @@ fn fresh_seeds(n: u64) -> Result<(), Box<dyn std::error::Error>> {
                 br.1,
                 auto.translation / bt.0,
                 bt.1,
-                auto.choices.join(", ")
+                auto.choices.iter().map(|c| c.trim_start_matches("auto:")).collect::<Vec<_>>().join(", ")
             );
         }
     }

@@ -375,6 +375,29 @@ pub fn all() -> Vec<Family> {
     ]
 }
 
+/// First seed of [`fresh`]: far from the seeds [`all`] uses (1201–1209), which the automatic
+/// choice was tuned on.
+pub const FRESH_SEED: u64 = 90_000;
+
+/// Every generator of [`all`] (and CT-like scans at 5 positions) at seed `FRESH_SEED + k`: data
+/// the automatic choice was never tuned on, for the check that its floor is not an artefact of
+/// the committed seeds (`families seeds N`, `tests/families.rs`).
+pub fn fresh(k: u64) -> Vec<Family> {
+    let s = FRESH_SEED + k;
+    vec![
+        ct_like("ct-like-5", 5, 2, 8, s),
+        ct_like("ct-like-7", 7, 2, 8, s),
+        ct_like("ct-like-11", 11, 3, 8, s),
+        heavy_tailed_jitter(s),
+        noisy_dense(s),
+        few_keys("few-keys-3", 3, s),
+        few_keys("few-keys-4", 4, s),
+        few_keys("few-keys-5", 5, s),
+        few_keys("few-keys-6", 6, s),
+        long_gaps(s),
+    ]
+}
+
 /// The family as a pose table (`body,time,qw,qx,qy,qz,x,y,z`, every number round-trip exact),
 /// the form `scripts/peers.py` reads.
 pub fn to_csv(family: &Family) -> String {

@@ -15,7 +15,7 @@
 //! A listed gap that closes fails the test too, so the list stays true.
 
 use kinspline::TranslationMode;
-use kinspline_validate::families::{all, evaluate, fixed_configurations, Method, Outcome};
+use kinspline_validate::families::{all, evaluate, fixed_configurations, fresh, Method, Outcome, FRESH_SEED};
 use kinspline_validate::ledger::{parse, PeerRow};
 use kinspline_validate::Configuration;
 
@@ -29,7 +29,7 @@ const SAME_DATA: f64 = 1e-6;
 /// Families whose translation may be more than 2 % worse than the best helical configuration's
 /// (it stays within 2 % of every other), with the reason.
 const HELICAL_GAP: &[(&str, &str)] =
-    &[("ct-like-11", "the helical translation is not a candidate; the default is 3.4 % behind the paper's")];
+    &[("ct-like-11", "the helical translation is not a candidate; the default is 3.5 % behind the paper's")];
 
 fn ledger() -> Vec<PeerRow> {
     parse(include_str!("data/families_peers.csv")).expect("the committed ledger parses")
@@ -112,4 +112,44 @@ fn the_default_holds_on_every_generated_family() {
         }
     }
     assert!(failures.is_empty(), "{failures:#?}");
+}
+
+/// Seeds of every generator the default was not tuned on (`FRESH_SEED` onwards).
+const FRESH_SEEDS: u64 = 6;
+
+/// Bound on the default against the floor at the fresh seeds. The 2 % holds on the
+/// committed seeds; at fresh ones it is missed by up to 5 % (docs/validation.md lists each
+/// case: noisy capture's body origin, CT-like rotations), and this bound keeps a failure of the
+/// kind these seeds found, a default 8× worse than slerp + linear on CT-like scans, from coming
+/// back unnoticed.
+const FRESH_MARGIN: f64 = 1.10;
+
+#[test]
+fn the_default_holds_its_floor_on_seeds_it_was_not_tuned_on() {
+    let mut failures = Vec::new();
+    let paper = Configuration::fixed("paper", kinspline::SplineOptions::paper());
+    for k in 0..FRESH_SEEDS {
+        for f in fresh(k) {
+            let auto = evaluate(&f, &Method::Spline(Configuration::auto())).unwrap();
+            let floor = evaluate(&f, &Method::SlerpLinear).unwrap();
+            let p = evaluate(&f, &Method::Spline(paper.clone())).unwrap();
+            let ratios = [
+                auto.rotation_deg / floor.rotation_deg,
+                auto.translation / floor.translation,
+                auto.rotation_deg / p.rotation_deg,
+            ];
+            println!(
+                "{} seed {}: default / floor {:.3} {:.3}, / paper {:.3}",
+                f.name,
+                FRESH_SEED + k,
+                ratios[0],
+                ratios[1],
+                ratios[2]
+            );
+            if ratios.iter().any(|&r| r > FRESH_MARGIN) {
+                failures.push(format!("{} seed {}: {ratios:?} ({:?})", f.name, FRESH_SEED + k, auto.choices));
+            }
+        }
+    }
+    assert!(failures.is_empty(), "the default far behind its floor on unseen seeds:\n{}", failures.join("\n"));
 }

@@ -26,10 +26,13 @@ use crate::{Error, KinematicSpline, SplineOptions};
 
 /// A candidate whose curve strays from the geodesic between two keys by more than this many
 /// times the largest step of the keys nearby (the segment's and its neighbours') cannot be
-/// chosen for that part. On the shared recordings every candidate stays below 1 (largest 0.91,
-/// the C² rotation on the gappy OptiTrack arm; dense capture below 0.3: `--explain`), while the
-/// candidates that missed CT-like poses by 55–175° strayed 6.8–8× (rotation) and 7–19×
-/// (translation); 2 leaves room for real motion on both sides.
+/// chosen for that part. Measured with `kinspline interpolate --explain`: around the
+/// near-repeated scans of the CT-like families the candidates that missed held-out poses by
+/// 10–175° (fresh seeds, `families seeds`) strayed 0.96–1.9 (time-aware tangents) and 5–30
+/// (C²) times that step, the guarded `robust` rotation up to 0.74 and plain interpolation 0; on
+/// the shared recordings and the jittered, gappy and noisy families no segment needs the check.
+/// Half the largest step excludes every candidate that failed, while a motion along a circular
+/// arc strays half its chord from it only as a half circle between two keys.
 pub const EXCURSION_LIMIT: f64 = 0.5;
 
 /// A segment is checked when the longest and the shortest of it and its neighbours differ by
@@ -107,7 +110,7 @@ pub fn uneven_segments(times: &[f64], poses: &[Isometry3<f64>]) -> Vec<usize> {
         let (before, after) = (i.checked_sub(1), (i + 1 < m).then_some(i + 1));
         let (ri, ti) = rate(i);
         let near_repeat = |j: Option<usize>| {
-            j.is_none_or(|j| {
+            j.map_or(true, |j| {
                 let (rj, tj) = rate(j);
                 h[j] > SPACING_CONTRAST * h[i] && (ri > SPACING_CONTRAST * rj || ti > SPACING_CONTRAST * tj)
             })
@@ -130,7 +133,8 @@ fn spread(items: &[usize], cap: usize) -> Vec<usize> {
         return items.to_vec();
     }
     let half = cap / 2;
-    let mut at: Vec<usize> = (0..half).flat_map(|k| [k * (m - 1) / (2 * half - 1), m - 1 - k * (m - 1) / (2 * half - 1)]).collect();
+    let mut at: Vec<usize> =
+        (0..half).flat_map(|k| [k * (m - 1) / (2 * half - 1), m - 1 - k * (m - 1) / (2 * half - 1)]).collect();
     at.sort_unstable();
     at.dedup();
     at.into_iter().map(|k| items[k]).collect()

@@ -286,6 +286,12 @@ pub fn cross_validate_runs(
 /// Whether `a`'s per-fold errors are lower than `b`'s by more than [`CLEAR_WIN`] standard errors
 /// of the paired differences (a paired one-sided test).
 fn wins_clearly(a: &[f64], b: &[f64]) -> bool {
+    wins_by(a, b, CLEAR_WIN)
+}
+
+/// Whether `a`'s per-fold errors are lower than `b`'s by more than `margin` standard errors of
+/// the paired differences.
+fn wins_by(a: &[f64], b: &[f64], margin: f64) -> bool {
     let k = a.len();
     if k == 0 || k != b.len() {
         return false;
@@ -293,7 +299,7 @@ fn wins_clearly(a: &[f64], b: &[f64]) -> bool {
     let d: Vec<f64> = a.iter().zip(b).map(|(x, y)| x - y).collect();
     let mean = d.iter().sum::<f64>() / k as f64;
     let var = if k > 1 { d.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (k - 1) as f64 } else { 0.0 };
-    mean < 0.0 && -mean > CLEAR_WIN * (var / k as f64).sqrt()
+    mean < 0.0 && -mean > margin * (var / k as f64).sqrt()
 }
 
 /// The rule of one part (rotation or translation): the best mean; with fewer than
@@ -302,7 +308,25 @@ fn wins_clearly(a: &[f64], b: &[f64]) -> bool {
 ///
 /// Only candidates whose curve stays near the geodesic between the keys for that part
 /// (`eligible`, [`crate::excursion`]) compete; if none does, all do.
+///
+/// Whatever the number of folds, the pick replaces plain interpolation (`rounded`, the floor's
+/// C¹ stand-in) only if it beats it clearly ([`wins_clearly`]): a mean lower by less than the
+/// noise of the folds is no evidence that a spline predicts better between the keys, where the
+/// spacing is half the left-out keys' (on noisy capture the ranking at doubled spacing can flip
+/// at the keys' own). A stricter margin, two standard errors, was tried: it kept plain
+/// interpolation on more noisy-capture seeds but also on the gappy OptiTrack arm, whose rotation
+/// it made 2.7 % worse (0.9306° against 0.9063°), so the margin is [`CLEAR_WIN`]'s.
 fn pick(scores: &[Score], part: fn(&Score) -> (f64, &[f64]), eligible: fn(&Excursion) -> bool) -> Option<&Score> {
+    let best = pick_among(scores, part, eligible)?;
+    let plain = scores.iter().find(|s| s.name == "rounded");
+    match plain {
+        Some(p) if best.name != p.name && !wins_clearly(part(best).1, part(p).1) => Some(p),
+        _ => Some(best),
+    }
+}
+
+/// [`pick`] before the comparison with plain interpolation.
+fn pick_among(scores: &[Score], part: fn(&Score) -> (f64, &[f64]), eligible: fn(&Excursion) -> bool) -> Option<&Score> {
     let by_mean = |a: &&Score, b: &&Score| part(a).0.total_cmp(&part(b).0);
     let mut pool: Vec<&Score> = scores.iter().filter(|s| eligible(&s.excursion)).collect();
     if pool.is_empty() {
@@ -572,6 +596,18 @@ mod tests {
         // Without c2: time-aware's mean is lower than robust's, but only by one fold's luck.
         let rest = [scores[0].clone(), scores[1].clone(), scores[3].clone()];
         assert_eq!(pick(&rest, rotation, |_| true).unwrap().name, "robust");
+        // With many folds the best mean leaves plain interpolation only by a clear win.
+        let many = |name, folds: Vec<f64>| Score { rotation_folds: folds.clone(), ..score(name, folds) };
+        let noisy: Vec<f64> = (0..40).map(|i| if i % 2 == 0 { 1.0 } else { 0.6 }).collect();
+        let plain = many("rounded", noisy.clone());
+        // Lower on a quarter of the folds, higher on the rest: a lower mean by 0.2 standard errors.
+        let lucky =
+            many("c2", noisy.iter().enumerate().map(|(i, x)| x + if i % 4 == 0 { -0.2 } else { 0.062 }).collect());
+        assert!(lucky.rotation < plain.rotation);
+        assert!(plain.rotation_folds.len() >= FEW_FOLDS);
+        assert_eq!(pick(&[lucky.clone(), plain.clone()], rotation, |_| true).unwrap().name, "rounded");
+        let better = many("c2", noisy.iter().map(|x| x - 0.05).collect());
+        assert_eq!(pick(&[better, plain], rotation, |_| true).unwrap().name, "c2");
         // A clear winner whose curve strays between the keys is not chosen.
         let mut stray = scores.clone();
         stray[2].excursion.rotation = 2.0 * crate::excursion::EXCURSION_LIMIT;
