@@ -108,14 +108,19 @@ pub fn uneven_segments(times: &[f64], poses: &[Isometry3<f64>]) -> Vec<usize> {
     let mut checked = vec![false; m];
     for i in 0..m {
         let (before, after) = (i.checked_sub(1), (i + 1 < m).then_some(i + 1));
+        // The spacing first: on evenly or smoothly sampled keys no rate is computed.
+        let longer = |j: Option<usize>| j.map_or(true, |j| h[j] > SPACING_CONTRAST * h[i]);
+        if !(longer(before) && longer(after)) {
+            continue;
+        }
         let (ri, ti) = rate(i);
-        let near_repeat = |j: Option<usize>| {
+        let slower = |j: Option<usize>| {
             j.map_or(true, |j| {
                 let (rj, tj) = rate(j);
-                h[j] > SPACING_CONTRAST * h[i] && (ri > SPACING_CONTRAST * rj || ti > SPACING_CONTRAST * tj)
+                ri > SPACING_CONTRAST * rj || ti > SPACING_CONTRAST * tj
             })
         };
-        if near_repeat(before) && near_repeat(after) {
+        if slower(before) && slower(after) {
             for j in [before, Some(i), after].into_iter().flatten() {
                 checked[j] = true;
             }
