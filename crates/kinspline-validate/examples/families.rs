@@ -4,8 +4,9 @@
 //!   `NAME PEERS-ARGS` per line (the protocol in `scripts/peers.py`'s flags);
 //! * `families table LEDGER` prints, per family, the Markdown table of the default (with its
 //!   choice), every fixed kinspline configuration, slerp + linear and the peers of the ledger;
-//! * `families seeds N` prints, for every generator at `N` seeds the default was not tuned on,
-//!   the default's ratios to the floor and to the best fixed configuration (Markdown).
+//! * `families seeds N [FIRST]` prints, for every generator at the `N` seeds from `FIRST`
+//!   (default `FRESH_SEED`), which the default was not tuned on, the default's ratios to the
+//!   floor and to the best fixed configuration (Markdown).
 
 use kinspline_validate::families::{all, evaluate, fixed_configurations, fresh, to_csv, Method, FRESH_SEED};
 use kinspline_validate::Configuration;
@@ -45,8 +46,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 println!();
             }
         }
-        ["seeds", n] => fresh_seeds(n.parse()?)?,
-        _ => return Err("usage: families write DIR | families table LEDGER | families seeds N".into()),
+        ["seeds", n] => fresh_seeds(n.parse()?, FRESH_SEED)?,
+        ["seeds", n, first] => fresh_seeds(n.parse()?, first.parse()?)?,
+        _ => return Err("usage: families write DIR | families table LEDGER | families seeds N [FIRST]".into()),
     }
     Ok(())
 }
@@ -54,11 +56,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
 /// Every family generator at `n` seeds it was never tuned on ([`fresh`]): the default's ratio
 /// to the floor (slerp + linear, rotation and translation; the paper's rotation) and to the best
 /// fixed configuration of each part.
-fn fresh_seeds(n: u64) -> Result<(), Box<dyn std::error::Error>> {
+fn fresh_seeds(n: u64, first: u64) -> Result<(), Box<dyn std::error::Error>> {
     println!("| family | seed | default / slerp + linear (rotation, translation) | default / paper (rotation) | default / best fixed: rotation (best) | translation (best) | the default's choices |");
     println!("|---|---|---|---|---|---|---|");
-    for k in 0..n {
-        for f in fresh(k) {
+    for seed in first..first + n {
+        for f in fresh(seed) {
             let auto = evaluate(&f, &Method::Spline(Configuration::auto()))?;
             let floor = evaluate(&f, &Method::SlerpLinear)?;
             let (mut br, mut bt) = ((f64::INFINITY, String::new()), (f64::INFINITY, String::new()));
@@ -78,7 +80,7 @@ fn fresh_seeds(n: u64) -> Result<(), Box<dyn std::error::Error>> {
             println!(
                 "| {} | {} | {:.3}, {:.3} | {:.3} | {:.3} ({}) | {:.3} ({}) | {} |",
                 f.name,
-                FRESH_SEED + k,
+                seed,
                 auto.rotation_deg / floor.rotation_deg,
                 auto.translation / floor.translation,
                 auto.rotation_deg / paper,

@@ -379,11 +379,10 @@ pub fn all() -> Vec<Family> {
 /// choice was tuned on.
 pub const FRESH_SEED: u64 = 90_000;
 
-/// Every generator of [`all`] (and CT-like scans at 5 positions) at seed `FRESH_SEED + k`: data
-/// the automatic choice was never tuned on, for the check that its floor is not an artefact of
-/// the committed seeds (`families seeds N`, `tests/families.rs`).
-pub fn fresh(k: u64) -> Vec<Family> {
-    let s = FRESH_SEED + k;
+/// Every generator of [`all`] (and CT-like scans at 5 positions) at seed `s` (from
+/// [`FRESH_SEED`] on): data the automatic choice was not tuned on, for the check that its floor
+/// is not an artefact of the committed seeds (`families seeds N [FIRST]`, `tests/families.rs`).
+pub fn fresh(s: u64) -> Vec<Family> {
     vec![
         ct_like("ct-like-5", 5, 2, 8, s),
         ct_like("ct-like-7", 7, 2, 8, s),

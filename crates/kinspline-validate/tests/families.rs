@@ -129,7 +129,7 @@ fn the_default_holds_its_floor_on_seeds_it_was_not_tuned_on() {
     let mut failures = Vec::new();
     let paper = Configuration::fixed("paper", kinspline::SplineOptions::paper());
     for k in 0..FRESH_SEEDS {
-        for f in fresh(k) {
+        for f in fresh(FRESH_SEED + k) {
             let auto = evaluate(&f, &Method::Spline(Configuration::auto())).unwrap();
             let floor = evaluate(&f, &Method::SlerpLinear).unwrap();
             let p = evaluate(&f, &Method::Spline(paper.clone())).unwrap();
