@@ -5,7 +5,7 @@
 //! (`scripts/peers.py`) see exactly the same numbers when the tables are written out
 //! (`cargo run -p kinspline-validate --example families`).
 
-use kinspline::slerp::{angle_between, slerp};
+use kinspline::slerp::{angle_between, same_hemisphere, slerp};
 use kinspline::{Error, KinematicSpline};
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use rand::{Rng, SeedableRng};
@@ -89,11 +89,7 @@ pub fn slerp_linear(times: &[f64], poses: &[Isometry3<f64>], t: f64) -> Isometry
     let u = ((t - times[i]) / (times[i + 1] - times[i])).clamp(0.0, 1.0);
     let (a, b) = (&poses[i], &poses[i + 1]);
     let d = a.translation.vector * (1.0 - u) + b.translation.vector * u;
-    let qb = if a.rotation.coords.dot(&b.rotation.coords) < 0.0 {
-        UnitQuaternion::new_unchecked(-b.rotation.into_inner())
-    } else {
-        b.rotation
-    };
+    let qb = same_hemisphere(&b.rotation, &a.rotation);
     Isometry3::from_parts(Translation3::from(d), slerp(&a.rotation, &qb, u))
 }
 

@@ -7,21 +7,20 @@
 //! velocity, which it carries into the long neighbouring segments; when those segments are not
 //! tested (an end segment, or every left-out key is one of a near-repeated pair and is predicted
 //! from its twin) the choice can take a candidate that misses the poses in between by more than
-//! 100° (issue 12: CT-like scans, 7 keys, one left out; `families seeds`). The norm of spline
-//! interpolation grows with the mesh ratio (de Boor, *A Practical Guide to Splines*, 1978,
-//! ch. IV–V: bounded on quasi-uniform meshes only), so the segments checked are those whose
-//! neighbourhood is uneven, and there the curve is compared with the geodesic between the
+//! 100° (issue 12: CT-like scans, 7 keys, one left out; `families seeds`). So around every
+//! such pair (see [`uneven_segments`]) the curve is compared with the geodesic between the
 //! segment's keys (shorter-arc slerp, straight line), relative to the largest step the keys make
-//! nearby.
+//! nearby. This is the project's own guard, measured on the generated families and the shared
+//! recordings (docs/validation.md), not a published criterion.
 //!
 //! Cost: at most [`EXCURSION_SEGMENTS`] segments per candidate, each built from the
 //! [`CV_WINDOW`](crate::selection::CV_WINDOW) keys on either side: a constant, like the
 //! leave-one-out's.
 
-use nalgebra::{Isometry3, UnitQuaternion};
+use nalgebra::Isometry3;
 
-use crate::selection::CV_WINDOW;
-use crate::slerp::{angle_between, slerp};
+use crate::selection::{spread, CV_WINDOW};
+use crate::slerp::{angle_between, same_hemisphere, slerp};
 use crate::{Error, KinematicSpline, SplineOptions};
 
 /// A candidate whose curve strays from the geodesic between two keys by more than this many
@@ -35,14 +34,15 @@ use crate::{Error, KinematicSpline, SplineOptions};
 /// arc strays half its chord from it only as a half circle between two keys.
 pub const EXCURSION_LIMIT: f64 = 0.5;
 
-/// A segment is checked when the longest and the shortest of it and its neighbours differ by
-/// more than this ratio: the same ratio up to which the guarded tangents keep the weighted rule
-/// ([`SPACING_GUARD`](crate::SPACING_GUARD)), below which every candidate's tangents
-/// stay bounded by the neighbouring chords.
+/// A segment is a near-repeated pair ([`uneven_segments`]) when it is shorter than each
+/// neighbour by more than this ratio and the pose changes across it faster than across either
+/// neighbour by more than this ratio: the same ratio up to which the guarded tangents keep the
+/// weighted rule ([`SPACING_GUARD`](crate::SPACING_GUARD)), below which every candidate's
+/// tangents stay bounded by the neighbouring chords.
 pub const SPACING_CONTRAST: f64 = 3.0;
 
-/// Most segments checked per candidate, spread symmetrically over those with uneven spacing
-/// (as many as leave-one-out's folds, [`CV_FOLDS`](crate::selection::CV_FOLDS)).
+/// Most segments checked per candidate, spread symmetrically over those around near-repeated
+/// pairs (as many as leave-one-out's folds, [`CV_FOLDS`](crate::selection::CV_FOLDS)).
 pub const EXCURSION_SEGMENTS: usize = 60;
 
 /// Interior samples per checked segment (at `k / (n + 1)` of the segment): the excursion of a
@@ -130,21 +130,6 @@ pub fn uneven_segments(times: &[f64], poses: &[Isometry3<f64>]) -> Vec<usize> {
     spread(&near, EXCURSION_SEGMENTS)
 }
 
-/// At most `cap` of `items`, evenly spread and closed under the mirror `k ↦ len − 1 − k` of
-/// their positions (so that reversed keys check the mirrored segments).
-fn spread(items: &[usize], cap: usize) -> Vec<usize> {
-    let m = items.len();
-    if m <= cap {
-        return items.to_vec();
-    }
-    let half = cap / 2;
-    let mut at: Vec<usize> =
-        (0..half).flat_map(|k| [k * (m - 1) / (2 * half - 1), m - 1 - k * (m - 1) / (2 * half - 1)]).collect();
-    at.sort_unstable();
-    at.dedup();
-    at.into_iter().map(|k| items[k]).collect()
-}
-
 /// The excursion of the curve `options` builds on the keys, over `segments` (from
 /// [`uneven_segments`]); each segment's curve is built from the [`CV_WINDOW`] keys on either
 /// side of it. A candidate that fails to build there strays without bound (infinite excursion).
@@ -163,18 +148,16 @@ pub fn excursion(
             return Ok(Excursion { rotation: f64::INFINITY, translation: f64::INFINITY });
         };
         let (a, b) = (&poses[i], &poses[i + 1]);
-        let scale = largest_step_near(poses, i);
-        let q: Vec<f64> = (1..=EXCURSION_SAMPLES)
-            .map(|k| times[i] + (times[i + 1] - times[i]) * k as f64 / (EXCURSION_SAMPLES + 1) as f64)
-            .collect();
-        for (u, p) in q.iter().map(|&t| (t - times[i]) / (times[i + 1] - times[i])).zip(s.poses(&q)?) {
-            let geodesic = shorter_slerp(&a.rotation, &b.rotation, u);
-            let line = a.translation.vector.lerp(&b.translation.vector, u);
-            let dr = angle_between(&p.rotation, &geodesic);
-            let dt = (p.translation.vector - line).norm();
-            let size = a.translation.vector.norm().max(b.translation.vector.norm()) + scale.1;
-            worst.rotation = worst.rotation.max(relative(dr, scale.0, ROUNDING));
-            worst.translation = worst.translation.max(relative(dt, scale.1, ROUNDING * size));
+        let (qb, h) = (same_hemisphere(&b.rotation, &a.rotation), times[i + 1] - times[i]);
+        let (step_r, step_t) = largest_step_near(poses, i);
+        let size = a.translation.vector.norm().max(b.translation.vector.norm()) + step_t;
+        let u: Vec<f64> = (1..=EXCURSION_SAMPLES).map(|k| k as f64 / (EXCURSION_SAMPLES + 1) as f64).collect();
+        let q: Vec<f64> = u.iter().map(|u| times[i] + u * h).collect();
+        for (&u, p) in u.iter().zip(s.poses(&q)?) {
+            let dr = angle_between(&p.rotation, &slerp(&a.rotation, &qb, u));
+            let dt = (p.translation.vector - a.translation.vector.lerp(&b.translation.vector, u)).norm();
+            worst.rotation = worst.rotation.max(relative(dr, step_r, ROUNDING));
+            worst.translation = worst.translation.max(relative(dt, step_t, ROUNDING * size));
         }
     }
     Ok(worst)
@@ -198,19 +181,10 @@ fn largest_step_near(poses: &[Isometry3<f64>], i: usize) -> (f64, f64) {
     })
 }
 
-/// Slerp along the shorter arc (`q` and `−q` are one rotation; Shoemake 1985, §3).
-fn shorter_slerp(a: &UnitQuaternion<f64>, b: &UnitQuaternion<f64>, u: f64) -> UnitQuaternion<f64> {
-    if a.coords.dot(&b.coords) < 0.0 {
-        slerp(a, &UnitQuaternion::new_unchecked(-b.into_inner()), u)
-    } else {
-        slerp(a, b, u)
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-    use nalgebra::{Translation3, Vector3};
+    use nalgebra::{Translation3, UnitQuaternion, Vector3};
 
     fn keys(times: &[f64], angle: impl Fn(usize) -> f64) -> Vec<Isometry3<f64>> {
         (0..times.len())

@@ -192,21 +192,24 @@ pub struct Score {
 /// the run starting at `j` mirrored onto the one ending at `n − 1 − j`, so reversed keys are
 /// scored alike). With `run = 1` these are the left-out keys of leave-one-out.
 fn folds(n: usize, run: usize) -> Vec<usize> {
-    let starts = n - 1 - run;
     let cap = if run > 1 { GAP_FOLDS } else { CV_FOLDS };
-    if starts <= cap {
-        return (1..=starts).collect();
+    spread(&(1..n - run).collect::<Vec<_>>(), cap)
+}
+
+/// At most `cap` of `items`, evenly spread and closed under the mirror `k ↦ len − 1 − k` of
+/// their positions (so that reversed keys give the mirrored set); all of them if they are at
+/// most `cap`.
+pub(crate) fn spread(items: &[usize], cap: usize) -> Vec<usize> {
+    let m = items.len();
+    if m <= cap {
+        return items.to_vec();
     }
     let half = cap / 2;
-    let mut f: Vec<usize> = (0..half)
-        .flat_map(|k| {
-            let j = 1 + k * (starts - 1) / (2 * half - 1);
-            [j, n - run - j]
-        })
-        .collect();
-    f.sort_unstable();
-    f.dedup();
-    f
+    let mut at: Vec<usize> =
+        (0..half).flat_map(|k| [k * (m - 1) / (2 * half - 1), m - 1 - k * (m - 1) / (2 * half - 1)]).collect();
+    at.sort_unstable();
+    at.dedup();
+    at.into_iter().map(|k| items[k]).collect()
 }
 
 /// Scores every candidate on the keys and returns the scores, best first: leave-one-out,
@@ -286,12 +289,6 @@ pub fn cross_validate_runs(
 /// Whether `a`'s per-fold errors are lower than `b`'s by more than [`CLEAR_WIN`] standard errors
 /// of the paired differences (a paired one-sided test).
 fn wins_clearly(a: &[f64], b: &[f64]) -> bool {
-    wins_by(a, b, CLEAR_WIN)
-}
-
-/// Whether `a`'s per-fold errors are lower than `b`'s by more than `margin` standard errors of
-/// the paired differences.
-fn wins_by(a: &[f64], b: &[f64], margin: f64) -> bool {
     let k = a.len();
     if k == 0 || k != b.len() {
         return false;
@@ -299,7 +296,7 @@ fn wins_by(a: &[f64], b: &[f64], margin: f64) -> bool {
     let d: Vec<f64> = a.iter().zip(b).map(|(x, y)| x - y).collect();
     let mean = d.iter().sum::<f64>() / k as f64;
     let var = if k > 1 { d.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (k - 1) as f64 } else { 0.0 };
-    mean < 0.0 && -mean > margin * (var / k as f64).sqrt()
+    mean < 0.0 && -mean > CLEAR_WIN * (var / k as f64).sqrt()
 }
 
 /// The rule of one part (rotation or translation): the best mean; with fewer than

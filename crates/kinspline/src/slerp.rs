@@ -114,8 +114,18 @@ pub fn make_hemisphere_continuous(qs: &mut [UnitQuaternion<f64>]) -> usize {
     flipped
 }
 
-/// `q` with the sign that puts it in the hemisphere of `reference`.
-pub(crate) fn same_hemisphere(q: &UnitQuaternion<f64>, reference: &UnitQuaternion<f64>) -> UnitQuaternion<f64> {
+/// `q` with the sign that puts it in the hemisphere of `reference` (`q` and `−q` are one
+/// rotation; a slerp from `reference` to the result takes the shorter arc, Shoemake 1985, §3).
+///
+/// ```
+/// use kinspline::slerp::{same_hemisphere, slerp};
+/// use nalgebra::{UnitQuaternion, Vector3};
+/// let q = UnitQuaternion::from_scaled_axis(Vector3::new(0.0, 0.0, 0.4));
+/// let flipped = UnitQuaternion::new_unchecked(-q.into_inner());
+/// let half = slerp(&UnitQuaternion::identity(), &same_hemisphere(&flipped, &UnitQuaternion::identity()), 0.5);
+/// assert!((half.angle() - 0.2).abs() < 1e-12);
+/// ```
+pub fn same_hemisphere(q: &UnitQuaternion<f64>, reference: &UnitQuaternion<f64>) -> UnitQuaternion<f64> {
     if q.coords.dot(&reference.coords) < 0.0 {
         UnitQuaternion::new_unchecked(-q.into_inner())
     } else {
