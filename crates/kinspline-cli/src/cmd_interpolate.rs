@@ -643,6 +643,9 @@ fn explain_table(c: &kinspline::selection::Choice) -> String {
         "translation",
         "excursion"
     );
+    if c.segments_untested {
+        s.push_str("  every left-out key sits next to a near-repeated twin, so no fold tested the curve inside a segment: plain interpolation (rounded) for both parts\n");
+    }
     for sc in &c.scores {
         let mut mark = String::new();
         if sc.name == c.rotation_from {

@@ -371,3 +371,28 @@ fn explain_shows_the_excursion_that_keeps_a_straying_candidate_out() {
     assert!(excursion > kinspline::excursion::EXCURSION_LIMIT, "{c2}");
     assert!(!c2.contains('←'), "{c2}");
 }
+
+#[test]
+fn explain_says_when_no_left_out_key_tests_a_segment() {
+    // Four scans, a near-repeated pair at each end of one long segment: each left-out key is
+    // predicted from its twin, and the choice says so and takes plain interpolation.
+    let d = tempfile::tempdir().unwrap();
+    let keys = d.path().join("scans.csv");
+    let mut text = String::from("flexion,qw,qx,qy,qz,x,y,z\n");
+    for (t, deg) in [(-19.6, -12.0), (-18.0, -9.0), (32.5, 20.0), (33.7, 24.0)] {
+        let a = f64::to_radians(deg);
+        text += &format!("{t},{},0,0,{},{},0,0\n", (a / 2.0).cos(), (a / 2.0).sin(), 10.0 * a);
+    }
+    std::fs::write(&keys, text).unwrap();
+    let out = kinspline()
+        .args(["interpolate", keys.to_str().unwrap(), "--by", "flexion", "--step", "1", "-o", "-", "--explain"])
+        .assert()
+        .success()
+        .get_output()
+        .stderr
+        .clone();
+    let err = String::from_utf8(out).unwrap();
+    assert!(err.contains("no fold tested the curve inside a segment"), "{err}");
+    let rounded = err.lines().find(|l| l.trim_start().starts_with("rounded ")).expect("a rounded row");
+    assert!(rounded.contains("← rotation") && rounded.contains("← translation"), "{err}");
+}

@@ -280,8 +280,10 @@ impl Spline {
     /// cross-validation table (mean rotation error in rad, mean translation error, the combined
     /// score, best first, one row per candidate; each candidate's excursion around near-repeated
     /// parameter values, relative to the largest key step nearby, above which it cannot be
-    /// chosen; and which candidate each part was taken from); for a fixed preset the preset's
-    /// name and ``table`` None.
+    /// chosen; and which candidate each part was taken from), and ``segments_untested``: True
+    /// when every left-out key sat next to a near-repeated twin, so that no fold tested a
+    /// segment's inside and both parts are plain interpolation; for a fixed preset the preset's
+    /// name, ``table`` None and ``segments_untested`` False.
     #[getter]
     fn choice<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let d = PyDict::new(py);
@@ -313,11 +315,12 @@ impl Spline {
                     Ok(r)
                 })
                 .collect::<PyResult<Vec<_>>>()?;
-            Some(rows)
+            Some((rows, choice.segments_untested))
         } else {
             None
         };
-        d.set_item("table", table)?;
+        d.set_item("table", table.as_ref().map(|t| t.0.clone()))?;
+        d.set_item("segments_untested", table.as_ref().is_some_and(|t| t.1))?;
         Ok(d)
     }
 

@@ -212,6 +212,22 @@ def test_choice_refuses_a_candidate_that_strays_around_near_repeated_values():
     rows = {row["name"]: row for row in c["table"]}
     assert rows["c2"]["rotation_excursion"] > 0.5 and not rows["c2"]["rotation_chosen"]
     assert rows["rounded"]["rotation_excursion"] < 0.5
+    assert not c["segments_untested"]
+
+
+def test_choice_is_plain_interpolation_when_every_left_out_key_has_a_twin():
+    # Four scans, a near-repeated pair at each end of one long segment: no left-out key tests
+    # the long segment, so the choice takes plain interpolation (with rounded corners).
+    times = np.array([-19.6, -18.0, 32.5, 33.7])
+    deg = np.array([-12.0, -9.0, 20.0, 24.0])
+    half = np.radians(deg) / 2
+    q = np.stack([np.cos(half), 0 * half, 0 * half, np.sin(half)], -1)
+    d = np.stack([10 * np.radians(deg), 0 * deg, 0 * deg], -1)
+    c = kinspline.Spline(times, q, d).choice
+    assert c["segments_untested"]
+    assert c["name"] == "rounded-slerp+rounded-linear"
+    chosen = [row["name"] for row in c["table"] if row["rotation_chosen"] and row["translation_chosen"]]
+    assert chosen == ["rounded"]
 
 
 def test_threads_evaluating_one_spline_get_the_serial_results(keys):

@@ -7,7 +7,8 @@
 //!
 //! Leave-one-out cannot see the segments it does not test; where the spacing is uneven a
 //! candidate whose curve strays far from the geodesic between two keys is not chosen for that
-//! part ([`crate::excursion`]).
+//! part ([`crate::excursion`]); where every left-out key sits next to a near-repeated twin, no
+//! fold tests a segment's inside and the choice is plain interpolation.
 //!
 //! To stay O(N) the left-out keys are at most [`CV_FOLDS`], evenly spread over the interior,
 //! and each prediction uses the [`CV_WINDOW`] keys on either side of the left-out one.
@@ -341,6 +342,22 @@ fn pick_among(scores: &[Score], part: fn(&Score) -> (f64, &[f64]), eligible: fn(
         .or(Some(base))
 }
 
+/// Whether some left-out key of leave-one-out ([`folds`]) lies between neighbours whose spacings
+/// differ by at most [`SPACING_CONTRAST`](crate::excursion::SPACING_CONTRAST): predicted from the
+/// keys around it, it tests the curve inside a segment. A key whose one neighbour is far closer
+/// than the other (a member of a near-repeated pair) is predicted from its twin, which tests only
+/// the curve next to a key; when every left-out key is such a member (four CT-like scans, a
+/// near-repeated pair at each end of one long segment: `families seeds`), the best leave-one-out
+/// score says nothing of the long segments, where the C² spline missed held-out scans by 20°
+/// against plain interpolation's 4°.
+fn any_fold_between_keys(times: &[f64]) -> bool {
+    let c = crate::excursion::SPACING_CONTRAST;
+    folds(times.len(), 1).into_iter().any(|j| {
+        let (a, b) = (times[j] - times[j - 1], times[j + 1] - times[j]);
+        a.max(b) <= c * a.min(b)
+    })
+}
+
 /// Fills in each score's [`Excursion`] over the keys' uneven segments.
 fn check_excursions(
     times: &[f64],
@@ -375,11 +392,23 @@ pub struct Choice {
     pub scores: Vec<Score>,
     /// Number of left-out keys.
     pub folds: usize,
+    /// Every left-out key was a member of a near-repeated pair, predicted from its twin: no fold
+    /// tested the curve inside a segment, so both parts are plain interpolation (`rounded`)
+    /// whatever the scores ([`choose_explained`]).
+    pub segments_untested: bool,
 }
 
 impl Choice {
     fn fixed(name: &str, options: SplineOptions) -> Self {
-        Choice { name: name.into(), options, rotation_from: "", translation_from: "", scores: Vec::new(), folds: 0 }
+        Choice {
+            name: name.into(),
+            options,
+            rotation_from: "",
+            translation_from: "",
+            scores: Vec::new(),
+            folds: 0,
+            segments_untested: false,
+        }
     }
 }
 
@@ -410,7 +439,9 @@ pub fn choose_for(
 /// left-out keys ([`cross_validate`]); the rotation and the translation are chosen separately
 /// (the body origin's curve does not depend on the rotation), each by `pick`: the robust
 /// family's best unless another candidate wins clearly. The chosen parts are combined into one
-/// configuration (not-a-knot ends for its C² parts).
+/// configuration (not-a-knot ends for its C² parts). When every left-out key is a member of a
+/// near-repeated pair ([`Choice::segments_untested`]), the scores test no segment's inside and
+/// both parts are plain interpolation (`rounded`).
 pub fn choose_explained(times: &[f64], poses: &[Isometry3<f64>], closure: crate::Closure) -> Result<Choice, Error> {
     choose_with(times, poses, closure, 1)
 }
@@ -447,8 +478,18 @@ fn choose_with(times: &[f64], poses: &[Isometry3<f64>], closure: crate::Closure,
         check_excursions(times, poses, &c, &mut scores)?;
     }
     let folds = scores.first().map_or(0, |s| s.rotation_folds.len());
-    let r = pick(&scores, |s| (s.rotation, &s.rotation_folds), Excursion::rotation_ok).map(|s| s.name);
-    let t = pick(&scores, |s| (s.translation, &s.translation_folds), Excursion::translation_ok).map(|s| s.name);
+    // Runs of left-out keys test the curve across gaps of their own length; single left-out keys
+    // that all sit next to a twin test none inside a segment.
+    let segments_untested = run == 1 && !any_fold_between_keys(times);
+    let (r, t) = if segments_untested {
+        let plain = scores.iter().find(|s| s.name == "rounded").map(|s| s.name);
+        (plain, plain)
+    } else {
+        (
+            pick(&scores, |s| (s.rotation, &s.rotation_folds), Excursion::rotation_ok).map(|s| s.name),
+            pick(&scores, |s| (s.translation, &s.translation_folds), Excursion::translation_ok).map(|s| s.name),
+        )
+    };
     let (Some(r), Some(t)) = (r, t) else {
         return Ok(Choice::fixed("robust (no candidate built)", robust(0.0)));
     };
@@ -491,6 +532,7 @@ fn choose_with(times: &[f64], poses: &[Isometry3<f64>], closure: crate::Closure,
         translation_from: t,
         scores,
         folds,
+        segments_untested,
     })
 }
 
@@ -636,6 +678,39 @@ mod tests {
         assert_eq!(c.options.ends == EndCondition::NotAKnot, cubic, "{c:?}");
         assert_eq!(c.scores.len(), auto_candidates().len());
         assert_eq!(c.folds, 5);
+    }
+
+    #[test]
+    fn twins_at_both_ends_of_one_long_segment_give_plain_interpolation() {
+        // Four scans: a near-repeated pair at each end of one long segment. Both left-out keys
+        // are predicted from their twins, so no fold tests the long segment.
+        // The poses follow a smooth curve, on which a C² spline predicts each twin best; the
+        // rule gives that up, as the folds cannot tell a smooth curve from the CT-like scans
+        // whose long segment the C² spline misses (`families seeds`, docs/validation.md).
+        let times = [-19.6, -18.0, 32.5, 33.7];
+        let poses: Vec<_> = times
+            .iter()
+            .map(|&t: &f64| {
+                let bend = 0.01 * t * t;
+                Isometry3::new(
+                    Vector3::new(0.3 * t, bend, 0.0),
+                    Vector3::new((0.6 * t).to_radians(), (0.5 * bend).to_radians(), 0.0),
+                )
+            })
+            .collect();
+        let c = choose_explained(&times, &poses, crate::Closure::Open).unwrap();
+        assert!(c.segments_untested, "{c:?}");
+        assert_eq!(
+            (c.rotation_from, c.translation_from, c.name.as_str()),
+            ("rounded", "rounded", "rounded-slerp+rounded-linear")
+        );
+        // The rule decides: the scores alone would take another rotation.
+        let r = pick(&c.scores, |s| (s.rotation, &s.rotation_folds), Excursion::rotation_ok).unwrap();
+        assert_ne!(r.name, "rounded", "{:?}", c.scores);
+        // Move the second twin to the middle: its fold tests a segment, and the rule is off.
+        let mut spaced = times;
+        spaced[1] = 7.0;
+        assert!(!choose_explained(&spaced, &poses, crate::Closure::Open).unwrap().segments_untested);
     }
 
     #[test]
