@@ -644,7 +644,10 @@ fn explain_table(c: &kinspline::selection::Choice) -> String {
         "excursion"
     );
     if c.segments_untested {
-        s.push_str("  every left-out key sits next to a near-repeated twin, so no fold tested the curve inside a segment: plain interpolation (rounded) for both parts\n");
+        s.push_str(&format!(
+            "  fewer than {} left-out keys test the curve inside a segment (the others sit next to a near-repeated twin): plain interpolation (rounded) for both parts\n",
+            kinspline::selection::MIN_SEGMENT_FOLDS
+        ));
     }
     for sc in &c.scores {
         let mut mark = String::new();

@@ -352,7 +352,17 @@ fn explain_shows_the_excursion_that_keeps_a_straying_candidate_out() {
     let d = tempfile::tempdir().unwrap();
     let keys = d.path().join("scans.csv");
     let mut text = String::from("flexion,qw,qx,qy,qz,x,y,z\n");
-    for (t, deg) in [(-34.0, -30.0), (-0.2, 2.0), (0.2, -8.0), (11.2, 14.0), (11.6, 6.0), (35.1, 30.0)] {
+    // Two scans away from the pairs, so that two left-out keys test the curve inside a segment.
+    for (t, deg) in [
+        (-34.0, -30.0),
+        (-20.0, -18.0),
+        (-0.2, 2.0),
+        (0.2, -8.0),
+        (11.2, 14.0),
+        (11.6, 6.0),
+        (23.0, 22.0),
+        (35.1, 30.0),
+    ] {
         let a = f64::to_radians(deg);
         text += &format!("{t},{},0,0,{},{},0,0\n", (a / 2.0).cos(), (a / 2.0).sin(), 10.0 * a);
     }
@@ -370,6 +380,7 @@ fn explain_shows_the_excursion_that_keeps_a_straying_candidate_out() {
     let excursion: f64 = c2.split_whitespace().nth(3).unwrap().split('/').next().unwrap().parse().unwrap();
     assert!(excursion > kinspline::excursion::EXCURSION_LIMIT, "{c2}");
     assert!(!c2.contains('←'), "{c2}");
+    assert!(!err.contains("left-out keys test the curve inside a segment"), "{err}");
 }
 
 #[test]
@@ -392,7 +403,7 @@ fn explain_says_when_no_left_out_key_tests_a_segment() {
         .stderr
         .clone();
     let err = String::from_utf8(out).unwrap();
-    assert!(err.contains("no fold tested the curve inside a segment"), "{err}");
+    assert!(err.contains("left-out keys test the curve inside a segment"), "{err}");
     let rounded = err.lines().find(|l| l.trim_start().starts_with("rounded ")).expect("a rounded row");
     assert!(rounded.contains("← rotation") && rounded.contains("← translation"), "{err}");
 }

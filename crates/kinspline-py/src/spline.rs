@@ -281,8 +281,8 @@ impl Spline {
     /// score, best first, one row per candidate; each candidate's excursion around near-repeated
     /// parameter values, relative to the largest key step nearby, above which it cannot be
     /// chosen; and which candidate each part was taken from), and ``segments_untested``: True
-    /// when every left-out key sat next to a near-repeated twin, so that no fold tested a
-    /// segment's inside and both parts are plain interpolation; for a fixed preset the preset's
+    /// when fewer than two left-out keys tested a segment's inside (the others sat next to a
+    /// near-repeated twin), so that both parts are plain interpolation; for a fixed preset the preset's
     /// name, ``table`` None and ``segments_untested`` False.
     #[getter]
     fn choice<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {

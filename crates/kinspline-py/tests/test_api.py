@@ -203,8 +203,9 @@ def test_pickling_rebuilds_the_same_spline(keys, keywords):
 def test_choice_refuses_a_candidate_that_strays_around_near_repeated_values():
     # Scans against a measured angle: a near-repeated pair 0.4 apart whose postures differ by
     # 10°, long segments around it. The C² spline strays far between the keys there.
-    times = np.array([-34.0, -0.2, 0.2, 11.2, 11.6, 35.1])
-    deg = np.array([-30.0, 2.0, -8.0, 14.0, 6.0, 30.0])
+    # Two scans away from the pairs, so that two left-out keys test the curve inside a segment.
+    times = np.array([-34.0, -20.0, -0.2, 0.2, 11.2, 11.6, 23.0, 35.1])
+    deg = np.array([-30.0, -18.0, 2.0, -8.0, 14.0, 6.0, 22.0, 30.0])
     half = np.radians(deg) / 2
     q = np.stack([np.cos(half), 0 * half, 0 * half, np.sin(half)], -1)
     d = np.stack([10 * np.radians(deg), 0 * deg, 0 * deg], -1)

@@ -359,6 +359,7 @@ pub fn long_gaps(seed: u64) -> Family {
 /// Every family of issue 12, from fixed seeds.
 pub fn all() -> Vec<Family> {
     vec![
+        ct_like("ct-like-5", 5, 2, 8, 1210),
         ct_like("ct-like-7", 7, 2, 8, 1201),
         ct_like("ct-like-11", 11, 3, 8, 1202),
         heavy_tailed_jitter(1203),
@@ -371,7 +372,7 @@ pub fn all() -> Vec<Family> {
     ]
 }
 
-/// First seed of [`fresh`]: far from the seeds [`all`] uses (1201–1209), which the automatic
+/// First seed of [`fresh`]: far from the seeds [`all`] uses (1201–1210), which the automatic
 /// choice was tuned on.
 pub const FRESH_SEED: u64 = 90_000;
 

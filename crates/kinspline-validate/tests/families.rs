@@ -114,22 +114,26 @@ fn the_default_holds_on_every_generated_family() {
     assert!(failures.is_empty(), "{failures:#?}");
 }
 
-/// Seeds of every generator the default was not tuned on (`FRESH_SEED` onwards).
+/// Seeds of every generator the default was not tuned on: six from each first seed. The first
+/// set (`FRESH_SEED`) found the CT-like failure of stop 26 (8×); 95000 and 97000, run after
+/// that fix, found the five-scan failures (up to 2.3×) fixed in stop 27 and stay here to keep
+/// them fixed. 99000 and 101000 judged that fix unseen (docs/validation.md).
 const FRESH_SEEDS: u64 = 6;
+const FRESH_SETS: [u64; 3] = [FRESH_SEED, 95_000, 97_000];
 
 /// Bound on the default against the floor at the fresh seeds. The 2 % holds on the
-/// committed seeds; at fresh ones it is missed by up to 5 % (docs/validation.md lists each
+/// committed seeds; at fresh ones it is missed by up to 5.3 % (docs/validation.md lists each
 /// case: noisy capture's body origin, CT-like rotations), and this bound keeps a failure of the
-/// kind these seeds found, a default 8× worse than slerp + linear on CT-like scans, from coming
-/// back unnoticed.
+/// kind these seeds found, a default 8× (seven scans) or 2.3× (five) worse than slerp + linear
+/// on CT-like scans, from coming back unnoticed.
 const FRESH_MARGIN: f64 = 1.10;
 
 #[test]
 fn the_default_holds_its_floor_on_seeds_it_was_not_tuned_on() {
     let mut failures = Vec::new();
     let paper = Configuration::fixed("paper", kinspline::SplineOptions::paper());
-    for k in 0..FRESH_SEEDS {
-        for f in fresh(FRESH_SEED + k) {
+    for seed in FRESH_SETS.into_iter().flat_map(|first| first..first + FRESH_SEEDS) {
+        for f in fresh(seed) {
             let auto = evaluate(&f, &Method::Spline(Configuration::auto())).unwrap();
             let floor = evaluate(&f, &Method::SlerpLinear).unwrap();
             let p = evaluate(&f, &Method::Spline(paper.clone())).unwrap();
@@ -140,14 +144,10 @@ fn the_default_holds_its_floor_on_seeds_it_was_not_tuned_on() {
             ];
             println!(
                 "{} seed {}: default / floor {:.3} {:.3}, / paper {:.3}",
-                f.name,
-                FRESH_SEED + k,
-                ratios[0],
-                ratios[1],
-                ratios[2]
+                f.name, seed, ratios[0], ratios[1], ratios[2]
             );
             if ratios.iter().any(|&r| r > FRESH_MARGIN) {
-                failures.push(format!("{} seed {}: {ratios:?} ({:?})", f.name, FRESH_SEED + k, auto.choices));
+                failures.push(format!("{} seed {seed}: {ratios:?} ({:?})", f.name, auto.choices));
             }
         }
     }

@@ -7,8 +7,9 @@
 //!
 //! Leave-one-out cannot see the segments it does not test; where the spacing is uneven a
 //! candidate whose curve strays far from the geodesic between two keys is not chosen for that
-//! part ([`crate::excursion`]); where every left-out key sits next to a near-repeated twin, no
-//! fold tests a segment's inside and the choice is plain interpolation.
+//! part ([`crate::excursion`]); where fewer than [`MIN_SEGMENT_FOLDS`] left-out keys test a
+//! segment's inside (the others sit next to a near-repeated twin), the choice is plain
+//! interpolation.
 //!
 //! To stay O(N) the left-out keys are at most [`CV_FOLDS`], evenly spread over the interior,
 //! and each prediction uses the [`CV_WINDOW`] keys on either side of the left-out one.
@@ -342,20 +343,31 @@ fn pick_among(scores: &[Score], part: fn(&Score) -> (f64, &[f64]), eligible: fn(
         .or(Some(base))
 }
 
-/// Whether some left-out key of leave-one-out ([`folds`]) lies between neighbours whose spacings
+/// Fewest left-out keys that must test the curve inside a segment ([`folds_inside_segments`])
+/// for the scores to choose: two, the fewest from which the noise of a win can be judged
+/// ([`wins_clearly`] compares a mean difference with its standard error, which one fold cannot
+/// give). Below it the choice is plain interpolation. On the CT-like families at 30 fresh seeds
+/// (`families seeds 6 90000 | 95000 | 97000 | 99000 | 101000`), requiring one such key instead
+/// of two left `ct-like-7` up to 13 % behind slerp + linear, chosen from one fold.
+pub const MIN_SEGMENT_FOLDS: usize = 2;
+
+/// How many left-out keys of leave-one-out ([`folds`]) lie between neighbours whose spacings
 /// differ by at most [`SPACING_CONTRAST`](crate::excursion::SPACING_CONTRAST): predicted from the
-/// keys around it, it tests the curve inside a segment. A key whose one neighbour is far closer
-/// than the other (a member of a near-repeated pair) is predicted from its twin, which tests only
-/// the curve next to a key; when every left-out key is such a member (four CT-like scans, a
-/// near-repeated pair at each end of one long segment: `families seeds`), the best leave-one-out
-/// score says nothing of the long segments, where the C² spline missed held-out scans by 20°
-/// against plain interpolation's 4°.
-fn any_fold_between_keys(times: &[f64]) -> bool {
+/// keys around it, such a key tests the curve inside a segment. A key whose one neighbour is far
+/// closer than the other (a member of a near-repeated pair) is predicted from its twin, which
+/// tests only the curve next to a key. When every left-out key is such a member (four CT-like
+/// scans, a near-repeated pair at each end of one long segment: `families seeds`), the best
+/// leave-one-out score says nothing of the long segment, where the C² spline missed held-out
+/// scans by 20° against plain interpolation's 4°.
+fn folds_inside_segments(times: &[f64]) -> usize {
     let c = crate::excursion::SPACING_CONTRAST;
-    folds(times.len(), 1).into_iter().any(|j| {
-        let (a, b) = (times[j] - times[j - 1], times[j + 1] - times[j]);
-        a.max(b) <= c * a.min(b)
-    })
+    folds(times.len(), 1)
+        .into_iter()
+        .filter(|&j| {
+            let (a, b) = (times[j] - times[j - 1], times[j + 1] - times[j]);
+            a.max(b) <= c * a.min(b)
+        })
+        .count()
 }
 
 /// Fills in each score's [`Excursion`] over the keys' uneven segments.
@@ -392,9 +404,9 @@ pub struct Choice {
     pub scores: Vec<Score>,
     /// Number of left-out keys.
     pub folds: usize,
-    /// Every left-out key was a member of a near-repeated pair, predicted from its twin: no fold
-    /// tested the curve inside a segment, so both parts are plain interpolation (`rounded`)
-    /// whatever the scores ([`choose_explained`]).
+    /// Fewer than [`MIN_SEGMENT_FOLDS`] left-out keys tested the curve inside a segment (the
+    /// others were members of near-repeated pairs, predicted from their twins), so both parts
+    /// are plain interpolation (`rounded`) whatever the scores ([`choose_explained`]).
     pub segments_untested: bool,
 }
 
@@ -439,9 +451,9 @@ pub fn choose_for(
 /// left-out keys ([`cross_validate`]); the rotation and the translation are chosen separately
 /// (the body origin's curve does not depend on the rotation), each by `pick`: the robust
 /// family's best unless another candidate wins clearly. The chosen parts are combined into one
-/// configuration (not-a-knot ends for its C² parts). When every left-out key is a member of a
-/// near-repeated pair ([`Choice::segments_untested`]), the scores test no segment's inside and
-/// both parts are plain interpolation (`rounded`).
+/// configuration (not-a-knot ends for its C² parts). When fewer than [`MIN_SEGMENT_FOLDS`]
+/// left-out keys test a segment's inside (the others are members of near-repeated pairs,
+/// [`Choice::segments_untested`]), both parts are plain interpolation (`rounded`).
 pub fn choose_explained(times: &[f64], poses: &[Isometry3<f64>], closure: crate::Closure) -> Result<Choice, Error> {
     choose_with(times, poses, closure, 1)
 }
@@ -479,8 +491,8 @@ fn choose_with(times: &[f64], poses: &[Isometry3<f64>], closure: crate::Closure,
     }
     let folds = scores.first().map_or(0, |s| s.rotation_folds.len());
     // Runs of left-out keys test the curve across gaps of their own length; single left-out keys
-    // that all sit next to a twin test none inside a segment.
-    let segments_untested = run == 1 && !any_fold_between_keys(times);
+    // that sit next to a twin test none inside a segment.
+    let segments_untested = run == 1 && folds_inside_segments(times) < MIN_SEGMENT_FOLDS;
     let (r, t) = if segments_untested {
         let plain = scores.iter().find(|s| s.name == "rounded").map(|s| s.name);
         (plain, plain)
@@ -707,9 +719,8 @@ mod tests {
         // The rule decides: the scores alone would take another rotation.
         let r = pick(&c.scores, |s| (s.rotation, &s.rotation_folds), Excursion::rotation_ok).unwrap();
         assert_ne!(r.name, "rounded", "{:?}", c.scores);
-        // Move the second twin to the middle: its fold tests a segment, and the rule is off.
-        let mut spaced = times;
-        spaced[1] = 7.0;
+        // Evenly spread keys: both folds test a segment, and the rule is off.
+        let spaced = [-19.6, 0.0, 20.0, 33.7];
         assert!(!choose_explained(&spaced, &poses, crate::Closure::Open).unwrap().segments_untested);
     }
 
