@@ -643,12 +643,6 @@ fn explain_table(c: &kinspline::selection::Choice) -> String {
         "translation",
         "excursion"
     );
-    if c.segments_untested {
-        s.push_str(&format!(
-            "  fewer than {} left-out keys test the curve inside a segment (the others sit next to a near-repeated twin): plain interpolation (rounded) for both parts\n",
-            kinspline::selection::MIN_SEGMENT_FOLDS
-        ));
-    }
     for sc in &c.scores {
         let mut mark = String::new();
         if sc.name == c.rotation_from {
@@ -666,6 +660,17 @@ fn explain_table(c: &kinspline::selection::Choice) -> String {
             e.rotation,
             e.translation
         ));
+    }
+    if c.segments_untested {
+        s.push_str(&format!(
+            "  fewer than {} left-out keys test the curve inside a segment (the others sit next to a near-repeated twin): plain interpolation (rounded) for both parts\n",
+            kinspline::selection::MIN_SEGMENT_FOLDS
+        ));
+    }
+    for (part, moved) in [("rotation", c.plain_at_the_keys_spacing.0), ("translation", c.plain_at_the_keys_spacing.1)] {
+        if moved {
+            s.push_str(&format!("  {part}: plain interpolation (rounded), the better predictor at the keys' own spacing (extrapolated from one and two left-out keys)\n"));
+        }
     }
     s
 }

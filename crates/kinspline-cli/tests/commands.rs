@@ -407,3 +407,44 @@ fn explain_says_when_no_left_out_key_tests_a_segment() {
     let rounded = err.lines().find(|l| l.trim_start().starts_with("rounded ")).expect("a rounded row");
     assert!(rounded.contains("← rotation") && rounded.contains("← translation"), "{err}");
 }
+
+#[test]
+fn explain_says_when_plain_interpolation_wins_at_the_keys_spacing() {
+    // A thigh-like cluster at 48 Hz whose origin carries 0.5 mm of noise (a fixed xorshift
+    // sequence through Box–Muller): leave-one-out favours a spline at doubled spacing, and the
+    // extrapolation to the keys' own spacing keeps plain interpolation for the origin.
+    let mut state: u64 = 0x9E37_79B9_7F4A_7C15;
+    let mut uniform = move || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        (state >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let mut normal = move || (-2.0 * (1.0 - uniform()).ln()).sqrt() * (std::f64::consts::TAU * uniform()).cos();
+    let d = tempfile::tempdir().unwrap();
+    let keys = d.path().join("thigh.csv");
+    let mut text = String::from("time,qw,qx,qy,qz,x,y,z\n");
+    let tau = std::f64::consts::TAU;
+    for i in (0..=720).step_by(5) {
+        let t = i as f64 / 240.0;
+        let half = 0.5 * (0.44 * (tau * t).sin() + 0.1 * (2.0 * tau * t + 0.5).sin());
+        let hip = [1200.0 * t, 20.0 * (2.0 * tau * t).sin(), 900.0 + 25.0 * (2.0 * tau * t).cos()];
+        let [x, y, z] = hip.map(|v| v + 0.5 * normal());
+        text += &format!("{t},{},0,0,{},{x},{y},{z}\n", half.cos(), half.sin());
+    }
+    std::fs::write(&keys, text).unwrap();
+    let out = kinspline()
+        .args(["interpolate", keys.to_str().unwrap(), "--rate", "240", "-o", "-", "--explain"])
+        .assert()
+        .success()
+        .get_output()
+        .stderr
+        .clone();
+    let err = String::from_utf8(out).unwrap();
+    assert!(
+        err.contains("translation: plain interpolation (rounded), the better predictor at the keys' own spacing"),
+        "{err}"
+    );
+    let rounded = err.lines().find(|l| l.trim_start().starts_with("rounded ")).expect("a rounded row");
+    assert!(rounded.contains("← translation"), "{err}");
+}

@@ -282,8 +282,11 @@ impl Spline {
     /// parameter values, relative to the largest key step nearby, above which it cannot be
     /// chosen; and which candidate each part was taken from), and ``segments_untested``: True
     /// when fewer than two left-out keys tested a segment's inside (the others sat next to a
-    /// near-repeated twin), so that both parts are plain interpolation; for a fixed preset the preset's
-    /// name, ``table`` None and ``segments_untested`` False.
+    /// near-repeated twin), so that both parts are plain interpolation;
+    /// ``plain_at_the_keys_spacing``: ``{"rotation": bool, "translation": bool}``, True for a
+    /// part moved to plain interpolation because it predicts better at the keys' own spacing
+    /// (extrapolated from one and two left-out keys); for a fixed preset the preset's
+    /// name, ``table`` None and both flags False.
     #[getter]
     fn choice<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let d = PyDict::new(py);
@@ -315,12 +318,17 @@ impl Spline {
                     Ok(r)
                 })
                 .collect::<PyResult<Vec<_>>>()?;
-            Some((rows, choice.segments_untested))
+            Some((rows, choice.segments_untested, choice.plain_at_the_keys_spacing))
         } else {
             None
         };
         d.set_item("table", table.as_ref().map(|t| t.0.clone()))?;
         d.set_item("segments_untested", table.as_ref().is_some_and(|t| t.1))?;
+        let spacing = table.as_ref().map_or((false, false), |t| t.2);
+        let moved = PyDict::new(py);
+        moved.set_item("rotation", spacing.0)?;
+        moved.set_item("translation", spacing.1)?;
+        d.set_item("plain_at_the_keys_spacing", moved)?;
         Ok(d)
     }
 

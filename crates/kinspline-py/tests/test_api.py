@@ -216,6 +216,23 @@ def test_choice_refuses_a_candidate_that_strays_around_near_repeated_values():
     assert not c["segments_untested"]
 
 
+def test_choice_keeps_plain_interpolation_of_noisy_dense_capture():
+    # A 240 Hz thigh-like cluster kept at every 5th frame, with marker noise large against one
+    # frame's motion: a spline's win at doubled spacing (leave-one-out) is lost at the keys' own.
+    rng = np.random.default_rng(90002)
+    t = np.arange(0, 721, 5) / 240.0
+    flex = 0.44 * np.sin(2 * np.pi * t) + 0.1 * np.sin(4 * np.pi * t + 0.5)
+    half = flex / 2
+    q = np.stack([np.cos(half), 0 * half, 0 * half, np.sin(half)], -1)
+    hip = np.stack([1200 * t, 20 * np.sin(4 * np.pi * t), 900 + 25 * np.cos(4 * np.pi * t)], -1)
+    d = hip + rng.normal(0.0, 0.5, hip.shape)
+    c = kinspline.Spline(t, q, d).choice
+    assert c["plain_at_the_keys_spacing"]["translation"], c["name"]
+    assert c["name"].endswith("+rounded-linear")
+    chosen = [row["name"] for row in c["table"] if row["translation_chosen"]]
+    assert chosen == ["rounded"]
+
+
 def test_choice_is_plain_interpolation_when_every_left_out_key_has_a_twin():
     # Four scans, a near-repeated pair at each end of one long segment: no left-out key tests
     # the long segment, so the choice takes plain interpolation (with rounded corners).

@@ -15,7 +15,9 @@
 //! A listed gap that closes fails the test too, so the list stays true.
 
 use kinspline::TranslationMode;
-use kinspline_validate::families::{all, evaluate, fixed_configurations, fresh, Method, Outcome, FRESH_SEED};
+use kinspline_validate::families::{
+    all, evaluate, fixed_configurations, fresh, noisy_dense, Method, Outcome, FRESH_SEED,
+};
 use kinspline_validate::ledger::{parse, PeerRow};
 use kinspline_validate::Configuration;
 
@@ -122,8 +124,8 @@ const FRESH_SEEDS: u64 = 6;
 const FRESH_SETS: [u64; 3] = [FRESH_SEED, 95_000, 97_000];
 
 /// Bound on the default against the floor at the fresh seeds. The issue's 2 % holds on the
-/// committed seeds; at fresh ones it is missed by up to 5.3 % (docs/validation.md lists each
-/// case: noisy capture's body origin, CT-like rotations), and this bound keeps a failure of the
+/// committed seeds; at fresh ones it is missed by up to 4.1 % (docs/validation.md lists each
+/// case: CT-like rotations and origins), and this bound keeps a failure of the
 /// kind these seeds found, a default 8× (seven scans) or 2.3× (five) worse than slerp + linear
 /// on CT-like scans, from coming back unnoticed.
 const FRESH_MARGIN: f64 = 1.10;
@@ -152,4 +154,24 @@ fn the_default_holds_its_floor_on_seeds_it_was_not_tuned_on() {
         }
     }
     assert!(failures.is_empty(), "the default far behind its floor on unseen seeds:\n{}", failures.join("\n"));
+}
+
+/// Noisy dense capture at every fresh seed: the default's body origin within issue 12's 2 % of
+/// plain interpolation. Chosen by leave-one-out alone, the Catmull–Rom origin won at doubled
+/// spacing and was 4–5.5 % behind at the keys' own (`noisy-dense` at 90002, 90004, 90005,
+/// 95000, 95002); the extrapolation to the keys' spacing (`selection::MID_SEGMENT_BIAS`) keeps
+/// plain interpolation there.
+#[test]
+fn noisy_capture_keeps_plain_interpolation_of_the_origin() {
+    let mut failures = Vec::new();
+    for seed in FRESH_SETS.into_iter().flat_map(|first| first..first + FRESH_SEEDS) {
+        let f = noisy_dense(seed);
+        let auto = evaluate(&f, &Method::Spline(Configuration::auto())).unwrap();
+        let floor = evaluate(&f, &Method::SlerpLinear).unwrap();
+        let ratio = auto.translation / floor.translation;
+        if ratio > MARGIN {
+            failures.push(format!("seed {seed}: translation {ratio:.4} × slerp + linear ({:?})", auto.choices));
+        }
+    }
+    assert!(failures.is_empty(), "{failures:#?}");
 }

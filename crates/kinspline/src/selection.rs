@@ -244,12 +244,23 @@ pub fn cross_validate_runs(
     if n < run + 3 {
         return Err(Error::TooFewKeys { found: n });
     }
-    let folds = folds(n, run);
+    score_runs(times, poses, candidates, run, &folds(n, run))
+}
+
+/// [`cross_validate_runs`] over the given first keys of the left-out runs.
+fn score_runs(
+    times: &[f64],
+    poses: &[Isometry3<f64>],
+    candidates: &[(&'static str, SplineOptions)],
+    run: usize,
+    folds: &[usize],
+) -> Result<Vec<Score>, Error> {
+    let n = times.len();
     let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
     let mut raw: Vec<(&'static str, Vec<f64>, Vec<f64>)> = Vec::new();
     'candidates: for (name, o) in candidates {
         let (mut er, mut et) = (Vec::with_capacity(folds.len()), Vec::with_capacity(folds.len()));
-        for &j in &folds {
+        for &j in folds {
             let left_out = j..j + run;
             let lo = j.saturating_sub(CV_WINDOW);
             let hi = (j + run + CV_WINDOW).min(n);
@@ -370,6 +381,75 @@ fn folds_inside_segments(times: &[f64]) -> usize {
         .count()
 }
 
+/// Plain interpolation's bias at the keys' own spacing, mid-segment, relative to its bias at a
+/// key left out alone (the chord's error under curvature is `u(1 − u) s²` at the fraction `u` of
+/// a segment of length `s`, Taylor's theorem: `¼ h²` there against `h²` for a key left out
+/// alone, halfway across `2h`, and `2h²` for two left out together, at the thirds of `3h`).
+/// [`plain_at_the_keys_spacing`] extrapolates with it from the two held-out spacings to the
+/// keys' own.
+pub const MID_SEGMENT_BIAS: f64 = 0.25;
+
+/// Bias of plain interpolation at two keys left out together, relative to one key left out
+/// ([`MID_SEGMENT_BIAS`]): `(1/3)(2/3)(3h)²` against `(1/2)(1/2)(2h)²`.
+const PAIR_BIAS: f64 = 2.0;
+
+/// Whether plain interpolation (`rounded`) predicts better than a candidate at the keys' own
+/// spacing, which leave-one-out cannot test: it leaves out a key halfway across twice the spacing, where
+/// plain interpolation's bias (`u(1 − u) s²`) is four times what it is mid-segment. The
+/// advantage `d` of a candidate over plain interpolation (plain's mean error minus its) is
+/// measured with one key left out (`one`) and with two consecutive keys left out (`two`,
+/// [`CV_FOLDS`] runs),
+/// modelled as a constant (the two interpolants' noise amplification, independent of the
+/// spacing) plus a part proportional to plain interpolation's bias (a cubic spline's own bias,
+/// `O(s⁴)`, neglected), and extrapolated to mid-segment at the keys' spacing:
+/// `d(¼) = d₁ − (1 − ¼)(d₂ − d₁)/(2 − 1)` ([`MID_SEGMENT_BIAS`]). Where the keys' scatter
+/// dominates the motion between them (noisy dense capture), `d₁` is small and positive and the
+/// extrapolation negative: at the keys' spacing plain interpolation is the better predictor
+/// (`noisy-dense`, fresh seeds: the body origin's Catmull–Rom 4–5 % behind it, chosen from a
+/// 0.5–1.8 standard-error win at doubled spacing). On smooth motion `d` grows as plain
+/// interpolation's bias and stays positive.
+fn plain_wins_at_the_keys_spacing(one: f64, two: f64) -> bool {
+    one - (1.0 - MID_SEGMENT_BIAS) / (PAIR_BIAS - 1.0) * (two - one) < 0.0
+}
+
+/// The parts `(r, t)` of a choice, each replaced by plain interpolation (`rounded`) where it
+/// predicts better at the keys' own spacing ([`plain_wins_at_the_keys_spacing`]). Needs six
+/// keys (runs of two with a key on either side, and two or more of them).
+fn plain_at_the_keys_spacing(
+    times: &[f64],
+    poses: &[Isometry3<f64>],
+    candidates: &[(&'static str, SplineOptions)],
+    scores: &[Score],
+    r: &'static str,
+    t: &'static str,
+) -> Result<(&'static str, &'static str), Error> {
+    let n = times.len();
+    if n < 6 || (r == "rounded" && t == "rounded") {
+        return Ok((r, t));
+    }
+    let named: Vec<(&'static str, SplineOptions)> =
+        candidates.iter().filter(|x| x.0 == r || x.0 == t || x.0 == "rounded").cloned().collect();
+    let firsts = spread(&(1..n - 2).collect::<Vec<_>>(), CV_FOLDS);
+    let two = score_runs(times, poses, &named, 2, &firsts)?;
+    fn find<'a>(v: &'a [Score], name: &str) -> Option<&'a Score> {
+        v.iter().find(|s| s.name == name)
+    }
+    let keep = |name: &'static str, part: fn(&Score) -> f64| match (
+        find(scores, name),
+        find(scores, "rounded"),
+        find(&two, name),
+        find(&two, "rounded"),
+    ) {
+        (Some(a), Some(pa), Some(b), Some(pb))
+            if name != "rounded" && plain_wins_at_the_keys_spacing(part(pa) - part(a), part(pb) - part(b)) =>
+        {
+            "rounded"
+        }
+        _ => name,
+    };
+    Ok((keep(r, |s| s.rotation), keep(t, |s| s.translation)))
+}
+
 /// Fills in each score's [`Excursion`] over the keys' uneven segments.
 fn check_excursions(
     times: &[f64],
@@ -408,6 +488,10 @@ pub struct Choice {
     /// others were members of near-repeated pairs, predicted from their twins), so both parts
     /// are plain interpolation (`rounded`) whatever the scores ([`choose_explained`]).
     pub segments_untested: bool,
+    /// Whether the rotation, and the translation, were moved to plain interpolation because it
+    /// predicts better at the keys' own spacing than the part the scores chose
+    /// ([`MID_SEGMENT_BIAS`]).
+    pub plain_at_the_keys_spacing: (bool, bool),
 }
 
 impl Choice {
@@ -420,6 +504,7 @@ impl Choice {
             scores: Vec::new(),
             folds: 0,
             segments_untested: false,
+            plain_at_the_keys_spacing: (false, false),
         }
     }
 }
@@ -505,6 +590,13 @@ fn choose_with(times: &[f64], poses: &[Isometry3<f64>], closure: crate::Closure,
     let (Some(r), Some(t)) = (r, t) else {
         return Ok(Choice::fixed("robust (no candidate built)", robust(0.0)));
     };
+    let (picked_r, picked_t) = (r, t);
+    let (r, t) = if run == 1 && !segments_untested {
+        plain_at_the_keys_spacing(times, poses, &c, &scores, r, t)?
+    } else {
+        (r, t)
+    };
+    let plain_at_the_keys_spacing = (r != picked_r, t != picked_t);
     let get = |n: &str| c.iter().find(|x| x.0 == n).map(|x| x.1).expect("a scored candidate");
     let (ro, to) = (get(r), get(t));
     let rotation_c2 = ro.rotation == crate::RotationMode::C2;
@@ -545,6 +637,7 @@ fn choose_with(times: &[f64], poses: &[Isometry3<f64>], closure: crate::Closure,
         scores,
         folds,
         segments_untested,
+        plain_at_the_keys_spacing,
     })
 }
 
@@ -597,6 +690,21 @@ mod tests {
         let (name, o) = choose_for(&times, &poses, closure).unwrap();
         assert!(name.contains("closed") && o.closure == closure && o.rotation == crate::RotationMode::TimeAware);
         assert!(KinematicSpline::new(&times, &poses, &o).is_ok());
+    }
+
+    #[test]
+    fn plain_interpolation_wins_at_the_keys_spacing_when_its_deficit_is_noise() {
+        // Smooth motion: the spline's advantage grows as plain interpolation's bias, twice as
+        // large with two keys left out; at the keys' own spacing it is a quarter: still ahead.
+        assert!(!plain_wins_at_the_keys_spacing(1.0, 2.0));
+        // Noisy keys: plain interpolation amplifies the noise less (a constant −0.3) and its
+        // bias costs 0.4 per unit: 0.1 ahead at one left out, 0.5 at two, −0.2 mid-segment.
+        assert!(plain_wins_at_the_keys_spacing(0.1, 0.5));
+        // Plain interpolation already better at one key left out stays better.
+        assert!(plain_wins_at_the_keys_spacing(-0.1, -0.05));
+        // The break-even: d₁ = ¾ (d₂ − d₁).
+        assert!(!plain_wins_at_the_keys_spacing(0.3, 0.7 - 1e-9));
+        assert!(plain_wins_at_the_keys_spacing(0.3, 0.7 + 1e-9));
     }
 
     #[test]
