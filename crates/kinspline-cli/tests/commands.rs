@@ -345,24 +345,13 @@ fn three_keys_take_the_c2_rotation_with_the_screw_path() {
     assert_eq!(column(&default, 1), column(&body_origin, 1));
 }
 
-#[test]
-fn explain_shows_the_excursion_that_keeps_a_straying_candidate_out() {
-    // Scans against a measured angle: a near-repeated pair 0.4 apart whose postures differ by
-    // 10°, long segments around it, where the C² spline strays far from the keys' geodesic.
+/// `interpolate --explain` on scans `(flexion, degrees about z)` with the origin 10 mm per
+/// radian along x, by flexion: its standard error.
+fn explain_scans(scans: &[(f64, f64)]) -> String {
     let d = tempfile::tempdir().unwrap();
     let keys = d.path().join("scans.csv");
     let mut text = String::from("flexion,qw,qx,qy,qz,x,y,z\n");
-    // Two scans away from the pairs, so that two left-out keys test the curve inside a segment.
-    for (t, deg) in [
-        (-34.0, -30.0),
-        (-20.0, -18.0),
-        (-0.2, 2.0),
-        (0.2, -8.0),
-        (11.2, 14.0),
-        (11.6, 6.0),
-        (23.0, 22.0),
-        (35.1, 30.0),
-    ] {
+    for &(t, deg) in scans {
         let a = f64::to_radians(deg);
         text += &format!("{t},{},0,0,{},{},0,0\n", (a / 2.0).cos(), (a / 2.0).sin(), 10.0 * a);
     }
@@ -374,7 +363,24 @@ fn explain_shows_the_excursion_that_keeps_a_straying_candidate_out() {
         .get_output()
         .stderr
         .clone();
-    let err = String::from_utf8(out).unwrap();
+    String::from_utf8(out).unwrap()
+}
+
+#[test]
+fn explain_shows_the_excursion_that_keeps_a_straying_candidate_out() {
+    // Scans against a measured angle: a near-repeated pair 0.4 apart whose postures differ by
+    // 10°, long segments around it, where the C² spline strays far from the keys' geodesic.
+    // Two scans away from the pairs, so that two left-out keys test the curve inside a segment.
+    let err = explain_scans(&[
+        (-34.0, -30.0),
+        (-20.0, -18.0),
+        (-0.2, 2.0),
+        (0.2, -8.0),
+        (11.2, 14.0),
+        (11.6, 6.0),
+        (23.0, 22.0),
+        (35.1, 30.0),
+    ]);
     assert!(err.contains("excursion"), "{err}");
     let c2 = err.lines().find(|l| l.trim_start().starts_with("c2 ")).expect("a c2 row");
     let excursion: f64 = c2.split_whitespace().nth(3).unwrap().split('/').next().unwrap().parse().unwrap();
@@ -387,22 +393,7 @@ fn explain_shows_the_excursion_that_keeps_a_straying_candidate_out() {
 fn explain_says_when_no_left_out_key_tests_a_segment() {
     // Four scans, a near-repeated pair at each end of one long segment: each left-out key is
     // predicted from its twin, and the choice says so and takes plain interpolation.
-    let d = tempfile::tempdir().unwrap();
-    let keys = d.path().join("scans.csv");
-    let mut text = String::from("flexion,qw,qx,qy,qz,x,y,z\n");
-    for (t, deg) in [(-19.6, -12.0), (-18.0, -9.0), (32.5, 20.0), (33.7, 24.0)] {
-        let a = f64::to_radians(deg);
-        text += &format!("{t},{},0,0,{},{},0,0\n", (a / 2.0).cos(), (a / 2.0).sin(), 10.0 * a);
-    }
-    std::fs::write(&keys, text).unwrap();
-    let out = kinspline()
-        .args(["interpolate", keys.to_str().unwrap(), "--by", "flexion", "--step", "1", "-o", "-", "--explain"])
-        .assert()
-        .success()
-        .get_output()
-        .stderr
-        .clone();
-    let err = String::from_utf8(out).unwrap();
+    let err = explain_scans(&[(-19.6, -12.0), (-18.0, -9.0), (32.5, 20.0), (33.7, 24.0)]);
     assert!(err.contains("left-out keys test the curve inside a segment"), "{err}");
     let rounded = err.lines().find(|l| l.trim_start().starts_with("rounded ")).expect("a rounded row");
     assert!(rounded.contains("← rotation") && rounded.contains("← translation"), "{err}");
