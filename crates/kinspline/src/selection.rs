@@ -394,14 +394,14 @@ pub const MID_SEGMENT_BIAS: f64 = 0.25;
 const PAIR_BIAS: f64 = 2.0;
 
 /// Whether plain interpolation (`rounded`) predicts better than a candidate at the keys' own
-/// spacing, which leave-one-out cannot test: it leaves out a key halfway across twice the spacing, where
-/// plain interpolation's bias (`u(1 − u) s²`) is four times what it is mid-segment. The
-/// advantage `d` of a candidate over plain interpolation (plain's mean error minus its) is
-/// measured with one key left out (`one`) and with two consecutive keys left out (`two`,
-/// [`CV_FOLDS`] runs),
-/// modelled as a constant (the two interpolants' noise amplification, independent of the
-/// spacing) plus a part proportional to plain interpolation's bias (a cubic spline's own bias,
-/// `O(s⁴)`, neglected), and extrapolated to mid-segment at the keys' spacing:
+/// spacing, which leave-one-out cannot test: it leaves out a key halfway across twice the
+/// spacing, where plain interpolation's bias (`u(1 − u) s²`) is four times what it is
+/// mid-segment. The advantage `d` of a candidate over plain interpolation (plain's mean error
+/// minus its) is measured with one key left out (`one`) and with two consecutive keys left out
+/// (`two`, [`CV_FOLDS`] runs), modelled as a constant (the two interpolants' noise
+/// amplification, independent of the spacing) plus a part proportional to plain
+/// interpolation's bias (a cubic spline's own bias, `O(s⁴)`, neglected), and extrapolated to
+/// mid-segment at the keys' spacing:
 /// `d(¼) = d₁ − (1 − ¼)(d₂ − d₁)/(2 − 1)` ([`MID_SEGMENT_BIAS`]). Where the keys' scatter
 /// dominates the motion between them (noisy dense capture), `d₁` is small and positive and the
 /// extrapolation negative: at the keys' spacing plain interpolation is the better predictor
