@@ -292,42 +292,35 @@ impl Spline {
         let d = PyDict::new(py);
         d.set_item("name", self.choice.clone().unwrap_or_else(|| self.preset.clone()))?;
         d.set_item("options", describe(py, self.inner.options())?)?;
-        let table = if self.choice.is_some() && self.keys.times.len() >= 4 {
-            let choice = py
-                .allow_threads(|| {
-                    kinspline::selection::choose_explained(
-                        &self.keys.times,
-                        &self.keys.poses,
-                        self.inner.options().closure,
-                    )
-                })
+        let explained = if self.choice.is_some() && self.keys.times.len() >= 4 {
+            let closure = self.inner.options().closure;
+            let c = py
+                .allow_threads(|| kinspline::selection::choose_explained(&self.keys.times, &self.keys.poses, closure))
                 .map_err(to_py)?;
-            let rows = choice
-                .scores
-                .iter()
-                .map(|s| {
-                    let r = PyDict::new(py);
-                    r.set_item("name", s.name)?;
-                    r.set_item("rotation_error", s.rotation)?;
-                    r.set_item("translation_error", s.translation)?;
-                    r.set_item("combined", s.combined)?;
-                    r.set_item("rotation_excursion", s.excursion.rotation)?;
-                    r.set_item("translation_excursion", s.excursion.translation)?;
-                    r.set_item("rotation_chosen", s.name == choice.rotation_from)?;
-                    r.set_item("translation_chosen", s.name == choice.translation_from)?;
-                    Ok(r)
-                })
-                .collect::<PyResult<Vec<_>>>()?;
-            Some((rows, choice.segments_untested, choice.plain_at_the_keys_spacing))
+            Some(c)
         } else {
             None
         };
-        d.set_item("table", table.as_ref().map(|t| t.0.clone()))?;
-        d.set_item("segments_untested", table.as_ref().is_some_and(|t| t.1))?;
-        let spacing = table.as_ref().map_or((false, false), |t| t.2);
+        let row = |c: &kinspline::selection::Choice, s: &kinspline::selection::Score| -> PyResult<Bound<'py, PyDict>> {
+            let r = PyDict::new(py);
+            r.set_item("name", s.name)?;
+            r.set_item("rotation_error", s.rotation)?;
+            r.set_item("translation_error", s.translation)?;
+            r.set_item("combined", s.combined)?;
+            r.set_item("rotation_excursion", s.excursion.rotation)?;
+            r.set_item("translation_excursion", s.excursion.translation)?;
+            r.set_item("rotation_chosen", s.name == c.rotation_from)?;
+            r.set_item("translation_chosen", s.name == c.translation_from)?;
+            Ok(r)
+        };
+        let table =
+            explained.as_ref().map(|c| c.scores.iter().map(|s| row(c, s)).collect::<PyResult<Vec<_>>>()).transpose()?;
+        d.set_item("table", table)?;
+        d.set_item("segments_untested", explained.as_ref().is_some_and(|c| c.segments_untested))?;
+        let (rotation, translation) = explained.as_ref().map_or((false, false), |c| c.plain_at_the_keys_spacing);
         let moved = PyDict::new(py);
-        moved.set_item("rotation", spacing.0)?;
-        moved.set_item("translation", spacing.1)?;
+        moved.set_item("rotation", rotation)?;
+        moved.set_item("translation", translation)?;
         d.set_item("plain_at_the_keys_spacing", moved)?;
         Ok(d)
     }

@@ -4,7 +4,8 @@
 //! each). Both in one run, side by side, with the leave-one-out scoring alone on the evenly
 //! spaced keys: the choice's cost beyond it is the check of plain interpolation at the keys'
 //! own spacing (`selection::MID_SEGMENT_BIAS`: runs of two left out, for the chosen parts and
-//! plain interpolation). Run: `cargo bench -p kinspline --bench choice`.
+//! plain interpolation) and the passes over the key intervals of its other rules, not timed
+//! apart. Run: `cargo bench -p kinspline --bench choice`.
 
 mod common;
 

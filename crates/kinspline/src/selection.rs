@@ -124,6 +124,10 @@ pub fn shoemake() -> SplineOptions {
     SplineOptions { rotation_tangents: crate::Tangents::BISECT, ..SplineOptions::time_aware() }
 }
 
+/// Name of plain interpolation among [`auto_candidates`] ([`rounded`]): the floor's C¹ stand-in,
+/// which the choice leaves only for a clear win and falls back to where the scores cannot judge.
+const PLAIN: &str = "rounded";
+
 /// The candidates of the automatic choice, the robust family first. Which guards against what:
 ///
 /// | candidate | continuity | guards against |
@@ -144,7 +148,7 @@ pub fn shoemake() -> SplineOptions {
 pub fn auto_candidates() -> Vec<(&'static str, SplineOptions)> {
     vec![
         ("robust", robust(0.0)),
-        ("rounded", rounded()),
+        (PLAIN, rounded()),
         ("time-aware", SplineOptions::time_aware()),
         ("shoemake", shoemake()),
         ("time-aware+cubic", time_aware_cubic()),
@@ -165,7 +169,7 @@ pub fn screw_path(base: SplineOptions) -> SplineOptions {
 /// another wins clearly): the spacing-robust tangents with their tensions, and plain
 /// interpolation with rounded corners, the least sensitive to scattered keys.
 fn is_robust(name: &str) -> bool {
-    name.starts_with("robust") || name == "rounded"
+    name.starts_with("robust") || name == PLAIN
 }
 
 /// The cross-validation score of one candidate.
@@ -328,7 +332,7 @@ fn wins_clearly(a: &[f64], b: &[f64]) -> bool {
 /// it made 2.7 % worse (0.9306° against 0.9063°), so the margin is [`CLEAR_WIN`]'s.
 fn pick(scores: &[Score], part: fn(&Score) -> (f64, &[f64]), eligible: fn(&Excursion) -> bool) -> Option<&Score> {
     let best = pick_among(scores, part, eligible)?;
-    let plain = scores.iter().find(|s| s.name == "rounded");
+    let plain = scores.iter().find(|s| s.name == PLAIN);
     match plain {
         Some(p) if best.name != p.name && !wins_clearly(part(best).1, part(p).1) => Some(p),
         _ => Some(best),
@@ -413,8 +417,8 @@ fn plain_wins_at_the_keys_spacing(one: f64, two: f64) -> bool {
 }
 
 /// The parts `(r, t)` of a choice, each replaced by plain interpolation (`rounded`) where it
-/// predicts better at the keys' own spacing ([`plain_wins_at_the_keys_spacing`]). Needs six
-/// keys (runs of two with a key on either side, and two or more of them).
+/// predicts better at the keys' own spacing ([`plain_wins_at_the_keys_spacing`]). Needs five
+/// keys: two runs of two, each with a key on either side.
 fn plain_at_the_keys_spacing(
     times: &[f64],
     poses: &[Isometry3<f64>],
@@ -424,11 +428,11 @@ fn plain_at_the_keys_spacing(
     t: &'static str,
 ) -> Result<(&'static str, &'static str), Error> {
     let n = times.len();
-    if n < 6 || (r == "rounded" && t == "rounded") {
+    if n < 5 || (r == PLAIN && t == PLAIN) {
         return Ok((r, t));
     }
     let named: Vec<(&'static str, SplineOptions)> =
-        candidates.iter().filter(|x| x.0 == r || x.0 == t || x.0 == "rounded").cloned().collect();
+        candidates.iter().filter(|x| x.0 == r || x.0 == t || x.0 == PLAIN).cloned().collect();
     let firsts = spread(&(1..n - 2).collect::<Vec<_>>(), CV_FOLDS);
     let two = score_runs(times, poses, &named, 2, &firsts)?;
     fn find<'a>(v: &'a [Score], name: &str) -> Option<&'a Score> {
@@ -436,14 +440,14 @@ fn plain_at_the_keys_spacing(
     }
     let keep = |name: &'static str, part: fn(&Score) -> f64| match (
         find(scores, name),
-        find(scores, "rounded"),
+        find(scores, PLAIN),
         find(&two, name),
-        find(&two, "rounded"),
+        find(&two, PLAIN),
     ) {
         (Some(a), Some(pa), Some(b), Some(pb))
-            if name != "rounded" && plain_wins_at_the_keys_spacing(part(pa) - part(a), part(pb) - part(b)) =>
+            if name != PLAIN && plain_wins_at_the_keys_spacing(part(pa) - part(a), part(pb) - part(b)) =>
         {
-            "rounded"
+            PLAIN
         }
         _ => name,
     };
@@ -579,7 +583,7 @@ fn choose_with(times: &[f64], poses: &[Isometry3<f64>], closure: crate::Closure,
     // that sit next to a twin test none inside a segment.
     let segments_untested = run == 1 && folds_inside_segments(times) < MIN_SEGMENT_FOLDS;
     let (r, t) = if segments_untested {
-        let plain = scores.iter().find(|s| s.name == "rounded").map(|s| s.name);
+        let plain = scores.iter().find(|s| s.name == PLAIN).map(|s| s.name);
         (plain, plain)
     } else {
         (
@@ -613,7 +617,7 @@ fn choose_with(times: &[f64], poses: &[Isometry3<f64>], closure: crate::Closure,
     };
     let rotation_part = match r {
         _ if rotation_c2 => "c2",
-        "rounded" => "rounded-slerp",
+        PLAIN => "rounded-slerp",
         "shoemake" => "shoemake",
         _ if is_robust(r) => r,
         _ => "time-aware",
@@ -622,7 +626,7 @@ fn choose_with(times: &[f64], poses: &[Isometry3<f64>], closure: crate::Closure,
         "cubic"
     } else if to.translation == TranslationMode::ScrewPath {
         t
-    } else if t == "rounded" {
+    } else if t == PLAIN {
         "rounded-linear"
     } else if is_robust(t) {
         t
