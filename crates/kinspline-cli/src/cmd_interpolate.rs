@@ -672,5 +672,13 @@ fn explain_table(c: &kinspline::selection::Choice) -> String {
             s.push_str(&format!("  {part}: plain interpolation (rounded), the better predictor at the keys' own spacing (extrapolated from one and two left-out keys)\n"));
         }
     }
+    for (part, overruled) in [("rotation", c.excursion_overruled.0), ("translation", c.excursion_overruled.1)] {
+        if overruled {
+            s.push_str(&format!(
+                "  {part}: taken beyond the excursion limit: at least {} left-out keys test the curve inside segments, and it wins there clearly\n",
+                kinspline::selection::FEW_FOLDS
+            ));
+        }
+    }
     s
 }

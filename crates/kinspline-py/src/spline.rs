@@ -280,13 +280,16 @@ impl Spline {
     /// cross-validation table (mean rotation error in rad, mean translation error, the combined
     /// score, best first, one row per candidate; each candidate's excursion around near-repeated
     /// parameter values, relative to the largest key step nearby, above which it cannot be
-    /// chosen; and which candidate each part was taken from), and ``segments_untested``: True
+    /// chosen unless enough left-out keys test the segments and it wins there clearly; and which
+    /// candidate each part was taken from), and ``segments_untested``: True
     /// when fewer than two left-out keys tested a segment's inside (the others sat next to a
     /// near-repeated twin), so that both parts are plain interpolation;
     /// ``plain_at_the_keys_spacing``: ``{"rotation": bool, "translation": bool}``, True for a
     /// part moved to plain interpolation because it predicts better at the keys' own spacing
-    /// (extrapolated from one and two left-out keys); for a fixed preset the preset's
-    /// name, ``table`` None and both flags False.
+    /// (extrapolated from one and two left-out keys); ``excursion_overruled``, the same form,
+    /// True for a part taken beyond the excursion limit because at least ten left-out keys test
+    /// the curve inside segments and it wins there clearly; for a fixed preset the preset's
+    /// name, ``table`` None and every flag False.
     #[getter]
     fn choice<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let d = PyDict::new(py);
@@ -322,6 +325,11 @@ impl Spline {
         moved.set_item("rotation", rotation)?;
         moved.set_item("translation", translation)?;
         d.set_item("plain_at_the_keys_spacing", moved)?;
+        let (rotation, translation) = explained.as_ref().map_or((false, false), |c| c.excursion_overruled);
+        let overruled = PyDict::new(py);
+        overruled.set_item("rotation", rotation)?;
+        overruled.set_item("translation", translation)?;
+        d.set_item("excursion_overruled", overruled)?;
         Ok(d)
     }
 

@@ -66,7 +66,15 @@ fn fresh_seeds(n: u64, first: u64) -> Result<(), Box<dyn std::error::Error>> {
             let (mut br, mut bt) = ((f64::INFINITY, String::new()), (f64::INFINITY, String::new()));
             let mut paper = f64::NAN;
             for c in fixed_configurations() {
-                let o = evaluate(&f, &Method::Spline(c.clone()))?;
+                // A fixed configuration that cannot be built on this instance (the C² iteration on
+                // a CT-like series' huge steps) is left out of the comparison, and said so.
+                let o = match evaluate(&f, &Method::Spline(c.clone())) {
+                    Ok(o) => o,
+                    Err(e) => {
+                        eprintln!("{} at seed {seed}: {} not compared ({e})", f.name, c.name);
+                        continue;
+                    }
+                };
                 if c.name == "paper" {
                     paper = o.rotation_deg;
                 }

@@ -16,7 +16,8 @@
 
 use kinspline::TranslationMode;
 use kinspline_validate::families::{
-    all, evaluate, fixed_configurations, fresh, noisy_dense, Method, Outcome, FRESH_SEED,
+    all, evaluate, few_keys, fixed_configurations, fresh, heavy_tailed_jitter, noisy_dense, Family, Method, Outcome,
+    FRESH_SEED,
 };
 use kinspline_validate::ledger::{parse, PeerRow};
 use kinspline_validate::Configuration;
@@ -171,6 +172,76 @@ fn noisy_capture_keeps_plain_interpolation_of_the_origin() {
         let ratio = auto.translation / floor.translation;
         if ratio > MARGIN {
             failures.push(format!("seed {seed}: translation {ratio:.4} × slerp + linear ({:?})", auto.choices));
+        }
+    }
+    assert!(failures.is_empty(), "{failures:#?}");
+}
+
+/// The best rotation of every fixed configuration on `f` (degrees), and its name.
+fn best_fixed_rotation(f: &Family) -> (f64, String) {
+    fixed_configurations()
+        .into_iter()
+        .filter_map(|c| evaluate(f, &Method::Spline(c.clone())).ok().map(|o| (o.rotation_deg, c.name)))
+        .min_by(|a, b| a.0.total_cmp(&b.0))
+        .expect("a fixed configuration builds")
+}
+
+/// Bound on the default's rotation against the best fixed configuration's where the scores
+/// vouch for a spline: at fresh seeds the C² rotation's end condition alone (not-a-knot, the
+/// default's, against natural) makes up to 19 % of difference on heavy-tailed jitter
+/// (`families seeds`), which the automatic choice does not try to settle; the failures below
+/// were 1.8–5.7×.
+const VOUCHED_MARGIN: f64 = 1.25;
+
+/// Heavy-tailed timing jitter of noisy capture at fresh seeds: the default's rotation within
+/// [`VOUCHED_MARGIN`] of the best fixed configuration's. Noise over a short interval made the
+/// excursion check exclude the C² and time-aware rotations, which leave-one-out had 2–3× better
+/// (47 left-out keys), and left the Shoemake or guarded rotation, 1.8–4.2× behind (seeds 103000,
+/// 107004, 107005, 109003, 115005, where it was found); leave-one-out now overrules the check
+/// (`selection::overrules_the_excursion`).
+#[test]
+fn jittered_capture_keeps_the_rotation_leave_one_out_vouches_for() {
+    let (mut failures, mut overruled) = (Vec::new(), 0);
+    for seed in [103_000, 107_000, 109_000, 115_000].into_iter().flat_map(|first| first..first + FRESH_SEEDS) {
+        let f = heavy_tailed_jitter(seed);
+        // The choice says when it overruled the check (`--explain`, Python's `choice`).
+        let body = &f.bodies[0];
+        let d = kinspline_validate::decimate(body.times.len(), 5);
+        let times: Vec<f64> = d.keys.iter().map(|&i| body.times[i]).collect();
+        let poses: Vec<_> = d.keys.iter().map(|&i| body.poses[i]).collect();
+        let c = kinspline::selection::choose_explained(&times, &poses, kinspline::Closure::Open).unwrap();
+        overruled += usize::from(c.excursion_overruled.0);
+        let auto = evaluate(&f, &Method::Spline(Configuration::auto())).unwrap();
+        let (best, name) = best_fixed_rotation(&f);
+        if auto.rotation_deg > VOUCHED_MARGIN * best {
+            failures.push(format!("seed {seed}: {:.3} × {name} ({:?})", auto.rotation_deg / best, auto.choices));
+        }
+    }
+    assert!(failures.is_empty(), "{failures:#?}");
+    assert!(overruled >= 5, "the check overruled at {overruled} seeds, five before");
+}
+
+/// Very few keys of a smooth motion at fresh seeds: the default's rotation within
+/// [`VOUCHED_MARGIN`] of the best fixed configuration's. With six keys (four left-out keys) the
+/// extrapolation to the keys' own spacing once moved a C² rotation that leave-one-out had 2.4×
+/// better than plain interpolation to plain interpolation, 5.7× behind at the held-out frames
+/// (`few-keys-6` at seed 115003, where it was found); the extrapolation now needs
+/// `selection::FEW_FOLDS` left-out keys.
+#[test]
+fn few_keys_keep_the_rotation_leave_one_out_vouches_for() {
+    let mut failures = Vec::new();
+    for seed in [FRESH_SEED, 115_000].into_iter().flat_map(|first| first..first + FRESH_SEEDS) {
+        for (name, keys) in [("few-keys-4", 4), ("few-keys-5", 5), ("few-keys-6", 6)] {
+            let f = few_keys(name, keys, seed);
+            let auto = evaluate(&f, &Method::Spline(Configuration::auto())).unwrap();
+            let (best, best_name) = best_fixed_rotation(&f);
+            if auto.rotation_deg > VOUCHED_MARGIN * best {
+                failures.push(format!(
+                    "{name} seed {seed}: {:.3} × {best_name} ({:?})",
+                    auto.rotation_deg / best,
+                    auto.choices
+                ));
+            }
         }
     }
     assert!(failures.is_empty(), "{failures:#?}");

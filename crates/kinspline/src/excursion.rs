@@ -29,7 +29,10 @@ use crate::{Error, KinematicSpline, SplineOptions};
 /// near-repeated scans of the CT-like families the candidates that missed held-out poses by
 /// 10–175° (fresh seeds, `families seeds`) strayed 0.96–1.9 (time-aware tangents) and 5–30
 /// (C²) times that step, the guarded `robust` rotation up to 0.74 and plain interpolation 0; on
-/// the shared recordings and the jittered, gappy and noisy families no segment needs the check.
+/// the shared recordings and the committed jittered, gappy and noisy families no segment needs
+/// the check (at fresh seeds of heavy-tailed jitter, noise over a short interval imitates a
+/// near-repeated pair; leave-one-out then overrules the check,
+/// [`overrules_the_excursion`](crate::selection)).
 /// Half the largest step excludes every candidate that failed, while a motion along a circular
 /// arc strays half its chord from it only as a half circle between two keys.
 pub const EXCURSION_LIMIT: f64 = 0.5;
@@ -89,7 +92,8 @@ impl Excursion {
 /// Not checked: a long segment between short ones (a gap in dense capture: its tangents come
 /// from the dense keys on either side, whose steps are motion, and the curve across it may bulge
 /// as the motion did), and a short interval whose rate matches its neighbours' (timing jitter of
-/// a continuous motion: the short step is a small piece of the same motion). A near-repeated
+/// a continuous motion: the short step is a small piece of the same motion; unless measurement
+/// noise, large against so short a step, makes its rate look fast). A near-repeated
 /// pair of scans with different postures has a "rate" that is the difference of two postures
 /// over a tiny step of the parameter, which spacing-driven tangents carry into the long segments
 /// around it.

@@ -321,7 +321,10 @@ fn wins_clearly(a: &[f64], b: &[f64]) -> bool {
 /// it clearly ([`wins_clearly`]), and among those the best mean.
 ///
 /// Only candidates whose curve stays near the geodesic between the keys for that part
-/// (`eligible`, [`crate::excursion`]) compete; if none does, all do.
+/// (`eligible`, [`crate::excursion`]) compete; if none does, all do. When `tested` (at least
+/// [`FEW_FOLDS`] left-out keys test the curve inside a segment, [`folds_inside_segments`]), a
+/// candidate the check excluded competes again if the best of all beats the best eligible one
+/// clearly ([`overrules_the_excursion`]).
 ///
 /// Whatever the number of folds, the pick replaces plain interpolation (`rounded`, the floor's
 /// C¹ stand-in) only if it beats it clearly ([`wins_clearly`]): a mean lower by less than the
@@ -330,8 +333,13 @@ fn wins_clearly(a: &[f64], b: &[f64]) -> bool {
 /// at the keys' own). A stricter margin, two standard errors, was tried: it kept plain
 /// interpolation on more noisy-capture seeds but also on the gappy OptiTrack arm, whose rotation
 /// it made 2.7 % worse (0.9306° against 0.9063°), so the margin is [`CLEAR_WIN`]'s.
-fn pick(scores: &[Score], part: fn(&Score) -> (f64, &[f64]), eligible: fn(&Excursion) -> bool) -> Option<&Score> {
-    let best = pick_among(scores, part, eligible)?;
+fn pick(
+    scores: &[Score],
+    part: fn(&Score) -> (f64, &[f64]),
+    eligible: fn(&Excursion) -> bool,
+    tested: bool,
+) -> Option<&Score> {
+    let best = pick_among(scores, part, eligible, tested)?;
     let plain = scores.iter().find(|s| s.name == PLAIN);
     match plain {
         Some(p) if best.name != p.name && !wins_clearly(part(best).1, part(p).1) => Some(p),
@@ -340,10 +348,18 @@ fn pick(scores: &[Score], part: fn(&Score) -> (f64, &[f64]), eligible: fn(&Excur
 }
 
 /// [`pick`] before the comparison with plain interpolation.
-fn pick_among(scores: &[Score], part: fn(&Score) -> (f64, &[f64]), eligible: fn(&Excursion) -> bool) -> Option<&Score> {
+fn pick_among(
+    scores: &[Score],
+    part: fn(&Score) -> (f64, &[f64]),
+    eligible: fn(&Excursion) -> bool,
+    tested: bool,
+) -> Option<&Score> {
     let by_mean = |a: &&Score, b: &&Score| part(a).0.total_cmp(&part(b).0);
     let mut pool: Vec<&Score> = scores.iter().filter(|s| eligible(&s.excursion)).collect();
     if pool.is_empty() {
+        pool = scores.iter().collect();
+    }
+    if tested && overrules_the_excursion(scores, &pool, part) {
         pool = scores.iter().collect();
     }
     let few = pool.first().is_some_and(|s| s.rotation_folds.len() < FEW_FOLDS);
@@ -356,6 +372,27 @@ fn pick_among(scores: &[Score], part: fn(&Score) -> (f64, &[f64]), eligible: fn(
         .filter(|s| !is_robust(s.name) && wins_clearly(part(s).1, part(base).1))
         .min_by(by_mean)
         .or(Some(base))
+}
+
+/// Whether leave-one-out's evidence overrules the excursion check ([`crate::excursion`]): the
+/// best mean of all candidates beats the best of those the check kept (`kept`) clearly
+/// ([`wins_clearly`]). The check guards what leave-one-out cannot see, the long segments around
+/// a near-repeated pair when the left-out keys are the pair's members; it flags a short interval
+/// whose pose changes fast against its neighbours', which measurement noise over a short
+/// interval of a continuous motion imitates. When many left-out keys test segments' insides
+/// ([`pick`]'s `tested`), a clear win is evidence the check cannot outweigh. Heavy-tailed
+/// timing jitter of noisy capture (`families seeds`: `heavy-tailed-jitter` at 103000, 107004,
+/// 107005, 109003 and 115005, 47 left-out keys) had the C² and time-aware rotations excluded
+/// (excursions 0.90–0.93 of the step nearby) while leave-one-out had them 2–3× better than the
+/// Shoemake or guarded rotation left, which were then 1.8–4.2× behind the best fixed
+/// configuration at the held-out frames; overruled, 1.00–1.12×. No CT-like instance of the 13
+/// fresh seed sets changed: their series have at most ten left-out keys, most beside a twin.
+fn overrules_the_excursion(scores: &[Score], kept: &[&Score], part: fn(&Score) -> (f64, &[f64])) -> bool {
+    let by_mean = |a: &&Score, b: &&Score| part(a).0.total_cmp(&part(b).0);
+    match (scores.iter().min_by(by_mean), kept.iter().copied().min_by(by_mean)) {
+        (Some(a), Some(k)) => a.name != k.name && wins_clearly(part(a).1, part(k).1),
+        _ => false,
+    }
 }
 
 /// Fewest left-out keys that must test the curve inside a segment ([`folds_inside_segments`])
@@ -417,8 +454,13 @@ fn plain_wins_at_the_keys_spacing(one: f64, two: f64) -> bool {
 }
 
 /// The parts `(r, t)` of a choice, each replaced by plain interpolation (`rounded`) where it
-/// predicts better at the keys' own spacing ([`plain_wins_at_the_keys_spacing`]). Needs five
-/// keys: two runs of two, each with a key on either side.
+/// predicts better at the keys' own spacing ([`plain_wins_at_the_keys_spacing`]). Needs
+/// [`FEW_FOLDS`] left-out keys: below that the rule the choice already applies to few folds
+/// (the robust family unless a clear win) is all the scores support, and an extrapolation from
+/// a handful of runs is the ratio of noisy differences. With six keys of a smooth motion
+/// (`few-keys-6` at seed 115003: four left-out keys, three runs of two) it moved a C² rotation
+/// that leave-one-out had 2.4× better than plain interpolation to plain interpolation, 5.7×
+/// behind the C² rotation at the held-out frames and 26 % behind the paper's.
 fn plain_at_the_keys_spacing(
     times: &[f64],
     poses: &[Isometry3<f64>],
@@ -428,7 +470,8 @@ fn plain_at_the_keys_spacing(
     t: &'static str,
 ) -> Result<(&'static str, &'static str), Error> {
     let n = times.len();
-    if n < 5 || (r == PLAIN && t == PLAIN) {
+    let folds = scores.first().map_or(0, |s| s.rotation_folds.len());
+    if folds < FEW_FOLDS || n < 5 || (r == PLAIN && t == PLAIN) {
         return Ok((r, t));
     }
     let named: Vec<(&'static str, SplineOptions)> =
@@ -496,6 +539,10 @@ pub struct Choice {
     /// predicts better at the keys' own spacing than the part the scores chose
     /// ([`MID_SEGMENT_BIAS`]).
     pub plain_at_the_keys_spacing: (bool, bool),
+    /// Whether the rotation, and the translation, were taken from a candidate the excursion
+    /// check excluded, because enough left-out keys test the segments and it wins clearly
+    /// ([`overrules_the_excursion`]).
+    pub excursion_overruled: (bool, bool),
 }
 
 impl Choice {
@@ -509,6 +556,7 @@ impl Choice {
             folds: 0,
             segments_untested: false,
             plain_at_the_keys_spacing: (false, false),
+            excursion_overruled: (false, false),
         }
     }
 }
@@ -581,14 +629,16 @@ fn choose_with(times: &[f64], poses: &[Isometry3<f64>], closure: crate::Closure,
     let folds = scores.first().map_or(0, |s| s.rotation_folds.len());
     // Runs of left-out keys test the curve across gaps of their own length; single left-out keys
     // that sit next to a twin test none inside a segment.
-    let segments_untested = run == 1 && folds_inside_segments(times) < MIN_SEGMENT_FOLDS;
+    let inside = if run == 1 { folds_inside_segments(times) } else { 0 };
+    let segments_untested = run == 1 && inside < MIN_SEGMENT_FOLDS;
+    let tested = inside >= FEW_FOLDS;
     let (r, t) = if segments_untested {
         let plain = scores.iter().find(|s| s.name == PLAIN).map(|s| s.name);
         (plain, plain)
     } else {
         (
-            pick(&scores, |s| (s.rotation, &s.rotation_folds), Excursion::rotation_ok).map(|s| s.name),
-            pick(&scores, |s| (s.translation, &s.translation_folds), Excursion::translation_ok).map(|s| s.name),
+            pick(&scores, |s| (s.rotation, &s.rotation_folds), Excursion::rotation_ok, tested).map(|s| s.name),
+            pick(&scores, |s| (s.translation, &s.translation_folds), Excursion::translation_ok, tested).map(|s| s.name),
         )
     };
     let (Some(r), Some(t)) = (r, t) else {
@@ -600,6 +650,11 @@ fn choose_with(times: &[f64], poses: &[Isometry3<f64>], closure: crate::Closure,
     } else {
         (r, t)
     };
+    let stray = |name: &str, ok: fn(&Excursion) -> bool| {
+        let score = scores.iter().find(|s| s.name == name);
+        score.is_some_and(|s| !ok(&s.excursion)) && scores.iter().any(|s| ok(&s.excursion))
+    };
+    let excursion_overruled = (stray(r, Excursion::rotation_ok), stray(t, Excursion::translation_ok));
     let plain_at_the_keys_spacing = (r != picked_r, t != picked_t);
     let get = |n: &str| c.iter().find(|x| x.0 == n).map(|x| x.1).expect("a scored candidate");
     let (ro, to) = (get(r), get(t));
@@ -642,6 +697,7 @@ fn choose_with(times: &[f64], poses: &[Isometry3<f64>], closure: crate::Closure,
         folds,
         segments_untested,
         plain_at_the_keys_spacing,
+        excursion_overruled,
     })
 }
 
@@ -755,10 +811,10 @@ mod tests {
         fn rotation(s: &Score) -> (f64, &[f64]) {
             (s.rotation, &s.rotation_folds)
         }
-        assert_eq!(pick(&scores, rotation, |_| true).unwrap().name, "c2", "lower on every fold: a clear win");
+        assert_eq!(pick(&scores, rotation, |_| true, false).unwrap().name, "c2", "lower on every fold: a clear win");
         // Without c2: time-aware's mean is lower than robust's, but only by one fold's luck.
         let rest = [scores[0].clone(), scores[1].clone(), scores[3].clone()];
-        assert_eq!(pick(&rest, rotation, |_| true).unwrap().name, "robust");
+        assert_eq!(pick(&rest, rotation, |_| true, false).unwrap().name, "robust");
         // With many folds the best mean leaves plain interpolation only by a clear win.
         let many = |name, folds: Vec<f64>| Score { rotation_folds: folds.clone(), ..score(name, folds) };
         let noisy: Vec<f64> = (0..40).map(|i| if i % 2 == 0 { 1.0 } else { 0.6 }).collect();
@@ -768,13 +824,28 @@ mod tests {
             many("c2", noisy.iter().enumerate().map(|(i, x)| x + if i % 4 == 0 { -0.2 } else { 0.062 }).collect());
         assert!(lucky.rotation < plain.rotation);
         assert!(plain.rotation_folds.len() >= FEW_FOLDS);
-        assert_eq!(pick(&[lucky.clone(), plain.clone()], rotation, |_| true).unwrap().name, "rounded");
+        assert_eq!(pick(&[lucky.clone(), plain.clone()], rotation, |_| true, false).unwrap().name, "rounded");
         let better = many("c2", noisy.iter().map(|x| x - 0.05).collect());
-        assert_eq!(pick(&[better, plain], rotation, |_| true).unwrap().name, "c2");
+        assert_eq!(pick(&[better, plain.clone()], rotation, |_| true, false).unwrap().name, "c2");
         // A clear winner whose curve strays between the keys is not chosen.
         let mut stray = scores.clone();
         stray[2].excursion.rotation = 2.0 * crate::excursion::EXCURSION_LIMIT;
-        assert_eq!(pick(&stray, rotation, Excursion::rotation_ok).unwrap().name, "robust");
+        assert_eq!(pick(&stray, rotation, Excursion::rotation_ok, false).unwrap().name, "robust");
+        // With many left-out keys testing segments, a clear win overrules the excursion check;
+        // a win within the folds' noise does not.
+        let mut strays = [better_than(&plain, "c2", 0.05), plain.clone()];
+        strays[0].excursion.rotation = 2.0 * crate::excursion::EXCURSION_LIMIT;
+        assert_eq!(pick(&strays, rotation, Excursion::rotation_ok, false).unwrap().name, "rounded");
+        assert_eq!(pick(&strays, rotation, Excursion::rotation_ok, true).unwrap().name, "c2");
+        let mut lucky_stray = [lucky, plain];
+        lucky_stray[0].excursion.rotation = 2.0 * crate::excursion::EXCURSION_LIMIT;
+        assert_eq!(pick(&lucky_stray, rotation, Excursion::rotation_ok, true).unwrap().name, "rounded");
+    }
+
+    /// `of` with every rotation fold lower by `by`, named `name`.
+    fn better_than(of: &Score, name: &'static str, by: f64) -> Score {
+        let folds: Vec<f64> = of.rotation_folds.iter().map(|x| x - by).collect();
+        Score { name, rotation: folds.iter().sum::<f64>() / folds.len() as f64, rotation_folds: folds, ..of.clone() }
     }
 
     #[test]
@@ -829,7 +900,7 @@ mod tests {
             ("rounded", "rounded", "rounded-slerp+rounded-linear")
         );
         // The rule decides: the scores alone would take another rotation.
-        let r = pick(&c.scores, |s| (s.rotation, &s.rotation_folds), Excursion::rotation_ok).unwrap();
+        let r = pick(&c.scores, |s| (s.rotation, &s.rotation_folds), Excursion::rotation_ok, false).unwrap();
         assert_ne!(r.name, "rounded", "{:?}", c.scores);
         // Evenly spread keys: both folds test a segment, and the rule is off.
         let spaced = [-19.6, 0.0, 20.0, 33.7];
