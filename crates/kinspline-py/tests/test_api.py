@@ -214,6 +214,44 @@ def test_choice_refuses_a_candidate_that_strays_around_near_repeated_values():
     assert rows["c2"]["rotation_excursion"] > 0.5 and not rows["c2"]["rotation_chosen"]
     assert rows["rounded"]["rotation_excursion"] < 0.5
     assert not c["segments_untested"]
+    # Eight keys are too few for leave-one-out to overrule the check.
+    assert c["excursion_overruled"] == {"rotation": False, "translation": False}
+
+
+def test_choice_overrules_the_excursion_check_where_many_left_out_keys_vouch_for_a_spline():
+    # Heavy-tailed timing jitter (intervals x exp(0.5 t2)) with marker noise: a short interval
+    # of noisy keys imitates a near-repeated pair and the excursion check excludes the splines,
+    # but 38 left-out keys test the segments and the time-aware spline wins there clearly.
+    from scipy.spatial.transform import Rotation, Slerp
+
+    rng = np.random.default_rng(0)
+    dt = np.exp(0.5 * np.clip(rng.standard_t(2, 39), -5, 5)) / 30
+    t = np.concatenate([[0], np.cumsum(dt)])
+
+    def quat(a, b):
+        q = np.stack([np.cos(a / 2) * np.cos(b / 2), np.sin(b / 2) * np.cos(a / 2), 0 * a, np.sin(a / 2) * np.cos(b / 2)], -1)
+        return q / np.linalg.norm(q, axis=1)[:, None]
+
+    noise = np.radians(0.3)
+    q = quat(0.8 * np.sin(2 * np.pi * t) + noise * rng.normal(size=40), 0.3 * np.cos(3 * np.pi * t) + noise * rng.normal(size=40))
+    d = np.stack([100 * np.sin(2 * np.pi * t), 20 * t, 0 * t], -1) + 0.1 * rng.normal(size=(40, 3))
+    s = kinspline.Spline(t, q, d)
+    c = s.choice
+    assert c["excursion_overruled"]["rotation"], c["name"]
+    chosen = [row for row in c["table"] if row["rotation_chosen"]]
+    assert len(chosen) == 1 and chosen[0]["rotation_excursion"] > 0.5
+    # Against the noise-free motion between the keys, the overruled spline is far closer than
+    # plain slerp and the paper's preset (about 4x; measured 1.29 against 5.23 and 5.07 degrees).
+    tt = np.linspace(t[0], t[-1], 4000)
+    truth = Rotation.from_quat(quat(0.8 * np.sin(2 * np.pi * tt), 0.3 * np.cos(3 * np.pi * tt))[:, [1, 2, 3, 0]])
+
+    def error(quaternions):
+        return (Rotation.from_quat(quaternions[:, [1, 2, 3, 0]]) * truth.inv()).magnitude().mean()
+
+    slerp = Slerp(t, Rotation.from_quat(q[:, [1, 2, 3, 0]]))(tt)
+    default = error(s(tt)[0])
+    assert 2 * default < (slerp * truth.inv()).magnitude().mean()
+    assert 2 * default < error(kinspline.Spline(t, q, d, preset="paper")(tt)[0])
 
 
 def test_choice_keeps_plain_interpolation_of_noisy_dense_capture():
