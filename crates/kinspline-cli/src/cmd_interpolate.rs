@@ -663,8 +663,8 @@ fn explain_table(c: &kinspline::selection::Choice) -> String {
     }
     if c.segments_untested {
         s.push_str(&format!(
-            "  fewer than {} left-out keys test the curve inside a segment (the others sit next to a near-repeated twin): plain interpolation (rounded) for both parts\n",
-            kinspline::selection::MIN_SEGMENT_FOLDS
+            "  {} of {} left-out keys test the curve inside a segment (the others sit next to a near-repeated twin): too few to choose by, plain interpolation (rounded) for both parts\n",
+            c.segment_folds, c.folds
         ));
     }
     for (part, moved) in [("rotation", c.plain_at_the_keys_spacing.0), ("translation", c.plain_at_the_keys_spacing.1)] {

@@ -370,15 +370,19 @@ fn explain_scans(scans: &[(f64, f64)]) -> String {
 fn explain_shows_the_excursion_that_keeps_a_straying_candidate_out() {
     // Scans against a measured angle: a near-repeated pair 0.4 apart whose postures differ by
     // 10°, long segments around it, where the C² spline strays far from the keys' geodesic.
-    // Two scans away from the pairs, so that two left-out keys test the curve inside a segment.
+    // Five scans away from the pairs, so that more left-out keys test the curve inside a
+    // segment than sit next to a twin.
     let err = explain_scans(&[
         (-34.0, -30.0),
+        (-27.0, -25.0),
         (-20.0, -18.0),
+        (-10.0, -8.0),
         (-0.2, 2.0),
         (0.2, -8.0),
         (11.2, 14.0),
         (11.6, 6.0),
         (23.0, 22.0),
+        (29.0, 26.0),
         (35.1, 30.0),
     ]);
     assert!(err.contains("excursion"), "{err}");

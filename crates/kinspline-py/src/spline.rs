@@ -282,8 +282,9 @@ impl Spline {
     /// parameter values, relative to the largest key step nearby, above which it cannot be
     /// chosen unless enough left-out keys test the segments and it wins there clearly; and which
     /// candidate each part was taken from), and ``segments_untested``: True
-    /// when fewer than two left-out keys tested a segment's inside (the others sat next to a
-    /// near-repeated twin), so that both parts are plain interpolation;
+    /// when too few left-out keys tested a segment's inside (the others sat next to a
+    /// near-repeated twin: fewer than two, or with fewer than ten no more than the twins'),
+    /// so that both parts are plain interpolation;
     /// ``plain_at_the_keys_spacing``: ``{"rotation": bool, "translation": bool}``, True for a
     /// part moved to plain interpolation because it predicts better at the keys' own spacing
     /// (extrapolated from one and two left-out keys); ``excursion_overruled``, the same form,

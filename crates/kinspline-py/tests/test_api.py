@@ -203,9 +203,10 @@ def test_pickling_rebuilds_the_same_spline(keys, keywords):
 def test_choice_refuses_a_candidate_that_strays_around_near_repeated_values():
     # Scans against a measured angle: a near-repeated pair 0.4 apart whose postures differ by
     # 10°, long segments around it. The C² spline strays far between the keys there.
-    # Two scans away from the pairs, so that two left-out keys test the curve inside a segment.
-    times = np.array([-34.0, -20.0, -0.2, 0.2, 11.2, 11.6, 23.0, 35.1])
-    deg = np.array([-30.0, -18.0, 2.0, -8.0, 14.0, 6.0, 22.0, 30.0])
+    # Five scans away from the pairs, so that more left-out keys test the curve inside a
+    # segment than sit next to a twin.
+    times = np.array([-34.0, -27.0, -20.0, -10.0, -0.2, 0.2, 11.2, 11.6, 23.0, 29.0, 35.1])
+    deg = np.array([-30.0, -25.0, -18.0, -8.0, 2.0, -8.0, 14.0, 6.0, 22.0, 26.0, 30.0])
     half = np.radians(deg) / 2
     q = np.stack([np.cos(half), 0 * half, 0 * half, np.sin(half)], -1)
     d = np.stack([10 * np.radians(deg), 0 * deg, 0 * deg], -1)
@@ -214,7 +215,7 @@ def test_choice_refuses_a_candidate_that_strays_around_near_repeated_values():
     assert rows["c2"]["rotation_excursion"] > 0.5 and not rows["c2"]["rotation_chosen"]
     assert rows["rounded"]["rotation_excursion"] < 0.5
     assert not c["segments_untested"]
-    # Eight keys are too few for leave-one-out to overrule the check.
+    # Eleven keys are too few for leave-one-out to overrule the check.
     assert c["excursion_overruled"] == {"rotation": False, "translation": False}
 
 

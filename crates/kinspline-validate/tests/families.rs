@@ -16,8 +16,8 @@
 
 use kinspline::TranslationMode;
 use kinspline_validate::families::{
-    all, evaluate, few_keys, fixed_configurations, fresh, heavy_tailed_jitter, noisy_dense, Family, Method, Outcome,
-    FRESH_SEED,
+    all, ct_like, evaluate, few_keys, fixed_configurations, fresh, heavy_tailed_jitter, noisy_dense, Family, Method,
+    Outcome, FRESH_SEED,
 };
 use kinspline_validate::ledger::{parse, PeerRow};
 use kinspline_validate::Configuration;
@@ -125,8 +125,9 @@ const FRESH_SEEDS: u64 = 6;
 const FRESH_SETS: [u64; 3] = [FRESH_SEED, 95_000, 97_000];
 
 /// Bound on the default against the floor at the fresh seeds. The issue's 2 % holds on the
-/// committed seeds; at fresh ones it is missed by up to 4.1 % (docs/validation.md lists each
-/// case: CT-like rotations and origins), and this bound keeps a failure of the
+/// committed seeds; at these fresh ones it is missed once, by 2.4 % (`ct-like-7` at 95000,
+/// against the paper's rotation; docs/validation.md lists every set), and this bound keeps a
+/// failure of the
 /// kind these seeds found, a default 8× (seven scans) or 2.3× (five) worse than slerp + linear
 /// on CT-like scans, from coming back unnoticed.
 const FRESH_MARGIN: f64 = 1.10;
@@ -172,6 +173,34 @@ fn noisy_capture_keeps_plain_interpolation_of_the_origin() {
         let ratio = auto.translation / floor.translation;
         if ratio > MARGIN {
             failures.push(format!("seed {seed}: translation {ratio:.4} × slerp + linear ({:?})", auto.choices));
+        }
+    }
+    assert!(failures.is_empty(), "{failures:#?}");
+}
+
+/// Eleven CT-like scans with three near-repeated pairs at fresh seeds: the default within
+/// issue 12's 2 % of slerp + linear (both parts) and of the paper's rotation. Each left-out
+/// scan leaves ten, whose leave-one-out has eight folds, four to six of them beside a twin: the
+/// guarded or Shoemake parts won clearly at the two to four others and lost at the left-out
+/// scan, up to 6.9 % behind (`ct-like-11` at 90001, 90003, 99003, 101003, 101005, 105000, where
+/// it was found); with no more folds inside segments than beside twins the choice is now plain
+/// interpolation (`selection::too_few_test_segments`).
+#[test]
+fn scans_with_many_twins_keep_plain_interpolation() {
+    let mut failures = Vec::new();
+    let paper = Configuration::fixed("paper", kinspline::SplineOptions::paper());
+    for seed in [FRESH_SEED, 99_000, 101_000, 105_000].into_iter().flat_map(|first| first..first + FRESH_SEEDS) {
+        let f = ct_like("ct-like-11", 11, 3, 8, seed);
+        let auto = evaluate(&f, &Method::Spline(Configuration::auto())).unwrap();
+        let floor = evaluate(&f, &Method::SlerpLinear).unwrap();
+        let p = evaluate(&f, &Method::Spline(paper.clone())).unwrap();
+        let ratios = [
+            auto.rotation_deg / floor.rotation_deg,
+            auto.translation / floor.translation,
+            auto.rotation_deg / p.rotation_deg,
+        ];
+        if ratios.iter().any(|&r| r > MARGIN) {
+            failures.push(format!("seed {seed}: {ratios:.3?} ({:?})", auto.choices));
         }
     }
     assert!(failures.is_empty(), "{failures:#?}");

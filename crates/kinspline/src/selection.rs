@@ -7,9 +7,9 @@
 //!
 //! Leave-one-out cannot see the segments it does not test; where the spacing is uneven a
 //! candidate whose curve strays far from the geodesic between two keys is not chosen for that
-//! part ([`crate::excursion`]); where fewer than [`MIN_SEGMENT_FOLDS`] left-out keys test a
-//! segment's inside (the others sit next to a near-repeated twin), the choice is plain
-//! interpolation.
+//! part ([`crate::excursion`]); where too few left-out keys test a segment's inside (the others
+//! sit next to a near-repeated twin: fewer than [`MIN_SEGMENT_FOLDS`], or with few keys no more
+//! than sit next to a twin), the choice is plain interpolation.
 //!
 //! To stay O(N) the left-out keys are at most [`CV_FOLDS`], evenly spread over the interior,
 //! and each prediction uses the [`CV_WINDOW`] keys on either side of the left-out one.
@@ -403,6 +403,26 @@ fn overrules_the_excursion(scores: &[Score], kept: &[&Score], part: fn(&Score) -
 /// of two left `ct-like-7` up to 13 % behind slerp + linear, chosen from one fold.
 pub const MIN_SEGMENT_FOLDS: usize = 2;
 
+/// Whether too few left-out keys test the curve inside a segment for the scores to choose:
+/// `inside` of them do, `beside_twins` sit next to a near-repeated twin
+/// ([`folds_inside_segments`]). Fewer than [`MIN_SEGMENT_FOLDS`] never suffice. Below
+/// [`FEW_FOLDS`], neither do as many as the twins' folds or fewer: a twin's fold is predicted
+/// from its twin, where every candidate is alike, so those folds dilute the mean and shrink the
+/// paired differences' standard error, and the clear-win test ([`wins_clearly`]) then passes on
+/// the noise of the few folds that test a segment. The CT-like series decide it: at 15 sets of
+/// fresh seeds (`families seeds 6 90000` … `121000`) the guarded or Shoemake parts won clearly
+/// at two to four such folds and lost at the left-out scan, `ct-like-11` 17 of 90 instances and
+/// `ct-like-7` 7 of 90 more than 2 % behind slerp + linear or the paper's rotation (up to 1.10);
+/// with this rule 0 and 5 (up to 1.08), and on three sets run only after it was fixed (123000,
+/// 125000, 127000) 8 → 3 of 180 instances, worst 1.052 → 1.041. Series of smooth motion are not
+/// affected: a short last interval of evenly spaced keys (`few-keys-6`) is one twin's fold among
+/// four. What it gives up: where the guarded rotation was truly better between the scans
+/// (`ct-like-7` at 117002: 14.5 % better than slerp + linear, 7.5 % better than the paper's
+/// rotation), plain interpolation (then 7.9 % behind the paper's rotation).
+fn too_few_test_segments(inside: usize, beside_twins: usize) -> bool {
+    inside < MIN_SEGMENT_FOLDS || (inside < FEW_FOLDS && beside_twins >= inside)
+}
+
 /// How many left-out keys of leave-one-out ([`folds`]) lie between neighbours whose spacings
 /// differ by at most [`SPACING_CONTRAST`](crate::excursion::SPACING_CONTRAST): predicted from the
 /// keys around it, such a key tests the curve inside a segment. A key whose one neighbour is far
@@ -531,10 +551,14 @@ pub struct Choice {
     pub scores: Vec<Score>,
     /// Number of left-out keys.
     pub folds: usize,
-    /// Fewer than [`MIN_SEGMENT_FOLDS`] left-out keys tested the curve inside a segment (the
-    /// others were members of near-repeated pairs, predicted from their twins), so both parts
-    /// are plain interpolation (`rounded`) whatever the scores ([`choose_explained`]).
+    /// Too few left-out keys tested the curve inside a segment (the others were members of
+    /// near-repeated pairs, predicted from their twins: fewer than [`MIN_SEGMENT_FOLDS`], or
+    /// fewer than [`FEW_FOLDS`] and no more than the twins' folds), so both parts are plain
+    /// interpolation (`rounded`) whatever the scores ([`choose_explained`]).
     pub segments_untested: bool,
+    /// Number of left-out keys that tested the curve inside a segment (not beside a twin); 0
+    /// for left-out runs and without cross-validation.
+    pub segment_folds: usize,
     /// Whether the rotation, and the translation, were moved to plain interpolation because it
     /// predicts better at the keys' own spacing than the part the scores chose
     /// ([`MID_SEGMENT_BIAS`]).
@@ -555,6 +579,7 @@ impl Choice {
             scores: Vec::new(),
             folds: 0,
             segments_untested: false,
+            segment_folds: 0,
             plain_at_the_keys_spacing: (false, false),
             excursion_overruled: (false, false),
         }
@@ -588,8 +613,8 @@ pub fn choose_for(
 /// left-out keys ([`cross_validate`]); the rotation and the translation are chosen separately
 /// (the body origin's curve does not depend on the rotation), each by `pick`: the robust
 /// family's best unless another candidate wins clearly. The chosen parts are combined into one
-/// configuration (not-a-knot ends for its C² parts). When fewer than [`MIN_SEGMENT_FOLDS`]
-/// left-out keys test a segment's inside (the others are members of near-repeated pairs,
+/// configuration (not-a-knot ends for its C² parts). When too few left-out keys test a
+/// segment's inside (the others are members of near-repeated pairs, [`too_few_test_segments`],
 /// [`Choice::segments_untested`]), both parts are plain interpolation (`rounded`).
 pub fn choose_explained(times: &[f64], poses: &[Isometry3<f64>], closure: crate::Closure) -> Result<Choice, Error> {
     choose_with(times, poses, closure, 1)
@@ -630,7 +655,7 @@ fn choose_with(times: &[f64], poses: &[Isometry3<f64>], closure: crate::Closure,
     // Runs of left-out keys test the curve across gaps of their own length; single left-out keys
     // that sit next to a twin test none inside a segment.
     let inside = if run == 1 { folds_inside_segments(times) } else { 0 };
-    let segments_untested = run == 1 && inside < MIN_SEGMENT_FOLDS;
+    let segments_untested = run == 1 && too_few_test_segments(inside, folds - inside);
     let tested = inside >= FEW_FOLDS;
     let (r, t) = if segments_untested {
         let plain = scores.iter().find(|s| s.name == PLAIN).map(|s| s.name);
@@ -696,6 +721,7 @@ fn choose_with(times: &[f64], poses: &[Isometry3<f64>], closure: crate::Closure,
         scores,
         folds,
         segments_untested,
+        segment_folds: inside,
         plain_at_the_keys_spacing,
         excursion_overruled,
     })
@@ -905,6 +931,40 @@ mod tests {
         // Evenly spread keys: both folds test a segment, and the rule is off.
         let spaced = [-19.6, 0.0, 20.0, 33.7];
         assert!(!choose_explained(&spaced, &poses, crate::Closure::Open).unwrap().segments_untested);
+    }
+
+    #[test]
+    fn twins_outnumbering_the_folds_inside_segments_give_plain_interpolation() {
+        // Eight scans with two near-repeated pairs in the middle (ct-like-7's shape): of the six
+        // left-out keys four sit next to a twin and two test a segment, too few to choose by.
+        let poses_at = |times: &[f64]| -> Vec<Isometry3<f64>> {
+            times
+                .iter()
+                .map(|&t: &f64| {
+                    let bend = 0.01 * t * t;
+                    Isometry3::new(
+                        Vector3::new(0.3 * t, bend, 0.0),
+                        Vector3::new((0.6 * t).to_radians(), (0.5 * bend).to_radians(), 0.0),
+                    )
+                })
+                .collect()
+        };
+        let scans = [-34.0, -20.0, -0.2, 0.2, 11.2, 11.6, 23.0, 35.1];
+        let c = choose_explained(&scans, &poses_at(&scans), crate::Closure::Open).unwrap();
+        assert_eq!((c.folds, c.segment_folds), (6, 2), "{c:?}");
+        assert!(c.segments_untested, "{c:?}");
+        assert_eq!(c.name, "rounded-slerp+rounded-linear");
+        // Three more scans away from the pairs: five test a segment against four beside a twin.
+        let more = [-34.0, -27.0, -20.0, -10.0, -0.2, 0.2, 11.2, 11.6, 23.0, 29.0, 35.1];
+        let c = choose_explained(&more, &poses_at(&more), crate::Closure::Open).unwrap();
+        assert_eq!((c.folds, c.segment_folds), (9, 5), "{c:?}");
+        assert!(!c.segments_untested, "{c:?}");
+        // Evenly spaced keys whose last interval is short (few-keys-6: frames 0, 7, …, 28, 30):
+        // one fold beside a "twin" among four, and the scores choose.
+        let even = [0.0, 7.0, 14.0, 21.0, 28.0, 30.0];
+        let c = choose_explained(&even, &poses_at(&even), crate::Closure::Open).unwrap();
+        assert_eq!((c.folds, c.segment_folds), (4, 3), "{c:?}");
+        assert!(!c.segments_untested, "{c:?}");
     }
 
     #[test]
