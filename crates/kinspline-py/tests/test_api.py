@@ -170,7 +170,8 @@ def test_choice_knots_range_len_and_options(keys):
     # The choice names its rotation and translation parts (chosen separately, issue 12).
     assert isinstance(c["name"], str) and c["name"].count("+") == 1
     names = {row["name"] for row in c["table"]}
-    assert names == {"robust", "rounded", "time-aware", "shoemake", "time-aware+cubic", "c2+catmull-rom", "c2"}
+    # Twenty keys: eighteen left out, enough for the screw-path candidate (ten or more).
+    assert names == {"robust", "rounded", "time-aware", "shoemake", "time-aware+cubic", "c2+catmull-rom", "c2", "screw-path"}
     combined = [row["combined"] for row in c["table"]]
     assert combined == sorted(combined)
     # One candidate gives each part, and its name is in the choice's name.

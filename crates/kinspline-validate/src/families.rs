@@ -160,8 +160,12 @@ pub fn fixed_configurations() -> Vec<Configuration> {
             v.push(Configuration::fixed(n, o));
         }
     }
-    // The automatic choice's fallback with fewer than four keys.
+    // The automatic choice's fallback with fewer than four keys, and its screw-path candidate.
     v.push(Configuration::fixed("c2+screw-path", kinspline::selection::screw_path(kinspline::SplineOptions::c2())));
+    v.push(Configuration::fixed(
+        "time-aware+screw-path",
+        kinspline::selection::screw_path(kinspline::SplineOptions::time_aware()),
+    ));
     v
 }
 

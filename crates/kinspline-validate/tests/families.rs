@@ -250,6 +250,30 @@ fn jittered_capture_keeps_the_rotation_leave_one_out_vouches_for() {
     assert!(overruled >= 5, "the check overruled at {overruled} seeds, five before");
 }
 
+/// Heavy-tailed timing jitter at fresh seeds: the median of the default's translation against
+/// the best fixed configuration's within issue 12's 2 %. The hand is carried on arcs about the
+/// wrist, which the screw path follows and a cubic through the origins cuts across the jitter's
+/// long intervals: without the screw-path candidate the median was 1.180 (13 of these 18 seeds
+/// beyond 10 %), with it 1.000 (`selection::candidates_for`). The best fixed translation is not
+/// the default's at every seed (the screw path is taken only where it also holds at the keys'
+/// own spacing), hence the median.
+#[test]
+fn jittered_capture_follows_the_screw_path_where_it_holds() {
+    let mut ratios = Vec::new();
+    for seed in [99_000, 101_000, 103_000].into_iter().flat_map(|first| first..first + FRESH_SEEDS) {
+        let f = heavy_tailed_jitter(seed);
+        let auto = evaluate(&f, &Method::Spline(Configuration::auto())).unwrap();
+        let best = fixed_configurations()
+            .into_iter()
+            .filter_map(|c| evaluate(&f, &Method::Spline(c)).ok().map(|o| o.translation))
+            .fold(f64::INFINITY, f64::min);
+        ratios.push(auto.translation / best);
+    }
+    ratios.sort_by(f64::total_cmp);
+    let median = 0.5 * (ratios[ratios.len() / 2 - 1] + ratios[ratios.len() / 2]);
+    assert!(median <= MARGIN, "median {median:.3} of {ratios:.3?}");
+}
+
 /// Very few keys of a smooth motion at fresh seeds: the default's rotation within
 /// [`VOUCHED_MARGIN`] of the best fixed configuration's. With six keys (four left-out keys) the
 /// extrapolation to the keys' own spacing once moved a C² rotation that leave-one-out had 2.4×

@@ -157,6 +157,29 @@ pub fn auto_candidates() -> Vec<(&'static str, SplineOptions)> {
     ]
 }
 
+/// Name of the screw-path candidate ([`candidates_for`]).
+pub const SCREW_PATH: &str = "screw-path";
+
+/// The candidates [`choose_explained`] scores for `n` keys: [`auto_candidates`], and with at
+/// least [`FEW_FOLDS`] left-out keys the body origin along the time-aware screw path
+/// ([`screw_path`] of [`SplineOptions::time_aware`], C¹, direction-independent and invariant to
+/// the global frame like the screw mode), a translation candidate for a body carried on arcs by
+/// its rotation (a hand about the wrist, sampled with long intervals: `heavy-tailed-jitter`,
+/// where it is the best translation at 76 of 90 fresh seeds, by up to 1.6×). With fewer folds
+/// it is left out: with four keys each left-out key is predicted from three, where the screw
+/// path beats the cubic, which loses its not-a-knot ends, and loses to it with all four
+/// (`few-keys-4`, 75 % worse; docs/validation.md). Best by leave-one-out, it refines the
+/// choice made without it: it replaces that choice's translation where that is a spline (not
+/// plain interpolation), beaten clearly, and beaten at the keys' own spacing too
+/// ([`screw_path_holds_at_the_keys_spacing`]).
+fn candidates_for(n: usize) -> Vec<(&'static str, SplineOptions)> {
+    let mut c = auto_candidates();
+    if n >= FEW_FOLDS + 2 {
+        c.push((SCREW_PATH, screw_path(SplineOptions::time_aware())));
+    }
+    c
+}
+
 /// `base` with the body origin along the screw path ([`TranslationMode::ScrewPath`]) built with
 /// its translation tangents: for a body that turns about a remote axis (a joint), the screw
 /// motion carries the origin on an arc where the origin's own curve cuts the chord. The
@@ -517,6 +540,41 @@ fn plain_at_the_keys_spacing(
     Ok((keep(r, |s| s.rotation), keep(t, |s| s.translation)))
 }
 
+/// Whether the screw path's translation, chosen by leave-one-out, also beats `other` (the
+/// choice made without it, a spline) at the keys' own spacing: their difference measured with
+/// one key and with two consecutive keys left out, extrapolated to mid-segment at the keys'
+/// spacing as for plain interpolation ([`plain_wins_at_the_keys_spacing`]). Where the motion is
+/// a rotation about a remote axis the screw path's advantage is the chord's sagitta, which grows
+/// as the square of the spacing like plain interpolation's bias; where it is not, its error from
+/// coupling the origin to the rotation grows with the spacing too, and leave-one-out at doubled
+/// spacing favours it more than the keys' own spacing does. Without this check the screw path
+/// was chosen for the Optotrak arm (translation 7.60e-3 → 8.36e-3 m, 10 % worse) and the
+/// embedded jittered motion (0.2339 → 0.2572 mm); with it neither changes, and the heavy-tailed
+/// jitter keeps it (docs/validation.md). [`choose_explained`] asks only where the choice
+/// without the screw path is a spline that the screw path beats clearly ([`wins_clearly`]):
+/// where that choice is plain interpolation (the keys' noise outweighs a spline's smoothness
+/// at their spacing) the screw path, a spline too, is not offered; on a thigh-like cluster at
+/// 48 Hz with 0.5 mm of noise on an origin that does not follow the rotation, the screw path's
+/// own comparison with plain interpolation was a tie in the extrapolation and it was 9 % behind
+/// plain interpolation at the frames between the keys.
+fn screw_path_holds_at_the_keys_spacing(
+    times: &[f64],
+    poses: &[Isometry3<f64>],
+    candidates: &[(&'static str, SplineOptions)],
+    scores: &[Score],
+    other: &'static str,
+) -> Result<bool, Error> {
+    let named: Vec<(&'static str, SplineOptions)> =
+        candidates.iter().filter(|x| x.0 == SCREW_PATH || x.0 == other).cloned().collect();
+    let firsts = spread(&(1..times.len() - 2).collect::<Vec<_>>(), CV_FOLDS);
+    let two = score_runs(times, poses, &named, 2, &firsts)?;
+    let mean = |v: &[Score], name: &str| v.iter().find(|s| s.name == name).map(|s| s.translation);
+    Ok(match (mean(scores, SCREW_PATH), mean(scores, other), mean(&two, SCREW_PATH), mean(&two, other)) {
+        (Some(a1), Some(o1), Some(a2), Some(o2)) => !plain_wins_at_the_keys_spacing(o1 - a1, o2 - a2),
+        _ => true,
+    })
+}
+
 /// Fills in each score's [`Excursion`] over the keys' uneven segments.
 fn check_excursions(
     times: &[f64],
@@ -644,7 +702,8 @@ fn choose_with(times: &[f64], poses: &[Isometry3<f64>], closure: crate::Closure,
             screw_path(SplineOptions::default()),
         ));
     }
-    let c = auto_candidates();
+    // Left-out runs (gap filling) compare the candidates of the study that settled them.
+    let c = if run == 1 { candidates_for(times.len()) } else { auto_candidates() };
     let mut scores = cross_validate_runs(times, poses, &c, run)?;
     if run == 1 {
         // Left-out runs test the curve across gaps of their own length; single left-out keys
@@ -669,18 +728,40 @@ fn choose_with(times: &[f64], poses: &[Isometry3<f64>], closure: crate::Closure,
     let (Some(r), Some(t)) = (r, t) else {
         return Ok(Choice::fixed("robust (no candidate built)", robust(0.0)));
     };
+    // The screw path refines a spline translation: the choice is first made without it, and
+    // it replaces that choice's translation only where it is a spline, beaten clearly, and
+    // beaten at the keys' own spacing too (`candidates_for`).
+    let screw_picked = t == SCREW_PATH;
+    let t = if screw_picked {
+        let others: Vec<Score> = scores.iter().filter(|s| s.name != SCREW_PATH).cloned().collect();
+        pick(&others, |s| (s.translation, &s.translation_folds), Excursion::translation_ok, tested)
+            .map_or(t, |s| s.name)
+    } else {
+        t
+    };
     let (picked_r, picked_t) = (r, t);
     let (r, t) = if run == 1 && !segments_untested {
         plain_at_the_keys_spacing(times, poses, &c, &scores, r, t)?
     } else {
         (r, t)
     };
+    let folds_of = |name: &str| scores.iter().find(|s| s.name == name).map_or(&[][..], |s| &s.translation_folds[..]);
+    let t = if screw_picked
+        && t != PLAIN
+        && t != SCREW_PATH
+        && wins_clearly(folds_of(SCREW_PATH), folds_of(t))
+        && screw_path_holds_at_the_keys_spacing(times, poses, &c, &scores, t)?
+    {
+        SCREW_PATH
+    } else {
+        t
+    };
+    let plain_at_the_keys_spacing = (r != picked_r, t != picked_t && t == PLAIN);
     let stray = |name: &str, ok: fn(&Excursion) -> bool| {
         let score = scores.iter().find(|s| s.name == name);
         score.is_some_and(|s| !ok(&s.excursion)) && scores.iter().any(|s| ok(&s.excursion))
     };
     let excursion_overruled = (stray(r, Excursion::rotation_ok), stray(t, Excursion::translation_ok));
-    let plain_at_the_keys_spacing = (r != picked_r, t != picked_t);
     let get = |n: &str| c.iter().find(|x| x.0 == n).map(|x| x.1).expect("a scored candidate");
     let (ro, to) = (get(r), get(t));
     let rotation_c2 = ro.rotation == crate::RotationMode::C2;

@@ -90,6 +90,7 @@ pub fn open_modes() -> Vec<(&'static str, SplineOptions)> {
         ("screw-natural", SplineOptions { ends: EndCondition::Natural, ..SplineOptions::screw() }),
         ("screw-uniform", SplineOptions { rotation: RotationMode::Shoemake, ..SplineOptions::screw() }),
         ("c2-screw-path", kinspline::selection::screw_path(SplineOptions::c2())),
+        ("time-aware-screw-path", kinspline::selection::screw_path(ta)),
         (
             "robust-screw-path-synchronised",
             SplineOptions {
