@@ -132,20 +132,26 @@ const FRESH_SETS: [u64; 3] = [FRESH_SEED, 95_000, 97_000];
 /// on CT-like scans, from coming back unnoticed.
 const FRESH_MARGIN: f64 = 1.10;
 
+/// The default's ratios to issue 12's floor on `f`: rotation and translation against slerp +
+/// linear, rotation against the paper's preset; and the default's outcome.
+fn floor_ratios(f: &Family) -> ([f64; 3], Outcome) {
+    let auto = evaluate(f, &Method::Spline(Configuration::auto())).unwrap();
+    let floor = evaluate(f, &Method::SlerpLinear).unwrap();
+    let paper = evaluate(f, &Method::Spline(Configuration::fixed("paper", kinspline::SplineOptions::paper()))).unwrap();
+    let ratios = [
+        auto.rotation_deg / floor.rotation_deg,
+        auto.translation / floor.translation,
+        auto.rotation_deg / paper.rotation_deg,
+    ];
+    (ratios, auto)
+}
+
 #[test]
 fn the_default_holds_its_floor_on_seeds_it_was_not_tuned_on() {
     let mut failures = Vec::new();
-    let paper = Configuration::fixed("paper", kinspline::SplineOptions::paper());
     for seed in FRESH_SETS.into_iter().flat_map(|first| first..first + FRESH_SEEDS) {
         for f in fresh(seed) {
-            let auto = evaluate(&f, &Method::Spline(Configuration::auto())).unwrap();
-            let floor = evaluate(&f, &Method::SlerpLinear).unwrap();
-            let p = evaluate(&f, &Method::Spline(paper.clone())).unwrap();
-            let ratios = [
-                auto.rotation_deg / floor.rotation_deg,
-                auto.translation / floor.translation,
-                auto.rotation_deg / p.rotation_deg,
-            ];
+            let (ratios, auto) = floor_ratios(&f);
             println!(
                 "{} seed {}: default / floor {:.3} {:.3}, / paper {:.3}",
                 f.name, seed, ratios[0], ratios[1], ratios[2]
@@ -188,17 +194,8 @@ fn noisy_capture_keeps_plain_interpolation_of_the_origin() {
 #[test]
 fn scans_with_many_twins_keep_plain_interpolation() {
     let mut failures = Vec::new();
-    let paper = Configuration::fixed("paper", kinspline::SplineOptions::paper());
     for seed in [FRESH_SEED, 99_000, 101_000, 105_000].into_iter().flat_map(|first| first..first + FRESH_SEEDS) {
-        let f = ct_like("ct-like-11", 11, 3, 8, seed);
-        let auto = evaluate(&f, &Method::Spline(Configuration::auto())).unwrap();
-        let floor = evaluate(&f, &Method::SlerpLinear).unwrap();
-        let p = evaluate(&f, &Method::Spline(paper.clone())).unwrap();
-        let ratios = [
-            auto.rotation_deg / floor.rotation_deg,
-            auto.translation / floor.translation,
-            auto.rotation_deg / p.rotation_deg,
-        ];
+        let (ratios, auto) = floor_ratios(&ct_like("ct-like-11", 11, 3, 8, seed));
         if ratios.iter().any(|&r| r > MARGIN) {
             failures.push(format!("seed {seed}: {ratios:.3?} ({:?})", auto.choices));
         }
