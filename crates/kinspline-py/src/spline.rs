@@ -284,13 +284,14 @@ impl Spline {
     /// candidate each part was taken from), and ``segments_untested``: True
     /// when too few left-out keys tested a segment's inside (the others sat next to a
     /// near-repeated twin: fewer than two, or with fewer than ten no more than the twins'),
-    /// so that both parts are plain interpolation;
+    /// so that both parts are plain interpolation; ``folds``, the number of left-out keys, and
+    /// ``segment_folds``, how many of them tested a segment's inside (not beside a twin);
     /// ``plain_at_the_keys_spacing``: ``{"rotation": bool, "translation": bool}``, True for a
     /// part moved to plain interpolation because it predicts better at the keys' own spacing
     /// (extrapolated from one and two left-out keys); ``excursion_overruled``, the same form,
     /// True for a part taken beyond the excursion limit because at least ten left-out keys test
     /// the curve inside segments and it wins there clearly; for a fixed preset the preset's
-    /// name, ``table`` None and every flag False.
+    /// name, ``table`` None, every flag False and both counts 0.
     #[getter]
     fn choice<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let d = PyDict::new(py);
@@ -321,6 +322,8 @@ impl Spline {
             explained.as_ref().map(|c| c.scores.iter().map(|s| row(c, s)).collect::<PyResult<Vec<_>>>()).transpose()?;
         d.set_item("table", table)?;
         d.set_item("segments_untested", explained.as_ref().is_some_and(|c| c.segments_untested))?;
+        d.set_item("folds", explained.as_ref().map_or(0, |c| c.folds))?;
+        d.set_item("segment_folds", explained.as_ref().map_or(0, |c| c.segment_folds))?;
         let (rotation, translation) = explained.as_ref().map_or((false, false), |c| c.plain_at_the_keys_spacing);
         let moved = PyDict::new(py);
         moved.set_item("rotation", rotation)?;

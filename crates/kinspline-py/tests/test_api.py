@@ -215,7 +215,7 @@ def test_choice_refuses_a_candidate_that_strays_around_near_repeated_values():
     rows = {row["name"]: row for row in c["table"]}
     assert rows["c2"]["rotation_excursion"] > 0.5 and not rows["c2"]["rotation_chosen"]
     assert rows["rounded"]["rotation_excursion"] < 0.5
-    assert not c["segments_untested"]
+    assert not c["segments_untested"] and (c["folds"], c["segment_folds"]) == (9, 5)
     # Eleven keys are too few for leave-one-out to overrule the check.
     assert c["excursion_overruled"] == {"rotation": False, "translation": False}
 
@@ -283,6 +283,7 @@ def test_choice_is_plain_interpolation_when_every_left_out_key_has_a_twin():
     d = np.stack([10 * np.radians(deg), 0 * deg, 0 * deg], -1)
     c = kinspline.Spline(times, q, d).choice
     assert c["segments_untested"]
+    assert (c["folds"], c["segment_folds"]) == (2, 0)
     assert c["name"] == "rounded-slerp+rounded-linear"
     chosen = [row["name"] for row in c["table"] if row["rotation_chosen"] and row["translation_chosen"]]
     assert chosen == ["rounded"]
