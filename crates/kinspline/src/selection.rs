@@ -171,7 +171,7 @@ pub const SCREW_PATH: &str = "screw-path";
 /// (`few-keys-4`, 75 % worse; docs/validation.md). Best by leave-one-out, it refines the
 /// choice made without it: it replaces that choice's translation where that is a spline (not
 /// plain interpolation), beaten clearly, and beaten at the keys' own spacing too
-/// ([`screw_path_holds_at_the_keys_spacing`]).
+/// ([`screw_path_refines`]).
 fn candidates_for(n: usize) -> Vec<(&'static str, SplineOptions)> {
     let mut c = auto_candidates();
     if n >= FEW_FOLDS + 2 {
@@ -517,18 +517,12 @@ fn plain_at_the_keys_spacing(
     if folds < FEW_FOLDS || n < 5 || (r == PLAIN && t == PLAIN) {
         return Ok((r, t));
     }
-    let named: Vec<(&'static str, SplineOptions)> =
-        candidates.iter().filter(|x| x.0 == r || x.0 == t || x.0 == PLAIN).cloned().collect();
-    let firsts = spread(&(1..n - 2).collect::<Vec<_>>(), CV_FOLDS);
-    let two = score_runs(times, poses, &named, 2, &firsts)?;
-    fn find<'a>(v: &'a [Score], name: &str) -> Option<&'a Score> {
-        v.iter().find(|s| s.name == name)
-    }
+    let two = score_pairs(times, poses, candidates, &[r, t, PLAIN])?;
     let keep = |name: &'static str, part: fn(&Score) -> f64| match (
-        find(scores, name),
-        find(scores, PLAIN),
-        find(&two, name),
-        find(&two, PLAIN),
+        score_of(scores, name),
+        score_of(scores, PLAIN),
+        score_of(&two, name),
+        score_of(&two, PLAIN),
     ) {
         (Some(a), Some(pa), Some(b), Some(pb))
             if name != PLAIN && plain_wins_at_the_keys_spacing(part(pa) - part(a), part(pb) - part(b)) =>
@@ -540,8 +534,30 @@ fn plain_at_the_keys_spacing(
     Ok((keep(r, |s| s.rotation), keep(t, |s| s.translation)))
 }
 
-/// Whether the screw path's translation, chosen by leave-one-out, also beats `other` (the
-/// choice made without it, a spline) at the keys' own spacing: their difference measured with
+/// The score of the candidate `name` in `scores`.
+fn score_of<'a>(scores: &'a [Score], name: &str) -> Option<&'a Score> {
+    scores.iter().find(|s| s.name == name)
+}
+
+/// The candidates named in `names` scored with runs of two consecutive keys left out, at most
+/// [`CV_FOLDS`] runs spread over the interior: the second spacing of the extrapolation to the
+/// keys' own ([`plain_wins_at_the_keys_spacing`]).
+fn score_pairs(
+    times: &[f64],
+    poses: &[Isometry3<f64>],
+    candidates: &[(&'static str, SplineOptions)],
+    names: &[&str],
+) -> Result<Vec<Score>, Error> {
+    let named: Vec<(&'static str, SplineOptions)> =
+        candidates.iter().filter(|x| names.contains(&x.0)).cloned().collect();
+    let firsts = spread(&(1..times.len() - 2).collect::<Vec<_>>(), CV_FOLDS);
+    score_runs(times, poses, &named, 2, &firsts)
+}
+
+/// Whether the screw path, best by leave-one-out, replaces `other`, the translation chosen
+/// without it: only where `other` is a spline (not plain interpolation), the screw path beats it
+/// clearly at the left-out keys ([`wins_clearly`]), and it also beats it at the keys' own
+/// spacing: their difference measured with
 /// one key and with two consecutive keys left out, extrapolated to mid-segment at the keys'
 /// spacing as for plain interpolation ([`plain_wins_at_the_keys_spacing`]). Where the motion is
 /// a rotation about a remote axis the screw path's advantage is the chord's sagitta, which grows
@@ -550,27 +566,30 @@ fn plain_at_the_keys_spacing(
 /// spacing favours it more than the keys' own spacing does. Without this check the screw path
 /// was chosen for the Optotrak arm (translation 7.60e-3 → 8.36e-3 m, 10 % worse) and the
 /// embedded jittered motion (0.2339 → 0.2572 mm); with it neither changes, and the heavy-tailed
-/// jitter keeps it (docs/validation.md). [`choose_explained`] asks only where the choice
-/// without the screw path is a spline that the screw path beats clearly ([`wins_clearly`]):
-/// where that choice is plain interpolation (the keys' noise outweighs a spline's smoothness
-/// at their spacing) the screw path, a spline too, is not offered; on a thigh-like cluster at
+/// jitter keeps it (docs/validation.md). Where `other` is plain interpolation (the keys' noise
+/// outweighs a spline's smoothness at their spacing) the screw path, a spline too, is not
+/// offered; on a thigh-like cluster at
 /// 48 Hz with 0.5 mm of noise on an origin that does not follow the rotation, the screw path's
 /// own comparison with plain interpolation was a tie in the extrapolation and it was 9 % behind
 /// plain interpolation at the frames between the keys.
-fn screw_path_holds_at_the_keys_spacing(
+fn screw_path_refines(
     times: &[f64],
     poses: &[Isometry3<f64>],
     candidates: &[(&'static str, SplineOptions)],
     scores: &[Score],
     other: &'static str,
 ) -> Result<bool, Error> {
-    let named: Vec<(&'static str, SplineOptions)> =
-        candidates.iter().filter(|x| x.0 == SCREW_PATH || x.0 == other).cloned().collect();
-    let firsts = spread(&(1..times.len() - 2).collect::<Vec<_>>(), CV_FOLDS);
-    let two = score_runs(times, poses, &named, 2, &firsts)?;
-    let mean = |v: &[Score], name: &str| v.iter().find(|s| s.name == name).map(|s| s.translation);
-    Ok(match (mean(scores, SCREW_PATH), mean(scores, other), mean(&two, SCREW_PATH), mean(&two, other)) {
-        (Some(a1), Some(o1), Some(a2), Some(o2)) => !plain_wins_at_the_keys_spacing(o1 - a1, o2 - a2),
+    let (Some(screw), Some(o)) = (score_of(scores, SCREW_PATH), score_of(scores, other)) else {
+        return Ok(false);
+    };
+    if other == PLAIN || other == SCREW_PATH || !wins_clearly(&screw.translation_folds, &o.translation_folds) {
+        return Ok(false);
+    }
+    let two = score_pairs(times, poses, candidates, &[SCREW_PATH, other])?;
+    Ok(match (score_of(&two, SCREW_PATH), score_of(&two, other)) {
+        (Some(a2), Some(o2)) => {
+            !plain_wins_at_the_keys_spacing(o.translation - screw.translation, o2.translation - a2.translation)
+        }
         _ => true,
     })
 }
@@ -714,7 +733,7 @@ fn choose_with(times: &[f64], poses: &[Isometry3<f64>], closure: crate::Closure,
     // Runs of left-out keys test the curve across gaps of their own length; single left-out keys
     // that sit next to a twin test none inside a segment.
     let inside = if run == 1 { folds_inside_segments(times) } else { 0 };
-    let segments_untested = run == 1 && too_few_test_segments(inside, folds - inside);
+    let segments_untested = run == 1 && too_few_test_segments(inside, folds.saturating_sub(inside));
     let tested = inside >= FEW_FOLDS;
     let (r, t) = if segments_untested {
         let plain = scores.iter().find(|s| s.name == PLAIN).map(|s| s.name);
@@ -745,17 +764,7 @@ fn choose_with(times: &[f64], poses: &[Isometry3<f64>], closure: crate::Closure,
     } else {
         (r, t)
     };
-    let folds_of = |name: &str| scores.iter().find(|s| s.name == name).map_or(&[][..], |s| &s.translation_folds[..]);
-    let t = if screw_picked
-        && t != PLAIN
-        && t != SCREW_PATH
-        && wins_clearly(folds_of(SCREW_PATH), folds_of(t))
-        && screw_path_holds_at_the_keys_spacing(times, poses, &c, &scores, t)?
-    {
-        SCREW_PATH
-    } else {
-        t
-    };
+    let t = if screw_picked && screw_path_refines(times, poses, &c, &scores, t)? { SCREW_PATH } else { t };
     let plain_at_the_keys_spacing = (r != picked_r, t != picked_t && t == PLAIN);
     let stray = |name: &str, ok: fn(&Excursion) -> bool| {
         let score = scores.iter().find(|s| s.name == name);
