@@ -202,13 +202,14 @@ fn own_track_summary(f: &ClusterFill) -> Option<String> {
     if o.is_empty() {
         return None;
     }
-    let (lo, hi) =
-        o.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| (lo.min(x.weight), hi.max(x.weight)));
-    let mean = o.iter().map(|x| x.weight).sum::<f64>() / o.len() as f64;
+    let mean = |w: fn(&kinspline_io::marker_fill::OwnTrack) -> f64| o.iter().map(w).sum::<f64>() / o.len() as f64;
     let estimated = o.iter().filter(|x| x.runs > 0).count();
     Some(format!(
-        "gaps with a measured pose: {} marker and gap length pairs, each marker's own straight line weighted {mean:.2} on average ({lo:.2}–{hi:.2}) against the rigid prediction, the weights cross-validated on the trial's complete stretches ({estimated} of {} with enough of them, the others rigid)",
+        "gaps with a measured pose: {} marker and gap length pairs, filled from the measured pose {:.2}, the pose bridged across the gap {:.2} and the marker's own straight line {:.2} (mean weights), cross-validated on the trial's complete stretches ({estimated} of {} with enough of them, the others rigid)",
         o.len(),
+        mean(|x| x.mix.rigid),
+        mean(|x| x.mix.bridged),
+        mean(|x| x.mix.line),
         o.len()
     ))
 }

@@ -17,10 +17,14 @@
 //! (`Filler::constrained`): only what they cannot fix is left to the spline.
 //!
 //! Where the cluster's pose is measured in every frame of a marker's gap (three or more other
-//! markers visible), the blended prediction is combined with the marker's own straight line
-//! between the gap's ends, with the weight that cross-validation on the trial's own samples
-//! gives for gaps of that length ([`crate::own_track`]).
+//! markers visible), the blended prediction is combined with the pose bridged across the gap by
+//! the spline and with the marker's own straight line between the gap's ends, with the weights
+//! that cross-validation on the trial's own samples gives for gaps of that length
+//! ([`crate::own_track`]).
 
+use std::collections::BTreeMap;
+
+use kinspline::SplineOptions;
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 
 use crate::c3d::{read_c3d, C3d, C3dError};
@@ -30,6 +34,7 @@ pub use crate::gap_splines::{default_spline, SplineBuilder};
 use crate::markers::{
     read_markers, track_partial_cluster, write_trc, ClusterError, ClusterTrack, MarkerError, MarkerTrial,
 };
+use crate::own_track::{bridge_across, own_track_mix, Mix};
 
 /// Default longest run of frames without a pose that the fill bridges: ten frames, the gap
 /// length that marker-based gap fillers commonly accept without a model (e.g. Vicon Nexus'
@@ -114,7 +119,7 @@ pub fn fill_method(max_gap_frames: usize, blend_ends: bool) -> String {
         "kinspline {} fill-markers: rigid-body pose spline across gaps of up to {max_gap_frames} frames{}",
         env!("CARGO_PKG_VERSION"),
         if blend_ends {
-            ", end offsets blended, gaps with a measured pose combined with the marker's own line (cross-validated weight)"
+            ", end offsets blended, gaps with a measured pose combined with the bridged pose and the marker's own line (cross-validated weights)"
         } else {
             ""
         }
@@ -176,22 +181,23 @@ pub struct ClusterFill {
     /// configurations (one per gap length), each with its gap lengths, `; `-separated.
     pub spline: String,
     /// Per cluster marker and length of its gaps whose every frame has a measured pose: the
-    /// weight of the marker's own linear track there ([`crate::own_track::own_track_weight`]).
-    /// Empty without such gaps or without [`FillOptions::blend_ends`].
+    /// weights of the rigid, bridged and own-line predictions there
+    /// ([`crate::own_track::own_track_mix`]). Empty without such gaps or without
+    /// [`FillOptions::blend_ends`].
     pub own_track: Vec<OwnTrack>,
 }
 
-/// The weight of one marker's own linear track in its gaps of one length where the cluster's
-/// pose is measured throughout ([`crate::own_track`]).
+/// How one marker's gaps of one length are filled where the cluster's pose is measured
+/// throughout ([`crate::own_track`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct OwnTrack {
     /// The marker's index in the cluster.
     pub marker: usize,
     /// The gap length (frames).
     pub length: usize,
-    /// The weight `a` of `(1 − a) · rigid + a · linear`.
-    pub weight: f64,
-    /// Hidden runs it was estimated from (0: too few places, weight 0).
+    /// The weights of the rigid, bridged and own-line predictions.
+    pub mix: Mix,
+    /// Hidden runs it was estimated from (0: too few places, the rigid prediction alone).
     pub runs: usize,
 }
 
@@ -225,8 +231,11 @@ pub fn fill_cluster(
         measured_pose[f] = true;
     }
     let gaps: Vec<Vec<std::ops::Range<usize>>> = track.markers.iter().map(|&m| marker_gaps(trial, m)).collect();
-    let own_track =
-        if options.blend_ends { own_track_weights(trial, &track, &gaps, &measured_pose) } else { Vec::new() };
+    let (own_track, bridges) = if options.blend_ends {
+        own_track_mixes(trial, &track, &gaps, &measured_pose, build)
+    } else {
+        (Vec::new(), BTreeMap::new())
+    };
 
     let filler = Filler {
         trial,
@@ -235,6 +244,7 @@ pub fn fill_cluster(
         measured_pose,
         blend: options.blend_ends,
         own_track: &own_track,
+        bridges: &bridges,
     };
     let mut samples = Vec::new();
     for (k, marker_gaps) in gaps.into_iter().enumerate() {
@@ -246,25 +256,32 @@ pub fn fill_cluster(
     Ok(ClusterFill { track, samples, interpolated_frames: interpolated, refused, outside, spline: name, own_track })
 }
 
-/// [`crate::own_track::own_track_weight`] for each marker and each distinct length of its
-/// `gaps` whose every frame has a measured pose: (marker, length, weight, hidden runs), by
-/// marker then length.
-fn own_track_weights(
+/// [`own_track_mix`] for each marker and each distinct length of its `gaps` whose every frame
+/// has a measured pose, by marker then length; and the spline configuration `build` gives for
+/// bridging each such length (where it gives one).
+fn own_track_mixes(
     trial: &MarkerTrial,
     track: &ClusterTrack,
     gaps: &[Vec<std::ops::Range<usize>>],
     measured_pose: &[bool],
-) -> Vec<OwnTrack> {
+    build: &SplineBuilder,
+) -> (Vec<OwnTrack>, BTreeMap<usize, SplineOptions>) {
     let mut out = Vec::new();
+    let mut bridges = BTreeMap::new();
     for (k, gaps) in gaps.iter().enumerate() {
         let lengths: std::collections::BTreeSet<usize> =
             gaps.iter().filter(|g| (g.start..g.end).all(|f| measured_pose[f])).map(|g| g.len()).collect();
         for run in lengths {
-            let (weight, runs) = crate::own_track::own_track_weight(trial, track, k, run);
-            out.push(OwnTrack { marker: k, length: run, weight, runs });
+            if let std::collections::btree_map::Entry::Vacant(e) = bridges.entry(run) {
+                if let Ok((options, _)) = build(&track.times, &track.poses, run) {
+                    e.insert(options);
+                }
+            }
+            let (mix, runs) = own_track_mix(trial, track, k, run, bridges.get(&run));
+            out.push(OwnTrack { marker: k, length: run, mix, runs });
         }
     }
-    out
+    (out, bridges)
 }
 
 /// The cluster's pose at every frame where it is known: measured, or from the spline through
@@ -335,6 +352,17 @@ fn marker_gaps(trial: &MarkerTrial, m: usize) -> Vec<std::ops::Range<usize>> {
     gaps
 }
 
+/// How one marker gap with a measured pose throughout is filled ([`Filler::own_track_mix`]).
+struct GapMix {
+    /// The weights of the three predictions.
+    mix: Mix,
+    /// The marker where it was measured before and after the gap (its own line's ends).
+    start: Vector3<f64>,
+    end: Vector3<f64>,
+    /// The spline that bridges the pose across the gap, where the mix uses it.
+    bridge: Option<kinspline::KinematicSpline>,
+}
+
 /// What rebuilding one cluster's missing markers needs.
 struct Filler<'a> {
     trial: &'a MarkerTrial,
@@ -347,6 +375,8 @@ struct Filler<'a> {
     blend: bool,
     /// [`ClusterFill::own_track`].
     own_track: &'a [OwnTrack],
+    /// The spline configuration that bridges the pose across a marker's gap, by gap length.
+    bridges: &'a BTreeMap<usize, SplineOptions>,
 }
 
 impl Filler<'_> {
@@ -383,7 +413,7 @@ impl Filler<'_> {
         let ends = (before.and_then(|f| self.offset(f, k)), after.and_then(|f| self.offset(f, k)));
         // The subset ends, per subset of visible markers met in this gap.
         let mut by_subset: Vec<(Vec<usize>, EndOffsets)> = Vec::new();
-        let own_line = self.own_line(k, &gap);
+        let own = self.own_track_mix(k, &gap);
         for g in gap.clone() {
             let Some(p) = self.pose[g] else { continue };
             let subset: Vec<usize> = (0..self.track.markers.len()).filter(|&j| self.sample(g, j).is_some()).collect();
@@ -413,8 +443,13 @@ impl Filler<'_> {
                 };
                 let w = (g + 1 - gap.start) as f64 / (gap.end + 1 - gap.start) as f64;
                 x += blend(b, a, w);
-                if let Some((a, start, end)) = own_line {
-                    x = x * (1.0 - a) + (start * (1.0 - w) + end * w) * a;
+                if let Some(GapMix { mix, start, end, bridge }) = &own {
+                    let line = start * (1.0 - w) + end * w;
+                    let bridged = match bridge.as_ref().map(|s| s.pose(self.trial.times[g])) {
+                        Some(Ok(p)) => self.predicted(&p, k) + blend(ends.0, ends.1, w),
+                        _ => x,
+                    };
+                    x = mix.apply(x, bridged, line);
                 }
             }
             out.push(FilledSample { frame: g, marker: self.track.markers[k], position: x });
@@ -455,14 +490,20 @@ impl Filler<'_> {
         Some(self.sample(f, k)? - self.predicted(&pose, k))
     }
 
-    /// The weight of marker `k`'s own straight line across `gap` and the line's two ends, where
-    /// the gap length has a positive weight ([`ClusterFill::own_track`]) and the marker is
+    /// The mix of marker `k`'s predictions across `gap` ([`ClusterFill::own_track`]), the
+    /// marker's own line's two ends, and the spline that bridges the pose across the gap (where
+    /// the mix uses it), where the mix is not the rigid prediction alone and the marker is
     /// measured at both ends.
-    fn own_line(&self, k: usize, gap: &std::ops::Range<usize>) -> Option<(f64, Vector3<f64>, Vector3<f64>)> {
-        let a = self.own_track.iter().find(|o| o.marker == k && o.length == gap.len())?.weight;
+    fn own_track_mix(&self, k: usize, gap: &std::ops::Range<usize>) -> Option<GapMix> {
+        let mix = self.own_track.iter().find(|o| o.marker == k && o.length == gap.len())?.mix;
         let start = self.sample(gap.start.checked_sub(1)?, k)?;
         let end = (gap.end < self.trial.positions.len()).then(|| self.sample(gap.end, k)).flatten()?;
-        (a > 0.0).then_some((a, start, end))
+        let bridge = if mix.bridged > 0.0 {
+            self.bridges.get(&gap.len()).and_then(|o| bridge_across(self.track, o, gap))
+        } else {
+            None
+        };
+        (mix != Mix::RIGID).then_some(GapMix { mix, start, end, bridge })
     }
 }
 

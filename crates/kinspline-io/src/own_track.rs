@@ -1,52 +1,155 @@
-//! How much of a marker's own track goes into a gap where the cluster's pose is still measured
-//! (three or more of the other markers visible): the rigid prediction from the other markers
-//! carries their frame-to-frame noise and the cluster's deformation (skin) into the filled
-//! marker, while the marker's own straight line between the gap's ends carries none of that but
-//! misses the motion's curvature, an error that grows with the gap's length. The fill uses the
-//! combination `(1 − a) · rigid + a · linear` with the weight `a ∈ [0, 1]` that minimises the
-//! mean error on runs of the same length hidden from the trial's own visible samples: short gaps
-//! of a noisy cluster lean on the marker's own track, long gaps of a fast motion on the pose.
+//! How a marker's gap is filled where the cluster's pose is still measured (three or more of the
+//! other markers visible). Three predictions compete:
+//!
+//! * the **rigid** one, from the pose measured from the other markers in each gap frame: it
+//!   carries their frame-to-frame noise and the cluster's deformation (skin) into the filled
+//!   marker;
+//! * the **bridged** one, from the pose that the fill's spline carries across the gap from the
+//!   measured poses on either side (as if the whole cluster were hidden there): free of the gap
+//!   frames' registration noise, but it misses what the motion did inside the gap;
+//! * the marker's own **straight line** between the gap's ends: no registration at all, but it
+//!   misses the motion's curvature, an error that grows with the gap's length.
+//!
+//! The fill uses the combination `r · rigid + b · bridged + a · line` (`r + b + a = 1`, each
+//! weight in steps of `1/WEIGHT_STEPS`) that minimises the mean error on runs of the same length
+//! hidden from the trial's own visible samples: short gaps of a noisy cluster lean on the line
+//! or the bridge, long gaps of a fast motion on the measured pose.
 
-use nalgebra::Vector3;
+use std::ops::Range;
+
+use kinspline::{KinematicSpline, SplineOptions};
+use nalgebra::{Isometry3, Point3, Vector3};
 
 use crate::markers::{subset_aspect, ClusterTrack, MarkerTrial, MIN_SUBSET_ASPECT};
 
 /// Largest number of hidden runs a weight is estimated from (spread evenly over the eligible
 /// places): as for the spline's cross-validation (`kinspline::selection::CV_FOLDS`), enough to
 /// estimate a mean error to about a tenth, and a bounded cost. Four times as many changed the
-/// fill study's pooled errors by at most 2 % (0.411 → 0.418 mm, OptiTrack 5-frame gaps).
-pub const OWN_TRACK_FOLDS: usize = 60;
+/// fill study's pooled errors by at most 2 % (0.411 → 0.418 mm, OptiTrack 5-frame gaps, with
+/// the rigid prediction and the line alone).
+pub const OWN_TRACK_FOLDS: usize = 240;
 
-/// The weights tried: `0, 1/WEIGHT_STEPS, …, 1`. Steps of 0.05 change the combination's error
-/// by far less than the spread between hidden runs.
+/// The weights tried: multiples of `1/WEIGHT_STEPS` that sum to one. Steps of 0.05 change the
+/// combination's error by far less than the spread between hidden runs.
 pub const WEIGHT_STEPS: usize = 20;
 
-/// Fewer hidden runs than this give no weight (the rigid prediction alone, weight 0): a weight
-/// from a handful of runs is itself mostly noise.
+/// Fewer hidden runs than this give no weight (the rigid prediction alone): a weight from a
+/// handful of runs is itself mostly noise.
 pub const MIN_OWN_TRACK_FOLDS: usize = 5;
 
-/// The weight of the `k`-th cluster marker's own linear track for its gaps of `run` frames, and
-/// the number of hidden runs it was estimated from (0, and weight 0, with too few places). Per
-/// marker, because the markers of one cluster differ: one on soft tissue moves against the
-/// others, which its own track sees and the rigid prediction does not.
-pub fn own_track_weight(trial: &MarkerTrial, track: &ClusterTrack, k: usize, run: usize) -> (f64, usize) {
+/// The weights of the three predictions of a hidden sample (module documentation); they sum to
+/// one.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Mix {
+    /// The pose measured from the other markers in the gap frame.
+    pub rigid: f64,
+    /// The pose bridged across the gap by the spline.
+    pub bridged: f64,
+    /// The marker's own straight line.
+    pub line: f64,
+}
+
+impl Mix {
+    /// The rigid prediction alone (the fill without cross-validated weights).
+    pub const RIGID: Mix = Mix { rigid: 1.0, bridged: 0.0, line: 0.0 };
+
+    /// Every mix on the grid of [`WEIGHT_STEPS`], the rigid prediction alone first.
+    fn grid() -> impl Iterator<Item = Mix> {
+        let n = WEIGHT_STEPS;
+        (0..=n).flat_map(move |i| {
+            (0..=n - i).map(move |j| {
+                let w = |steps: usize| steps as f64 / n as f64;
+                Mix { rigid: w(n - i - j), bridged: w(j), line: w(i) }
+            })
+        })
+    }
+
+    /// The combined error (or prediction) from the three.
+    pub fn apply(&self, rigid: Vector3<f64>, bridged: Vector3<f64>, line: Vector3<f64>) -> Vector3<f64> {
+        rigid * self.rigid + bridged * self.bridged + line * self.line
+    }
+}
+
+/// The mix for the `k`-th cluster marker's gaps of `run` frames, and the number of hidden runs it
+/// was estimated from (0, and the rigid prediction alone, with too few places). Per marker,
+/// because the markers of one cluster differ: one on soft tissue moves against the others, which
+/// its own track sees and the rigid prediction does not. `bridge` is the spline configuration
+/// that bridges pose gaps of this length (the fill's); without it the bridged prediction is not
+/// offered.
+pub fn own_track_mix(
+    trial: &MarkerTrial,
+    track: &ClusterTrack,
+    k: usize,
+    run: usize,
+    bridge: Option<&SplineOptions>,
+) -> (Mix, usize) {
     let starts = eligible_starts(trial, track, k, run);
     if starts.len() < MIN_OWN_TRACK_FOLDS {
-        return (0.0, 0);
+        return (Mix::RIGID, 0);
     }
     let step = (starts.len() as f64 / OWN_TRACK_FOLDS as f64).max(1.0);
     let picked: Vec<usize> =
         (0..starts.len().min(OWN_TRACK_FOLDS)).map(|i| starts[(i as f64 * step) as usize]).collect();
-    let errors: Vec<(Vector3<f64>, Vector3<f64>)> =
-        picked.iter().filter_map(|&start| hidden_run_errors(trial, track, k, start, run)).flatten().collect();
-    // The weight on the grid with the least mean distance (the fill's own measure of error;
-    // a squared error would let one glitch of another marker decide).
-    let mean_distance = |a: f64| errors.iter().map(|(er, el)| (er + (el - er) * a).norm()).sum::<f64>();
-    let weight = (0..=WEIGHT_STEPS)
-        .map(|i| i as f64 / WEIGHT_STEPS as f64)
-        .min_by(|&a, &b| mean_distance(a).total_cmp(&mean_distance(b)))
-        .unwrap_or(0.0);
-    (weight, picked.len())
+    let runs: Vec<Vec<[Vector3<f64>; 3]>> =
+        picked.iter().filter_map(|&start| hidden_run_errors(trial, track, k, start, run, bridge)).collect();
+    // The mix on the grid with the least mean distance (the fill's own measure of error; a
+    // squared error would let one glitch of another marker decide). Ties keep the earlier mix,
+    // the rigid prediction first.
+    let per_run = |m: &Mix| -> Vec<f64> {
+        runs.iter()
+            .map(|r| r.iter().map(|[e, b, l]| m.apply(*e, *b, *l).norm()).sum::<f64>() / r.len() as f64)
+            .collect()
+    };
+    let best_of = |with_bridge: bool| {
+        let mut best = (Mix::RIGID, per_run(&Mix::RIGID));
+        let mut total = best.1.iter().sum::<f64>();
+        for m in Mix::grid().filter(|m| with_bridge || m.bridged == 0.0) {
+            let e = per_run(&m);
+            let t = e.iter().sum::<f64>();
+            if t < total {
+                (best, total) = ((m, e), t);
+            }
+        }
+        best
+    };
+    // The bridged pose joins only where it wins clearly over the rigid prediction and the line
+    // alone: it is one more weight estimated from the same runs.
+    let without = best_of(false);
+    let chosen = match bridge {
+        Some(_) => {
+            let with = best_of(true);
+            if kinspline::selection::wins_clearly(&with.1, &without.1) {
+                with.0
+            } else {
+                without.0
+            }
+        }
+        None => without.0,
+    };
+    (chosen, picked.len())
+}
+
+/// The spline through the cluster's measured poses on either side of the frames `gap` (up to
+/// [`kinspline::selection::CV_WINDOW`] on each side, none from inside it), configured by
+/// `options`: the pose as the fill would bridge it were the whole cluster hidden there. `None`
+/// without a measured pose on each side, or where the spline cannot be built.
+pub fn bridge_across(track: &ClusterTrack, options: &SplineOptions, gap: &Range<usize>) -> Option<KinematicSpline> {
+    let window = kinspline::selection::CV_WINDOW;
+    let first_inside = track.frames.partition_point(|&f| f < gap.start);
+    let first_after = track.frames.partition_point(|&f| f < gap.end);
+    if first_inside == 0 || first_after == track.frames.len() {
+        return None;
+    }
+    let keep = first_inside.saturating_sub(window)..first_inside;
+    let after = first_after..(first_after + window).min(track.frames.len());
+    let (times, poses): (Vec<f64>, Vec<Isometry3<f64>>) =
+        keep.chain(after).map(|i| (track.times[i], track.poses[i])).unzip();
+    KinematicSpline::new(&times, &poses, options).ok()
+}
+
+/// The cluster's measured pose at frame `f`, if there is one.
+fn measured_pose(track: &ClusterTrack, f: usize) -> Option<&Isometry3<f64>> {
+    track.frames.binary_search(&f).ok().map(|i| &track.poses[i])
 }
 
 /// Every first frame from which a run of `run` frames of marker `k` can be hidden: the cluster
@@ -86,34 +189,43 @@ fn others_define_pose(trial: &MarkerTrial, track: &ClusterTrack, k: usize, f: us
 }
 
 /// For a run of marker `k` hidden from `start` for `run` frames (the cluster complete from the
-/// frame before to the frame after, [`eligible_starts`]): per hidden frame, the error of the
+/// frame before to the frame after, [`eligible_starts`]): per hidden frame, the errors of the
 /// rigid prediction (the pose from the other markers, with the end offsets measured from the
-/// same markers blended across, as the fill does) and of the marker's own linear track.
+/// same markers blended across, as the fill does), of the bridged one (the pose carried across
+/// the run by [`bridge_across`], the end offsets against the measured poses blended across; the
+/// rigid error where there is no bridge) and of the marker's own linear track.
 fn hidden_run_errors(
     trial: &MarkerTrial,
     track: &ClusterTrack,
     k: usize,
     start: usize,
     run: usize,
-) -> Option<Vec<(Vector3<f64>, Vector3<f64>)>> {
+    bridge: Option<&SplineOptions>,
+) -> Option<Vec<[Vector3<f64>; 3]>> {
     let (m, others): (usize, Vec<usize>) = (track.markers[k], (0..track.markers.len()).filter(|&j| j != k).collect());
     let reference: Vec<Vector3<f64>> = others.iter().map(|&j| track.body[j]).collect();
+    let place = |pose: &Isometry3<f64>| (pose * Point3::from(track.body[k])).coords;
     let predict = |f: usize| -> Option<Vector3<f64>> {
         let b: Vec<Vector3<f64>> =
             others.iter().map(|&j| trial.positions[f][track.markers[j]]).collect::<Option<_>>()?;
-        let r = kinspline::registration::register(&reference, &b)?;
-        Some((r.pose * nalgebra::Point3::from(track.body[k])).coords)
+        Some(place(&kinspline::registration::register(&reference, &b)?.pose))
     };
     let (before, after) = (start - 1, start + run);
     let (xb, xa) = (trial.positions[before][m]?, trial.positions[after][m]?);
     let (ob, oa) = (xb - predict(before)?, xa - predict(after)?);
+    let spline = bridge.and_then(|o| bridge_across(track, o, &(start..after)));
+    let bridge_ends = (xb - place(measured_pose(track, before)?), xa - place(measured_pose(track, after)?));
     (start..after)
         .map(|g| {
             let w = (g - before) as f64 / (after - before) as f64;
             let truth = trial.positions[g][m]?;
             let rigid = predict(g)? + ob * (1.0 - w) + oa * w;
+            let bridged = match &spline {
+                Some(s) => place(&s.pose(trial.times[g]).ok()?) + bridge_ends.0 * (1.0 - w) + bridge_ends.1 * w,
+                None => rigid,
+            };
             let linear = xb * (1.0 - w) + xa * w;
-            Some((rigid - truth, linear - truth))
+            Some([rigid - truth, bridged - truth, linear - truth])
         })
         .collect()
 }
@@ -127,6 +239,11 @@ mod tests {
     /// A four-marker cluster turning and moving; `jitter` moves each marker by a fixed
     /// pseudo-random pattern per frame (a deforming, noisy cluster).
     fn trial(frames: usize, jitter: f64) -> (MarkerTrial, Vec<String>) {
+        moving_trial(frames, jitter, 1.0)
+    }
+
+    /// [`trial`] with the motion `speed` times as fast.
+    fn moving_trial(frames: usize, jitter: f64, speed: f64) -> (MarkerTrial, Vec<String>) {
         let body = [
             Vector3::new(0.0, 0.0, 0.0),
             Vector3::new(100.0, 0.0, 0.0),
@@ -136,7 +253,7 @@ mod tests {
         let labels: Vec<String> = (0..4).map(|i| format!("M{i}")).collect();
         let mut positions = Vec::new();
         for f in 0..frames {
-            let t = f as f64 / 100.0;
+            let t = speed * f as f64 / 100.0;
             let pose = Isometry3::new(
                 Vector3::new(500.0 * t.sin(), 200.0 * t, 50.0 * (2.0 * t).cos()),
                 Vector3::new(0.8 * t.sin(), 0.5 * t, 0.2),
@@ -166,22 +283,54 @@ mod tests {
         )
     }
 
+    /// The mean error over the hidden runs of marker `k` with the mix `m`.
+    fn mean_error(trial: &MarkerTrial, track: &ClusterTrack, run: usize, bridge: &SplineOptions, m: &Mix) -> f64 {
+        let errors: Vec<[Vector3<f64>; 3]> = eligible_starts(trial, track, 1, run)
+            .into_iter()
+            .filter_map(|start| hidden_run_errors(trial, track, 1, start, run, Some(bridge)))
+            .flatten()
+            .collect();
+        errors.iter().map(|[r, b, l]| m.apply(*r, *b, *l).norm()).sum::<f64>() / errors.len() as f64
+    }
+
     #[test]
     fn a_rigid_cluster_leans_on_the_pose_and_a_noisy_one_on_the_marker() {
         let (rigid, labels) = trial(400, 0.0);
         let track = track_partial_cluster(&rigid, &labels, None).unwrap();
-        let (w, folds) = own_track_weight(&rigid, &track, 1, 20);
-        assert_eq!(folds, OWN_TRACK_FOLDS);
+        let (m, folds) = own_track_mix(&rigid, &track, 1, 20, None);
+        assert_eq!(folds, OWN_TRACK_FOLDS.min(400 - 22));
         // Exact rigid prediction: any weight on the line adds its curvature error.
-        assert!(w < 1e-6, "rigid cluster: weight {w}");
+        assert_eq!(m, Mix::RIGID, "rigid cluster");
         let (noisy, _) = trial(400, 2.0);
         let track = track_partial_cluster(&noisy, &labels, None).unwrap();
-        let (short, _) = own_track_weight(&noisy, &track, 1, 2);
-        let (long, _) = own_track_weight(&noisy, &track, 1, 40);
+        let (short, _) = own_track_mix(&noisy, &track, 1, 2, None);
+        let (long, _) = own_track_mix(&noisy, &track, 1, 40, None);
         // Over two frames the line is nearly exact and the pose carries the jitter; over forty
         // the line misses the motion.
-        assert!(short > 0.5, "short gaps of a noisy cluster: weight {short}");
-        assert!(long < short, "long gaps: weight {long} against {short}");
+        assert!(short.line > 0.5, "short gaps of a noisy cluster: {short:?}");
+        assert!(long.line < short.line, "long gaps: {long:?} against {short:?}");
+        assert_eq!(short.bridged + long.bridged, 0.0, "no bridge offered");
+    }
+
+    #[test]
+    fn the_bridged_pose_joins_where_the_gap_frames_registration_is_noisy() {
+        // Fast enough that the line misses the motion over five frames, and the registration
+        // from three jittered markers is noisier than a spline through the poses around the gap.
+        let (noisy, labels) = moving_trial(400, 2.0, 10.0);
+        let track = track_partial_cluster(&noisy, &labels, None).unwrap();
+        let bridge = SplineOptions::time_aware();
+        let (with, _) = own_track_mix(&noisy, &track, 1, 5, Some(&bridge));
+        let (without, _) = own_track_mix(&noisy, &track, 1, 5, None);
+        let (e_with, e_without) =
+            (mean_error(&noisy, &track, 5, &bridge, &with), mean_error(&noisy, &track, 5, &bridge, &without));
+        println!("with the bridge {with:?}: {e_with:.4} mm; without {without:?}: {e_without:.4} mm");
+        assert!(with.bridged > 0.0, "{with:?}");
+        assert!((with.rigid + with.bridged + with.line - 1.0).abs() < 1e-12);
+        assert!(e_with < 0.95 * e_without, "{e_with} against {e_without}");
+        // A rigid cluster needs no bridge: the measured pose is exact.
+        let (rigid, _) = trial(400, 0.0);
+        let track = track_partial_cluster(&rigid, &labels, None).unwrap();
+        assert_eq!(own_track_mix(&rigid, &track, 1, 5, Some(&bridge)).0, Mix::RIGID);
     }
 
     #[test]
@@ -189,7 +338,8 @@ mod tests {
         let (t, labels) = trial(12, 1.0);
         let track = track_partial_cluster(&t, &labels, None).unwrap();
         // One place for a run of ten.
-        assert_eq!(own_track_weight(&t, &track, 1, 10), (0.0, 0));
-        assert_eq!(own_track_weight(&t, &track, 1, 20), (0.0, 0));
+        let bridge = SplineOptions::time_aware();
+        assert_eq!(own_track_mix(&t, &track, 1, 10, Some(&bridge)), (Mix::RIGID, 0));
+        assert_eq!(own_track_mix(&t, &track, 1, 20, None), (Mix::RIGID, 0));
     }
 }

@@ -400,8 +400,9 @@ fn gaps_with_a_measured_pose_lean_on_the_markers_own_track_by_gap_length() {
         (w3.runs, w40.runs),
         (kinspline_io::own_track::OWN_TRACK_FOLDS, kinspline_io::own_track::OWN_TRACK_FOLDS)
     );
-    assert!(w3.weight > w40.weight, "short gaps {} against long {}", w3.weight, w40.weight);
-    assert!(w3.weight > 0.3, "three frames of a 0.5 mm noisy cluster at 100 Hz: weight {}", w3.weight);
+    let (l3, l40) = (w3.mix.line, w40.mix.line);
+    assert!(l3 > l40, "short gaps {l3} against long {l40}");
+    assert!(l3 > 0.3, "three frames of a 0.5 mm noisy cluster at 100 Hz: weight {l3}");
     // The filled samples against the recorded ones (themselves noisy by 0.5 mm per coordinate,
     // 0.8 mm in distance on average): the line over three frames has no motion error to speak
     // of, so the fill stays at the noise's size.
@@ -412,7 +413,7 @@ fn gaps_with_a_measured_pose_lean_on_the_markers_own_track_by_gap_length() {
         .map(|s| (s.position - truth.positions[s.frame][1].unwrap()).norm())
         .sum::<f64>()
         / short.len() as f64;
-    println!("weights {} (3 frames), {} (40 frames); error over the short gap {err} mm", w3.weight, w40.weight);
+    println!("mixes {:?} (3 frames), {:?} (40 frames); error over the short gap {err} mm", w3.mix, w40.mix);
     assert!(err < 1.5, "short gap: {err} mm");
     assert_eq!(fill.samples.len(), 43);
 }

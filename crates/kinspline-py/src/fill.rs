@@ -50,10 +50,12 @@ use crate::io::read_file;
 ///     kinspline filled, and ``clusters``: per cluster a dict of ``spline`` (the chosen
 ///     configurations), ``filled`` (samples), ``interpolated_frames``, ``refused`` (list of
 ///     (first, last) frame runs over ``max_gap``), ``outside`` (frames before the first or
-///     after the last pose, never extrapolated) and ``own_track`` (list of (marker label, gap
-///     length, weight, hidden runs): in gaps where the pose is measured from the other markers,
-///     the weight of the marker's own straight line against the rigid prediction, chosen by
-///     hiding runs of that length in the trial's complete stretches).
+///     after the last pose, never extrapolated) and ``own_track`` (list of dicts with
+///     ``marker`` (label), ``length`` (gap frames), ``rigid``, ``bridged``, ``line`` and
+///     ``runs``: in gaps where the pose is measured from the other markers, the weights of the
+///     prediction from that pose, from the pose bridged across the gap and from the marker's own
+///     straight line, chosen by hiding ``runs`` runs of that length in the trial's complete
+///     stretches).
 ///
 /// Raises
 /// ------
@@ -112,8 +114,18 @@ pub fn fill_markers<'py>(
         c.set_item("refused", PyList::new(py, f.refused.iter().map(|g| (g.first, g.last)))?)?;
         c.set_item("outside", f.outside)?;
         let label = |k: usize| read.trial.labels[f.track.markers[k]].clone();
-        let own = f.own_track.iter().map(|o| (label(o.marker), o.length, o.weight, o.runs));
-        c.set_item("own_track", PyList::new(py, own)?)?;
+        let own = PyList::empty(py);
+        for o in &f.own_track {
+            let e = PyDict::new(py);
+            e.set_item("marker", label(o.marker))?;
+            e.set_item("length", o.length)?;
+            e.set_item("rigid", o.mix.rigid)?;
+            e.set_item("bridged", o.mix.bridged)?;
+            e.set_item("line", o.mix.line)?;
+            e.set_item("runs", o.runs)?;
+            own.append(e)?;
+        }
+        c.set_item("own_track", own)?;
         per_cluster.set_item(body, c)?;
     }
     d.set_item("clusters", per_cluster)?;

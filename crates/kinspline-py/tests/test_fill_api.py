@@ -113,6 +113,9 @@ def test_a_real_c3d_is_filled_as_the_command_line_fills_it(tmp_path, cli):
     # one entry per cluster marker and gap length, each estimated from hidden runs.
     own = out["clusters"]["ArmL:Marker1"]["own_track"]
     assert own, "the sprint's ArmL cluster has gaps of one marker with a measured pose"
-    for label, length, weight, runs in own:
-        assert label.startswith("ArmL:Marker") and length >= 1 and 0.0 <= weight <= 1.0 and runs >= 0
-    assert any(runs > 0 and weight > 0.0 for _, _, weight, runs in own)
+    for o in own:
+        assert o["marker"].startswith("ArmL:Marker") and o["length"] >= 1 and o["runs"] >= 0
+        weights = (o["rigid"], o["bridged"], o["line"])
+        assert all(0.0 <= w <= 1.0 for w in weights) and abs(sum(weights) - 1.0) < 1e-12
+    assert any(o["runs"] > 0 and o["line"] > 0.0 for o in own)
+    assert any(o["runs"] > 0 and o["bridged"] > 0.0 for o in own)

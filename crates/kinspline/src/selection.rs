@@ -328,7 +328,7 @@ fn score_runs(
 
 /// Whether `a`'s per-fold errors are lower than `b`'s by more than [`CLEAR_WIN`] standard errors
 /// of the paired differences (a paired one-sided test).
-fn wins_clearly(a: &[f64], b: &[f64]) -> bool {
+pub fn wins_clearly(a: &[f64], b: &[f64]) -> bool {
     let k = a.len();
     if k == 0 || k != b.len() {
         return false;
