@@ -11,9 +11,9 @@
 //!   misses the motion's curvature, an error that grows with the gap's length.
 //!
 //! The fill uses the combination `r · rigid + b · bridged + a · line` (`r + b + a = 1`, each
-//! weight in steps of `1/WEIGHT_STEPS`) that minimises the mean error on runs of the same length
-//! hidden from the trial's own visible samples: short gaps of a noisy cluster lean on the line
-//! or the bridge, long gaps of a fast motion on the measured pose.
+//! weight in steps of [`crate::mix::WEIGHT_STEPS`]) that minimises the mean error on runs of the
+//! same length hidden from the trial's own visible samples ([`crate::mix`]): short gaps of a
+//! noisy cluster lean on the line or the bridge, long gaps of a fast motion on the measured pose.
 
 use std::ops::Range;
 
@@ -21,6 +21,7 @@ use kinspline::{KinematicSpline, SplineOptions};
 use nalgebra::{Isometry3, Point3, Vector3};
 
 use crate::markers::{subset_aspect, ClusterTrack, MarkerTrial, MIN_SUBSET_ASPECT};
+use crate::mix::{combine, least_error, RunErrors, Weights};
 
 /// Largest number of hidden runs a weight is estimated from (spread evenly over the eligible
 /// places): as for the spline's cross-validation (`kinspline::selection::CV_FOLDS`), enough to
@@ -28,10 +29,6 @@ use crate::markers::{subset_aspect, ClusterTrack, MarkerTrial, MIN_SUBSET_ASPECT
 /// fill study's pooled errors by at most 2 % (0.411 → 0.418 mm, OptiTrack 5-frame gaps, with
 /// the rigid prediction and the line alone).
 pub const OWN_TRACK_FOLDS: usize = 240;
-
-/// The weights tried: multiples of `1/WEIGHT_STEPS` that sum to one. Steps of 0.05 change the
-/// combination's error by far less than the spread between hidden runs.
-pub const WEIGHT_STEPS: usize = 20;
 
 /// Fewer hidden runs than this give no weight (the rigid prediction alone): a weight from a
 /// handful of runs is itself mostly noise.
@@ -53,20 +50,18 @@ impl Mix {
     /// The rigid prediction alone (the fill without cross-validated weights).
     pub const RIGID: Mix = Mix { rigid: 1.0, bridged: 0.0, line: 0.0 };
 
-    /// Every mix on the grid of [`WEIGHT_STEPS`], the rigid prediction alone first.
-    fn grid() -> impl Iterator<Item = Mix> {
-        let n = WEIGHT_STEPS;
-        (0..=n).flat_map(move |i| {
-            (0..=n - i).map(move |j| {
-                let w = |steps: usize| steps as f64 / n as f64;
-                Mix { rigid: w(n - i - j), bridged: w(j), line: w(i) }
-            })
-        })
+    /// The weights as `[rigid, bridged, line]` ([`crate::mix`]).
+    fn weights(&self) -> Weights {
+        [self.rigid, self.bridged, self.line]
+    }
+
+    fn from_weights(w: Weights) -> Mix {
+        Mix { rigid: w[0], bridged: w[1], line: w[2] }
     }
 
     /// The combined error (or prediction) from the three.
     pub fn apply(&self, rigid: Vector3<f64>, bridged: Vector3<f64>, line: Vector3<f64>) -> Vector3<f64> {
-        rigid * self.rigid + bridged * self.bridged + line * self.line
+        combine(&self.weights(), &[rigid, bridged, line])
     }
 }
 
@@ -90,34 +85,14 @@ pub fn own_track_mix(
     let step = (starts.len() as f64 / OWN_TRACK_FOLDS as f64).max(1.0);
     let picked: Vec<usize> =
         (0..starts.len().min(OWN_TRACK_FOLDS)).map(|i| starts[(i as f64 * step) as usize]).collect();
-    let runs: Vec<Vec<[Vector3<f64>; 3]>> =
+    let runs: Vec<RunErrors> =
         picked.iter().filter_map(|&start| hidden_run_errors(trial, track, k, start, run, bridge)).collect();
-    // The mix on the grid with the least mean distance (the fill's own measure of error; a
-    // squared error would let one glitch of another marker decide). Ties keep the earlier mix,
-    // the rigid prediction first.
-    let per_run = |m: &Mix| -> Vec<f64> {
-        runs.iter()
-            .map(|r| r.iter().map(|[e, b, l]| m.apply(*e, *b, *l).norm()).sum::<f64>() / r.len() as f64)
-            .collect()
-    };
-    let best_of = |with_bridge: bool| {
-        let mut best = (Mix::RIGID, per_run(&Mix::RIGID));
-        let mut total = best.1.iter().sum::<f64>();
-        for m in Mix::grid().filter(|m| with_bridge || m.bridged == 0.0) {
-            let e = per_run(&m);
-            let t = e.iter().sum::<f64>();
-            if t < total {
-                (best, total) = ((m, e), t);
-            }
-        }
-        best
-    };
     // The bridged pose joins only where it wins clearly over the rigid prediction and the line
     // alone: it is one more weight estimated from the same runs.
-    let without = best_of(false);
+    let without = least_error(&runs, |w| w[1] == 0.0);
     let chosen = match bridge {
         Some(_) => {
-            let with = best_of(true);
+            let with = least_error(&runs, |_| true);
             if kinspline::selection::wins_clearly(&with.1, &without.1) {
                 with.0
             } else {
@@ -126,7 +101,7 @@ pub fn own_track_mix(
         }
         None => without.0,
     };
-    (chosen, picked.len())
+    (Mix::from_weights(chosen), picked.len())
 }
 
 /// The spline through the cluster's measured poses on either side of the frames `gap` (up to
@@ -201,7 +176,7 @@ fn hidden_run_errors(
     start: usize,
     run: usize,
     bridge: Option<&SplineOptions>,
-) -> Option<Vec<[Vector3<f64>; 3]>> {
+) -> Option<RunErrors> {
     let (m, others): (usize, Vec<usize>) = (track.markers[k], (0..track.markers.len()).filter(|&j| j != k).collect());
     let reference: Vec<Vector3<f64>> = others.iter().map(|&j| track.body[j]).collect();
     let place = |pose: &Isometry3<f64>| (pose * Point3::from(track.body[k])).coords;

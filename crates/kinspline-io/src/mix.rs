@@ -1,0 +1,80 @@
+//! Three predictions of a hidden marker sample combined, `w₀ · p₀ + w₁ · p₁ + w₂ · p₂` with
+//! weights that sum to one, and the weights chosen by the least mean error on runs hidden from
+//! the trial's own samples: the cross-validated blend behind both marker-gap mixes
+//! ([`crate::own_track`], where the pose is measured through a marker's gap, and
+//! [`crate::hidden_cluster`], where the whole cluster is hidden). A blend of two predictions
+//! whose errors are not fully correlated is more accurate than either; the hidden runs say how
+//! much of each, on this trial.
+
+use nalgebra::Vector3;
+
+/// The weights tried: multiples of `1/WEIGHT_STEPS` that sum to one. Steps of 0.05 change the
+/// combination's error by far less than the spread between hidden runs.
+pub const WEIGHT_STEPS: usize = 20;
+
+/// Weights of three predictions, summing to one.
+pub type Weights = [f64; 3];
+
+/// The three predictions' errors (prediction − truth) at each hidden frame of one run.
+pub type RunErrors = Vec<[Vector3<f64>; 3]>;
+
+/// The combination of three values (errors or predictions) by `w`.
+pub fn combine(w: &Weights, v: &[Vector3<f64>; 3]) -> Vector3<f64> {
+    v[0] * w[0] + v[1] * w[1] + v[2] * w[2]
+}
+
+/// Every weight triple on the grid of [`WEIGHT_STEPS`], the first prediction alone first.
+fn grid() -> impl Iterator<Item = Weights> {
+    let n = WEIGHT_STEPS;
+    let w = move |steps: usize| steps as f64 / n as f64;
+    (0..=n).flat_map(move |i| (0..=n - i).map(move |j| [w(n - i - j), w(j), w(i)]))
+}
+
+/// Each run's mean distance between the combined prediction and the truth: the fill's own
+/// measure of error (a squared error would let one glitch of a marker decide).
+pub fn run_errors(runs: &[RunErrors], w: &Weights) -> Vec<f64> {
+    runs.iter().map(|r| r.iter().map(|e| combine(w, e).norm()).sum::<f64>() / r.len().max(1) as f64).collect()
+}
+
+/// The weights on the grid, among those `allowed`, with the least mean error over `runs`, and
+/// that error per run. Ties keep the earlier triple, the first prediction alone first (it is
+/// always allowed).
+pub fn least_error(runs: &[RunErrors], allowed: impl Fn(&Weights) -> bool) -> (Weights, Vec<f64>) {
+    let first = [1.0, 0.0, 0.0];
+    let mut best = (first, run_errors(runs, &first));
+    let mut total: f64 = best.1.iter().sum();
+    for w in grid().filter(|w| allowed(w)) {
+        let e = run_errors(runs, &w);
+        let t: f64 = e.iter().sum();
+        if t < total {
+            (best, total) = ((w, e), t);
+        }
+    }
+    best
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_grid_sums_to_one_and_starts_with_the_first_prediction() {
+        let all: Vec<Weights> = grid().collect();
+        assert_eq!(all.len(), (WEIGHT_STEPS + 1) * (WEIGHT_STEPS + 2) / 2);
+        assert!(all.iter().all(|w| (w.iter().sum::<f64>() - 1.0).abs() < 1e-12 && w.iter().all(|&x| x >= 0.0)));
+        assert_eq!(all[0], [1.0, 0.0, 0.0]);
+    }
+
+    #[test]
+    fn opposite_errors_are_averaged_away() {
+        // The first two predictions err by ±1 along x, the third by 3: the half-half blend of
+        // the first two is exact.
+        let e = [Vector3::new(1.0, 0.0, 0.0), Vector3::new(-1.0, 0.0, 0.0), Vector3::new(3.0, 0.0, 0.0)];
+        let runs = vec![vec![e; 4]; 3];
+        let (w, per_run) = least_error(&runs, |_| true);
+        assert_eq!(w, [0.5, 0.5, 0.0]);
+        assert!(per_run.iter().all(|&x| x < 1e-12));
+        // Without the second, the first alone is best (the third only adds error).
+        assert_eq!(least_error(&runs, |w| w[1] == 0.0).0, [1.0, 0.0, 0.0]);
+    }
+}
