@@ -169,7 +169,7 @@ fn report(file: &str, name: &str, markers: usize, f: &ClusterFill, max_gap: usiz
         if f.spline.is_empty() { String::new() } else { format!(" ({})", f.spline) },
         f.samples.len(),
     );
-    for line in [own_track_summary(f), hidden_summary(f)].into_iter().flatten() {
+    if let Some(line) = own_track_summary(f) {
         eprintln!("kinspline: {file}: cluster {name}: {line}");
     }
     if !f.refused.is_empty() {
@@ -211,24 +211,5 @@ fn own_track_summary(f: &ClusterFill) -> Option<String> {
         mean(|x| x.mix.bridged),
         mean(|x| x.mix.line),
         o.len()
-    ))
-}
-
-/// How much the gaps of the whole cluster leaned on each marker's own line and cubic
-/// ([`ClusterFill::hidden`]): `None` without such gaps.
-fn hidden_summary(f: &ClusterFill) -> Option<String> {
-    let h = &f.hidden;
-    if h.is_empty() {
-        return None;
-    }
-    let mean = |w: fn(&kinspline_io::marker_fill::HiddenTrack) -> f64| h.iter().map(w).sum::<f64>() / h.len() as f64;
-    let estimated = h.iter().filter(|x| x.runs > 0).count();
-    Some(format!(
-        "gaps of the whole cluster: {} marker and gap length pairs, filled from the bridged pose {:.2}, the marker's own straight line {:.2} and its own cubic spline {:.2} (mean weights), cross-validated on the trial's complete stretches ({estimated} of {} with enough of them, the others from the bridged pose)",
-        h.len(),
-        mean(|x| x.mix.bridged),
-        mean(|x| x.mix.line),
-        mean(|x| x.mix.cubic),
-        h.len()
     ))
 }

@@ -20,9 +20,7 @@
 //! markers visible), the blended prediction is combined with the pose bridged across the gap by
 //! the spline and with the marker's own straight line between the gap's ends, with the weights
 //! that cross-validation on the trial's own samples gives for gaps of that length
-//! ([`crate::own_track`]). Where the whole cluster is hidden, the bridged prediction is combined
-//! in the same way with the marker's own straight line and its own cubic spline through its
-//! samples around the gap ([`crate::hidden_cluster`]).
+//! ([`crate::own_track`]).
 
 use std::collections::BTreeMap;
 
@@ -33,7 +31,6 @@ use crate::c3d::{read_c3d, C3d, C3dError};
 use crate::c3d_write::{append_group, replace_points, NewParameter, ParameterValue, PointSample};
 use crate::gap_splines::GapSplines;
 pub use crate::gap_splines::{default_spline, SplineBuilder};
-use crate::hidden_cluster::{hidden_cluster_mixes, marker_cubic, HiddenMix};
 use crate::markers::{
     read_markers, track_partial_cluster, write_trc, ClusterError, ClusterTrack, MarkerError, MarkerTrial,
 };
@@ -188,25 +185,6 @@ pub struct ClusterFill {
     /// ([`crate::own_track::own_track_mix`]). Empty without such gaps or without
     /// [`FillOptions::blend_ends`].
     pub own_track: Vec<OwnTrack>,
-    /// Per cluster marker and length of its gaps where the whole cluster is hidden: the weights
-    /// of the bridged, own-line and own-cubic predictions there
-    /// ([`crate::hidden_cluster::hidden_cluster_mixes`]). Empty without such gaps or without
-    /// [`FillOptions::blend_ends`].
-    pub hidden: Vec<HiddenTrack>,
-}
-
-/// How one marker's gaps of one length are filled where the whole cluster is hidden
-/// ([`crate::hidden_cluster`]).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct HiddenTrack {
-    /// The marker's index in the cluster.
-    pub marker: usize,
-    /// The gap length (frames).
-    pub length: usize,
-    /// The weights of the bridged, own-line and own-cubic predictions.
-    pub mix: HiddenMix,
-    /// Hidden runs it was estimated from (0: too few places, the bridged prediction alone).
-    pub runs: usize,
 }
 
 /// How one marker's gaps of one length are filled where the cluster's pose is measured
@@ -253,29 +231,10 @@ pub fn fill_cluster(
         measured_pose[f] = true;
     }
     let gaps: Vec<Vec<std::ops::Range<usize>>> = track.markers.iter().map(|&m| marker_gaps(trial, m)).collect();
-    let whole_cluster_hidden = |g: &std::ops::Range<usize>| {
-        g.clone().all(|f| {
-            !measured_pose[f]
-                && bridge.pose[f].is_some()
-                && track.markers.iter().all(|&m| trial.positions[f][m].is_none())
-        })
-    };
-    let own_lengths: Vec<Vec<usize>> = gaps
-        .iter()
-        .map(|g| g.iter().filter(|g| (g.start..g.end).all(|f| measured_pose[f])).map(|g| g.len()).collect())
-        .collect();
-    let hidden_lengths: std::collections::BTreeSet<usize> =
-        gaps.iter().flatten().filter(|g| whole_cluster_hidden(g)).map(|g| g.len()).collect();
-    let (own_track, hidden, bridges) = if options.blend_ends {
-        let all = own_lengths.iter().flatten().chain(&hidden_lengths).copied();
-        let bridges = bridge_options(&track, all, build);
-        (
-            own_track_mixes(trial, &track, &own_lengths, &bridges),
-            hidden_mixes(trial, &track, &hidden_lengths, &bridges),
-            bridges,
-        )
+    let (own_track, bridges) = if options.blend_ends {
+        own_track_mixes(trial, &track, &gaps, &measured_pose, build)
     } else {
-        (Vec::new(), Vec::new(), BTreeMap::new())
+        (Vec::new(), BTreeMap::new())
     };
 
     let filler = Filler {
@@ -285,7 +244,6 @@ pub fn fill_cluster(
         measured_pose,
         blend: options.blend_ends,
         own_track: &own_track,
-        hidden: &hidden,
         bridges: &bridges,
     };
     let mut samples = Vec::new();
@@ -295,65 +253,35 @@ pub fn fill_cluster(
         }
     }
     let Bridge { interpolated, refused, name, .. } = bridge;
-    Ok(ClusterFill {
-        track,
-        samples,
-        interpolated_frames: interpolated,
-        refused,
-        outside,
-        spline: name,
-        own_track,
-        hidden,
-    })
+    Ok(ClusterFill { track, samples, interpolated_frames: interpolated, refused, outside, spline: name, own_track })
 }
 
-/// The spline configuration `build` gives for bridging pose gaps of each of `lengths` (where it
-/// gives one): the spline each marker-gap mix compares against the marker's own tracks.
-fn bridge_options(
-    track: &ClusterTrack,
-    lengths: impl IntoIterator<Item = usize>,
-    build: &SplineBuilder,
-) -> BTreeMap<usize, SplineOptions> {
-    let lengths: std::collections::BTreeSet<usize> = lengths.into_iter().collect();
-    lengths.into_iter().filter_map(|run| Some((run, build(&track.times, &track.poses, run).ok()?.0))).collect()
-}
-
-/// [`own_track_mix`] for each marker and each distinct length of its gaps whose every frame has
-/// a measured pose (`lengths`, per marker), by marker then length.
+/// [`own_track_mix`] for each marker and each distinct length of its `gaps` whose every frame
+/// has a measured pose, by marker then length; and the spline configuration `build` gives for
+/// bridging each such length (where it gives one).
 fn own_track_mixes(
     trial: &MarkerTrial,
     track: &ClusterTrack,
-    lengths: &[Vec<usize>],
-    bridges: &BTreeMap<usize, SplineOptions>,
-) -> Vec<OwnTrack> {
+    gaps: &[Vec<std::ops::Range<usize>>],
+    measured_pose: &[bool],
+    build: &SplineBuilder,
+) -> (Vec<OwnTrack>, BTreeMap<usize, SplineOptions>) {
     let mut out = Vec::new();
-    for (k, lengths) in lengths.iter().enumerate() {
-        let lengths: std::collections::BTreeSet<usize> = lengths.iter().copied().collect();
+    let mut bridges = BTreeMap::new();
+    for (k, gaps) in gaps.iter().enumerate() {
+        let lengths: std::collections::BTreeSet<usize> =
+            gaps.iter().filter(|g| (g.start..g.end).all(|f| measured_pose[f])).map(|g| g.len()).collect();
         for run in lengths {
+            if let std::collections::btree_map::Entry::Vacant(e) = bridges.entry(run) {
+                if let Ok((options, _)) = build(&track.times, &track.poses, run) {
+                    e.insert(options);
+                }
+            }
             let (mix, runs) = own_track_mix(trial, track, k, run, bridges.get(&run));
             out.push(OwnTrack { marker: k, length: run, mix, runs });
         }
     }
-    out
-}
-
-/// [`hidden_cluster_mixes`] for each length of gaps where the whole cluster is hidden, by
-/// marker then length (lengths without a bridging configuration are left out: their gaps keep
-/// the bridged prediction alone).
-fn hidden_mixes(
-    trial: &MarkerTrial,
-    track: &ClusterTrack,
-    lengths: &std::collections::BTreeSet<usize>,
-    bridges: &BTreeMap<usize, SplineOptions>,
-) -> Vec<HiddenTrack> {
-    let mut out = Vec::new();
-    for &run in lengths {
-        let Some(options) = bridges.get(&run) else { continue };
-        let (mixes, runs) = hidden_cluster_mixes(trial, track, run, options);
-        out.extend(mixes.into_iter().enumerate().map(|(marker, mix)| HiddenTrack { marker, length: run, mix, runs }));
-    }
-    out.sort_by_key(|h| (h.marker, h.length));
-    out
+    (out, bridges)
 }
 
 /// The cluster's pose at every frame where it is known: measured, or from the spline through
@@ -435,18 +363,6 @@ struct GapMix {
     bridge: Option<kinspline::KinematicSpline>,
 }
 
-/// How one marker gap with the whole cluster hidden throughout is filled
-/// ([`Filler::hidden_mix`]).
-struct HiddenGapMix {
-    /// The weights of the three predictions.
-    mix: HiddenMix,
-    /// The marker where it was measured before and after the gap (its own line's ends).
-    start: Vector3<f64>,
-    end: Vector3<f64>,
-    /// The marker's own cubic spline around the gap, where the mix uses it.
-    cubic: Option<kinspline::KinematicSpline>,
-}
-
 /// What rebuilding one cluster's missing markers needs.
 struct Filler<'a> {
     trial: &'a MarkerTrial,
@@ -459,8 +375,6 @@ struct Filler<'a> {
     blend: bool,
     /// [`ClusterFill::own_track`].
     own_track: &'a [OwnTrack],
-    /// [`ClusterFill::hidden`].
-    hidden: &'a [HiddenTrack],
     /// The spline configuration that bridges the pose across a marker's gap, by gap length.
     bridges: &'a BTreeMap<usize, SplineOptions>,
 }
@@ -500,7 +414,6 @@ impl Filler<'_> {
         // The subset ends, per subset of visible markers met in this gap.
         let mut by_subset: Vec<(Vec<usize>, EndOffsets)> = Vec::new();
         let own = self.own_track_mix(k, &gap);
-        let hidden = self.hidden_mix(k, &gap);
         for g in gap.clone() {
             let Some(p) = self.pose[g] else { continue };
             let subset: Vec<usize> = (0..self.track.markers.len()).filter(|&j| self.sample(g, j).is_some()).collect();
@@ -538,32 +451,9 @@ impl Filler<'_> {
                     };
                     x = mix.apply(x, bridged, line);
                 }
-                if let Some(HiddenGapMix { mix, start, end, cubic }) = &hidden {
-                    let line = start * (1.0 - w) + end * w;
-                    let own_cubic = match cubic.as_ref().map(|c| c.pose(self.trial.times[g])) {
-                        Some(Ok(p)) => p.translation.vector,
-                        _ => x,
-                    };
-                    x = mix.apply(x, line, own_cubic);
-                }
             }
             out.push(FilledSample { frame: g, marker: self.track.markers[k], position: x });
         }
-    }
-
-    /// The mix of marker `k`'s predictions across `gap` where the whole cluster is hidden
-    /// ([`ClusterFill::hidden`]), the marker's own line's two ends and its own cubic spline
-    /// (where the mix uses it); `None` where the mix is the bridged prediction alone or the
-    /// marker is not measured at both ends.
-    fn hidden_mix(&self, k: usize, gap: &std::ops::Range<usize>) -> Option<HiddenGapMix> {
-        let mix = self.hidden.iter().find(|h| h.marker == k && h.length == gap.len())?.mix;
-        let start = self.sample(gap.start.checked_sub(1)?, k)?;
-        let end = (gap.end < self.trial.positions.len()).then(|| self.sample(gap.end, k)).flatten()?;
-        let whole_cluster = gap
-            .clone()
-            .all(|f| !self.measured_pose[f] && (0..self.track.markers.len()).all(|j| self.sample(f, j).is_none()));
-        let cubic = if mix.cubic > 0.0 { marker_cubic(self.trial, self.track.markers[k], gap) } else { None };
-        (whole_cluster && mix != HiddenMix::BRIDGED).then_some(HiddenGapMix { mix, start, end, cubic })
     }
 
     /// `pose` moved by the least rigid motion that puts the markers `subset` (one or two, all

@@ -1,10 +1,9 @@
 //! Three predictions of a hidden marker sample combined, `w₀ · p₀ + w₁ · p₁ + w₂ · p₂` with
 //! weights that sum to one, and the weights chosen by the least mean error on runs hidden from
-//! the trial's own samples: the cross-validated blend behind both marker-gap mixes
-//! ([`crate::own_track`], where the pose is measured through a marker's gap, and
-//! [`crate::hidden_cluster`], where the whole cluster is hidden). A blend of two predictions
-//! whose errors are not fully correlated is more accurate than either; the hidden runs say how
-//! much of each, on this trial.
+//! the trial's own samples: the cross-validated blend behind the fill of a marker's gap where
+//! the pose is measured ([`crate::own_track`]). A blend of two predictions whose errors are not
+//! fully correlated is more accurate than either; the hidden runs say how much of each, on this
+//! trial.
 
 use nalgebra::Vector3;
 

@@ -456,39 +456,3 @@ fn a_bridged_pose_is_moved_onto_the_markers_still_visible() {
     assert!(e2 < e0 / 5.0, "two visible markers: {e2} against {e0} mm");
     assert!(e1 < e0, "one visible marker: {e1} against {e0} mm");
 }
-
-/// Where the whole cluster is hidden, a marker that slides on the body (skin) follows a curve
-/// that no rigid pose gives: the fill weighs in the marker's own cubic spline around the gap as
-/// far as runs hidden in the trial's complete stretches say it predicts better.
-#[test]
-fn whole_cluster_gaps_lean_on_a_sliding_markers_own_curve() {
-    let gaps = [200..210, 400..410];
-    let slide = |f: usize| Vector3::new(15.0 * (9.0 * f as f64 / RATE).sin(), 0.0, 0.0);
-    let with_slide = |mut t: MarkerTrial| {
-        for (f, row) in t.positions.iter_mut().enumerate() {
-            if let Some(x) = row[0].as_mut() {
-                *x += slide(f);
-            }
-        }
-        t
-    };
-    let hidden = with_slide(trial(600, 0.0, motion, |f, _| gaps.iter().any(|g| g.contains(&f))));
-    let truth = with_slide(trial(600, 0.0, motion, |_, _| false));
-    let options = FillOptions { max_gap_frames: 10, blend_ends: true, reference_frame: None };
-    let fill = fill_cluster(&hidden, &labels(), &options, &default_spline).unwrap();
-    let mix = fill.hidden.iter().find(|h| h.marker == 0 && h.length == 10).expect("a mix for the sliding marker").mix;
-    assert!(mix.cubic > 0.5, "{mix:?}");
-    assert!(fill.hidden.iter().all(|h| h.runs == kinspline_io::own_track::OWN_TRACK_FOLDS));
-    let errors: Vec<f64> = fill
-        .samples
-        .iter()
-        .filter(|s| s.marker == 0)
-        .map(|s| (s.position - truth.positions[s.frame][0].unwrap()).norm())
-        .collect();
-    let worst = errors.iter().fold(0.0f64, |a, &b| a.max(b));
-    println!("sliding marker: {mix:?}; worst error {worst} mm over {} samples", errors.len());
-    assert_eq!(errors.len(), 20);
-    // The slide's own departure from a straight line over a gap is about 1.5 mm, which the
-    // rigid prediction with blended end offsets keeps; the marker's cubic follows it.
-    assert!(worst < 0.3, "worst error {worst} mm");
-}

@@ -55,9 +55,7 @@ use crate::io::read_file;
 ///     ``runs``: in gaps where the pose is measured from the other markers, the weights of the
 ///     prediction from that pose, from the pose bridged across the gap and from the marker's own
 ///     straight line, chosen by hiding ``runs`` runs of that length in the trial's complete
-///     stretches) and ``hidden`` (the same for gaps where the whole cluster is hidden, with
-///     ``bridged``, ``line`` and ``cubic``: the weights of the pose bridged by the spline, the
-///     marker's own straight line and its own cubic spline around the gap).
+///     stretches).
 ///
 /// Raises
 /// ------
@@ -128,18 +126,6 @@ pub fn fill_markers<'py>(
             own.append(e)?;
         }
         c.set_item("own_track", own)?;
-        let hidden = PyList::empty(py);
-        for h in &f.hidden {
-            let e = PyDict::new(py);
-            e.set_item("marker", label(h.marker))?;
-            e.set_item("length", h.length)?;
-            e.set_item("bridged", h.mix.bridged)?;
-            e.set_item("line", h.mix.line)?;
-            e.set_item("cubic", h.mix.cubic)?;
-            e.set_item("runs", h.runs)?;
-            hidden.append(e)?;
-        }
-        c.set_item("hidden", hidden)?;
         per_cluster.set_item(body, c)?;
     }
     d.set_item("clusters", per_cluster)?;

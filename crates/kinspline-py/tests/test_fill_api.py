@@ -119,11 +119,3 @@ def test_a_real_c3d_is_filled_as_the_command_line_fills_it(tmp_path, cli):
         assert all(0.0 <= w <= 1.0 for w in weights) and abs(sum(weights) - 1.0) < 1e-12
     assert any(o["runs"] > 0 and o["line"] > 0.0 for o in own)
     assert any(o["runs"] > 0 and o["bridged"] > 0.0 for o in own)
-    # Where the whole cluster is hidden, the weights of the bridged pose and the marker's own
-    # line and cubic spline.
-    hidden = out["clusters"]["ArmL:Marker1"]["hidden"]
-    assert hidden, "the sprint's ArmL cluster has gaps of the whole cluster"
-    for h in hidden:
-        weights = (h["bridged"], h["line"], h["cubic"])
-        assert all(0.0 <= w <= 1.0 for w in weights) and abs(sum(weights) - 1.0) < 1e-12
-    assert any(h["runs"] > 0 and h["bridged"] < 1.0 for h in hidden)

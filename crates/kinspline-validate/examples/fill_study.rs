@@ -25,7 +25,9 @@ const GAPS: [usize; 5] = [5, 10, 20, 40, 80];
 const GAPS_PER_RUN: usize = 12;
 /// Complete frames required on each side of a hidden gap (its measured neighbours).
 const MARGIN: usize = 2;
-/// The seed of every run's gap placement (with the cluster, gap length and mode mixed in).
+/// The seed of every run's gap placement (with the cluster, gap length and mode mixed in): the
+/// tables of docs/validation.md. `fill_study SEED` places the gaps from another seed, to see
+/// which differences between methods hold up under other placements.
 const SEED: u64 = 15;
 
 const METHODS: [&str; 6] = [
@@ -195,6 +197,10 @@ type ClusterRow = (String, usize, usize, Vec<Option<f64>>, String);
 
 fn main() {
     let Some(dir) = kinspline_io::shared_data_dir() else { return };
+    let seed: u64 = match std::env::args().nth(1) {
+        Some(s) => s.parse().expect("usage: fill_study [SEED]"),
+        None => SEED,
+    };
     // (whole cluster?, gap index) → tally.
     let recordings = ["Optotrak", "OptiTrack", "Vicon"];
     // (recording, whole cluster?, gap index) → tally.
@@ -218,7 +224,7 @@ fn main() {
         for whole in [false, true] {
             for (gi, &len) in GAPS.iter().enumerate() {
                 let mut rng =
-                    ChaCha8Rng::seed_from_u64(SEED ^ ((ci as u64) << 32) ^ ((len as u64) << 8) ^ whole as u64);
+                    ChaCha8Rng::seed_from_u64(seed ^ ((ci as u64) << 32) ^ ((len as u64) << 8) ^ whole as u64);
                 let starts = place_gaps(&complete, reference, len, GAPS_PER_RUN, &mut rng);
                 gaps_hidden[ri][whole as usize][gi] += starts.len();
                 // Hidden samples: (frame, cluster marker k).
