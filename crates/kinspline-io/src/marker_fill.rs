@@ -221,6 +221,18 @@ pub fn fill_cluster(
 ) -> Result<ClusterFill, FillError> {
     let track = track_partial_cluster(trial, labels, options.reference_frame)?;
     let frames = trial.positions.len();
+    // The pose gaps and the marker gaps with a measured pose ask for the configuration of the
+    // same lengths through the same poses: each length's choice is made once.
+    let chosen = std::cell::RefCell::new(BTreeMap::new());
+    let build = |times: &[f64], poses: &[Isometry3<f64>], run: usize| {
+        if let Some(hit) = chosen.borrow().get(&run) {
+            return Ok(Clone::clone(hit));
+        }
+        let made: (SplineOptions, String) = build(times, poses, run)?;
+        chosen.borrow_mut().insert(run, made.clone());
+        Ok(made)
+    };
+    let build: &SplineBuilder = &build;
     let bridge = bridge_pose_gaps(trial, &track, options.max_gap_frames, build)?;
     let outside = match (track.frames.first(), track.frames.last()) {
         (Some(&a), Some(&b)) => a + (frames - 1 - b),

@@ -31,7 +31,7 @@ fn grid() -> impl Iterator<Item = Weights> {
 
 /// Each run's mean distance between the combined prediction and the truth: the fill's own
 /// measure of error (a squared error would let one glitch of a marker decide).
-pub fn run_errors(runs: &[RunErrors], w: &Weights) -> Vec<f64> {
+fn run_errors(runs: &[RunErrors], w: &Weights) -> Vec<f64> {
     runs.iter().map(|r| r.iter().map(|e| combine(w, e).norm()).sum::<f64>() / r.len().max(1) as f64).collect()
 }
 

@@ -23,11 +23,14 @@ use nalgebra::{Isometry3, Point3, Vector3};
 use crate::markers::{subset_aspect, ClusterTrack, MarkerTrial, MIN_SUBSET_ASPECT};
 use crate::mix::{combine, least_error, RunErrors, Weights};
 
-/// Largest number of hidden runs a weight is estimated from (spread evenly over the eligible
-/// places): as for the spline's cross-validation (`kinspline::selection::CV_FOLDS`), enough to
-/// estimate a mean error to about a tenth, and a bounded cost. Four times as many changed the
-/// fill study's pooled errors by at most 2 % (0.411 → 0.418 mm, OptiTrack 5-frame gaps, with
-/// the rigid prediction and the line alone).
+/// Largest number of hidden runs the weights are estimated from (spread evenly over the eligible
+/// places), as for the spline's choice per gap length (`kinspline::selection::GAP_FOLDS`): two
+/// weights come from the same runs. In the fill study (docs/validation.md, seed 15), 240
+/// instead of 60 runs changed the OptiTrack one-marker gaps of 5–80 frames from 0.348, 0.715,
+/// 0.772, 0.987 and 1.083 mm to 0.351, 0.747, 0.775, 0.900 and 1.083, and the Vicon ones from
+/// 0.066, 0.100, 0.197, 0.184 and 0.356 to 0.064, 0.103, 0.176, 0.184 and 0.356: better where
+/// the runs are long and few, a little worse at 10 frames. With the rigid prediction and the
+/// line alone, four times 60 changed the pooled errors by at most 2 %.
 pub const OWN_TRACK_FOLDS: usize = 240;
 
 /// Fewer hidden runs than this give no weight (the rigid prediction alone): a weight from a
