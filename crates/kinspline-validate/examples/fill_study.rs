@@ -1,7 +1,7 @@
 //! The accuracy study of marker gap filling (issue 15, item 5; docs/validation.md, "Filling
 //! marker gaps"): in the shared recordings, frames where a cluster is complete get gaps of 5,
 //! 10, 20, 40 and 80 frames hidden at seeded random places (one marker of the cluster, or the
-//! whole cluster), each run's gaps are filled, and the filled samples compared with the hidden
+//! whole cluster; five placements, pooled), each run's gaps are filled, and the filled samples compared with the hidden
 //! truth. Methods: `kinspline fill-markers` (the library's `fill_cluster`, default spline, with
 //! and without the blending of the end offsets), and the baselines on the same gaps: a cubic
 //! spline per marker through that marker's visible samples (natural ends), linear per marker
@@ -9,6 +9,7 @@
 //! frame (three or more, not near-collinear: the reference configuration registered onto them).
 //!
 //!     cargo run --release -p kinspline-validate --example fill_study     (scripts/fill_study.sh)
+//!     cargo run --release -p kinspline-validate --example fill_study -- 16    (one placement)
 //!
 //! Prints Markdown: the pooled table (mm) and one line per target.
 
@@ -25,10 +26,13 @@ const GAPS: [usize; 5] = [5, 10, 20, 40, 80];
 const GAPS_PER_RUN: usize = 12;
 /// Complete frames required on each side of a hidden gap (its measured neighbours).
 const MARGIN: usize = 2;
-/// The seed of every run's gap placement (with the cluster, gap length and mode mixed in): the
-/// tables of docs/validation.md. `fill_study SEED` places the gaps from another seed, to see
-/// which differences between methods hold up under other placements.
-const SEED: u64 = 15;
+/// The seeds of the gap placements pooled in the tables of docs/validation.md (each with the
+/// cluster, gap length and mode mixed in; each seed's gaps hidden and filled as a run of their
+/// own). With one placement a cell rests on 12 gaps, and one fast stretch can decide it: the
+/// kinspline fill's 40-frame Optotrak one-marker cell moved by 24 % between two choices that
+/// differed by less at the other seeds. Five placements pool up to 60 gaps per cell.
+/// `fill_study SEED…` places the gaps from other seeds.
+const SEEDS: [u64; 5] = [15, 16, 17, 18, 19];
 
 const METHODS: [&str; 6] = [
     "kinspline (default spline, ends blended)",
@@ -197,10 +201,10 @@ type ClusterRow = (String, usize, usize, Vec<Option<f64>>, String);
 
 fn main() {
     let Some(dir) = kinspline_io::shared_data_dir() else { return };
-    let seed: u64 = match std::env::args().nth(1) {
-        Some(s) => s.parse().expect("usage: fill_study [SEED]"),
-        None => SEED,
-    };
+    let mut seeds: Vec<u64> = std::env::args().skip(1).map(|s| s.parse().expect("usage: fill_study [SEED…]")).collect();
+    if seeds.is_empty() {
+        seeds = SEEDS.to_vec();
+    }
     // (whole cluster?, gap index) → tally.
     let recordings = ["Optotrak", "OptiTrack", "Vicon"];
     // (recording, whole cluster?, gap index) → tally.
@@ -223,96 +227,105 @@ fn main() {
             (0..trial.positions.len()).map(|f| idx.iter().all(|&i| trial.positions[f][i].is_some())).collect();
         for whole in [false, true] {
             for (gi, &len) in GAPS.iter().enumerate() {
-                let mut rng =
-                    ChaCha8Rng::seed_from_u64(seed ^ ((ci as u64) << 32) ^ ((len as u64) << 8) ^ whole as u64);
-                let starts = place_gaps(&complete, reference, len, GAPS_PER_RUN, &mut rng);
-                gaps_hidden[ri][whole as usize][gi] += starts.len();
-                // Hidden samples: (frame, cluster marker k).
-                let mut hidden = trial.clone();
-                let mut truth: Vec<(usize, usize)> = Vec::new();
-                for &s in &starts {
-                    let ks: Vec<usize> =
-                        if whole { (0..idx.len()).collect() } else { vec![rng.gen_range(0..idx.len())] };
-                    for f in s..s + len {
-                        for &k in &ks {
-                            hidden.positions[f][idx[k]] = None;
-                            truth.push((f, k));
+                let mut cell = Tally::default();
+                let mut choice = String::new();
+                for (si, &seed) in seeds.iter().enumerate() {
+                    let mut rng =
+                        ChaCha8Rng::seed_from_u64(seed ^ ((ci as u64) << 32) ^ ((len as u64) << 8) ^ whole as u64);
+                    let starts = place_gaps(&complete, reference, len, GAPS_PER_RUN, &mut rng);
+                    gaps_hidden[ri][whole as usize][gi] += starts.len();
+                    // Hidden samples: (frame, cluster marker k).
+                    let mut hidden = trial.clone();
+                    let mut truth: Vec<(usize, usize)> = Vec::new();
+                    for &s in &starts {
+                        let ks: Vec<usize> =
+                            if whole { (0..idx.len()).collect() } else { vec![rng.gen_range(0..idx.len())] };
+                        for f in s..s + len {
+                            for &k in &ks {
+                                hidden.positions[f][idx[k]] = None;
+                                truth.push((f, k));
+                            }
                         }
                     }
-                }
-                let mut tally = Tally { samples: vec![[None; METHODS.len()]; truth.len()] };
-                let c2 = |_: &[f64], _: &[nalgebra::Isometry3<f64>], _: usize| {
-                    Ok((kinspline::SplineOptions::c2(), "c2".to_string()))
-                };
-                let mut choice = String::new();
-                for (mi, blend) in [(0, true), (1, false), (2, true)] {
-                    let options =
-                        FillOptions { max_gap_frames: usize::MAX, blend_ends: blend, reference_frame: Some(reference) };
-                    let fill = if mi == 2 {
-                        fill_cluster(&hidden, &c.labels, &options, &c2).expect("fill")
-                    } else {
-                        fill_cluster(&hidden, &c.labels, &options, &default_spline).expect("fill")
+                    let mut tally = Tally { samples: vec![[None; METHODS.len()]; truth.len()] };
+                    let c2 = |_: &[f64], _: &[nalgebra::Isometry3<f64>], _: usize| {
+                        Ok((kinspline::SplineOptions::c2(), "c2".to_string()))
                     };
-                    if mi == 0 {
-                        choice = fill.spline.clone();
+                    for (mi, blend) in [(0, true), (1, false), (2, true)] {
+                        let options = FillOptions {
+                            max_gap_frames: usize::MAX,
+                            blend_ends: blend,
+                            reference_frame: Some(reference),
+                        };
+                        let fill = if mi == 2 {
+                            fill_cluster(&hidden, &c.labels, &options, &c2).expect("fill")
+                        } else {
+                            fill_cluster(&hidden, &c.labels, &options, &default_spline).expect("fill")
+                        };
+                        if mi == 0 && si == 0 {
+                            choice = fill.spline.clone();
+                        }
+                        let mut at = std::collections::HashMap::new();
+                        for s in &fill.samples {
+                            at.insert((s.frame, s.marker), s.position);
+                        }
+                        for (j, &(f, k)) in truth.iter().enumerate() {
+                            let t = trial.positions[f][idx[k]].unwrap();
+                            tally.samples[j][mi] = at.get(&(f, idx[k])).map(|p| (p - t).norm() * to_mm);
+                        }
                     }
-                    let mut at = std::collections::HashMap::new();
-                    for s in &fill.samples {
-                        at.insert((s.frame, s.marker), s.position);
+                    // Per-marker baselines on the hidden trial.
+                    let mut cubic = Vec::new();
+                    let mut visible_frames = Vec::new();
+                    for &i in &idx {
+                        let frames: Vec<usize> =
+                            (0..hidden.positions.len()).filter(|&f| hidden.positions[f][i].is_some()).collect();
+                        let y = frames.iter().map(|&f| hidden.positions[f][i].unwrap()).collect();
+                        cubic.push(Cubic::new(frames.iter().map(|&f| f as f64).collect(), y));
+                        visible_frames.push(frames);
                     }
                     for (j, &(f, k)) in truth.iter().enumerate() {
-                        let t = trial.positions[f][idx[k]].unwrap();
-                        tally.samples[j][mi] = at.get(&(f, idx[k])).map(|p| (p - t).norm() * to_mm);
-                    }
-                }
-                // Per-marker baselines on the hidden trial.
-                let mut cubic = Vec::new();
-                let mut visible_frames = Vec::new();
-                for &i in &idx {
-                    let frames: Vec<usize> =
-                        (0..hidden.positions.len()).filter(|&f| hidden.positions[f][i].is_some()).collect();
-                    let y = frames.iter().map(|&f| hidden.positions[f][i].unwrap()).collect();
-                    cubic.push(Cubic::new(frames.iter().map(|&f| f as f64).collect(), y));
-                    visible_frames.push(frames);
-                }
-                for (j, &(f, k)) in truth.iter().enumerate() {
-                    let i = idx[k];
-                    let t = trial.positions[f][i].unwrap();
-                    let err = |p: Vector3<f64>| (p - t).norm() * to_mm;
-                    tally.samples[j][3] = cubic[k].eval(f as f64).map(err);
-                    let v = &visible_frames[k];
-                    let n = v.partition_point(|&g| g < f);
-                    let linear = (n > 0 && n < v.len()).then(|| {
-                        let (a, b) = (v[n - 1], v[n]);
-                        let w = (f - a) as f64 / (b - a) as f64;
-                        hidden.positions[a][i].unwrap() * (1.0 - w) + hidden.positions[b][i].unwrap() * w
-                    });
-                    tally.samples[j][4] = linear.map(err);
-                    let (mut a, mut b) = (Vec::new(), Vec::new());
-                    for (kk, &ii) in idx.iter().enumerate() {
-                        if let Some(p) = hidden.positions[f][ii] {
-                            a.push(full.body[kk]);
-                            b.push(p);
+                        let i = idx[k];
+                        let t = trial.positions[f][i].unwrap();
+                        let err = |p: Vector3<f64>| (p - t).norm() * to_mm;
+                        tally.samples[j][3] = cubic[k].eval(f as f64).map(err);
+                        let v = &visible_frames[k];
+                        let n = v.partition_point(|&g| g < f);
+                        let linear = (n > 0 && n < v.len()).then(|| {
+                            let (a, b) = (v[n - 1], v[n]);
+                            let w = (f - a) as f64 / (b - a) as f64;
+                            hidden.positions[a][i].unwrap() * (1.0 - w) + hidden.positions[b][i].unwrap() * w
+                        });
+                        tally.samples[j][4] = linear.map(err);
+                        let (mut a, mut b) = (Vec::new(), Vec::new());
+                        for (kk, &ii) in idx.iter().enumerate() {
+                            if let Some(p) = hidden.positions[f][ii] {
+                                a.push(full.body[kk]);
+                                b.push(p);
+                            }
                         }
+                        let rigid = (a.len() >= 3 && subset_aspect(&a) >= MIN_SUBSET_ASPECT)
+                            .then(|| register(&a, &b))
+                            .flatten()
+                            .map(|r| (r.pose * Point3::from(full.body[k])).coords);
+                        tally.samples[j][5] = rigid.map(err);
                     }
-                    let rigid = (a.len() >= 3 && subset_aspect(&a) >= MIN_SUBSET_ASPECT)
-                        .then(|| register(&a, &b))
-                        .flatten()
-                        .map(|r| (r.pose * Point3::from(full.body[k])).coords);
-                    tally.samples[j][5] = rigid.map(err);
+                    cell.samples.extend(tally.samples);
                 }
                 per_cluster.push((
                     format!("{} {}", c.recording, c.name),
                     whole as usize,
                     len,
-                    (0..METHODS.len()).map(|k| stats(&tally.errors(k)).map(|s| s.0)).collect(),
+                    (0..METHODS.len()).map(|k| stats(&cell.errors(k)).map(|s| s.0)).collect(),
                     choice,
                 ));
-                pooled[ri][whole as usize][gi].samples.extend(tally.samples);
+                pooled[ri][whole as usize][gi].samples.extend(cell.samples);
             }
         }
     }
     let mode = ["one marker hidden", "whole cluster hidden"];
+    let list: Vec<String> = seeds.iter().map(|s| s.to_string()).collect();
+    println!("Gap placements pooled: seeds {}.\n", list.join(", "));
     for (ri, rec) in recordings.iter().enumerate() {
         for (w, m) in mode.iter().enumerate() {
             println!("#### {rec}, {m} — marker error (mm): mean / 95th percentile / max\n");
@@ -344,7 +357,7 @@ fn main() {
         }
     }
     println!("#### Mean marker error (mm) per cluster\n");
-    println!("| cluster | hidden | gap | {} | the default's choice |", METHODS.join(" | "));
+    println!("| cluster | hidden | gap | {} | the default's choice (seed {}) |", METHODS.join(" | "), seeds[0]);
     println!("|---|---|---|{}---|", "---|".repeat(METHODS.len()));
     for (name, w, len, means, choice) in &per_cluster {
         let cells: Vec<String> =
