@@ -184,6 +184,25 @@ fn noisy_capture_keeps_plain_interpolation_of_the_origin() {
     assert!(failures.is_empty(), "{failures:#?}");
 }
 
+/// Noisy dense capture where the extrapolation to the keys' spacing alone kept a spline, both
+/// parts within 2 % of slerp + linear: at these fresh seeds the body origin's Catmull–Rom or
+/// guarded curve (the Shoemake rotation at 140002) came out ahead by a few hundredths to two
+/// tenths of a standard error of the extrapolation and was 4.4–5.3 % behind plain
+/// interpolation. Where plain interpolation's error hardly grows with the spacing the part must
+/// win by `selection::KEYS_SPACING_MARGIN` standard errors (`selection::SCATTER_GROWTH`);
+/// without that margin the test fails at every one of these seeds.
+#[test]
+fn noisy_capture_needs_a_clear_win_at_the_keys_spacing() {
+    let mut failures = Vec::new();
+    for seed in [92_005, 94_001, 106_000, 108_002, 111_004, 128_003, 140_002, 146_005] {
+        let (ratios, auto) = floor_ratios(&noisy_dense(seed));
+        if ratios[..2].iter().any(|&r| r > MARGIN) {
+            failures.push(format!("seed {seed}: {ratios:.3?} ({:?})", auto.choices));
+        }
+    }
+    assert!(failures.is_empty(), "{failures:#?}");
+}
+
 /// Eleven CT-like scans with three near-repeated pairs at fresh seeds: the default within
 /// issue 12's 2 % of slerp + linear (both parts) and of the paper's rotation. Each left-out
 /// scan leaves ten, whose leave-one-out has eight folds, four to six of them beside a twin: the

@@ -493,11 +493,58 @@ const PAIR_BIAS: f64 = 2.0;
 /// 0.5–1.8 standard-error win at doubled spacing). On smooth motion `d` grows as plain
 /// interpolation's bias and stays positive.
 fn plain_wins_at_the_keys_spacing(one: f64, two: f64) -> bool {
-    one - (1.0 - MID_SEGMENT_BIAS) / (PAIR_BIAS - 1.0) * (two - one) < 0.0
+    at_the_keys_spacing(one, two) < 0.0
+}
+
+/// The extrapolation of [`plain_wins_at_the_keys_spacing`]: `d(¼)` from `d₁` and `d₂`.
+fn at_the_keys_spacing(one: f64, two: f64) -> f64 {
+    one - (1.0 - MID_SEGMENT_BIAS) / (PAIR_BIAS - 1.0) * (two - one)
+}
+
+/// How many standard errors the extrapolated advantage over plain interpolation at the keys'
+/// spacing must exceed for a part to stay a spline where the keys' scatter dominates plain
+/// interpolation's error ([`SCATTER_GROWTH`], [`wins_at_the_keys_spacing`]). The extrapolation
+/// `1.75 d₁ − 0.75 d₂` amplifies the folds' noise, so on noisy dense capture (`noisy-dense`) a
+/// spline origin whose advantage was negative came out positive by 0.05–0.4 standard errors at
+/// 10 of 276 fresh seeds and was 4–5.5 % behind plain interpolation at the held-out frames. A
+/// quarter of a standard error fixed eight of them; half of one ([`CLEAR_WIN`]), applied
+/// everywhere, also took the C² rotation of a `long-gaps` seed (115002) to plain interpolation,
+/// 2.7× behind, and the GloveR body origin's Catmull–Rom (49 % worse): on smooth motion the true
+/// advantage mid-segment is a quarter of leave-one-out's, small against the folds' spread,
+/// hence [`SCATTER_GROWTH`] (docs/validation.md).
+pub const KEYS_SPACING_MARGIN: f64 = 0.25;
+
+/// Where plain interpolation's mean error with two keys left out is less than this multiple of
+/// its error with one left out, the keys' scatter dominates it, and [`KEYS_SPACING_MARGIN`]
+/// applies. The multiple is [`PAIR_BIAS`] (2) where plain interpolation's bias dominates and 1
+/// where the keys' scatter does; 1.5 is halfway. Measured: 1.16–1.40 on `noisy-dense`, 1.94–2.0
+/// on the smooth families and the GloveR origin, 1.40–1.84 on the other shared recordings (where
+/// the margin changes nothing).
+pub const SCATTER_GROWTH: f64 = 1.5;
+
+/// Whether a part's advantage over plain interpolation, per fold with one key left out (`one`)
+/// and with two (`two`), extrapolated to mid-segment at the keys' spacing
+/// ([`plain_wins_at_the_keys_spacing`]), exceeds `margin` standard errors (the two sets of
+/// folds taken as independent).
+fn wins_at_the_keys_spacing(one: &[f64], two: &[f64], margin: f64) -> bool {
+    let mean_var = |d: &[f64]| {
+        let k = d.len() as f64;
+        let m = d.iter().sum::<f64>() / k;
+        (m, if d.len() > 1 { d.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (k - 1.0) } else { 0.0 })
+    };
+    if one.is_empty() || two.is_empty() {
+        return true;
+    }
+    let ((m1, v1), (m2, v2)) = (mean_var(one), mean_var(two));
+    // d(¼) = (1 + c) d₁ − c d₂.
+    let c = (1.0 - MID_SEGMENT_BIAS) / (PAIR_BIAS - 1.0);
+    let se = ((1.0 + c).powi(2) * v1 / one.len() as f64 + c * c * v2 / two.len() as f64).sqrt();
+    at_the_keys_spacing(m1, m2) > margin * se
 }
 
 /// The parts `(r, t)` of a choice, each replaced by plain interpolation (`rounded`) where it
-/// predicts better at the keys' own spacing ([`plain_wins_at_the_keys_spacing`]). Needs
+/// does not keep its lead at the keys' own spacing ([`plain_wins_at_the_keys_spacing`], with a
+/// margin where the keys' scatter dominates: [`holds_against_plain`]). Needs
 /// [`FEW_FOLDS`] left-out keys: below that the rule the choice already applies to few folds
 /// (the robust family unless a clear win) is all the scores support, and an extrapolation from
 /// a handful of runs is the ratio of noisy differences. With six keys of a smooth motion
@@ -518,20 +565,33 @@ fn plain_at_the_keys_spacing(
         return Ok((r, t));
     }
     let two = score_pairs(times, poses, candidates, &[r, t, PLAIN])?;
-    let keep = |name: &'static str, part: fn(&Score) -> f64| match (
+    let keep = |name: &'static str, part: fn(&Score) -> &[f64]| match (
         score_of(scores, name),
         score_of(scores, PLAIN),
         score_of(&two, name),
         score_of(&two, PLAIN),
     ) {
         (Some(a), Some(pa), Some(b), Some(pb))
-            if name != PLAIN && plain_wins_at_the_keys_spacing(part(pa) - part(a), part(pb) - part(b)) =>
+            if name != PLAIN && !holds_against_plain(part(pa), part(a), part(pb), part(b)) =>
         {
             PLAIN
         }
         _ => name,
     };
-    Ok((keep(r, |s| s.rotation), keep(t, |s| s.translation)))
+    Ok((keep(r, |s| &s.rotation_folds), keep(t, |s| &s.translation_folds)))
+}
+
+/// Whether a part keeps its lead over plain interpolation at the keys' own spacing: its
+/// per-fold errors with one key left out (`one`) and with two (`two`) against plain
+/// interpolation's (`plain_one`, `plain_two`), extrapolated ([`wins_at_the_keys_spacing`]),
+/// with the margin [`KEYS_SPACING_MARGIN`] where the keys' scatter dominates plain
+/// interpolation's error ([`SCATTER_GROWTH`]).
+fn holds_against_plain(plain_one: &[f64], one: &[f64], plain_two: &[f64], two: &[f64]) -> bool {
+    let diff = |p: &[f64], x: &[f64]| -> Vec<f64> { p.iter().zip(x).map(|(p, x)| p - x).collect() };
+    let mean = |x: &[f64]| x.iter().sum::<f64>() / x.len().max(1) as f64;
+    let scatter = mean(plain_two) < SCATTER_GROWTH * mean(plain_one);
+    let margin = if scatter { KEYS_SPACING_MARGIN } else { 0.0 };
+    wins_at_the_keys_spacing(&diff(plain_one, one), &diff(plain_two, two), margin)
 }
 
 /// The score of the candidate `name` in `scores`.
@@ -866,6 +926,20 @@ mod tests {
         let (name, o) = choose_for(&times, &poses, closure).unwrap();
         assert!(name.contains("closed") && o.closure == closure && o.rotation == crate::RotationMode::TimeAware);
         assert!(KinematicSpline::new(&times, &poses, &o).is_ok());
+    }
+
+    #[test]
+    fn a_spline_must_win_clearly_at_the_keys_spacing_only_by_the_margin_asked() {
+        // d(¼) = 1.75 d₁ − 0.75 d₂ = 1.75·0.2 − 0.75·0.4 = 0.05, with a spread that makes its
+        // standard error about 0.5: ahead without a margin, not by a quarter of one.
+        let one: Vec<f64> = (0..60).map(|i| if i % 2 == 0 { 2.2 } else { -1.8 }).collect();
+        let two: Vec<f64> = (0..60).map(|i| if i % 2 == 0 { 2.4 } else { -1.6 }).collect();
+        assert!(wins_at_the_keys_spacing(&one, &two, 0.0));
+        assert!(!wins_at_the_keys_spacing(&one, &two, KEYS_SPACING_MARGIN));
+        // The same means on folds that agree: a clear win.
+        assert!(wins_at_the_keys_spacing(&[0.2; 60], &[0.4; 60], KEYS_SPACING_MARGIN));
+        // A negative extrapolation loses whatever the margin.
+        assert!(!wins_at_the_keys_spacing(&[0.1; 60], &[0.5; 60], 0.0));
     }
 
     #[test]
