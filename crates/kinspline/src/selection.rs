@@ -503,7 +503,7 @@ fn at_the_keys_spacing(one: f64, two: f64) -> f64 {
 
 /// How many standard errors the extrapolated advantage over plain interpolation at the keys'
 /// spacing must exceed for a part to stay a spline where the keys' scatter dominates plain
-/// interpolation's error ([`SCATTER_GROWTH`], [`wins_at_the_keys_spacing`]). The extrapolation
+/// interpolation's error ([`SCATTER_GROWTH`], `wins_at_the_keys_spacing`). The extrapolation
 /// `1.75 d₁ − 0.75 d₂` amplifies the folds' noise, so on noisy dense capture (`noisy-dense`) a
 /// spline origin whose advantage was negative came out positive by 0.05–0.4 standard errors at
 /// 10 of 276 fresh seeds and was 4–5.5 % behind plain interpolation at the held-out frames. A
@@ -516,7 +516,7 @@ pub const KEYS_SPACING_MARGIN: f64 = 0.25;
 
 /// Where plain interpolation's mean error with two keys left out is less than this multiple of
 /// its error with one left out, the keys' scatter dominates it, and [`KEYS_SPACING_MARGIN`]
-/// applies. The multiple is [`PAIR_BIAS`] (2) where plain interpolation's bias dominates and 1
+/// applies. The multiple is `PAIR_BIAS` (2) where plain interpolation's bias dominates and 1
 /// where the keys' scatter does; 1.5 is halfway. Measured: 1.16–1.40 on `noisy-dense`, 1.94–2.0
 /// on the smooth families and the GloveR origin, 1.40–1.84 on the other shared recordings (where
 /// the margin changes nothing).
