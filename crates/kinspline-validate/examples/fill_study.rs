@@ -15,7 +15,7 @@
 
 use kinspline::registration::register;
 use kinspline_io::marker_fill::{default_spline, fill_cluster, FillOptions};
-use kinspline_io::markers::{read_markers, subset_aspect, track_cluster, MarkerTrial, MIN_SUBSET_ASPECT};
+use kinspline_io::markers::{read_markers, subset_aspect, track_cluster, ClusterTrack, MarkerTrial, MIN_SUBSET_ASPECT};
 use nalgebra::{Point3, Vector3};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -195,6 +195,105 @@ fn place_gaps(complete: &[bool], reference: usize, len: usize, count: usize, rng
     chosen
 }
 
+/// One placement of a cell's gaps: what [`hide_and_fill`] hid and how each method filled it.
+struct Placement {
+    /// Per hidden sample, each method's error.
+    tally: Tally,
+    /// Gaps hidden.
+    gaps: usize,
+    /// The configuration the default chose (per gap length).
+    choice: String,
+}
+
+/// Hides up to [`GAPS_PER_RUN`] gaps of `len` frames of cluster `c` (one marker per gap, or the
+/// whole cluster) at places drawn from `rng`, fills them with every method and compares the
+/// filled samples with the recorded ones. `full` is the cluster tracked on the whole trial (its
+/// markers, reference frame and configuration), `complete` the frames where it is complete.
+fn hide_and_fill(
+    trial: &MarkerTrial,
+    c: &Cluster,
+    full: &ClusterTrack,
+    complete: &[bool],
+    len: usize,
+    whole: bool,
+    rng: &mut ChaCha8Rng,
+) -> Placement {
+    let (idx, reference) = (&full.markers, full.reference_frame);
+    let to_mm = if trial.units.trim() == "m" { 1000.0 } else { 1.0 };
+    let starts = place_gaps(complete, reference, len, GAPS_PER_RUN, rng);
+    // Hidden samples: (frame, cluster marker k).
+    let mut hidden = trial.clone();
+    let mut truth: Vec<(usize, usize)> = Vec::new();
+    for &s in &starts {
+        let ks: Vec<usize> = if whole { (0..idx.len()).collect() } else { vec![rng.gen_range(0..idx.len())] };
+        for f in s..s + len {
+            for &k in &ks {
+                hidden.positions[f][idx[k]] = None;
+                truth.push((f, k));
+            }
+        }
+    }
+    let mut choice = String::new();
+    let mut tally = Tally { samples: vec![[None; METHODS.len()]; truth.len()] };
+    let c2 =
+        |_: &[f64], _: &[nalgebra::Isometry3<f64>], _: usize| Ok((kinspline::SplineOptions::c2(), "c2".to_string()));
+    for (mi, blend) in [(0, true), (1, false), (2, true)] {
+        let options = FillOptions { max_gap_frames: usize::MAX, blend_ends: blend, reference_frame: Some(reference) };
+        let fill = if mi == 2 {
+            fill_cluster(&hidden, &c.labels, &options, &c2).expect("fill")
+        } else {
+            fill_cluster(&hidden, &c.labels, &options, &default_spline).expect("fill")
+        };
+        if mi == 0 {
+            choice = fill.spline.clone();
+        }
+        let mut at = std::collections::HashMap::new();
+        for s in &fill.samples {
+            at.insert((s.frame, s.marker), s.position);
+        }
+        for (j, &(f, k)) in truth.iter().enumerate() {
+            let t = trial.positions[f][idx[k]].unwrap();
+            tally.samples[j][mi] = at.get(&(f, idx[k])).map(|p| (p - t).norm() * to_mm);
+        }
+    }
+    // Per-marker baselines on the hidden trial.
+    let mut cubic = Vec::new();
+    let mut visible_frames = Vec::new();
+    for &i in idx {
+        let frames: Vec<usize> = (0..hidden.positions.len()).filter(|&f| hidden.positions[f][i].is_some()).collect();
+        let y = frames.iter().map(|&f| hidden.positions[f][i].unwrap()).collect();
+        cubic.push(Cubic::new(frames.iter().map(|&f| f as f64).collect(), y));
+        visible_frames.push(frames);
+    }
+    for (j, &(f, k)) in truth.iter().enumerate() {
+        let i = idx[k];
+        let t = trial.positions[f][i].unwrap();
+        let err = |p: Vector3<f64>| (p - t).norm() * to_mm;
+        tally.samples[j][3] = cubic[k].eval(f as f64).map(err);
+        let v = &visible_frames[k];
+        let n = v.partition_point(|&g| g < f);
+        let linear = (n > 0 && n < v.len()).then(|| {
+            let (a, b) = (v[n - 1], v[n]);
+            let w = (f - a) as f64 / (b - a) as f64;
+            hidden.positions[a][i].unwrap() * (1.0 - w) + hidden.positions[b][i].unwrap() * w
+        });
+        tally.samples[j][4] = linear.map(err);
+        let (mut a, mut b) = (Vec::new(), Vec::new());
+        for (kk, &ii) in idx.iter().enumerate() {
+            if let Some(p) = hidden.positions[f][ii] {
+                a.push(full.body[kk]);
+                b.push(p);
+            }
+        }
+        let rigid = (a.len() >= 3 && subset_aspect(&a) >= MIN_SUBSET_ASPECT)
+            .then(|| register(&a, &b))
+            .flatten()
+            .map(|r| (r.pose * Point3::from(full.body[k])).coords);
+        tally.samples[j][5] = rigid.map(err);
+    }
+    Placement { tally, gaps: starts.len(), choice }
+}
+
 /// One row of the per-cluster table: cluster, whole cluster hidden (0/1), gap length, the mean
 /// error per method, and the configuration the default chose.
 type ClusterRow = (String, usize, usize, Vec<Option<f64>>, String);
@@ -205,7 +304,6 @@ fn main() {
     if seeds.is_empty() {
         seeds = SEEDS.to_vec();
     }
-    // (whole cluster?, gap index) → tally.
     let recordings = ["Optotrak", "OptiTrack", "Vicon"];
     // (recording, whole cluster?, gap index) → tally.
     let mut pooled: Vec<Vec<Vec<Tally>>> = vec![vec![vec![Tally::default(); GAPS.len()]; 2]; recordings.len()];
@@ -218,13 +316,10 @@ fn main() {
             cache = Some((c.file, read_markers(&bytes, c.file, None).expect("readable")));
         }
         let trial = &cache.as_ref().unwrap().1;
-        let to_mm = if trial.units.trim() == "m" { 1000.0 } else { 1.0 };
         let ri = recordings.iter().position(|r| *r == c.recording).unwrap();
         let full = track_cluster(trial, &c.labels, None).expect("a trackable cluster");
-        let idx = full.markers.clone();
-        let reference = full.reference_frame;
         let complete: Vec<bool> =
-            (0..trial.positions.len()).map(|f| idx.iter().all(|&i| trial.positions[f][i].is_some())).collect();
+            (0..trial.positions.len()).map(|f| full.markers.iter().all(|&i| trial.positions[f][i].is_some())).collect();
         for whole in [false, true] {
             for (gi, &len) in GAPS.iter().enumerate() {
                 let mut cell = Tally::default();
@@ -232,85 +327,12 @@ fn main() {
                 for (si, &seed) in seeds.iter().enumerate() {
                     let mut rng =
                         ChaCha8Rng::seed_from_u64(seed ^ ((ci as u64) << 32) ^ ((len as u64) << 8) ^ whole as u64);
-                    let starts = place_gaps(&complete, reference, len, GAPS_PER_RUN, &mut rng);
-                    gaps_hidden[ri][whole as usize][gi] += starts.len();
-                    // Hidden samples: (frame, cluster marker k).
-                    let mut hidden = trial.clone();
-                    let mut truth: Vec<(usize, usize)> = Vec::new();
-                    for &s in &starts {
-                        let ks: Vec<usize> =
-                            if whole { (0..idx.len()).collect() } else { vec![rng.gen_range(0..idx.len())] };
-                        for f in s..s + len {
-                            for &k in &ks {
-                                hidden.positions[f][idx[k]] = None;
-                                truth.push((f, k));
-                            }
-                        }
+                    let placed = hide_and_fill(trial, c, &full, &complete, len, whole, &mut rng);
+                    gaps_hidden[ri][whole as usize][gi] += placed.gaps;
+                    if si == 0 {
+                        choice = placed.choice;
                     }
-                    let mut tally = Tally { samples: vec![[None; METHODS.len()]; truth.len()] };
-                    let c2 = |_: &[f64], _: &[nalgebra::Isometry3<f64>], _: usize| {
-                        Ok((kinspline::SplineOptions::c2(), "c2".to_string()))
-                    };
-                    for (mi, blend) in [(0, true), (1, false), (2, true)] {
-                        let options = FillOptions {
-                            max_gap_frames: usize::MAX,
-                            blend_ends: blend,
-                            reference_frame: Some(reference),
-                        };
-                        let fill = if mi == 2 {
-                            fill_cluster(&hidden, &c.labels, &options, &c2).expect("fill")
-                        } else {
-                            fill_cluster(&hidden, &c.labels, &options, &default_spline).expect("fill")
-                        };
-                        if mi == 0 && si == 0 {
-                            choice = fill.spline.clone();
-                        }
-                        let mut at = std::collections::HashMap::new();
-                        for s in &fill.samples {
-                            at.insert((s.frame, s.marker), s.position);
-                        }
-                        for (j, &(f, k)) in truth.iter().enumerate() {
-                            let t = trial.positions[f][idx[k]].unwrap();
-                            tally.samples[j][mi] = at.get(&(f, idx[k])).map(|p| (p - t).norm() * to_mm);
-                        }
-                    }
-                    // Per-marker baselines on the hidden trial.
-                    let mut cubic = Vec::new();
-                    let mut visible_frames = Vec::new();
-                    for &i in &idx {
-                        let frames: Vec<usize> =
-                            (0..hidden.positions.len()).filter(|&f| hidden.positions[f][i].is_some()).collect();
-                        let y = frames.iter().map(|&f| hidden.positions[f][i].unwrap()).collect();
-                        cubic.push(Cubic::new(frames.iter().map(|&f| f as f64).collect(), y));
-                        visible_frames.push(frames);
-                    }
-                    for (j, &(f, k)) in truth.iter().enumerate() {
-                        let i = idx[k];
-                        let t = trial.positions[f][i].unwrap();
-                        let err = |p: Vector3<f64>| (p - t).norm() * to_mm;
-                        tally.samples[j][3] = cubic[k].eval(f as f64).map(err);
-                        let v = &visible_frames[k];
-                        let n = v.partition_point(|&g| g < f);
-                        let linear = (n > 0 && n < v.len()).then(|| {
-                            let (a, b) = (v[n - 1], v[n]);
-                            let w = (f - a) as f64 / (b - a) as f64;
-                            hidden.positions[a][i].unwrap() * (1.0 - w) + hidden.positions[b][i].unwrap() * w
-                        });
-                        tally.samples[j][4] = linear.map(err);
-                        let (mut a, mut b) = (Vec::new(), Vec::new());
-                        for (kk, &ii) in idx.iter().enumerate() {
-                            if let Some(p) = hidden.positions[f][ii] {
-                                a.push(full.body[kk]);
-                                b.push(p);
-                            }
-                        }
-                        let rigid = (a.len() >= 3 && subset_aspect(&a) >= MIN_SUBSET_ASPECT)
-                            .then(|| register(&a, &b))
-                            .flatten()
-                            .map(|r| (r.pose * Point3::from(full.body[k])).coords);
-                        tally.samples[j][5] = rigid.map(err);
-                    }
-                    cell.samples.extend(tally.samples);
+                    cell.samples.extend(placed.tally.samples);
                 }
                 per_cluster.push((
                     format!("{} {}", c.recording, c.name),
