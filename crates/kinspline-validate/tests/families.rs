@@ -186,8 +186,8 @@ fn noisy_capture_keeps_plain_interpolation_of_the_origin() {
 
 /// Noisy dense capture where the extrapolation to the keys' spacing alone kept a spline, both
 /// parts within 2 % of slerp + linear: at these fresh seeds the body origin's Catmull–Rom or
-/// guarded curve (the Shoemake rotation at 140002) came out ahead by a few hundredths to two
-/// tenths of a standard error of the extrapolation and was 4.4–5.3 % behind plain
+/// guarded curve (the Shoemake rotation at 140002) came out ahead by 0.02–0.25 of a standard
+/// error of the extrapolation and was 4.4–5.3 % behind plain
 /// interpolation. Where plain interpolation's error hardly grows with the spacing the part must
 /// win by `selection::KEYS_SPACING_MARGIN` standard errors (`selection::SCATTER_GROWTH`);
 /// without that margin the test fails at every one of these seeds.

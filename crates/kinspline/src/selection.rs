@@ -334,9 +334,16 @@ pub fn wins_clearly(a: &[f64], b: &[f64]) -> bool {
         return false;
     }
     let d: Vec<f64> = a.iter().zip(b).map(|(x, y)| x - y).collect();
-    let mean = d.iter().sum::<f64>() / k as f64;
-    let var = if k > 1 { d.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (k - 1) as f64 } else { 0.0 };
+    let (mean, var) = mean_and_variance(&d);
     mean < 0.0 && -mean > CLEAR_WIN * (var / k as f64).sqrt()
+}
+
+/// The mean of `d` and its sample variance (zero with one value); `d` not empty.
+fn mean_and_variance(d: &[f64]) -> (f64, f64) {
+    let k = d.len() as f64;
+    let mean = d.iter().sum::<f64>() / k;
+    let var = if d.len() > 1 { d.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (k - 1.0) } else { 0.0 };
+    (mean, var)
 }
 
 /// The rule of one part (rotation or translation): the best mean; with fewer than
@@ -505,9 +512,10 @@ fn at_the_keys_spacing(one: f64, two: f64) -> f64 {
 /// spacing must exceed for a part to stay a spline where the keys' scatter dominates plain
 /// interpolation's error ([`SCATTER_GROWTH`], `wins_at_the_keys_spacing`). The extrapolation
 /// `1.75 d₁ − 0.75 d₂` amplifies the folds' noise, so on noisy dense capture (`noisy-dense`) a
-/// spline origin whose advantage was negative came out positive by 0.05–0.4 standard errors at
-/// 10 of 276 fresh seeds and was 4–5.5 % behind plain interpolation at the held-out frames. A
-/// quarter of a standard error fixed eight of them; half of one ([`CLEAR_WIN`]), applied
+/// spline origin (once a rotation) came out ahead at 10 of 276 fresh seeds and was 4.4–5.5 % behind
+/// plain interpolation at the held-out frames; at eight of them by 0.02–0.25 of the
+/// extrapolation's standard error, at the other two by 0.7 and 1.2. A quarter of a standard
+/// error fixed the eight; half of one ([`CLEAR_WIN`]), applied
 /// everywhere, also took the C² rotation of a `long-gaps` seed (115002) to plain interpolation,
 /// 2.7× behind, and the GloveR body origin's Catmull–Rom (49 % worse): on smooth motion the true
 /// advantage mid-segment is a quarter of leave-one-out's, small against the folds' spread,
@@ -527,15 +535,10 @@ pub const SCATTER_GROWTH: f64 = 1.5;
 /// ([`plain_wins_at_the_keys_spacing`]), exceeds `margin` standard errors (the two sets of
 /// folds taken as independent).
 fn wins_at_the_keys_spacing(one: &[f64], two: &[f64], margin: f64) -> bool {
-    let mean_var = |d: &[f64]| {
-        let k = d.len() as f64;
-        let m = d.iter().sum::<f64>() / k;
-        (m, if d.len() > 1 { d.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (k - 1.0) } else { 0.0 })
-    };
     if one.is_empty() || two.is_empty() {
         return true;
     }
-    let ((m1, v1), (m2, v2)) = (mean_var(one), mean_var(two));
+    let ((m1, v1), (m2, v2)) = (mean_and_variance(one), mean_and_variance(two));
     // d(¼) = (1 + c) d₁ − c d₂.
     let c = (1.0 - MID_SEGMENT_BIAS) / (PAIR_BIAS - 1.0);
     let se = ((1.0 + c).powi(2) * v1 / one.len() as f64 + c * c * v2 / two.len() as f64).sqrt();
