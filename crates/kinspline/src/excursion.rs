@@ -14,7 +14,7 @@
 //! recordings (docs/validation.md), not a published criterion.
 //!
 //! Cost: at most [`EXCURSION_SEGMENTS`] segments per candidate, each built from the
-//! [`CV_WINDOW`](crate::selection::CV_WINDOW) keys on either side: a constant, like the
+//! [`CV_WINDOW`] keys on either side: a constant, like the
 //! leave-one-out's.
 
 use nalgebra::Isometry3;

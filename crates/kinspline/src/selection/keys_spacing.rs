@@ -1,0 +1,191 @@
+//! Leave-one-out predicts across twice the keys' spacing: a second spacing (two keys left out)
+//! and an extrapolation to the keys' own, where plain interpolation or a spline may rank
+//! otherwise (noisy dense capture), for the chosen parts and the screw path's refinement.
+
+use nalgebra::Isometry3;
+
+use super::candidates::{PLAIN, SCREW_PATH};
+use super::clear_win::{mean_and_variance, wins_clearly, FEW_FOLDS};
+use super::cross_validation::{score_of, score_runs, spread, Score, CV_FOLDS};
+use crate::options::SplineOptions;
+use crate::Error;
+
+/// Plain interpolation's bias at the keys' own spacing, mid-segment, relative to its bias at a
+/// key left out alone (the chord's error under curvature is `u(1 − u) s²` at the fraction `u` of
+/// a segment of length `s`, Taylor's theorem: `¼ h²` there against `h²` for a key left out
+/// alone, halfway across `2h`, and `2h²` for two left out together, at the thirds of `3h`).
+/// `plain_at_the_keys_spacing` extrapolates with it from the two held-out spacings to the
+/// keys' own.
+pub const MID_SEGMENT_BIAS: f64 = 0.25;
+
+/// Bias of plain interpolation at two keys left out together, relative to one key left out
+/// ([`MID_SEGMENT_BIAS`]): `(1/3)(2/3)(3h)²` against `(1/2)(1/2)(2h)²`.
+const PAIR_BIAS: f64 = 2.0;
+
+/// Whether plain interpolation (`rounded`) predicts better than a candidate at the keys' own
+/// spacing, which leave-one-out cannot test: it leaves out a key halfway across twice the
+/// spacing, where plain interpolation's bias (`u(1 − u) s²`) is four times what it is
+/// mid-segment. The advantage `d` of a candidate over plain interpolation (plain's mean error
+/// minus its) is measured with one key left out (`one`) and with two consecutive keys left out
+/// (`two`, [`CV_FOLDS`] runs), modelled as a constant (the two interpolants' noise
+/// amplification, independent of the spacing) plus a part proportional to plain
+/// interpolation's bias (a cubic spline's own bias, `O(s⁴)`, neglected), and extrapolated to
+/// mid-segment at the keys' spacing:
+/// `d(¼) = d₁ − (1 − ¼)(d₂ − d₁)/(2 − 1)` ([`MID_SEGMENT_BIAS`]). Where the keys' scatter
+/// dominates the motion between them (noisy dense capture), `d₁` is small and positive and the
+/// extrapolation negative: at the keys' spacing plain interpolation is the better predictor
+/// (`noisy-dense`, fresh seeds: the body origin's Catmull–Rom 4–5 % behind it, chosen from a
+/// 0.5–1.8 standard-error win at doubled spacing). On smooth motion `d` grows as plain
+/// interpolation's bias and stays positive.
+pub(super) fn plain_wins_at_the_keys_spacing(one: f64, two: f64) -> bool {
+    at_the_keys_spacing(one, two) < 0.0
+}
+
+/// The extrapolation of [`plain_wins_at_the_keys_spacing`]: `d(¼)` from `d₁` and `d₂`.
+fn at_the_keys_spacing(one: f64, two: f64) -> f64 {
+    one - (1.0 - MID_SEGMENT_BIAS) / (PAIR_BIAS - 1.0) * (two - one)
+}
+
+/// How many standard errors the extrapolated advantage over plain interpolation at the keys'
+/// spacing must exceed for a part to stay a spline where the keys' scatter dominates plain
+/// interpolation's error ([`SCATTER_GROWTH`], `wins_at_the_keys_spacing`). The extrapolation
+/// `1.75 d₁ − 0.75 d₂` amplifies the folds' noise, so on noisy dense capture (`noisy-dense`) a
+/// spline origin (once a rotation) came out ahead at 10 of 276 fresh seeds and was 4.4–5.5 % behind
+/// plain interpolation at the held-out frames; at eight of them by 0.02–0.25 of the
+/// extrapolation's standard error, at the other two by 0.7 and 1.2. A quarter of a standard
+/// error fixed the eight; half of one ([`CLEAR_WIN`](super::clear_win::CLEAR_WIN)), applied
+/// everywhere, also took the C² rotation of a `long-gaps` seed (115002) to plain interpolation,
+/// 2.7× behind, and the GloveR body origin's Catmull–Rom (49 % worse): on smooth motion the true
+/// advantage mid-segment is a quarter of leave-one-out's, small against the folds' spread,
+/// hence [`SCATTER_GROWTH`] (docs/validation.md).
+pub const KEYS_SPACING_MARGIN: f64 = 0.25;
+
+/// Where plain interpolation's mean error with two keys left out is less than this multiple of
+/// its error with one left out, the keys' scatter dominates it, and [`KEYS_SPACING_MARGIN`]
+/// applies. The multiple is `PAIR_BIAS` (2) where plain interpolation's bias dominates and 1
+/// where the keys' scatter does; 1.5 is halfway. Measured: 1.16–1.40 on `noisy-dense`, 1.94–2.0
+/// on the smooth families and the GloveR origin, 1.40–1.84 on the other shared recordings (where
+/// the margin changes nothing).
+pub const SCATTER_GROWTH: f64 = 1.5;
+
+/// Whether a part's advantage over plain interpolation, per fold with one key left out (`one`)
+/// and with two (`two`), extrapolated to mid-segment at the keys' spacing
+/// ([`plain_wins_at_the_keys_spacing`]), exceeds `margin` standard errors (the two sets of
+/// folds taken as independent).
+pub(super) fn wins_at_the_keys_spacing(one: &[f64], two: &[f64], margin: f64) -> bool {
+    if one.is_empty() || two.is_empty() {
+        return true;
+    }
+    let ((m1, v1), (m2, v2)) = (mean_and_variance(one), mean_and_variance(two));
+    // d(¼) = (1 + c) d₁ − c d₂.
+    let c = (1.0 - MID_SEGMENT_BIAS) / (PAIR_BIAS - 1.0);
+    let se = ((1.0 + c).powi(2) * v1 / one.len() as f64 + c * c * v2 / two.len() as f64).sqrt();
+    at_the_keys_spacing(m1, m2) > margin * se
+}
+
+/// The parts `(r, t)` of a choice, each replaced by plain interpolation (`rounded`) where it
+/// does not keep its lead at the keys' own spacing ([`plain_wins_at_the_keys_spacing`], with a
+/// margin where the keys' scatter dominates: [`holds_against_plain`]). Needs
+/// [`FEW_FOLDS`] left-out keys: below that the rule the choice already applies to few folds
+/// (the robust family unless a clear win) is all the scores support, and an extrapolation from
+/// a handful of runs is the ratio of noisy differences. With six keys of a smooth motion
+/// (`few-keys-6` at seed 115003: four left-out keys, three runs of two) it moved a C² rotation
+/// that leave-one-out had 2.4× better than plain interpolation to plain interpolation, 5.7×
+/// behind the C² rotation at the held-out frames and 26 % behind the paper's.
+pub(super) fn plain_at_the_keys_spacing(
+    times: &[f64],
+    poses: &[Isometry3<f64>],
+    candidates: &[(&'static str, SplineOptions)],
+    scores: &[Score],
+    r: &'static str,
+    t: &'static str,
+) -> Result<(&'static str, &'static str), Error> {
+    let n = times.len();
+    let folds = scores.first().map_or(0, |s| s.rotation_folds.len());
+    if folds < FEW_FOLDS || n < 5 || (r == PLAIN && t == PLAIN) {
+        return Ok((r, t));
+    }
+    let two = score_pairs(times, poses, candidates, &[r, t, PLAIN])?;
+    let keep = |name: &'static str, part: fn(&Score) -> &[f64]| match (
+        score_of(scores, name),
+        score_of(scores, PLAIN),
+        score_of(&two, name),
+        score_of(&two, PLAIN),
+    ) {
+        (Some(a), Some(pa), Some(b), Some(pb))
+            if name != PLAIN && !holds_against_plain(part(pa), part(a), part(pb), part(b)) =>
+        {
+            PLAIN
+        }
+        _ => name,
+    };
+    Ok((keep(r, |s| &s.rotation_folds), keep(t, |s| &s.translation_folds)))
+}
+
+/// Whether a part keeps its lead over plain interpolation at the keys' own spacing: its
+/// per-fold errors with one key left out (`one`) and with two (`two`) against plain
+/// interpolation's (`plain_one`, `plain_two`), extrapolated ([`wins_at_the_keys_spacing`]),
+/// with the margin [`KEYS_SPACING_MARGIN`] where the keys' scatter dominates plain
+/// interpolation's error ([`SCATTER_GROWTH`]).
+fn holds_against_plain(plain_one: &[f64], one: &[f64], plain_two: &[f64], two: &[f64]) -> bool {
+    let diff = |p: &[f64], x: &[f64]| -> Vec<f64> { p.iter().zip(x).map(|(p, x)| p - x).collect() };
+    let mean = |x: &[f64]| x.iter().sum::<f64>() / x.len().max(1) as f64;
+    let scatter = mean(plain_two) < SCATTER_GROWTH * mean(plain_one);
+    let margin = if scatter { KEYS_SPACING_MARGIN } else { 0.0 };
+    wins_at_the_keys_spacing(&diff(plain_one, one), &diff(plain_two, two), margin)
+}
+
+/// The candidates named in `names` scored with runs of two consecutive keys left out, at most
+/// [`CV_FOLDS`] runs spread over the interior: the second spacing of the extrapolation to the
+/// keys' own ([`plain_wins_at_the_keys_spacing`]).
+fn score_pairs(
+    times: &[f64],
+    poses: &[Isometry3<f64>],
+    candidates: &[(&'static str, SplineOptions)],
+    names: &[&str],
+) -> Result<Vec<Score>, Error> {
+    let named: Vec<(&'static str, SplineOptions)> =
+        candidates.iter().filter(|x| names.contains(&x.0)).cloned().collect();
+    let firsts = spread(&(1..times.len() - 2).collect::<Vec<_>>(), CV_FOLDS);
+    score_runs(times, poses, &named, 2, &firsts)
+}
+
+/// Whether the screw path, best by leave-one-out, replaces `other`, the translation chosen
+/// without it: only where `other` is a spline (not plain interpolation), the screw path beats it
+/// clearly at the left-out keys ([`wins_clearly`]), and it also beats it at the keys' own
+/// spacing: their difference measured with
+/// one key and with two consecutive keys left out, extrapolated to mid-segment at the keys'
+/// spacing as for plain interpolation ([`plain_wins_at_the_keys_spacing`]). Where the motion is
+/// a rotation about a remote axis the screw path's advantage is the chord's sagitta, which grows
+/// as the square of the spacing like plain interpolation's bias; where it is not, its error from
+/// coupling the origin to the rotation grows with the spacing too, and leave-one-out at doubled
+/// spacing favours it more than the keys' own spacing does. Without this check the screw path
+/// was chosen for the Optotrak arm (translation 7.60e-3 → 8.36e-3 m, 10 % worse) and the
+/// embedded jittered motion (0.2339 → 0.2572 mm); with it neither changes, and the heavy-tailed
+/// jitter keeps it (docs/validation.md). Where `other` is plain interpolation (the keys' noise
+/// outweighs a spline's smoothness at their spacing) the screw path, a spline too, is not
+/// offered; on a thigh-like cluster at
+/// 48 Hz with 0.5 mm of noise on an origin that does not follow the rotation, the screw path's
+/// own comparison with plain interpolation was a tie in the extrapolation and it was 9 % behind
+/// plain interpolation at the frames between the keys.
+pub(super) fn screw_path_refines(
+    times: &[f64],
+    poses: &[Isometry3<f64>],
+    candidates: &[(&'static str, SplineOptions)],
+    scores: &[Score],
+    other: &'static str,
+) -> Result<bool, Error> {
+    let (Some(screw), Some(o)) = (score_of(scores, SCREW_PATH), score_of(scores, other)) else {
+        return Ok(false);
+    };
+    if other == PLAIN || other == SCREW_PATH || !wins_clearly(&screw.translation_folds, &o.translation_folds) {
+        return Ok(false);
+    }
+    let two = score_pairs(times, poses, candidates, &[SCREW_PATH, other])?;
+    Ok(match (score_of(&two, SCREW_PATH), score_of(&two, other)) {
+        (Some(a2), Some(o2)) => {
+            !plain_wins_at_the_keys_spacing(o.translation - screw.translation, o2.translation - a2.translation)
+        }
+        _ => true,
+    })
+}
