@@ -125,60 +125,92 @@ fn choose_with(times: &[f64], poses: &[Isometry3<f64>], closure: crate::Closure,
     }
     // Left-out runs (gap filling) compare the candidates of the study that settled them.
     let c = if run == 1 { candidates_for(times.len()) } else { auto_candidates() };
-    let mut scores = cross_validate_runs(times, poses, &c, run)?;
-    if run == 1 {
-        // Left-out runs test the curve across gaps of their own length; single left-out keys
-        // leave untested segments, which the excursion check covers.
-        check_excursions(times, poses, &c, &mut scores)?;
-    }
+    let scores = scored(times, poses, &c, run)?;
     let folds = scores.first().map_or(0, |s| s.rotation_folds.len());
     // Runs of left-out keys test the curve across gaps of their own length; single left-out keys
     // that sit next to a twin test none inside a segment.
     let inside = if run == 1 { folds_inside_segments(times) } else { 0 };
     let segments_untested = run == 1 && too_few_test_segments(inside, folds.saturating_sub(inside));
-    let tested = inside >= FEW_FOLDS;
-    let (r, t) = if segments_untested {
-        let plain = scores.iter().find(|s| s.name == PLAIN).map(|s| s.name);
-        (plain, plain)
-    } else {
-        (
-            pick(&scores, |s| (s.rotation, &s.rotation_folds), Excursion::rotation_ok, tested).map(|s| s.name),
-            pick(&scores, |s| (s.translation, &s.translation_folds), Excursion::translation_ok, tested).map(|s| s.name),
-        )
-    };
-    let (Some(r), Some(t)) = (r, t) else {
+    let Some((picked_r, picked_t, screw_picked)) = pick_parts(&scores, segments_untested, inside >= FEW_FOLDS) else {
         return Ok(Choice::fixed("robust (no candidate built)", robust(0.0)));
     };
-    // The screw path refines a spline translation: the choice is first made without it, and
-    // it replaces that choice's translation only where it is a spline, beaten clearly, and
-    // beaten at the keys' own spacing too (`candidates_for`).
-    let screw_picked = t == SCREW_PATH;
-    let t = if screw_picked {
-        let others: Vec<Score> = scores.iter().filter(|s| s.name != SCREW_PATH).cloned().collect();
-        pick(&others, |s| (s.translation, &s.translation_folds), Excursion::translation_ok, tested)
-            .map_or(t, |s| s.name)
-    } else {
-        t
-    };
-    let (picked_r, picked_t) = (r, t);
     let (r, t) = if run == 1 && !segments_untested {
-        plain_at_the_keys_spacing(times, poses, &c, &scores, r, t)?
+        plain_at_the_keys_spacing(times, poses, &c, &scores, picked_r, picked_t)?
     } else {
-        (r, t)
+        (picked_r, picked_t)
     };
     let t = if screw_picked && screw_path_refines(times, poses, &c, &scores, t)? { SCREW_PATH } else { t };
-    let plain_at_the_keys_spacing = (r != picked_r, t != picked_t && t == PLAIN);
     let stray = |name: &str, ok: fn(&Excursion) -> bool| {
         let score = scores.iter().find(|s| s.name == name);
         score.is_some_and(|s| !ok(&s.excursion)) && scores.iter().any(|s| ok(&s.excursion))
     };
-    let excursion_overruled = (stray(r, Excursion::rotation_ok), stray(t, Excursion::translation_ok));
     let get = |n: &str| c.iter().find(|x| x.0 == n).map(|x| x.1).expect("a scored candidate");
-    let (ro, to) = (get(r), get(t));
+    let options = combined(&get(r), &get(t));
+    Ok(Choice {
+        name: name_of(r, t, &options),
+        options,
+        rotation_from: r,
+        translation_from: t,
+        plain_at_the_keys_spacing: (r != picked_r, t != picked_t && t == PLAIN),
+        excursion_overruled: (stray(r, Excursion::rotation_ok), stray(t, Excursion::translation_ok)),
+        scores,
+        folds,
+        segments_untested,
+        segment_folds: inside,
+    })
+}
+
+/// The candidates scored by leaving runs of `run` keys out ([`cross_validate_runs`]), with, for
+/// single left-out keys, each one's excursion ([`check_excursions`]): left-out runs test the
+/// curve across gaps of their own length, single left-out keys leave untested segments, which
+/// the excursion check covers.
+fn scored(
+    times: &[f64],
+    poses: &[Isometry3<f64>],
+    candidates: &[(&'static str, SplineOptions)],
+    run: usize,
+) -> Result<Vec<Score>, Error> {
+    let mut scores = cross_validate_runs(times, poses, candidates, run)?;
+    if run == 1 {
+        check_excursions(times, poses, candidates, &mut scores)?;
+    }
+    Ok(scores)
+}
+
+/// The candidates the rotation and the translation are taken from by the scores alone
+/// ([`pick`]; plain interpolation for both where the segments are untested), and whether the
+/// screw path was the translation's pick. The screw path refines a spline translation: the
+/// choice is first made without it, and it replaces that choice's translation only where it is
+/// a spline, beaten clearly, and beaten at the keys' own spacing too (`candidates_for`,
+/// `screw_path_refines`). `None` if no candidate was built.
+fn pick_parts(scores: &[Score], segments_untested: bool, tested: bool) -> Option<(&'static str, &'static str, bool)> {
+    fn rotation(s: &Score) -> (f64, &[f64]) {
+        (s.rotation, &s.rotation_folds)
+    }
+    fn translation(s: &Score) -> (f64, &[f64]) {
+        (s.translation, &s.translation_folds)
+    }
+    if segments_untested {
+        let plain = scores.iter().find(|s| s.name == PLAIN)?.name;
+        return Some((plain, plain, false));
+    }
+    let r = pick(scores, rotation, Excursion::rotation_ok, tested)?.name;
+    let t = pick(scores, translation, Excursion::translation_ok, tested)?.name;
+    if t != SCREW_PATH {
+        return Some((r, t, false));
+    }
+    let others: Vec<Score> = scores.iter().filter(|s| s.name != SCREW_PATH).cloned().collect();
+    let t = pick(&others, translation, Excursion::translation_ok, tested).map_or(t, |s| s.name);
+    Some((r, t, true))
+}
+
+/// One configuration from the rotation of `ro` and the translation of `to`, with not-a-knot
+/// ends where either part is a C² spline (the rotation, or a cubic translation: `Matching` on a
+/// C² rotation is cubic) and reflected ends otherwise.
+fn combined(ro: &SplineOptions, to: &SplineOptions) -> SplineOptions {
     let rotation_c2 = ro.rotation == crate::RotationMode::C2;
-    let translation_cubic = to.translation_spline == TranslationSpline::Cubic
-        || (to.translation_spline == TranslationSpline::Matching && to.rotation == crate::RotationMode::C2);
-    let options = SplineOptions {
+    let translation_cubic = is_cubic(to);
+    SplineOptions {
         rotation: ro.rotation,
         rotation_tangents: ro.rotation_tangents,
         translation: to.translation,
@@ -186,17 +218,28 @@ fn choose_with(times: &[f64], poses: &[Isometry3<f64>], closure: crate::Closure,
         translation_tangents: to.translation_tangents,
         ends: if rotation_c2 || translation_cubic { EndCondition::NotAKnot } else { EndCondition::Reflect },
         ..SplineOptions::time_aware()
-    };
+    }
+}
+
+/// Whether the translation of `o` is the C² cubic spline of the body origin.
+fn is_cubic(o: &SplineOptions) -> bool {
+    o.translation_spline == TranslationSpline::Cubic
+        || (o.translation_spline == TranslationSpline::Matching && o.rotation == crate::RotationMode::C2)
+}
+
+/// The choice's name, `rotation part + translation part`, from the candidates the parts were
+/// taken from (`r`, `t`) and the combined `options`.
+fn name_of(r: &'static str, t: &'static str, options: &SplineOptions) -> String {
     let rotation_part = match r {
-        _ if rotation_c2 => "c2",
+        _ if options.rotation == crate::RotationMode::C2 => "c2",
         PLAIN => "rounded-slerp",
         "shoemake" => "shoemake",
         _ if is_robust(r) => r,
         _ => "time-aware",
     };
-    let translation_part = if translation_cubic {
+    let translation_part = if options.translation_spline == TranslationSpline::Cubic {
         "cubic"
-    } else if to.translation == TranslationMode::ScrewPath {
+    } else if options.translation == TranslationMode::ScrewPath {
         t
     } else if t == PLAIN {
         "rounded-linear"
@@ -205,16 +248,5 @@ fn choose_with(times: &[f64], poses: &[Isometry3<f64>], closure: crate::Closure,
     } else {
         "catmull-rom"
     };
-    Ok(Choice {
-        name: format!("{rotation_part}+{translation_part}"),
-        options,
-        rotation_from: r,
-        translation_from: t,
-        scores,
-        folds,
-        segments_untested,
-        segment_folds: inside,
-        plain_at_the_keys_spacing,
-        excursion_overruled,
-    })
+    format!("{rotation_part}+{translation_part}")
 }
