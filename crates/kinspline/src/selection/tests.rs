@@ -192,6 +192,21 @@ fn near_repeated_parameters_keep_the_robust_rotation() {
     assert_eq!(c.folds, 5);
 }
 
+/// Poses on a smooth curve in the parameter `t` (degrees of flexion, say): a turn of 0.6 t° about
+/// x with a quadratic bend about y, and an origin moving with them.
+fn bending_poses(times: &[f64]) -> Vec<Isometry3<f64>> {
+    times
+        .iter()
+        .map(|&t| {
+            let bend = 0.01 * t * t;
+            Isometry3::new(
+                Vector3::new(0.3 * t, bend, 0.0),
+                Vector3::new((0.6 * t).to_radians(), (0.5 * bend).to_radians(), 0.0),
+            )
+        })
+        .collect()
+}
+
 #[test]
 fn twins_at_both_ends_of_one_long_segment_give_plain_interpolation() {
     // Four scans: a near-repeated pair at each end of one long segment. Both left-out keys
@@ -200,16 +215,7 @@ fn twins_at_both_ends_of_one_long_segment_give_plain_interpolation() {
     // rule gives that up, as the folds cannot tell a smooth curve from the CT-like scans
     // whose long segment the C² spline misses (`families seeds`, docs/validation.md).
     let times = [-19.6, -18.0, 32.5, 33.7];
-    let poses: Vec<_> = times
-        .iter()
-        .map(|&t: &f64| {
-            let bend = 0.01 * t * t;
-            Isometry3::new(
-                Vector3::new(0.3 * t, bend, 0.0),
-                Vector3::new((0.6 * t).to_radians(), (0.5 * bend).to_radians(), 0.0),
-            )
-        })
-        .collect();
+    let poses = bending_poses(&times);
     let c = choose_explained(&times, &poses, crate::Closure::Open).unwrap();
     assert!(c.segments_untested, "{c:?}");
     assert_eq!(
@@ -228,18 +234,7 @@ fn twins_at_both_ends_of_one_long_segment_give_plain_interpolation() {
 fn twins_outnumbering_the_folds_inside_segments_give_plain_interpolation() {
     // Eight scans with two near-repeated pairs in the middle (ct-like-7's shape): of the six
     // left-out keys four sit next to a twin and two test a segment, too few to choose by.
-    let poses_at = |times: &[f64]| -> Vec<Isometry3<f64>> {
-        times
-            .iter()
-            .map(|&t: &f64| {
-                let bend = 0.01 * t * t;
-                Isometry3::new(
-                    Vector3::new(0.3 * t, bend, 0.0),
-                    Vector3::new((0.6 * t).to_radians(), (0.5 * bend).to_radians(), 0.0),
-                )
-            })
-            .collect()
-    };
+    let poses_at = bending_poses;
     let scans = [-34.0, -20.0, -0.2, 0.2, 11.2, 11.6, 23.0, 35.1];
     let c = choose_explained(&scans, &poses_at(&scans), crate::Closure::Open).unwrap();
     assert_eq!((c.folds, c.segment_folds), (6, 2), "{c:?}");
