@@ -169,7 +169,7 @@ fn report(file: &str, name: &str, markers: usize, f: &ClusterFill, max_gap: usiz
         if f.spline.is_empty() { String::new() } else { format!(" ({})", f.spline) },
         f.samples.len(),
     );
-    if let Some(line) = own_track_summary(f) {
+    for line in [own_track_summary(f), hidden_cluster_summary(f)].into_iter().flatten() {
         eprintln!("kinspline: {file}: cluster {name}: {line}");
     }
     if !f.refused.is_empty() {
@@ -211,5 +211,25 @@ fn own_track_summary(f: &ClusterFill) -> Option<String> {
         mean(|x| x.mix.bridged),
         mean(|x| x.mix.line),
         o.len()
+    ))
+}
+
+/// How much the gaps where the whole cluster is hidden leaned on each marker's own line and cubic
+/// spline ([`ClusterFill::hidden_cluster`]): `None` without such gaps.
+fn hidden_cluster_summary(f: &ClusterFill) -> Option<String> {
+    let mixes: Vec<&kinspline_io::hidden_cluster::HiddenMix> = f.hidden_cluster.iter().flat_map(|h| &h.mixes).collect();
+    if mixes.is_empty() {
+        return None;
+    }
+    let mean = |w: fn(&kinspline_io::hidden_cluster::HiddenMix) -> f64| {
+        mixes.iter().map(|m| w(m)).sum::<f64>() / mixes.len() as f64
+    };
+    let lengths = f.hidden_cluster.len();
+    let estimated = f.hidden_cluster.iter().filter(|h| h.runs > 0).count();
+    Some(format!(
+        "gaps of the whole cluster: {lengths} gap length(s), filled from the bridged pose {:.2}, the marker's own straight line {:.2} and its own cubic spline {:.2} (mean weights over markers and lengths), cross-validated on runs hidden in the trial's complete stretches ({estimated} of {lengths} lengths with enough of them, the others the bridged pose alone)",
+        mean(|m| m.bridged),
+        mean(|m| m.line),
+        mean(|m| m.cubic),
     ))
 }

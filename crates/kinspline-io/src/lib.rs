@@ -9,6 +9,7 @@ pub mod bvh;
 pub mod c3d;
 pub mod c3d_write;
 pub mod gap_splines;
+pub mod hidden_cluster;
 pub mod marker_fill;
 pub mod markers;
 pub mod mix;

@@ -21,6 +21,12 @@
 //! the spline and with the marker's own straight line between the gap's ends, with the weights
 //! that cross-validation on the trial's own samples gives for gaps of that length
 //! ([`crate::own_track`]).
+//!
+//! Where the whole cluster is hidden throughout a gap (no pose measured, no marker of the
+//! cluster visible), the blended prediction is combined with the marker's own straight line and
+//! its own cubic spline, with the weights that cross-validation on runs where the whole cluster
+//! is hidden from the trial's complete stretches gives for gaps of that length
+//! ([`crate::hidden_cluster`]).
 
 use std::collections::BTreeMap;
 
@@ -31,6 +37,7 @@ use crate::c3d::{read_c3d, C3d, C3dError};
 use crate::c3d_write::{append_group, replace_points, NewParameter, ParameterValue, PointSample};
 use crate::gap_splines::GapSplines;
 pub use crate::gap_splines::{default_spline, SplineBuilder};
+use crate::hidden_cluster::{cubic_at, hidden_cluster_mixes, own_cubic, HiddenMix};
 use crate::markers::{
     read_markers, track_partial_cluster, write_trc, ClusterError, ClusterTrack, MarkerError, MarkerTrial,
 };
@@ -119,7 +126,7 @@ pub fn fill_method(max_gap_frames: usize, blend_ends: bool) -> String {
         "kinspline {} fill-markers: rigid-body pose spline across gaps of up to {max_gap_frames} frames{}",
         env!("CARGO_PKG_VERSION"),
         if blend_ends {
-            ", end offsets blended, gaps with a measured pose combined with the bridged pose and the marker's own line (cross-validated weights)"
+            ", end offsets blended, combined with each marker's own line (and, where the whole cluster is hidden, its own cubic spline) by cross-validated weights"
         } else {
             ""
         }
@@ -185,6 +192,23 @@ pub struct ClusterFill {
     /// ([`crate::own_track::own_track_mix`]). Empty without such gaps or without
     /// [`FillOptions::blend_ends`].
     pub own_track: Vec<OwnTrack>,
+    /// Per length of the gaps where the whole cluster is hidden throughout: the weights of the
+    /// bridged pose and of each marker's own line and cubic spline there
+    /// ([`crate::hidden_cluster::hidden_cluster_mixes`]). Empty without such gaps or without
+    /// [`FillOptions::blend_ends`].
+    pub hidden_cluster: Vec<HiddenCluster>,
+}
+
+/// How the gaps of one length where the whole cluster is hidden are filled
+/// ([`crate::hidden_cluster`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct HiddenCluster {
+    /// The gap length (frames).
+    pub length: usize,
+    /// Per cluster marker, the weights of the bridged pose, its own line and its own cubic.
+    pub mixes: Vec<HiddenMix>,
+    /// Hidden runs they were estimated from (0: too few places, the bridged pose alone).
+    pub runs: usize,
 }
 
 /// How one marker's gaps of one length are filled where the cluster's pose is measured
@@ -248,6 +272,8 @@ pub fn fill_cluster(
     } else {
         (Vec::new(), BTreeMap::new())
     };
+    let hidden_cluster =
+        if options.blend_ends { hidden_cluster_fills(trial, &track, &gaps, &bridge.pose, build) } else { Vec::new() };
 
     let filler = Filler {
         trial,
@@ -257,6 +283,7 @@ pub fn fill_cluster(
         blend: options.blend_ends,
         own_track: &own_track,
         bridges: &bridges,
+        hidden_cluster: &hidden_cluster,
     };
     let mut samples = Vec::new();
     for (k, marker_gaps) in gaps.into_iter().enumerate() {
@@ -265,7 +292,56 @@ pub fn fill_cluster(
         }
     }
     let Bridge { interpolated, refused, name, .. } = bridge;
-    Ok(ClusterFill { track, samples, interpolated_frames: interpolated, refused, outside, spline: name, own_track })
+    Ok(ClusterFill {
+        track,
+        samples,
+        interpolated_frames: interpolated,
+        refused,
+        outside,
+        spline: name,
+        own_track,
+        hidden_cluster,
+    })
+}
+
+/// [`hidden_cluster_mixes`] for each distinct length of the marker `gaps` where the whole
+/// cluster is hidden throughout ([`hidden_throughout`]), with the spline configuration `build`
+/// gives for bridging that length.
+fn hidden_cluster_fills(
+    trial: &MarkerTrial,
+    track: &ClusterTrack,
+    gaps: &[Vec<std::ops::Range<usize>>],
+    pose: &[Option<Isometry3<f64>>],
+    build: &SplineBuilder,
+) -> Vec<HiddenCluster> {
+    let lengths: std::collections::BTreeSet<usize> =
+        gaps.iter().flatten().filter(|g| hidden_throughout(trial, track, pose, g)).map(|g| g.len()).collect();
+    lengths
+        .into_iter()
+        .filter_map(|run| {
+            let (options, _) = build(&track.times, &track.poses, run).ok()?;
+            let (mixes, runs) = hidden_cluster_mixes(trial, track, run, &options);
+            Some(HiddenCluster { length: run, mixes, runs })
+        })
+        .collect()
+}
+
+/// Whether the whole cluster is hidden throughout the frames `gap`, which the spline bridges (a
+/// pose at every frame, none measured, no marker of the cluster visible), between two frames
+/// with a measured pose.
+fn hidden_throughout(
+    trial: &MarkerTrial,
+    track: &ClusterTrack,
+    pose: &[Option<Isometry3<f64>>],
+    gap: &std::ops::Range<usize>,
+) -> bool {
+    let measured = |f: usize| track.frames.binary_search(&f).is_ok();
+    let hidden = |f: usize| track.markers.iter().all(|&m| trial.positions[f][m].is_none());
+    gap.start > 0
+        && gap.end < trial.positions.len()
+        && measured(gap.start - 1)
+        && measured(gap.end)
+        && gap.clone().all(|f| pose[f].is_some() && !measured(f) && hidden(f))
 }
 
 /// [`own_track_mix`] for each marker and each distinct length of its `gaps` whose every frame
@@ -389,6 +465,19 @@ struct Filler<'a> {
     own_track: &'a [OwnTrack],
     /// The spline configuration that bridges the pose across a marker's gap, by gap length.
     bridges: &'a BTreeMap<usize, SplineOptions>,
+    /// [`ClusterFill::hidden_cluster`].
+    hidden_cluster: &'a [HiddenCluster],
+}
+
+/// How one marker gap where the whole cluster is hidden is filled ([`Filler::hidden_mix`]).
+struct HiddenGap {
+    /// The weights of the three predictions.
+    mix: HiddenMix,
+    /// The marker where it was measured before and after the gap (its own line's ends).
+    start: Vector3<f64>,
+    end: Vector3<f64>,
+    /// The marker's own cubic spline across the gap, where it can be built.
+    cubic: Option<kinspline::KinematicSpline>,
 }
 
 impl Filler<'_> {
@@ -426,6 +515,7 @@ impl Filler<'_> {
         // The subset ends, per subset of visible markers met in this gap.
         let mut by_subset: Vec<(Vec<usize>, EndOffsets)> = Vec::new();
         let own = self.own_track_mix(k, &gap);
+        let hidden = self.hidden_mix(k, &gap);
         for g in gap.clone() {
             let Some(p) = self.pose[g] else { continue };
             let subset: Vec<usize> = (0..self.track.markers.len()).filter(|&j| self.sample(g, j).is_some()).collect();
@@ -462,6 +552,11 @@ impl Filler<'_> {
                         _ => x,
                     };
                     x = mix.apply(x, bridged, line);
+                }
+                if let Some(HiddenGap { mix, start, end, cubic }) = &hidden {
+                    let line = start * (1.0 - w) + end * w;
+                    let own = cubic.as_ref().and_then(|s| cubic_at(s, self.trial.times[g])).unwrap_or(x);
+                    x = mix.apply(x, line, own);
                 }
             }
             out.push(FilledSample { frame: g, marker: self.track.markers[k], position: x });
@@ -516,6 +611,20 @@ impl Filler<'_> {
             None
         };
         (mix != Mix::RIGID).then_some(GapMix { mix, start, end, bridge })
+    }
+
+    /// The mix of marker `k`'s predictions across `gap` where the whole cluster is hidden
+    /// throughout ([`ClusterFill::hidden_cluster`]), its own line's two ends and its own cubic
+    /// spline, where the mix is not the bridged pose alone.
+    fn hidden_mix(&self, k: usize, gap: &std::ops::Range<usize>) -> Option<HiddenGap> {
+        let mix = self.hidden_cluster.iter().find(|h| h.length == gap.len())?.mixes[k];
+        if mix == HiddenMix::BRIDGED || !hidden_throughout(self.trial, self.track, self.pose, gap) {
+            return None;
+        }
+        let start = self.sample(gap.start - 1, k)?;
+        let end = self.sample(gap.end, k)?;
+        let cubic = if mix.cubic > 0.0 { own_cubic(self.trial, self.track, k, gap) } else { None };
+        Some(HiddenGap { mix, start, end, cubic })
     }
 }
 

@@ -52,6 +52,23 @@ pub fn least_error(runs: &[RunErrors], allowed: impl Fn(&Weights) -> bool) -> (W
     best
 }
 
+/// Each run's error with the weights chosen without it: for every run, the weights on the grid,
+/// among those `allowed`, with the least mean error over the other runs ([`least_error`] of
+/// them), applied to that run. Weights chosen on the runs they are then scored on always look at
+/// least as good as any fixed weights there; scored on a run left out, a blend that only fits the
+/// runs' noise loses to the prediction alone.
+pub fn held_out_errors(runs: &[RunErrors], allowed: impl Fn(&Weights) -> bool) -> Vec<f64> {
+    let per_weights: Vec<Vec<f64>> = grid().filter(|w| allowed(w)).map(|w| run_errors(runs, &w)).collect();
+    let totals: Vec<f64> = per_weights.iter().map(|e| e.iter().sum()).collect();
+    (0..runs.len())
+        .map(|r| {
+            let best = (0..per_weights.len())
+                .min_by(|&a, &b| (totals[a] - per_weights[a][r]).total_cmp(&(totals[b] - per_weights[b][r])));
+            best.map_or(f64::NAN, |i| per_weights[i][r])
+        })
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -75,5 +92,29 @@ mod tests {
         assert!(per_run.iter().all(|&x| x < 1e-12));
         // Without the second, the first alone is best (the third only adds error).
         assert_eq!(least_error(&runs, |w| w[1] == 0.0).0, [1.0, 0.0, 0.0]);
+        // Every run left out in turn: the others choose the half-half blend, exact on it.
+        assert!(held_out_errors(&runs, |_| true).iter().all(|&x| x < 1e-12));
+    }
+
+    #[test]
+    fn each_run_is_scored_with_the_weights_the_others_choose() {
+        // Pseudo-random errors of the three predictions on six runs of three frames.
+        let e = |r: usize, f: usize, p: usize| {
+            let x = ((r * 7 + f * 3 + p * 5) % 11) as f64 / 5.0 - 1.0;
+            Vector3::new(x, 0.3 * (p as f64) - 0.2, ((r + p) % 3) as f64 * 0.1)
+        };
+        let runs: Vec<RunErrors> =
+            (0..6).map(|r| (0..3).map(|f| [e(r, f, 0), e(r, f, 1), e(r, f, 2)]).collect()).collect();
+        let held = held_out_errors(&runs, |_| true);
+        for (r, &h) in held.iter().enumerate() {
+            let others: Vec<RunErrors> =
+                runs.iter().enumerate().filter(|(i, _)| *i != r).map(|(_, x)| x.clone()).collect();
+            let (w, _) = least_error(&others, |_| true);
+            let direct = run_errors(&runs[r..=r], &w)[0];
+            assert!((h - direct).abs() < 1e-12, "run {r}: {h} against {direct} with {w:?}");
+        }
+        // Held out, the chosen blend is never better on average than fitted to every run.
+        let (_, fitted) = least_error(&runs, |_| true);
+        assert!(held.iter().sum::<f64>() >= fitted.iter().sum::<f64>() - 1e-12);
     }
 }

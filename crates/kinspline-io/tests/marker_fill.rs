@@ -271,6 +271,37 @@ fn blending_joins_the_measured_track_at_both_ends() {
 }
 
 #[test]
+fn a_marker_sliding_on_the_body_follows_its_own_track_where_the_whole_cluster_is_hidden() {
+    // M3 slides over the body along a slow curve (skin over bone, 25 mm): the pose of the rigid
+    // reference configuration, end offsets blended linearly, misses the slide mid-gap; the
+    // marker's own cubic spline follows it. Hidden runs of the whole cluster in the trial's
+    // complete stretches show it, and the fill leans on the marker's own track there.
+    let slide = |f: usize| Vector3::new(0.0, 25.0 * (f as f64 / 40.0).sin(), 0.0);
+    let gap = 200..240;
+    let mut t = trial(500, 0.0, rigid_line, |f, _| gap.contains(&f));
+    let truth = |f: usize| (rigid_line(f) * Point3::from(cluster()[2] + slide(f))).coords;
+    for f in 0..500 {
+        if let Some(p) = t.positions[f][2].as_mut() {
+            *p = truth(f);
+        }
+    }
+    let options = FillOptions { max_gap_frames: 40, blend_ends: true, reference_frame: None };
+    let fill = fill_cluster(&t, &labels(), &options, &default_spline).unwrap();
+    let rigid = fill_cluster(&t, &labels(), &FillOptions { blend_ends: false, ..options }, &default_spline).unwrap();
+    let hidden = fill.hidden_cluster.iter().find(|h| h.length == 40).expect("the gap's length");
+    assert!(hidden.runs >= 5, "{hidden:?}");
+    let m = hidden.mixes[2];
+    assert!(m.line + m.cubic > 0.0 && (m.bridged + m.line + m.cubic - 1.0).abs() < 1e-12, "{m:?}");
+    let error = |f: &kinspline_io::marker_fill::ClusterFill| {
+        let e: Vec<f64> =
+            f.samples.iter().filter(|s| s.marker == 2).map(|s| (s.position - truth(s.frame)).norm()).collect();
+        assert_eq!(e.len(), gap.len());
+        e.iter().sum::<f64>() / e.len() as f64
+    };
+    assert!(error(&fill) < 0.5 * error(&rigid), "{} against the rigid prediction's {}", error(&fill), error(&rigid));
+}
+
+#[test]
 fn an_appended_group_keeps_every_other_byte_and_reads_back() {
     for storage in [Storage::Float { scale: 0.1 }, Storage::Integer { scale: 0.1 }] {
         let labels = ["A", "B", "C"];
@@ -455,4 +486,14 @@ fn a_bridged_pose_is_moved_onto_the_markers_still_visible() {
     assert!(e0 > 0.5, "the spline alone should err across 60 fast frames: {e0} mm");
     assert!(e2 < e0 / 5.0, "two visible markers: {e2} against {e0} mm");
     assert!(e1 < e0, "one visible marker: {e1} against {e0} mm");
+}
+
+#[test]
+fn the_method_text_fits_a_c3d_parameter() {
+    // A C3D text parameter's dimension holds at most 255 characters; the fill's METHOD says the
+    // longest gap it bridges, up to usize::MAX frames.
+    for blend in [true, false] {
+        let m = kinspline_io::marker_fill::fill_method(usize::MAX, blend);
+        assert!(m.len() <= 255, "{} characters: {m}", m.len());
+    }
 }

@@ -55,7 +55,10 @@ use crate::io::read_file;
 ///     ``runs``: in gaps where the pose is measured from the other markers, the weights of the
 ///     prediction from that pose, from the pose bridged across the gap and from the marker's own
 ///     straight line, chosen by hiding ``runs`` runs of that length in the trial's complete
-///     stretches).
+///     stretches) and ``hidden_cluster`` (the same for the gaps where the whole cluster is hidden:
+///     ``marker``, ``length``, ``bridged``, ``line``, ``cubic`` and ``runs``, the weights of the
+///     pose bridged across the gap, the marker's own straight line and its own cubic spline,
+///     chosen on ``runs`` non-overlapping runs where the whole cluster is hidden).
 ///
 /// Raises
 /// ------
@@ -126,6 +129,20 @@ pub fn fill_markers<'py>(
             own.append(e)?;
         }
         c.set_item("own_track", own)?;
+        let hidden = PyList::empty(py);
+        for h in &f.hidden_cluster {
+            for (k, m) in h.mixes.iter().enumerate() {
+                let e = PyDict::new(py);
+                e.set_item("marker", label(k))?;
+                e.set_item("length", h.length)?;
+                e.set_item("bridged", m.bridged)?;
+                e.set_item("line", m.line)?;
+                e.set_item("cubic", m.cubic)?;
+                e.set_item("runs", h.runs)?;
+                hidden.append(e)?;
+            }
+        }
+        c.set_item("hidden_cluster", hidden)?;
         per_cluster.set_item(body, c)?;
     }
     d.set_item("clusters", per_cluster)?;
