@@ -119,3 +119,12 @@ def test_a_real_c3d_is_filled_as_the_command_line_fills_it(tmp_path, cli):
         assert all(0.0 <= w <= 1.0 for w in weights) and abs(sum(weights) - 1.0) < 1e-12
     assert any(o["runs"] > 0 and o["line"] > 0.0 for o in own)
     assert any(o["runs"] > 0 and o["bridged"] > 0.0 for o in own)
+    # Where the whole cluster is hidden throughout a gap: per gap length, one entry per cluster
+    # marker with the weights of the bridged pose, the marker's own line and its own cubic.
+    hidden = out["clusters"]["ArmL:Marker1"]["hidden_cluster"]
+    assert hidden and len(hidden) % 4 == 0, "the sprint's ArmL cluster has gaps of the whole cluster"
+    for h in hidden:
+        assert h["marker"].startswith("ArmL:Marker") and h["length"] >= 1 and h["runs"] >= 0
+        weights = (h["bridged"], h["line"], h["cubic"])
+        assert all(0.0 <= w <= 1.0 for w in weights) and abs(sum(weights) - 1.0) < 1e-12
+    assert any(h["runs"] > 0 for h in hidden)
