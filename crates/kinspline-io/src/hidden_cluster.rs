@@ -127,9 +127,9 @@ pub fn cubic_at(spline: &KinematicSpline, t: f64) -> Option<Vector3<f64>> {
 /// frames and their errors: counted as separate runs they make a chance lead of one stretch of
 /// the recording look clear to [`kinspline::selection::wins_clearly`]. In the fill study
 /// (docs/validation.md, five placements pooled), every start taken made the Vicon clusters'
-/// 40-frame gaps 2.103 mm against 1.853 with runs apart (and 2.355 with the weights also scored
-/// on the runs they were chosen on, [`crate::mix::held_out_errors`]), against 1.838 for the
-/// bridged pose alone.
+/// 40-frame gaps 2.103 mm against 1.853 with runs apart (2.355 with the weights also scored on
+/// the runs they were chosen on instead of [`crate::mix::held_out_errors`]), against 1.838 for
+/// the bridged pose alone.
 fn apart(starts: &[usize], run: usize) -> Vec<usize> {
     let mut out: Vec<usize> = Vec::new();
     for &s in starts {
@@ -201,67 +201,30 @@ fn hidden_run_errors(
 mod tests {
     use super::*;
     use crate::markers::track_partial_cluster;
+    use crate::test_clusters::{moving, placed, trial_of, BODY};
 
-    /// A four-marker cluster turning and moving for `frames` frames at 100 Hz; marker 1 slides
-    /// over the body by `slide` mm along a slow curve (skin over bone).
+    /// The cluster turning and moving for `frames` frames; marker 1 slides over the body by
+    /// `slide` mm along a slow curve (skin over bone).
     fn trial(frames: usize, slide: f64) -> (MarkerTrial, Vec<String>) {
-        let body = [
-            Vector3::new(0.0, 0.0, 0.0),
-            Vector3::new(100.0, 0.0, 0.0),
-            Vector3::new(0.0, 80.0, 0.0),
-            Vector3::new(30.0, 20.0, 60.0),
-        ];
-        let labels: Vec<String> = (0..4).map(|i| format!("M{i}")).collect();
-        let positions = (0..frames)
-            .map(|f| {
-                let t = f as f64 / 100.0;
-                let pose = Isometry3::new(
-                    Vector3::new(500.0 * t.sin(), 200.0 * t, 50.0 * (2.0 * t).cos()),
-                    Vector3::new(0.8 * t.sin(), 0.5 * t, 0.2),
-                );
-                body.iter()
-                    .enumerate()
-                    .map(|(j, b)| {
-                        let along =
-                            if j == 1 { Vector3::new(0.0, slide * (3.0 * t).sin(), 0.0) } else { Vector3::zeros() };
-                        Some((pose * Point3::from(b + along)).coords)
-                    })
-                    .collect()
-            })
-            .collect();
-        let times = (0..frames).map(|f| f as f64 / 100.0).collect();
-        let trial = MarkerTrial {
-            labels: labels.clone(),
-            times,
-            positions,
-            units: "mm".into(),
-            rate: 100.0,
-            warnings: Vec::new(),
-        };
-        (trial, labels)
+        trial_of(frames, |f, j| {
+            let t = f as f64 / 100.0;
+            let along = if j == 1 { Vector3::new(0.0, slide * (3.0 * t).sin(), 0.0) } else { Vector3::zeros() };
+            placed(&moving(t), BODY[j] + along)
+        })
     }
 
     #[test]
     fn a_turning_rigid_cluster_keeps_the_bridged_pose() {
-        // A rigid cluster turning at a constant 4 rad/s about an axis through its centroid while moving at a
-        // constant velocity: the spline through the poses carries each marker on its arc
-        // exactly, while the marker's own curves cut across it (1.6 rad over a gap of 40 frames).
-        let (mut t, labels) = trial(400, 0.0);
-        let body = [
-            Vector3::new(0.0, 0.0, 0.0),
-            Vector3::new(100.0, 0.0, 0.0),
-            Vector3::new(0.0, 80.0, 0.0),
-            Vector3::new(30.0, 20.0, 60.0),
-        ];
-        // About the axis through the cluster's centroid, which then moves on a straight line.
-        let centroid = body.iter().sum::<Vector3<f64>>() / 4.0;
-        for (f, row) in t.positions.iter_mut().enumerate() {
+        // A rigid cluster turning at a constant 4 rad/s about an axis through its centroid while
+        // moving at a constant velocity: the spline through the poses carries each marker on its
+        // arc exactly, while the marker's own curves cut across it (1.6 rad over a gap of 40
+        // frames).
+        let centroid = BODY.iter().sum::<Vector3<f64>>() / 4.0;
+        let (t, labels) = trial_of(400, |f, j| {
             let time = f as f64 / 100.0;
             let pose = Isometry3::new(Vector3::new(300.0 * time, 0.0, 0.0), Vector3::new(0.0, 0.0, 4.0 * time));
-            for (x, b) in row.iter_mut().zip(&body) {
-                *x = Some((pose * Point3::from(b - centroid)).coords);
-            }
-        }
+            placed(&pose, BODY[j] - centroid)
+        });
         let track = track_partial_cluster(&t, &labels, None).unwrap();
         let (mixes, runs) = hidden_cluster_mixes(&t, &track, 40, &SplineOptions::c2());
         assert_eq!(runs, apart(&complete_starts(&t, &track, 40), 40).len());

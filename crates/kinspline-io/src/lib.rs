@@ -16,6 +16,8 @@ pub mod mix;
 pub mod output;
 pub mod own_track;
 pub mod table;
+#[cfg(test)]
+mod test_clusters;
 
 pub use output::{Input, Output, OutputError};
 pub use table::{

@@ -212,7 +212,7 @@ fn hidden_run_errors(
 mod tests {
     use super::*;
     use crate::markers::track_partial_cluster;
-    use nalgebra::{Isometry3, Point3};
+    use crate::test_clusters::{moving, placed, trial_of, BODY};
 
     /// A four-marker cluster turning and moving; `jitter` moves each marker by a fixed
     /// pseudo-random pattern per frame (a deforming, noisy cluster).
@@ -222,43 +222,11 @@ mod tests {
 
     /// [`trial`] with the motion `speed` times as fast.
     fn moving_trial(frames: usize, jitter: f64, speed: f64) -> (MarkerTrial, Vec<String>) {
-        let body = [
-            Vector3::new(0.0, 0.0, 0.0),
-            Vector3::new(100.0, 0.0, 0.0),
-            Vector3::new(0.0, 80.0, 0.0),
-            Vector3::new(30.0, 20.0, 60.0),
-        ];
-        let labels: Vec<String> = (0..4).map(|i| format!("M{i}")).collect();
-        let mut positions = Vec::new();
-        for f in 0..frames {
-            let t = speed * f as f64 / 100.0;
-            let pose = Isometry3::new(
-                Vector3::new(500.0 * t.sin(), 200.0 * t, 50.0 * (2.0 * t).cos()),
-                Vector3::new(0.8 * t.sin(), 0.5 * t, 0.2),
-            );
-            let row: Vec<Option<Vector3<f64>>> = body
-                .iter()
-                .enumerate()
-                .map(|(j, b)| {
-                    let n = ((f * 7 + j * 13) % 11) as f64 / 10.0 - 0.5;
-                    let wobble = Vector3::new(n, -n * 0.7, n * 0.3) * jitter;
-                    Some((pose * Point3::from(*b)).coords + wobble)
-                })
-                .collect();
-            positions.push(row);
-        }
-        let times = (0..frames).map(|f| f as f64 / 100.0).collect();
-        (
-            MarkerTrial {
-                labels: labels.clone(),
-                times,
-                positions,
-                units: "mm".into(),
-                rate: 100.0,
-                warnings: Vec::new(),
-            },
-            labels,
-        )
+        trial_of(frames, |f, j| {
+            let n = ((f * 7 + j * 13) % 11) as f64 / 10.0 - 0.5;
+            let wobble = Vector3::new(n, -n * 0.7, n * 0.3) * jitter;
+            placed(&moving(speed * f as f64 / 100.0), BODY[j]) + wobble
+        })
     }
 
     /// The mean error over the hidden runs of marker `k` with the mix `m`.
