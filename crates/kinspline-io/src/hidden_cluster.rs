@@ -17,8 +17,9 @@
 //! the trial's own complete stretches ([`crate::mix`]), per marker. The marker's own predictions
 //! join only where the combination, its weights chosen without the run it is scored on
 //! ([`crate::mix::held_out_errors`]), beats the bridged pose alone clearly
-//! ([`kinspline::selection::wins_clearly`]) on runs that do not overlap. A blend of predictions whose errors are not fully correlated is more accurate than
-//! each (docs/validation.md, "Filling marker gaps").
+//! ([`kinspline::selection::wins_clearly`]) on runs that do not overlap. A blend of predictions
+//! whose errors are not fully correlated is more accurate than each (docs/validation.md, "Filling
+//! marker gaps").
 
 use std::ops::Range;
 
