@@ -28,7 +28,7 @@ use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 
 use crate::markers::{ClusterTrack, MarkerTrial};
 use crate::mix::{combine, held_out_errors, least_error, RunErrors, Weights};
-use crate::own_track::{bridge_across, MIN_OWN_TRACK_FOLDS, OWN_TRACK_FOLDS};
+use crate::own_track::{bridge_across, measured_pose, MIN_OWN_TRACK_FOLDS, OWN_TRACK_FOLDS};
 
 /// The weights of the three predictions of a marker sample in a gap of the whole cluster
 /// (module documentation); they sum to one.
@@ -173,8 +173,7 @@ fn hidden_run_errors(
 ) -> Option<Vec<RunErrors>> {
     let spline = bridge_across(track, bridge, gap)?;
     let (before, after) = (gap.start - 1, gap.end);
-    let measured = |f: usize| track.frames.binary_search(&f).ok().map(|i| track.poses[i]);
-    let (pose_before, pose_after) = (measured(before)?, measured(after)?);
+    let (pose_before, pose_after) = (*measured_pose(track, before)?, *measured_pose(track, after)?);
     let poses: Vec<Isometry3<f64>> = gap.clone().map(|g| spline.pose(trial.times[g]).ok()).collect::<Option<_>>()?;
     (0..track.markers.len())
         .map(|k| {

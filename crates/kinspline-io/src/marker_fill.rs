@@ -272,8 +272,11 @@ pub fn fill_cluster(
     } else {
         (Vec::new(), BTreeMap::new())
     };
-    let hidden_cluster =
-        if options.blend_ends { hidden_cluster_fills(trial, &track, &gaps, &bridge.pose, build) } else { Vec::new() };
+    let hidden_cluster = if options.blend_ends {
+        hidden_cluster_fills(trial, &track, &gaps, &bridge.pose, &measured_pose, build)
+    } else {
+        Vec::new()
+    };
 
     let filler = Filler {
         trial,
@@ -312,10 +315,15 @@ fn hidden_cluster_fills(
     track: &ClusterTrack,
     gaps: &[Vec<std::ops::Range<usize>>],
     pose: &[Option<Isometry3<f64>>],
+    measured_pose: &[bool],
     build: &SplineBuilder,
 ) -> Vec<HiddenCluster> {
-    let lengths: std::collections::BTreeSet<usize> =
-        gaps.iter().flatten().filter(|g| hidden_throughout(trial, track, pose, g)).map(|g| g.len()).collect();
+    let lengths: std::collections::BTreeSet<usize> = gaps
+        .iter()
+        .flatten()
+        .filter(|g| hidden_throughout(trial, track, pose, measured_pose, g))
+        .map(|g| g.len())
+        .collect();
     lengths
         .into_iter()
         .filter_map(|run| {
@@ -328,14 +336,15 @@ fn hidden_cluster_fills(
 
 /// Whether the whole cluster is hidden throughout the frames `gap`, which the spline bridges (a
 /// pose at every frame, none measured, no marker of the cluster visible), between two frames
-/// with a measured pose.
+/// with a measured pose (`measured_pose`, per frame).
 fn hidden_throughout(
     trial: &MarkerTrial,
     track: &ClusterTrack,
     pose: &[Option<Isometry3<f64>>],
+    measured_pose: &[bool],
     gap: &std::ops::Range<usize>,
 ) -> bool {
-    let measured = |f: usize| track.frames.binary_search(&f).is_ok();
+    let measured = |f: usize| measured_pose[f];
     let hidden = |f: usize| track.markers.iter().all(|&m| trial.positions[f][m].is_none());
     gap.start > 0
         && gap.end < trial.positions.len()
@@ -618,7 +627,8 @@ impl Filler<'_> {
     /// spline, where the mix is not the bridged pose alone.
     fn hidden_mix(&self, k: usize, gap: &std::ops::Range<usize>) -> Option<HiddenGap> {
         let mix = self.hidden_cluster.iter().find(|h| h.length == gap.len())?.mixes[k];
-        if mix == HiddenMix::BRIDGED || !hidden_throughout(self.trial, self.track, self.pose, gap) {
+        if mix == HiddenMix::BRIDGED || !hidden_throughout(self.trial, self.track, self.pose, &self.measured_pose, gap)
+        {
             return None;
         }
         let start = self.sample(gap.start - 1, k)?;

@@ -126,7 +126,7 @@ pub fn bridge_across(track: &ClusterTrack, options: &SplineOptions, gap: &Range<
 }
 
 /// The cluster's measured pose at frame `f`, if there is one.
-fn measured_pose(track: &ClusterTrack, f: usize) -> Option<&Isometry3<f64>> {
+pub(crate) fn measured_pose(track: &ClusterTrack, f: usize) -> Option<&Isometry3<f64>> {
     track.frames.binary_search(&f).ok().map(|i| &track.poses[i])
 }
 
