@@ -5,7 +5,7 @@ use std::io::Write;
 
 use kinspline::SplineOptions;
 use kinspline_io::marker_fill::{
-    fill_cluster, fill_method, shared_marker, ClusterFill, FillInput, FillOptions, FilledSample,
+    fill_clusters, fill_method, shared_marker, ClusterFill, FillInput, FillOptions, FilledSample,
 };
 use kinspline_io::markers::{MarkerTrial, MIN_SUBSET_ASPECT};
 use kinspline_io::{Input, Output};
@@ -29,6 +29,12 @@ rigid motion that puts them where they were measured). Where the pose is measure
 marker's gap, the prediction is combined with the marker's own straight line across the gap by
 a weight chosen per marker and gap length by hiding runs of that length in the trial's complete
 stretches. Frames before the cluster's first pose or after its last are never filled.
+
+With several --cluster, a gap of one cluster's pose where another cluster is measured
+throughout may be bridged relative to it (the pose in that cluster's frame, bridged and put back
+through its measured pose: a hand hidden while the forearm is seen follows the forearm): per
+gap length, where hiding runs of that length in the trial's complete stretches shows it clearly
+more accurate than the cluster's own poses (--no-relative: every cluster from its own poses).
 
 A C3D file is written as the input was, byte for byte — header, parameters, analog data,
 events, every other sample, the processor type and float or integer storage — except the
@@ -61,6 +67,9 @@ pub struct Args {
     /// Rebuild missing markers from the pose alone (no blending of the offsets at the gap's ends).
     #[arg(long)]
     pub no_blend: bool,
+    /// Bridge every cluster's pose gaps from its own poses (never relative to another --cluster).
+    #[arg(long)]
+    pub no_relative: bool,
     /// Output file (C3D for a C3D input, TRC for a TRC input).
     #[arg(short, long)]
     pub output: String,
@@ -99,18 +108,22 @@ pub fn run(a: Args) -> Result<(), CliError> {
         let (o, name) = a.spline.resolve_for_gaps(t, p, run)?;
         Ok((o, name.unwrap_or_else(|| format!("{:?}", a.spline.preset).to_lowercase())))
     };
-    let mut fills = Vec::new();
-    for labels in &clusters {
-        let name = labels.first().cloned().unwrap_or_default();
-        let fill = fill_cluster(&read.trial, labels, &options, &build)
-            .map_err(|e| CliError::Data(format!("{file}: cluster {}: {e}", labels.join(","))))?;
-        report(&file, &name, labels.len(), &fill, max_gap, &read.trial);
-        fills.push(fill);
+    let named: Vec<(String, Vec<String>)> =
+        clusters.iter().map(|labels| (labels.first().cloned().unwrap_or_default(), labels.clone())).collect();
+    let fills = fill_clusters(&read.trial, &named, !a.no_relative, &options, &build)
+        .map_err(|(i, e)| CliError::Data(format!("{file}: cluster {}: {e}", clusters[i].join(","))))?;
+    for ((name, labels), fill) in named.iter().zip(&fills) {
+        report(&file, name, labels.len(), fill, max_gap, &read.trial);
     }
     let samples: Vec<_> = fills.iter().flat_map(|f| f.samples.iter().copied()).collect();
     let name = std::path::Path::new(&a.output).file_name().map(|n| n.to_string_lossy().into_owned());
     let bytes_out = read
-        .filled_bytes(&bytes, &samples, &fill_method(max_gap, !a.no_blend), &name.unwrap_or_default())
+        .filled_bytes(
+            &bytes,
+            &samples,
+            &fill_method(max_gap, !a.no_blend, !a.no_relative && clusters.len() > 1),
+            &name.unwrap_or_default(),
+        )
         .map_err(|e| CliError::Data(e.to_string()))?;
     let trial = &read.trial;
     let list = match &a.list {
@@ -169,7 +182,7 @@ fn report(file: &str, name: &str, markers: usize, f: &ClusterFill, max_gap: usiz
         if f.spline.is_empty() { String::new() } else { format!(" ({})", f.spline) },
         f.samples.len(),
     );
-    for line in [own_track_summary(f), hidden_cluster_summary(f)].into_iter().flatten() {
+    for line in [relative_summary(f), own_track_summary(f), hidden_cluster_summary(f)].into_iter().flatten() {
         eprintln!("kinspline: {file}: cluster {name}: {line}");
     }
     if !f.refused.is_empty() {
@@ -193,6 +206,39 @@ fn report(file: &str, name: &str, markers: usize, f: &ClusterFill, max_gap: usiz
             f.outside
         );
     }
+}
+
+/// Which pose gaps were bridged relative to another cluster ([`ClusterFill::relative`]): `None`
+/// where the fill had no other cluster or no gap.
+fn relative_summary(f: &ClusterFill) -> Option<String> {
+    if f.relative.is_empty() {
+        return None;
+    }
+    let parts: Vec<String> = f
+        .relative
+        .iter()
+        .map(|r| {
+            let c = &r.choice;
+            let verdict = match (c.reference, c.runs) {
+                (_, 0) => "too few runs with another cluster measured: its own poses".to_string(),
+                (Some(_), _) => format!("relative to {}", c.reference_name.as_deref().unwrap_or("?")),
+                (None, _) => "its own poses".to_string(),
+            };
+            let measured = if c.runs > 0 {
+                format!(
+                    "; {} hidden runs: own {:.4}, relative to {} {:.4}",
+                    c.runs,
+                    c.own_error,
+                    c.reference_name.as_deref().unwrap_or("?"),
+                    c.relative_error
+                )
+            } else {
+                String::new()
+            };
+            format!("{} frames: {verdict} ({} of {} gaps{measured})", c.length, r.gaps, r.of)
+        })
+        .collect();
+    Some(format!("pose gaps by length (mean marker error in file units): {}", parts.join("; ")))
 }
 
 /// How much the gaps with a measured pose leaned on each marker's own track

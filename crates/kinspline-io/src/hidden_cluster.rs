@@ -131,7 +131,7 @@ pub fn cubic_at(spline: &KinematicSpline, t: f64) -> Option<Vector3<f64>> {
 /// 40-frame gaps 2.103 mm against 1.853 with runs apart (2.355 with the weights also scored on
 /// the runs they were chosen on instead of [`crate::mix::held_out_errors`]), against 1.838 for
 /// the bridged pose alone.
-fn apart(starts: &[usize], run: usize) -> Vec<usize> {
+pub(crate) fn apart(starts: &[usize], run: usize) -> Vec<usize> {
     let mut out: Vec<usize> = Vec::new();
     for &s in starts {
         if out.last().map_or(true, |&last| s > last + run) {

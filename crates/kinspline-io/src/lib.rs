@@ -15,6 +15,7 @@ pub mod markers;
 pub mod mix;
 pub mod output;
 pub mod own_track;
+pub mod relative_bridge;
 pub mod table;
 #[cfg(test)]
 mod test_clusters;

@@ -22,6 +22,11 @@
 //! that cross-validation on the trial's own samples gives for gaps of that length
 //! ([`crate::own_track`]).
 //!
+//! Where another body given to the fill ([`Reference`], the other clusters of `fill-markers`) is
+//! measured throughout a gap of the cluster's pose, the pose may be bridged relative to it
+//! instead ([`crate::relative_bridge`]): per gap length, where hidden runs show it clearly
+//! better than the cluster's own bridge.
+//!
 //! Where the whole cluster is hidden throughout a gap (no pose measured, no marker of the
 //! cluster visible), the blended prediction is combined with the marker's own straight line and
 //! its own cubic spline, with the weights that cross-validation on runs where the whole cluster
@@ -42,6 +47,8 @@ use crate::markers::{
     read_markers, track_partial_cluster, write_trc, ClusterError, ClusterTrack, MarkerError, MarkerTrial,
 };
 use crate::own_track::{bridge_across, own_track_mix, Mix};
+use crate::relative_bridge::{bridge_relative, choose_reference, relative_track};
+pub use crate::relative_bridge::{Reference, RelativeChoice};
 
 /// Default longest run of frames without a pose that the fill bridges: ten frames, the gap
 /// length that marker-based gap fillers commonly accept without a model (e.g. Vicon Nexus'
@@ -120,17 +127,46 @@ pub fn shared_marker(clusters: &[Vec<String>]) -> Option<(&str, usize, usize)> {
     })
 }
 
-/// The `METHOD` text of a filled C3D file.
-pub fn fill_method(max_gap_frames: usize, blend_ends: bool) -> String {
+/// The `METHOD` text of a filled C3D file (at most 255 characters, a C3D text parameter's
+/// limit): the longest gap bridged, whether other clusters could bridge a pose gap
+/// (`relative`, [`fill_clusters`]) and whether the end offsets were blended.
+pub fn fill_method(max_gap_frames: usize, blend_ends: bool, relative: bool) -> String {
     format!(
-        "kinspline {} fill-markers: rigid-body pose spline across gaps of up to {max_gap_frames} frames{}",
+        "kinspline {} fill-markers: rigid-body pose spline across gaps of up to {max_gap_frames} frames{}{}",
         env!("CARGO_PKG_VERSION"),
+        if relative { " (or relative to another cluster)" } else { "" },
         if blend_ends {
-            ", end offsets blended, combined with each marker's own line (and, where the whole cluster is hidden, its own cubic spline) by cross-validated weights"
+            ", end offsets blended, with each marker's own line (and, whole cluster hidden, its own cubic) by cross-validated weights"
         } else {
             ""
         }
     )
+}
+
+/// Fills every one of `clusters` (name, labels): each [`fill_cluster_among`] the others (their
+/// poses measured on `trial`, as references) where `relative`, or [`fill_cluster`] alone. An
+/// error names the cluster's index.
+pub fn fill_clusters(
+    trial: &MarkerTrial,
+    clusters: &[(String, Vec<String>)],
+    relative: bool,
+    options: &FillOptions,
+    build: &SplineBuilder,
+) -> Result<Vec<ClusterFill>, (usize, FillError)> {
+    let mut tracks = Vec::new();
+    if relative && clusters.len() > 1 {
+        for (i, (name, labels)) in clusters.iter().enumerate() {
+            let track = track_partial_cluster(trial, labels, options.reference_frame).map_err(|e| (i, e.into()))?;
+            tracks.push(Reference { name: name.clone(), track });
+        }
+    }
+    let mut fills = Vec::new();
+    for (i, (_, labels)) in clusters.iter().enumerate() {
+        let others: Vec<Reference> =
+            tracks.iter().enumerate().filter(|&(j, _)| j != i).map(|(_, r)| r.clone()).collect();
+        fills.push(fill_cluster_among(trial, labels, &others, options, build).map_err(|e| (i, e))?);
+    }
+    Ok(fills)
 }
 
 /// A run of frames, first and last (inclusive).
@@ -197,6 +233,21 @@ pub struct ClusterFill {
     /// ([`crate::hidden_cluster::hidden_cluster_mixes`]). Empty without such gaps or without
     /// [`FillOptions::blend_ends`].
     pub hidden_cluster: Vec<HiddenCluster>,
+    /// Per length of the bridged pose gaps, where the fill was given references: which bridge
+    /// fills them ([`crate::relative_bridge`]) and how many it filled relative to another body.
+    pub relative: Vec<RelativeGaps>,
+}
+
+/// How the pose gaps of one length were bridged where the fill had other bodies to bridge them
+/// relative to.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RelativeGaps {
+    /// The choice and what the hidden runs measured.
+    pub choice: RelativeChoice,
+    /// Gaps of this length bridged relative to the chosen reference (measured throughout them).
+    pub gaps: usize,
+    /// Gaps of this length in all.
+    pub of: usize,
 }
 
 /// How the gaps of one length where the whole cluster is hidden are filled
@@ -236,10 +287,23 @@ pub enum FillError {
     Spline(#[from] kinspline::Error),
 }
 
-/// Fills the missing samples of one cluster's markers (see the module documentation).
+/// Fills the missing samples of one cluster's markers (see the module documentation), from its
+/// own poses alone.
 pub fn fill_cluster(
     trial: &MarkerTrial,
     labels: &[String],
+    options: &FillOptions,
+    build: &SplineBuilder,
+) -> Result<ClusterFill, FillError> {
+    fill_cluster_among(trial, labels, &[], options, build)
+}
+
+/// [`fill_cluster`] with other bodies of the trial that the cluster's pose gaps may be bridged
+/// relative to ([`crate::relative_bridge`]): `fill-markers` gives each cluster the others.
+pub fn fill_cluster_among(
+    trial: &MarkerTrial,
+    labels: &[String],
+    references: &[Reference],
     options: &FillOptions,
     build: &SplineBuilder,
 ) -> Result<ClusterFill, FillError> {
@@ -257,7 +321,8 @@ pub fn fill_cluster(
         Ok(made)
     };
     let build: &SplineBuilder = &build;
-    let bridge = bridge_pose_gaps(trial, &track, options.max_gap_frames, build)?;
+    let mut bridge = bridge_pose_gaps(trial, &track, options.max_gap_frames, build)?;
+    let (relative, relative_pose) = bridge_relative_gaps(trial, &track, references, &mut bridge.pose, build);
     let outside = match (track.frames.first(), track.frames.last()) {
         (Some(&a), Some(&b)) => a + (frames - 1 - b),
         _ => frames,
@@ -273,7 +338,7 @@ pub fn fill_cluster(
         (Vec::new(), BTreeMap::new())
     };
     let hidden_cluster = if options.blend_ends {
-        hidden_cluster_fills(trial, &track, &gaps, &bridge.pose, &measured_pose, build)
+        hidden_cluster_fills(trial, &track, &gaps, &bridge.pose, &measured_pose, &relative_pose, build)
     } else {
         Vec::new()
     };
@@ -283,6 +348,7 @@ pub fn fill_cluster(
         track: &track,
         pose: &bridge.pose,
         measured_pose,
+        relative_pose,
         blend: options.blend_ends,
         own_track: &own_track,
         bridges: &bridges,
@@ -304,11 +370,58 @@ pub fn fill_cluster(
         spline: name,
         own_track,
         hidden_cluster,
+        relative,
     })
 }
 
+/// The pose gaps of `pose` (runs of bridged frames between measured ones) that a choice per gap
+/// length ([`choose_reference`], with the configuration `build` gives for the cluster's own
+/// bridge of that length) bridges relative to one of `references`, re-bridged so; the choices,
+/// and per frame whether its pose is now bridged relative to another body.
+fn bridge_relative_gaps(
+    trial: &MarkerTrial,
+    track: &ClusterTrack,
+    references: &[Reference],
+    pose: &mut [Option<Isometry3<f64>>],
+    build: &SplineBuilder,
+) -> (Vec<RelativeGaps>, Vec<bool>) {
+    let mut relative_pose = vec![false; pose.len()];
+    if references.is_empty() {
+        return (Vec::new(), relative_pose);
+    }
+    let gaps: Vec<std::ops::Range<usize>> = track
+        .frames
+        .windows(2)
+        .filter(|w| w[1] > w[0] + 1 && pose[w[0] + 1].is_some())
+        .map(|w| w[0] + 1..w[1])
+        .collect();
+    let relatives: Vec<ClusterTrack> = references.iter().map(|r| relative_track(track, &r.track)).collect();
+    let mut by_length: BTreeMap<usize, (RelativeGaps, Option<SplineOptions>)> = BTreeMap::new();
+    for gap in gaps {
+        let (entry, options) = by_length.entry(gap.len()).or_insert_with(|| {
+            let options = build(&track.times, &track.poses, gap.len()).ok().map(|o| o.0);
+            let choice = match &options {
+                Some(o) => choose_reference(trial, track, references, &relatives, gap.len(), o),
+                None => RelativeChoice::own(gap.len()),
+            };
+            (RelativeGaps { choice, gaps: 0, of: 0 }, options)
+        });
+        entry.of += 1;
+        let (Some(r), Some(options)) = (entry.choice.reference, options.as_ref()) else { continue };
+        if let Some(poses) = bridge_relative(trial, &relatives[r], &references[r].track, options, &gap) {
+            for (g, p) in gap.zip(poses) {
+                pose[g] = Some(p);
+                relative_pose[g] = true;
+            }
+            entry.gaps += 1;
+        }
+    }
+    (by_length.into_values().map(|(r, _)| r).collect(), relative_pose)
+}
+
 /// [`hidden_cluster_mixes`] for each distinct length of the marker `gaps` where the whole
-/// cluster is hidden throughout ([`hidden_throughout`]), with the spline configuration `build`
+/// cluster is hidden throughout ([`hidden_throughout`]) and the pose not bridged relative to
+/// another body (`relative_pose`, per frame: the mix's weights are those of the own bridge), with the spline configuration `build`
 /// gives for bridging that length.
 fn hidden_cluster_fills(
     trial: &MarkerTrial,
@@ -316,12 +429,15 @@ fn hidden_cluster_fills(
     gaps: &[Vec<std::ops::Range<usize>>],
     pose: &[Option<Isometry3<f64>>],
     measured_pose: &[bool],
+    relative_pose: &[bool],
     build: &SplineBuilder,
 ) -> Vec<HiddenCluster> {
     let lengths: std::collections::BTreeSet<usize> = gaps
         .iter()
         .flatten()
-        .filter(|g| hidden_throughout(trial, track, pose, measured_pose, g))
+        .filter(|g| {
+            hidden_throughout(trial, track, pose, measured_pose, g) && !relative_pose[(*g).clone()].contains(&true)
+        })
         .map(|g| g.len())
         .collect();
     lengths
@@ -468,6 +584,8 @@ struct Filler<'a> {
     pose: &'a [Option<Isometry3<f64>>],
     /// Whether the frame's pose was measured (from a subset of the markers) or bridged.
     measured_pose: Vec<bool>,
+    /// Whether the frame's pose was bridged relative to another body.
+    relative_pose: Vec<bool>,
     /// [`FillOptions::blend_ends`].
     blend: bool,
     /// [`ClusterFill::own_track`].
@@ -627,7 +745,9 @@ impl Filler<'_> {
     /// spline, where the mix is not the bridged pose alone.
     fn hidden_mix(&self, k: usize, gap: &std::ops::Range<usize>) -> Option<HiddenGap> {
         let mix = self.hidden_cluster.iter().find(|h| h.length == gap.len())?.mixes[k];
-        if mix == HiddenMix::BRIDGED || !hidden_throughout(self.trial, self.track, self.pose, &self.measured_pose, gap)
+        if mix == HiddenMix::BRIDGED
+            || !hidden_throughout(self.trial, self.track, self.pose, &self.measured_pose, gap)
+            || self.relative_pose[gap.clone()].contains(&true)
         {
             return None;
         }

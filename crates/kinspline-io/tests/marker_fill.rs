@@ -493,7 +493,9 @@ fn the_method_text_fits_a_c3d_parameter() {
     // A C3D text parameter's dimension holds at most 255 characters; the fill's METHOD says the
     // longest gap it bridges, up to usize::MAX frames.
     for blend in [true, false] {
-        let m = kinspline_io::marker_fill::fill_method(usize::MAX, blend);
-        assert!(m.len() <= 255, "{} characters: {m}", m.len());
+        for relative in [true, false] {
+            let m = kinspline_io::marker_fill::fill_method(usize::MAX, blend, relative);
+            assert!(m.len() <= 255, "{} characters: {m}", m.len());
+        }
     }
 }

@@ -3,7 +3,7 @@
 //! arrays and, when asked, writing the filled file the way the command line does.
 
 use kinspline_io::marker_fill::{
-    default_spline, fill_cluster, fill_method, shared_marker, FillInput, FillOptions, FilledSample,
+    default_spline, fill_clusters, fill_method, shared_marker, FillInput, FillOptions, FilledSample,
     DEFAULT_MAX_GAP_FRAMES,
 };
 use kinspline_io::output::write_atomically;
@@ -37,6 +37,11 @@ use crate::io::read_file;
 ///     Blend the measured-minus-predicted offsets at a gap's two ends across it.
 /// reference_frame : int, optional
 ///     The frame (0-based) of each cluster's configuration; default its first complete frame.
+/// relative : bool, default True
+///     With several clusters, bridge a gap of one cluster's pose relative to another cluster
+///     measured throughout it (the pose in that cluster's frame, put back through its measured
+///     pose) where hiding runs of the gap's length in the trial's complete stretches shows it
+///     clearly more accurate than the cluster's own poses.
 /// output : str or os.PathLike, optional
 ///     Also write the filled file there, atomically: a C3D input as C3D (everything else in it
 ///     kept byte for byte, filled samples marked with residual 0 and listed in a ``KINSPLINE``
@@ -58,7 +63,12 @@ use crate::io::read_file;
 ///     stretches) and ``hidden_cluster`` (the same for the gaps where the whole cluster is hidden:
 ///     ``marker``, ``length``, ``bridged``, ``line``, ``cubic`` and ``runs``, the weights of the
 ///     pose bridged across the gap, the marker's own straight line and its own cubic spline,
-///     chosen on ``runs`` non-overlapping runs where the whole cluster is hidden).
+///     chosen on ``runs`` non-overlapping runs where the whole cluster is hidden) and
+///     ``relative`` (per length of the pose gaps, with several clusters and ``relative``: a dict
+///     of ``length``, ``reference`` (the cluster the gaps were bridged relative to, or None: the
+///     cluster's own poses), ``compared_with`` (the cluster whose relative bridge was scored),
+///     ``runs``, ``own_error`` and ``relative_error`` (mean marker error on those hidden runs,
+///     file units), ``gaps`` (bridged relative to ``reference``) and ``of`` (gaps of that length)).
 ///
 /// Raises
 /// ------
@@ -71,7 +81,8 @@ use crate::io::read_file;
 /// OSError
 ///     The output cannot be written, or is the input.
 #[pyfunction]
-#[pyo3(signature = (path, clusters, max_gap = DEFAULT_MAX_GAP_FRAMES, blend_ends = true, reference_frame = None, output = None))]
+#[allow(clippy::too_many_arguments)] // one per keyword argument of the Python function
+#[pyo3(signature = (path, clusters, max_gap = DEFAULT_MAX_GAP_FRAMES, blend_ends = true, reference_frame = None, relative = true, output = None))]
 pub fn fill_markers<'py>(
     py: Python<'py>,
     path: std::path::PathBuf,
@@ -79,6 +90,7 @@ pub fn fill_markers<'py>(
     max_gap: usize,
     blend_ends: bool,
     reference_frame: Option<usize>,
+    relative: bool,
     output: Option<std::path::PathBuf>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let name = path.display().to_string();
@@ -89,20 +101,18 @@ pub fn fill_markers<'py>(
         return Err(option_error(format!("output={message}")));
     }
     let options = FillOptions { max_gap_frames: max_gap, blend_ends, reference_frame };
-    let fills = py.allow_threads(|| {
-        named
-            .iter()
-            .map(|(body, labels)| {
-                fill_cluster(&read.trial, labels, &options, &default_spline)
-                    .map_err(|e| format!("{name}: cluster {body}: {e}"))
-            })
-            .collect::<Result<Vec<_>, _>>()
-    });
-    let fills = fills.map_err(|m| read_error(&name, None, None, m))?;
+    let fills = py.allow_threads(|| fill_clusters(&read.trial, &named, relative, &options, &default_spline));
+    let fills =
+        fills.map_err(|(i, e)| read_error(&name, None, None, format!("{name}: cluster {}: {e}", named[i].0)))?;
     let samples: Vec<FilledSample> = fills.iter().flat_map(|f| f.samples.iter().copied()).collect();
     let out_name = output.as_ref().and_then(|o| o.file_name()).map(|n| n.to_string_lossy().into_owned());
     let filled_file = read
-        .filled_bytes(&bytes, &samples, &fill_method(max_gap, blend_ends), &out_name.unwrap_or_default())
+        .filled_bytes(
+            &bytes,
+            &samples,
+            &fill_method(max_gap, blend_ends, relative && named.len() > 1),
+            &out_name.unwrap_or_default(),
+        )
         .map_err(|e| read_error(&e.file, None, None, e.to_string()))?;
     if let Some(out) = &output {
         write_atomically(out, &[&Input::parse(&name)], &filled_file).map_err(|e| PyOSError::new_err(e.to_string()))?;
@@ -143,6 +153,20 @@ pub fn fill_markers<'py>(
             }
         }
         c.set_item("hidden_cluster", hidden)?;
+        let relative = PyList::empty(py);
+        for r in &f.relative {
+            let e = PyDict::new(py);
+            e.set_item("length", r.choice.length)?;
+            e.set_item("reference", r.choice.reference.and(r.choice.reference_name.clone()))?;
+            e.set_item("compared_with", r.choice.reference_name.clone())?;
+            e.set_item("runs", r.choice.runs)?;
+            e.set_item("own_error", r.choice.own_error)?;
+            e.set_item("relative_error", r.choice.relative_error)?;
+            e.set_item("gaps", r.gaps)?;
+            e.set_item("of", r.of)?;
+            relative.append(e)?;
+        }
+        c.set_item("relative", relative)?;
         per_cluster.set_item(body, c)?;
     }
     d.set_item("clusters", per_cluster)?;

@@ -14,8 +14,10 @@
 //! Prints Markdown: the pooled table (mm) and one line per target.
 
 use kinspline::registration::register;
-use kinspline_io::marker_fill::{default_spline, fill_cluster, FillOptions};
-use kinspline_io::markers::{read_markers, subset_aspect, track_cluster, ClusterTrack, MarkerTrial, MIN_SUBSET_ASPECT};
+use kinspline_io::marker_fill::{default_spline, fill_cluster_among, FillOptions, Reference};
+use kinspline_io::markers::{
+    read_markers, subset_aspect, track_cluster, track_partial_cluster, ClusterTrack, MarkerTrial, MIN_SUBSET_ASPECT,
+};
 use nalgebra::{Point3, Vector3};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -34,14 +36,21 @@ const MARGIN: usize = 2;
 /// `fill_study SEED…` places the gaps from other seeds.
 const SEEDS: [u64; 5] = [15, 16, 17, 18, 19];
 
-const METHODS: [&str; 6] = [
+/// The methods compared. The kinspline fills are given the recording's other studied clusters,
+/// as `fill-markers` is when they are filled together ([`fill_cluster_among`]: a pose gap may be
+/// bridged relative to one of them); the last one is the cluster given alone.
+const METHODS: [&str; 7] = [
     "kinspline (default spline, ends blended)",
     "kinspline (default spline, rigid prediction only)",
     "kinspline (--preset c2, ends blended)",
     "per-marker cubic spline",
     "per-marker linear",
     "rigid, same frame (≥ 3 visible)",
+    "kinspline (default, the cluster given alone)",
 ];
+
+/// The baselines among [`METHODS`].
+const BASELINES: std::ops::Range<usize> = 3..6;
 
 struct Cluster {
     recording: &'static str,
@@ -208,11 +217,14 @@ struct Placement {
 /// Hides up to [`GAPS_PER_RUN`] gaps of `len` frames of cluster `c` (one marker per gap, or the
 /// whole cluster) at places drawn from `rng`, fills them with every method and compares the
 /// filled samples with the recorded ones. `full` is the cluster tracked on the whole trial (its
-/// markers, reference frame and configuration), `complete` the frames where it is complete.
+/// markers, reference frame and configuration), `complete` the frames where it is complete,
+/// `references` the recording's other studied clusters.
+#[allow(clippy::too_many_arguments)]
 fn hide_and_fill(
     trial: &MarkerTrial,
     c: &Cluster,
     full: &ClusterTrack,
+    references: &[Reference],
     complete: &[bool],
     len: usize,
     whole: bool,
@@ -237,15 +249,25 @@ fn hide_and_fill(
     let mut tally = Tally { samples: vec![[None; METHODS.len()]; truth.len()] };
     let c2 =
         |_: &[f64], _: &[nalgebra::Isometry3<f64>], _: usize| Ok((kinspline::SplineOptions::c2(), "c2".to_string()));
-    for (mi, blend) in [(0, true), (1, false), (2, true)] {
+    for (mi, blend) in [(0, true), (1, false), (2, true), (6, true)] {
         let options = FillOptions { max_gap_frames: usize::MAX, blend_ends: blend, reference_frame: Some(reference) };
+        let given = if mi == 6 { &[][..] } else { references };
         let fill = if mi == 2 {
-            fill_cluster(&hidden, &c.labels, &options, &c2).expect("fill")
+            fill_cluster_among(&hidden, &c.labels, given, &options, &c2).expect("fill")
         } else {
-            fill_cluster(&hidden, &c.labels, &options, &default_spline).expect("fill")
+            fill_cluster_among(&hidden, &c.labels, given, &options, &default_spline).expect("fill")
         };
         if mi == 0 {
             choice = fill.spline.clone();
+            for r in &fill.relative {
+                let c = &r.choice;
+                let to =
+                    c.reference.map_or("its own poses".to_string(), |i| format!("relative to {}", references[i].name));
+                choice += &format!(
+                    "; gaps of {}: {to} ({} of {} gaps; {} runs of {}: own {:.3}, best relative {:.3})",
+                    c.length, r.gaps, r.of, c.runs, c.scored_length, c.own_error, c.relative_error
+                );
+            }
         }
         let mut at = std::collections::HashMap::new();
         for s in &fill.samples {
@@ -318,6 +340,14 @@ fn main() {
         let trial = &cache.as_ref().unwrap().1;
         let ri = recordings.iter().position(|r| *r == c.recording).unwrap();
         let full = track_cluster(trial, &c.labels, None).expect("a trackable cluster");
+        let references: Vec<Reference> = clusters()
+            .into_iter()
+            .filter(|o| o.file == c.file && o.name != c.name)
+            .map(|o| Reference {
+                name: o.name.to_string(),
+                track: track_partial_cluster(trial, &o.labels, None).expect("a trackable cluster"),
+            })
+            .collect();
         let complete: Vec<bool> =
             (0..trial.positions.len()).map(|f| full.markers.iter().all(|&i| trial.positions[f][i].is_some())).collect();
         for whole in [false, true] {
@@ -327,7 +357,7 @@ fn main() {
                 for (si, &seed) in seeds.iter().enumerate() {
                     let mut rng =
                         ChaCha8Rng::seed_from_u64(seed ^ ((ci as u64) << 32) ^ ((len as u64) << 8) ^ whole as u64);
-                    let placed = hide_and_fill(trial, c, &full, &complete, len, whole, &mut rng);
+                    let placed = hide_and_fill(trial, c, &full, &references, &complete, len, whole, &mut rng);
                     gaps_hidden[ri][whole as usize][gi] += placed.gaps;
                     if si == 0 {
                         choice = placed.choice;
@@ -396,7 +426,8 @@ fn main() {
                 let t = &pooled[ri][w][gi];
                 let mut line = format!("* {rec}, {m}, {len} frames:");
                 let mut met = true;
-                for (k, method) in METHODS.iter().enumerate().skip(3) {
+                for k in BASELINES {
+                    let method = METHODS[k];
                     if let Some((ks, b, n)) = t.paired(0, k) {
                         let ok = ks <= b;
                         met &= ok;
