@@ -204,3 +204,70 @@ fn a_trc_trial_is_filled_to_trc() {
         .assert()
         .code(2);
 }
+
+/// A forearm swinging half a metre and turning ±1.2 rad at about 1 Hz, and a hand on a slow
+/// hinge 250 mm along it: where the hand is hidden for 40 frames the forearm carries it.
+fn forearm_and_hand(f: usize) -> [Isometry3<f64>; 2] {
+    let t = f as f64 / RATE;
+    let forearm = Isometry3::from_parts(
+        Translation3::new(500.0 * (6.0 * t).sin(), 300.0 * (6.0 * t).cos(), 900.0),
+        UnitQuaternion::from_euler_angles(1.2 * (6.0 * t).sin(), 0.4 * (6.0 * t).cos(), 0.3 * t),
+    );
+    let wrist = Isometry3::from_parts(
+        Translation3::new(250.0, 0.0, 0.0),
+        UnitQuaternion::from_scaled_axis(Vector3::z() * 0.3 * (1.3 * t).sin()),
+    );
+    [forearm, forearm * wrist]
+}
+
+#[test]
+fn a_hidden_hand_follows_the_forearm_given_beside_it() {
+    const LONG: usize = 600;
+    let gap = 300..340;
+    let labels: Vec<String> = ["F1", "F2", "F3", "F4", "H1", "H2", "H3", "H4"].map(String::from).to_vec();
+    let hand = |f: usize, k: usize| (forearm_and_hand(f)[1] * Point3::from(cluster()[k])).coords;
+    let positions = (0..LONG)
+        .map(|f| {
+            let [forearm, _] = forearm_and_hand(f);
+            let mut row: Vec<Option<Vector3<f64>>> =
+                cluster().iter().map(|c| Some((forearm * Point3::from(*c)).coords)).collect();
+            row.extend((0..4).map(|k| (!gap.contains(&f)).then(|| hand(f, k))));
+            row
+        })
+        .collect();
+    let trial = MarkerTrial {
+        labels,
+        rate: RATE,
+        units: "mm".into(),
+        times: (0..LONG).map(|f| f as f64 / RATE).collect(),
+        positions,
+        warnings: vec![],
+    };
+    let d = tempfile::tempdir().unwrap();
+    let inp = d.path().join("arm.trc");
+    std::fs::write(&inp, write_trc(&trial, "arm.trc")).unwrap();
+    let fill = |extra: &[&str]| {
+        let outp = d.path().join("filled.trc");
+        let mut args = vec!["fill-markers", inp.to_str().unwrap(), "--cluster", "H1,H2,H3,H4", "--cluster"];
+        args.extend(["F1,F2,F3,F4", "--max-gap", "40f", "-o", outp.to_str().unwrap()]);
+        args.extend(extra);
+        let run = kinspline().args(&args).assert().success();
+        let stderr = String::from_utf8_lossy(&run.get_output().stderr).into_owned();
+        let back = read_trc(&std::fs::read(&outp).unwrap(), "filled.trc").unwrap();
+        let errors: Vec<f64> = gap
+            .clone()
+            .flat_map(|f| (0..4).map(move |k| (f, k)))
+            .map(|(f, k)| (back.positions[f][4 + k].unwrap() - hand(f, k)).norm())
+            .collect();
+        (stderr, errors.iter().sum::<f64>() / errors.len() as f64)
+    };
+    let (stderr, relative) = fill(&[]);
+    assert!(
+        stderr.contains("cluster H1: pose gaps by length")
+            && stderr.contains("40 frames: relative to F1 (1 of 1 gaps;"),
+        "{stderr}"
+    );
+    let (stderr, own) = fill(&["--no-relative"]);
+    assert!(!stderr.contains("pose gaps by length"), "{stderr}");
+    assert!(relative < 0.1 * own, "hand filled relative to the forearm {relative} mm, from its own poses {own} mm");
+}

@@ -128,3 +128,31 @@ def test_a_real_c3d_is_filled_as_the_command_line_fills_it(tmp_path, cli):
         weights = (h["bridged"], h["line"], h["cubic"])
         assert all(0.0 <= w <= 1.0 for w in weights) and abs(sum(weights) - 1.0) < 1e-12
     assert any(h["runs"] > 0 for h in hidden)
+
+
+def test_clusters_filled_together_may_bridge_a_gap_relative_to_each_other(tmp_path, cli):
+    from test_fill_markers import CASES, shared
+
+    name, clusters, max_gap = CASES[1]  # the gappy OptiTrack sprint, three clusters
+    path = shared(name)
+    named = {c[0]: c for c in clusters}
+    together = kinspline.fill_markers(path, named, max_gap=int(max_gap[:-1]))
+    alone = kinspline.fill_markers(path, named, max_gap=int(max_gap[:-1]), relative=False, output=tmp_path / "a.c3d")
+    # Per cluster and length of its pose gaps: the choice, scored on hidden runs where another
+    # cluster is measured throughout.
+    for body, c in together["clusters"].items():
+        assert c["relative"], f"{body} has pose gaps"
+        for r in c["relative"]:
+            assert r["length"] >= 1 and 0 <= r["gaps"] <= r["of"] and r["runs"] >= 0
+            assert r["reference"] is None or (r["reference"] in named and r["reference"] != body)
+            if r["reference"] is not None:
+                assert r["runs"] >= 5 and r["gaps"] >= 1 and r["relative_error"] < r["own_error"]
+            if r["runs"] > 0:
+                assert r["compared_with"] in named and r["own_error"] > 0 and r["relative_error"] > 0
+        assert alone["clusters"][body]["relative"] == []
+    # Without relative bridging the file is the command line's with --no-relative.
+    args = [cli, "fill-markers", str(path), "--max-gap", max_gap, "--no-relative", "-o", str(tmp_path / "b.c3d")]
+    for c in clusters:
+        args += ["--cluster", ",".join(c)]
+    subprocess.run(args, check=True, capture_output=True)
+    assert (tmp_path / "a.c3d").read_bytes() == (tmp_path / "b.c3d").read_bytes()
