@@ -208,37 +208,47 @@ fn report(file: &str, name: &str, markers: usize, f: &ClusterFill, max_gap: usiz
     }
 }
 
-/// Which pose gaps were bridged relative to another cluster ([`ClusterFill::relative`]): `None`
-/// where the fill had no other cluster or no gap.
+/// Which pose gaps were bridged relative to another cluster ([`ClusterFill::relative`]), with
+/// what the hidden runs measured for those lengths: `None` where the fill had no other cluster
+/// or no gap.
 fn relative_summary(f: &ClusterFill) -> Option<String> {
     if f.relative.is_empty() {
         return None;
     }
-    let parts: Vec<String> = f
+    let gaps: usize = f.relative.iter().map(|r| r.of).sum();
+    let relative: usize = f.relative.iter().map(|r| r.gaps).sum();
+    let chosen: Vec<String> = f
         .relative
         .iter()
+        .filter(|r| r.gaps > 0)
         .map(|r| {
             let c = &r.choice;
-            let verdict = match (c.reference, c.runs) {
-                (_, 0) => "too few runs with another cluster measured: its own poses".to_string(),
-                (Some(_), _) => format!("relative to {}", c.reference_name.as_deref().unwrap_or("?")),
-                (None, _) => "its own poses".to_string(),
-            };
-            let measured = if c.runs > 0 {
-                format!(
-                    "; {} hidden runs: own {:.4}, relative to {} {:.4}",
-                    c.runs,
-                    c.own_error,
-                    c.reference_name.as_deref().unwrap_or("?"),
-                    c.relative_error
-                )
-            } else {
-                String::new()
-            };
-            format!("{} frames: {verdict} ({} of {} gaps{measured})", c.length, r.gaps, r.of)
+            format!(
+                "{} of {} gaps of {} frames relative to {} ({} hidden runs of {} frames: mean marker error {:.4} against {:.4} from its own poses)",
+                r.gaps,
+                r.of,
+                c.length,
+                c.reference_name.as_deref().unwrap_or("?"),
+                c.runs,
+                c.scored_length,
+                c.relative_error,
+                c.own_error
+            )
         })
         .collect();
-    Some(format!("pose gaps by length (mean marker error in file units): {}", parts.join("; ")))
+    let own_lengths = f.relative.iter().filter(|r| r.gaps < r.of).count();
+    let own = if relative == gaps {
+        String::new()
+    } else {
+        format!(
+            "; {} gap(s) of {own_lengths} length(s) from its own poses (no other cluster clearly better on hidden runs, or none measured throughout)",
+            gaps - relative
+        )
+    };
+    Some(format!(
+        "pose gaps: {relative} of {gaps} bridged relative to another cluster{}{own}",
+        if chosen.is_empty() { String::new() } else { format!(": {}", chosen.join("; ")) },
+    ))
 }
 
 /// How much the gaps with a measured pose leaned on each marker's own track

@@ -263,11 +263,12 @@ fn a_hidden_hand_follows_the_forearm_given_beside_it() {
     };
     let (stderr, relative) = fill(&[]);
     assert!(
-        stderr.contains("cluster H1: pose gaps by length")
-            && stderr.contains("40 frames: relative to F1 (1 of 1 gaps;"),
+        stderr.contains(
+            "cluster H1: pose gaps: 1 of 1 bridged relative to another cluster: 1 of 1 gaps of 40 frames relative to F1 ("
+        ),
         "{stderr}"
     );
     let (stderr, own) = fill(&["--no-relative"]);
-    assert!(!stderr.contains("pose gaps by length"), "{stderr}");
+    assert!(!stderr.contains("pose gaps:"), "{stderr}");
     assert!(relative < 0.1 * own, "hand filled relative to the forearm {relative} mm, from its own poses {own} mm");
 }
