@@ -30,8 +30,8 @@ marker's gap, the prediction is combined with the marker's own straight line acr
 a weight chosen per marker and gap length by hiding runs of that length in the trial's complete
 stretches. Frames before the cluster's first pose or after its last are never filled.
 
-With several --cluster, a gap of one cluster's pose where another cluster is measured
-throughout may be bridged relative to it (the pose in that cluster's frame, bridged and put back
+With several --cluster, a gap where one cluster is hidden and another is measured throughout
+may be bridged relative to it (the pose in that cluster's frame, bridged and put back
 through its measured pose: a hand hidden while the forearm is seen follows the forearm): per
 gap length, where hiding runs of that length in the trial's complete stretches shows it clearly
 more accurate than the cluster's own poses (--no-relative: every cluster from its own poses).

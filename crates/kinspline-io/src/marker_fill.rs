@@ -22,8 +22,9 @@
 //! that cross-validation on the trial's own samples gives for gaps of that length
 //! ([`crate::own_track`]).
 //!
-//! Where another body given to the fill ([`Reference`], the other clusters of `fill-markers`) is
-//! measured throughout a gap of the cluster's pose, the pose may be bridged relative to it
+//! Where the whole cluster is hidden throughout a gap of its pose and another body given to the
+//! fill ([`Reference`], the other clusters of `fill-markers`) is measured throughout it, the pose
+//! may be bridged relative to that body
 //! instead ([`crate::relative_bridge`]): per gap length, where hidden runs show it clearly
 //! better than the cluster's own bridge.
 //!
@@ -233,8 +234,9 @@ pub struct ClusterFill {
     /// ([`crate::hidden_cluster::hidden_cluster_mixes`]). Empty without such gaps or without
     /// [`FillOptions::blend_ends`].
     pub hidden_cluster: Vec<HiddenCluster>,
-    /// Per length of the bridged pose gaps, where the fill was given references: which bridge
-    /// fills them ([`crate::relative_bridge`]) and how many it filled relative to another body.
+    /// Per length of the bridged pose gaps where the whole cluster is hidden, where the fill was
+    /// given references: which bridge fills them ([`crate::relative_bridge`]) and how many it
+    /// filled relative to another body.
     pub relative: Vec<RelativeGaps>,
 }
 
@@ -374,10 +376,15 @@ pub fn fill_cluster_among(
     })
 }
 
-/// The pose gaps of `pose` (runs of bridged frames between measured ones) that a choice per gap
-/// length ([`choose_reference`], with the configuration `build` gives for the cluster's own
-/// bridge of that length) bridges relative to one of `references`, re-bridged so; the choices,
-/// and per frame whether its pose is now bridged relative to another body.
+/// The pose gaps of `pose` (runs of bridged frames between measured ones) where the whole
+/// cluster is hidden throughout that a choice per gap length ([`choose_reference`], with the
+/// configuration `build` gives for the cluster's own bridge of that length) bridges relative to
+/// one of `references`, re-bridged so; the choices, and per frame whether its pose is now bridged
+/// relative to another body. Only gaps of the whole cluster: the choice is scored on such runs,
+/// and where one or two markers are still visible the pose is moved onto them
+/// ([`Filler::constrained`]), which leaves the two bridges other errors (in the fill study, the
+/// Optotrak clusters' 80-frame gaps of one marker came out 14 % worse relative to another
+/// cluster, 16.0 mm against 14.1).
 fn bridge_relative_gaps(
     trial: &MarkerTrial,
     track: &ClusterTrack,
@@ -389,10 +396,11 @@ fn bridge_relative_gaps(
     if references.is_empty() {
         return (Vec::new(), relative_pose);
     }
+    let hidden = |f: usize| track.markers.iter().all(|&m| trial.positions[f][m].is_none());
     let gaps: Vec<std::ops::Range<usize>> = track
         .frames
         .windows(2)
-        .filter(|w| w[1] > w[0] + 1 && pose[w[0] + 1].is_some())
+        .filter(|w| w[1] > w[0] + 1 && pose[w[0] + 1].is_some() && (w[0] + 1..w[1]).all(hidden))
         .map(|w| w[0] + 1..w[1])
         .collect();
     let relatives: Vec<ClusterTrack> = references.iter().map(|r| relative_track(track, &r.track)).collect();

@@ -81,17 +81,23 @@ impl RelativeChoice {
 /// The poses of `track` relative to `reference` (`B⁻¹ A`) at the frames where both are measured,
 /// as a track of their own (its other fields those of `track`).
 pub fn relative_track(track: &ClusterTrack, reference: &ClusterTrack) -> ClusterTrack {
-    let mut out =
-        ClusterTrack { times: Vec::new(), poses: Vec::new(), rms: Vec::new(), frames: Vec::new(), ..track.clone() };
+    let mut out = ClusterTrack {
+        times: Vec::new(),
+        poses: Vec::new(),
+        rms: Vec::new(),
+        frames: Vec::new(),
+        used: Vec::new(),
+        ..track.clone()
+    };
     for (i, &f) in track.frames.iter().enumerate() {
         if let Some(b) = measured_pose(reference, f) {
             out.times.push(track.times[i]);
             out.poses.push(b.inverse() * track.poses[i]);
             out.rms.push(track.rms[i]);
             out.frames.push(f);
+            out.used.push(track.used[i]);
         }
     }
-    out.used = vec![track.markers.len(); out.frames.len()];
     out
 }
 

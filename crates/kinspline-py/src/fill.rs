@@ -38,8 +38,8 @@ use crate::io::read_file;
 /// reference_frame : int, optional
 ///     The frame (0-based) of each cluster's configuration; default its first complete frame.
 /// relative : bool, default True
-///     With several clusters, bridge a gap of one cluster's pose relative to another cluster
-///     measured throughout it (the pose in that cluster's frame, put back through its measured
+///     With several clusters, bridge a gap where one cluster is hidden throughout relative to
+///     another cluster measured throughout it (the pose in that cluster's frame, put back through its measured
 ///     pose) where hiding runs of the gap's length in the trial's complete stretches shows it
 ///     clearly more accurate than the cluster's own poses.
 /// output : str or os.PathLike, optional
