@@ -144,9 +144,11 @@ def test_clusters_filled_together_may_bridge_a_gap_relative_to_each_other(tmp_pa
         assert c["relative"], f"{body} has pose gaps"
         for r in c["relative"]:
             assert r["length"] >= 1 and 0 <= r["gaps"] <= r["of"] and r["runs"] >= 0
+            # A reference chosen for a length bridges only the gaps it is measured throughout.
+            assert r["gaps"] == 0 or r["reference"] is not None
             assert r["reference"] is None or (r["reference"] in named and r["reference"] != body)
             if r["reference"] is not None:
-                assert r["runs"] >= 5 and r["gaps"] >= 1 and r["relative_error"] < r["own_error"]
+                assert r["runs"] >= 5 and r["relative_error"] < r["own_error"]
             if r["runs"] > 0:
                 assert r["compared_with"] in named and r["own_error"] > 0 and r["relative_error"] > 0
         assert alone["clusters"][body]["relative"] == []
@@ -156,3 +158,40 @@ def test_clusters_filled_together_may_bridge_a_gap_relative_to_each_other(tmp_pa
         args += ["--cluster", ",".join(c)]
     subprocess.run(args, check=True, capture_output=True)
     assert (tmp_path / "a.c3d").read_bytes() == (tmp_path / "b.c3d").read_bytes()
+
+
+def _turn(axis, angle):
+    """Rotation matrices (N, 3, 3) about a coordinate axis (0, 1, 2) by angles (N,)."""
+    c, s = np.cos(angle), np.sin(angle)
+    m = np.zeros(angle.shape + (3, 3))
+    i, j = [(1, 2), (2, 0), (0, 1)][axis]
+    m[:, axis, axis] = 1.0
+    m[:, i, i], m[:, i, j], m[:, j, i], m[:, j, j] = c, -s, s, c
+    return m
+
+
+def test_a_hidden_hand_is_bridged_relative_to_the_forearm(tmp_path):
+    # A forearm swinging half a metre and turning ±1.2 rad at about 1 Hz; a hand on a slow hinge
+    # 250 mm along it, hidden for 40 frames: the forearm carries it across.
+    t = np.arange(600) / 100.0
+    r_forearm = _turn(2, 1.2 * np.sin(6 * t)) @ _turn(0, 0.4 * np.cos(6 * t))
+    d_forearm = np.stack([500 * np.sin(6 * t), 300 * np.cos(6 * t), 900 + 0 * t], axis=-1)
+    r_hand = r_forearm @ _turn(2, 0.3 * np.sin(1.3 * t))
+    d_hand = d_forearm + r_forearm @ np.array([250.0, 0.0, 0.0])
+    forearm = np.einsum("fij,mj->fmi", r_forearm, BODY) + d_forearm[:, None, :]
+    hand = np.einsum("fij,mj->fmi", r_hand, BODY) + d_hand[:, None, :]
+    gap = slice(300, 340)
+    hidden = hand.copy()
+    hidden[gap] = np.nan
+    labels = [f"F{i}" for i in range(4)] + [f"H{i}" for i in range(4)]
+    path = tmp_path / "arm.trc"
+    write_trc(path, t, np.concatenate([forearm, hidden], axis=1), labels)
+    clusters = {"forearm": labels[:4], "hand": labels[4:]}
+    together = kinspline.fill_markers(path, clusters, max_gap=40)
+    alone = kinspline.fill_markers(path, clusters, max_gap=40, relative=False)
+    [choice] = together["clusters"]["hand"]["relative"]
+    assert (choice["length"], choice["reference"], choice["gaps"], choice["of"]) == (40, "forearm", 1, 1)
+    assert choice["runs"] >= 5 and choice["relative_error"] < 0.1 * choice["own_error"]
+    error = lambda out: np.linalg.norm(out["positions"][gap, 4:] - hand[gap], axis=-1).mean()
+    assert error(together) < 0.1 * error(alone)
+    assert together["filled"][gap, 4:].all() and not together["filled"][:, :4].any()
