@@ -124,3 +124,55 @@ fn a_body_that_moves_on_its_own_is_not_a_reference() {
     assert!(choice.choice.runs >= 5 && choice.choice.relative_error >= choice.choice.own_error, "{choice:?}");
     assert_eq!(among.samples, alone.samples, "the hand's own bridge, unchanged");
 }
+
+#[test]
+fn the_racing_hand_hidden_for_forty_frames_follows_the_forearm() {
+    // The Optotrak wheelchair-racing trial (70 Hz): the right glove's cluster hidden for 40
+    // frames (0.57 s of the propulsion stroke) at three places, filled with the right forearm's
+    // cluster given beside it and alone. The fill study (docs/validation.md) pools 87 such gaps:
+    // 44 mm together against 376 mm alone.
+    let Some(dir) = kinspline_io::shared_data_dir() else { return };
+    let file = "kineticstoolkit/kinematics_racing_propulsion.c3d";
+    let bytes = std::fs::read(dir.join(file)).unwrap();
+    let truth = kinspline_io::markers::read_markers(&bytes, file, None).unwrap();
+    let labels = |base: &str| (1..=3).map(|i| format!("{base}{i}")).collect::<Vec<_>>();
+    let (glove, forearm) = (labels("GloveR"), labels("ForearmR"));
+    let markers: Vec<usize> = glove.iter().map(|l| truth.index_of(l).unwrap()).collect();
+    // Three places 150 frames or more apart where the glove is complete from two frames before
+    // to two after (its own single-frame gaps would lengthen a hidden one).
+    let complete = |f: usize| markers.iter().all(|&m| truth.positions[f][m].is_some());
+    let mut gaps: Vec<std::ops::Range<usize>> = Vec::new();
+    for s in 100..truth.positions.len() - 42 {
+        if gaps.len() < 3 && gaps.last().map_or(true, |g| s >= g.start + 150) && (s - 2..s + 42).all(complete) {
+            gaps.push(s..s + 40);
+        }
+    }
+    assert_eq!(gaps.len(), 3, "{gaps:?}");
+    let mut hidden = truth.clone();
+    for g in &gaps {
+        for f in g.clone() {
+            for &m in &markers {
+                hidden.positions[f][m] = None;
+            }
+        }
+    }
+    let options = FillOptions { max_gap_frames: 40, blend_ends: true, reference_frame: None };
+    let error = |fill: &ClusterFill| {
+        let e: Vec<f64> = fill
+            .samples
+            .iter()
+            .filter(|s| gaps.iter().any(|g| g.contains(&s.frame)))
+            .map(|s| (s.position - truth.positions[s.frame][s.marker].unwrap()).norm())
+            .collect();
+        assert_eq!(e.len(), 3 * 40 * 3, "every hidden sample filled");
+        e.iter().sum::<f64>() / e.len() as f64
+    };
+    let together =
+        fill_cluster_among(&hidden, &glove, &[reference(&hidden, "ForearmR", &forearm)], &options, &default_spline)
+            .unwrap();
+    let alone = fill_cluster(&hidden, &glove, &options, &default_spline).unwrap();
+    let chosen = together.relative.iter().find(|r| r.choice.length == 40).expect("the gaps' length");
+    assert_eq!((chosen.choice.reference, chosen.gaps), (Some(0), 3), "{chosen:?}");
+    let (e_together, e_alone) = (error(&together), error(&alone));
+    assert!(e_together < 0.25 * e_alone, "together {e_together} m, alone {e_alone} m");
+}
