@@ -6,6 +6,7 @@ use kinspline_io::marker_fill::{
     default_spline, fill_cluster, fill_cluster_among, ClusterFill, FillOptions, Reference,
 };
 use kinspline_io::markers::{track_partial_cluster, MarkerTrial};
+use kinspline_io::relative_bridge::{choose_reference, relative_track};
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 
 const RATE: f64 = 100.0;
@@ -53,9 +54,14 @@ type Motion = fn(f64) -> Isometry3<f64>;
 /// A trial of the hand (`H0`…`H3`), the forearm (`F0`…`F3`) and the wheel (`W0`…`W3`), the hand
 /// hidden in the frames `hidden`; the three clusters' labels.
 fn trial(hidden: &std::ops::Range<usize>) -> (MarkerTrial, [Vec<String>; 3]) {
+    trial_of(FRAMES, hidden)
+}
+
+/// [`trial`] of `frames` frames.
+fn trial_of(frames: usize, hidden: &std::ops::Range<usize>) -> (MarkerTrial, [Vec<String>; 3]) {
     let bodies: [(&str, Motion); 3] = [("H", hand), ("F", forearm), ("W", wheel)];
     let labels = bodies.map(|(p, _)| (0..4).map(|k| format!("{p}{k}")).collect::<Vec<_>>());
-    let positions = (0..FRAMES)
+    let positions = (0..frames)
         .map(|f| {
             let t = f as f64 / RATE;
             bodies
@@ -72,7 +78,7 @@ fn trial(hidden: &std::ops::Range<usize>) -> (MarkerTrial, [Vec<String>; 3]) {
         labels: labels.concat(),
         rate: RATE,
         units: "mm".into(),
-        times: (0..FRAMES).map(|f| f as f64 / RATE).collect(),
+        times: (0..frames).map(|f| f as f64 / RATE).collect(),
         positions,
         warnings: Vec::new(),
     };
@@ -175,4 +181,25 @@ fn the_racing_hand_hidden_for_forty_frames_follows_the_forearm() {
     assert_eq!((chosen.choice.reference, chosen.gaps), (Some(0), 3), "{chosen:?}");
     let (e_together, e_alone) = (error(&together), error(&alone));
     assert!(e_together < 0.25 * e_alone, "together {e_together} m, alone {e_alone} m");
+}
+
+#[test]
+fn a_short_trial_scores_a_long_gap_on_shorter_runs() {
+    // 320 frames hold three non-overlapping runs of 80 frames (fewer than the five places the
+    // choice needs) and seven of 40: the 80-frame gaps are chosen on 40-frame runs.
+    let (t, [h, f, _]) = trial_of(320, &(0..0));
+    let hand = track_partial_cluster(&t, &h, None).unwrap();
+    let forearm = [reference(&t, "forearm", &f)];
+    let relatives = [relative_track(&hand, &forearm[0].track)];
+    let options = kinspline::SplineOptions::time_aware();
+    let choice = choose_reference(&t, &hand, &forearm, &relatives, 80, &options);
+    assert_eq!((choice.length, choice.scored_length, choice.reference), (80, 40, Some(0)), "{choice:?}");
+    assert!(choice.runs >= 5 && choice.relative_error < 0.1 * choice.own_error, "{choice:?}");
+    // With room for five runs of 80 frames they are scored at their own length.
+    let (t, [h, f, _]) = trial_of(600, &(0..0));
+    let hand = track_partial_cluster(&t, &h, None).unwrap();
+    let forearm = [reference(&t, "forearm", &f)];
+    let relatives = [relative_track(&hand, &forearm[0].track)];
+    let choice = choose_reference(&t, &hand, &forearm, &relatives, 80, &options);
+    assert_eq!((choice.scored_length, choice.reference), (80, Some(0)), "{choice:?}");
 }
