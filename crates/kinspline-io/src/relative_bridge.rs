@@ -167,22 +167,33 @@ fn score_references(
     options: &SplineOptions,
 ) -> Vec<(usize, Vec<f64>, Vec<f64>, bool)> {
     let mut scored = Vec::new();
+    // The own bridge's error per run start, shared by the references whose runs start there.
+    let mut own_at: std::collections::HashMap<usize, Option<f64>> = std::collections::HashMap::new();
     for (r, (reference, relative)) in references.iter().zip(relatives).enumerate() {
         let starts = places(trial, track, &reference.track, run);
         if starts.len() < MIN_OWN_TRACK_FOLDS {
             continue;
         }
         let step = (starts.len() as f64 / OWN_TRACK_FOLDS as f64).max(1.0);
-        let (own, rel): (Vec<f64>, Vec<f64>) = (0..starts.len().min(OWN_TRACK_FOLDS))
-            .filter_map(|i| {
-                let start = starts[(i as f64 * step) as usize];
-                let gap = start..start + run;
-                let own = bridge_across(track, options, &gap)
-                    .and_then(|s| gap.clone().map(|g| s.pose(trial.times[g]).ok()).collect::<Option<Vec<_>>>())?;
-                let rel = bridge_relative(trial, relative, &reference.track, options, &gap)?;
-                Some((marker_error(trial, track, &gap, &own)?, marker_error(trial, track, &gap, &rel)?))
-            })
-            .unzip();
+        let (mut own, mut rel) = (Vec::new(), Vec::new());
+        for i in 0..starts.len().min(OWN_TRACK_FOLDS) {
+            let start = starts[(i as f64 * step) as usize];
+            let gap = start..start + run;
+            let Some(e_rel) = bridge_relative(trial, relative, &reference.track, options, &gap)
+                .and_then(|poses| marker_error(trial, track, &gap, &poses))
+            else {
+                continue;
+            };
+            let own_bridge = || {
+                let s = bridge_across(track, options, &gap)?;
+                let poses = gap.clone().map(|g| s.pose(trial.times[g]).ok()).collect::<Option<Vec<_>>>()?;
+                marker_error(trial, track, &gap, &poses)
+            };
+            if let Some(e_own) = *own_at.entry(start).or_insert_with(own_bridge) {
+                own.push(e_own);
+                rel.push(e_rel);
+            }
+        }
         if own.len() >= MIN_OWN_TRACK_FOLDS {
             let wins = kinspline::selection::wins_clearly(&rel, &own);
             scored.push((r, own, rel, wins));
