@@ -1,16 +1,18 @@
-//! A cluster's pose bridged across a gap relative to another body of the trial: the "relational"
-//! fill of a segment whose markers are all hidden while a neighbouring segment is seen.
+//! A cluster's pose bridged across a gap relative to another body of the trial: the idea of the
+//! "relational" gap fill of commercial tools (issue 15 names Qualisys Track Manager's), which
+//! fills a marker from its neighbours, applied to the rigid-body pose of a segment whose markers
+//! are all hidden while a neighbouring segment is seen.
 //!
-//! Where cluster A has no pose but another cluster B given to the fill is measured throughout
-//! the gap, A's pose in B's frame, `B⁻¹ A`, is often far easier to bridge than A's pose in the
-//! laboratory: a hand's pose relative to the forearm changes only by the wrist's motion, while in
-//! the laboratory it follows the swing of the whole arm, and a wheel's pose relative to the chair
-//! is a turn about a fixed axle. The relative poses at the frames where both are measured are
-//! bridged by the fill's spline (the same configuration as A's own bridge of that length,
-//! through [`CV_WINDOW`](kinspline::selection::CV_WINDOW) poses on either side) and put back
-//! through B's measured pose: `A(f) = B(f) · S(t_f)`. At the gap's ends both bridges meet A's
-//! measured poses, and both are frame-invariant: a change of laboratory frame moves A and B alike
-//! and leaves `B⁻¹ A` unchanged.
+//! Where cluster A is hidden throughout a gap (the fill applies it there only,
+//! [`crate::marker_fill`]) but another cluster B given to the fill is measured throughout it,
+//! A's pose in B's frame, `B⁻¹ A`, is often far easier to bridge than A's pose in the laboratory:
+//! a hand's pose relative to the forearm changes only by the wrist's motion, while in the
+//! laboratory it follows the swing of the whole arm. The relative poses at the frames where both
+//! are measured are bridged by the fill's spline (the same configuration as A's own bridge of
+//! that length, through [`CV_WINDOW`](kinspline::selection::CV_WINDOW) poses on either side) and
+//! put back through B's measured pose: `A(f) = B(f) · S(t_f)`. At the gap's ends both bridges
+//! meet A's measured poses, and both are frame-invariant: a change of laboratory frame moves A
+//! and B alike and leaves `B⁻¹ A` unchanged.
 //!
 //! Which bridge a gap length gets is chosen on the trial itself: runs of that length between
 //! frames where A is complete, with B measured throughout, are hidden; both bridges fill A's
