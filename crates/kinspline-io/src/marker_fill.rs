@@ -24,9 +24,8 @@
 //!
 //! Where the whole cluster is hidden throughout a gap of its pose and another body given to the
 //! fill ([`Reference`], the other clusters of `fill-markers`) is measured throughout it, the pose
-//! may be bridged relative to that body
-//! instead ([`crate::relative_bridge`]): per gap length, where hidden runs show it clearly
-//! better than the cluster's own bridge.
+//! may be bridged relative to that body instead ([`crate::relative_bridge`]): per gap length,
+//! where hidden runs show it clearly better than the cluster's own bridge.
 //!
 //! Where the whole cluster is hidden throughout a gap (no pose measured, no marker of the
 //! cluster visible), the blended prediction is combined with the marker's own straight line and
@@ -429,8 +428,8 @@ fn bridge_relative_gaps(
 
 /// [`hidden_cluster_mixes`] for each distinct length of the marker `gaps` where the whole
 /// cluster is hidden throughout ([`hidden_throughout`]) and the pose not bridged relative to
-/// another body (`relative_pose`, per frame: the mix's weights are those of the own bridge), with the spline configuration `build`
-/// gives for bridging that length.
+/// another body (`relative_pose`, per frame: the mix's weights are those of the own bridge),
+/// with the spline configuration `build` gives for bridging that length.
 fn hidden_cluster_fills(
     trial: &MarkerTrial,
     track: &ClusterTrack,

@@ -39,9 +39,9 @@ use crate::io::read_file;
 ///     The frame (0-based) of each cluster's configuration; default its first complete frame.
 /// relative : bool, default True
 ///     With several clusters, bridge a gap where one cluster is hidden throughout relative to
-///     another cluster measured throughout it (the pose in that cluster's frame, put back through its measured
-///     pose) where hiding runs of the gap's length in the trial's complete stretches shows it
-///     clearly more accurate than the cluster's own poses.
+///     another cluster measured throughout it (the pose in that cluster's frame, put back
+///     through its measured pose) where hiding runs of the gap's length in the trial's complete
+///     stretches shows it clearly more accurate than the cluster's own poses.
 /// output : str or os.PathLike, optional
 ///     Also write the filled file there, atomically: a C3D input as C3D (everything else in it
 ///     kept byte for byte, filled samples marked with residual 0 and listed in a ``KINSPLINE``
