@@ -323,7 +323,6 @@ pub fn fill_cluster_among(
     };
     let build: &SplineBuilder = &build;
     let mut bridge = bridge_pose_gaps(trial, &track, options.max_gap_frames, build)?;
-    let (relative, relative_pose) = bridge_relative_gaps(trial, &track, references, &mut bridge.pose, build);
     let outside = match (track.frames.first(), track.frames.last()) {
         (Some(&a), Some(&b)) => a + (frames - 1 - b),
         _ => frames,
@@ -332,6 +331,8 @@ pub fn fill_cluster_among(
     for &f in &track.frames {
         measured_pose[f] = true;
     }
+    let (relative, relative_pose) =
+        bridge_relative_gaps(trial, &track, references, &mut bridge.pose, &measured_pose, build);
     let gaps: Vec<Vec<std::ops::Range<usize>>> = track.markers.iter().map(|&m| marker_gaps(trial, m)).collect();
     let (own_track, bridges) = if options.blend_ends {
         own_track_mixes(trial, &track, &gaps, &measured_pose, build)
@@ -375,33 +376,36 @@ pub fn fill_cluster_among(
     })
 }
 
-/// The pose gaps of `pose` (runs of bridged frames between measured ones) where the whole
-/// cluster is hidden throughout that a choice per gap length ([`choose_reference`], with the
+/// The pose gaps of `pose` (runs of bridged frames between measured ones, `measured_pose` per
+/// frame) where the whole cluster is hidden throughout ([`hidden_throughout`]) that a choice per gap length ([`choose_reference`], with the
 /// configuration `build` gives for the cluster's own bridge of that length) bridges relative to
 /// one of `references`, re-bridged so; the choices, and per frame whether its pose is now bridged
 /// relative to another body. Only gaps of the whole cluster: the choice is scored on such runs,
 /// and where one or two markers are still visible the pose is moved onto them
 /// ([`Filler::constrained`]), which leaves the two bridges other errors (in the fill study, the
 /// Optotrak clusters' 80-frame gaps of one marker came out 14 % worse relative to another
-/// cluster, 16.0 mm against 14.1).
+/// cluster, 16.0 mm against 14.1, at commit d24c1c1, docs/validation.md).
 fn bridge_relative_gaps(
     trial: &MarkerTrial,
     track: &ClusterTrack,
     references: &[Reference],
     pose: &mut [Option<Isometry3<f64>>],
+    measured_pose: &[bool],
     build: &SplineBuilder,
 ) -> (Vec<RelativeGaps>, Vec<bool>) {
     let mut relative_pose = vec![false; pose.len()];
     if references.is_empty() {
         return (Vec::new(), relative_pose);
     }
-    let hidden = |f: usize| track.markers.iter().all(|&m| trial.positions[f][m].is_none());
     let gaps: Vec<std::ops::Range<usize>> = track
         .frames
         .windows(2)
-        .filter(|w| w[1] > w[0] + 1 && pose[w[0] + 1].is_some() && (w[0] + 1..w[1]).all(hidden))
         .map(|w| w[0] + 1..w[1])
+        .filter(|g| !g.is_empty() && hidden_throughout(trial, track, pose, measured_pose, g))
         .collect();
+    if gaps.is_empty() {
+        return (Vec::new(), relative_pose);
+    }
     let relatives: Vec<ClusterTrack> = references.iter().map(|r| relative_track(track, &r.track)).collect();
     let mut by_length: BTreeMap<usize, (RelativeGaps, Option<SplineOptions>)> = BTreeMap::new();
     for gap in gaps {
