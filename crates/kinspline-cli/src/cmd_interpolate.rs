@@ -663,7 +663,7 @@ fn explain_table(c: &kinspline::selection::Choice) -> String {
     }
     if c.segments_untested {
         s.push_str(&format!(
-            "  {} of {} left-out keys test the curve inside a segment (the others sit next to a near-repeated twin): too few to choose by, plain interpolation (rounded) for both parts\n",
+            "  {} of {} left-out keys test the curve inside a segment (the others sit next to a near-repeated twin): too few to choose by, plain interpolation (rounded) for both parts, the origin along the screw motion between the poses\n",
             c.segment_folds, c.folds
         ));
     }

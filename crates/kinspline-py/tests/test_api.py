@@ -284,7 +284,7 @@ def test_choice_is_plain_interpolation_when_every_left_out_key_has_a_twin():
     c = kinspline.Spline(times, q, d).choice
     assert c["segments_untested"]
     assert (c["folds"], c["segment_folds"]) == (2, 0)
-    assert c["name"] == "rounded-slerp+rounded-linear"
+    assert c["name"] == "rounded-slerp+rounded-screw"
     chosen = [row["name"] for row in c["table"] if row["rotation_chosen"] and row["translation_chosen"]]
     assert chosen == ["rounded"]
 

@@ -160,8 +160,10 @@ pub fn fixed_configurations() -> Vec<Configuration> {
             v.push(Configuration::fixed(n, o));
         }
     }
-    // The automatic choice's fallback with fewer than four keys, and its screw-path candidate.
+    // The automatic choice's fallbacks (fewer than four keys; too few left-out keys testing a
+    // segment), and its screw-path candidate.
     v.push(Configuration::fixed("c2+screw-path", kinspline::selection::screw_path(kinspline::SplineOptions::c2())));
+    v.push(Configuration::fixed("rounded-screw", kinspline::selection::rounded_screw()));
     v.push(Configuration::fixed(
         "time-aware+screw-path",
         kinspline::selection::screw_path(kinspline::SplineOptions::time_aware()),

@@ -6,15 +6,11 @@
 //! splines 0.3.3).
 //!
 //! Margins: the issue's 2 % (`MARGIN`). The floor (item 1) holds on every family without
-//! exception. "Within 2 % of the best" (item 2) holds for the rotation everywhere and for the
-//! translation against every fixed configuration and every peer, with one exception named in
-//! `HELICAL_GAP` with the reason (docs/validation.md states it too): the paper's helical
-//! translation, which predicts static bone positions better (bones rotating about a joint
-//! centre), is not a candidate of the default: it is built from the rotation curve, so the
-//! default cannot choose it apart from the rotation, and it amplifies noise at small rotations.
-//! A listed gap that closes fails the test too, so the list stays true.
+//! exception, and so does "within 2 % of the best" (item 2), against every fixed configuration,
+//! the helical ones among them, and every peer. Until the plain fallback's origin followed the
+//! screw motion between the poses (`kinspline::selection::rounded_screw`), `ct-like-11`'s
+//! translation was 3.5 % behind the paper's helical one, listed here as an exception.
 
-use kinspline::TranslationMode;
 use kinspline_validate::families::{
     all, ct_like, evaluate, few_keys, fixed_configurations, fresh, heavy_tailed_jitter, noisy_dense, Family, Method,
     Outcome, FRESH_SEED,
@@ -29,11 +25,6 @@ const MARGIN: f64 = 1.02;
 /// formulas, so they differ by rounding only (relative).
 const SAME_DATA: f64 = 1e-6;
 
-/// Families whose translation may be more than 2 % worse than the best helical configuration's
-/// (it stays within 2 % of every other), with the reason.
-const HELICAL_GAP: &[(&str, &str)] =
-    &[("ct-like-11", "the helical translation is not a candidate; the default is 3.5 % behind the paper's")];
-
 fn ledger() -> Vec<PeerRow> {
     parse(include_str!("data/families_peers.csv")).expect("the committed ledger parses")
 }
@@ -45,11 +36,10 @@ fn the_default_holds_on_every_generated_family() {
     for f in all() {
         let auto = evaluate(&f, &Method::Spline(Configuration::auto())).unwrap();
         let floor = evaluate(&f, &Method::SlerpLinear).unwrap();
-        let mut rows: Vec<(String, Outcome, bool)> = Vec::new();
+        let mut rows: Vec<(String, Outcome)> = Vec::new();
         for c in fixed_configurations() {
-            let helical = c.options.is_some_and(|o| o.translation == TranslationMode::Helical);
             let o = evaluate(&f, &Method::Spline(c.clone())).unwrap();
-            rows.push((c.name.clone(), o, helical));
+            rows.push((c.name.clone(), o));
         }
         let mine: Vec<&PeerRow> = peers.iter().filter(|p| p.family == f.name).collect();
         assert_eq!(mine.len(), 4, "{}: four peers in the ledger (rerun scripts/families.sh)", f.name);
@@ -76,14 +66,12 @@ fn the_default_holds_on_every_generated_family() {
             .fold(floor.rotation_deg, f64::min);
         let best_t = rows
             .iter()
-            .filter(|r| !r.2)
             .map(|r| r.1.translation)
             .chain(mine.iter().map(|p| p.translation))
             .fold(floor.translation, f64::min);
-        let best_helical = rows.iter().filter(|r| r.2).map(|r| r.1.translation).fold(f64::INFINITY, f64::min);
         println!(
             "{}: default {:?} rotation {:.4}° (best {best_r:.4}, slerp {:.4}, paper {:.4}) translation {:.4} \
-             (best {best_t:.4}, slerp {:.4}, best helical {best_helical:.4})",
+             (best {best_t:.4}, slerp {:.4})",
             f.name,
             auto.choices,
             auto.rotation_deg,
@@ -99,19 +87,12 @@ fn the_default_holds_on_every_generated_family() {
         if auto.rotation_deg > MARGIN * paper.rotation_deg {
             failures.push(format!("{}: rotation worse than the paper preset's", f.name));
         }
-        // Item 2: within 2 % of the best.
+        // Item 2: within 2 % of the best (the helical configurations among them).
         if auto.rotation_deg > MARGIN * best_r {
             failures.push(format!("{}: rotation {} vs best {best_r}", f.name, auto.rotation_deg));
         }
         if auto.translation > MARGIN * best_t {
             failures.push(format!("{}: translation {} vs best {best_t}", f.name, auto.translation));
-        }
-        let gap = HELICAL_GAP.iter().any(|g| g.0 == f.name);
-        if auto.translation > MARGIN * best_helical && !gap {
-            failures.push(format!("{}: translation {} vs best helical {best_helical}", f.name, auto.translation));
-        }
-        if gap && auto.translation <= MARGIN * best_helical {
-            failures.push(format!("{}: the helical gap closed: remove it from HELICAL_GAP", f.name));
         }
     }
     assert!(failures.is_empty(), "{failures:#?}");

@@ -126,6 +126,7 @@ mod parallel;
 pub mod registration;
 mod rotation_c2;
 pub mod rounded;
+mod rounded_screw;
 pub mod selection;
 mod series;
 pub mod slerp;

@@ -134,24 +134,32 @@ fn values_beyond_the_magnitude_limit_are_refused() {
     );
 }
 
-/// The screw path takes its velocities from one per key: the piecewise and rounded rules, which
-/// the curves handle themselves, are refused with the reason, not treated as another rule.
+/// The screw path with the piecewise rule is plain ScLERP between consecutive keys, and with
+/// the rounded rule it is ScLERP outside the corners (the middle half of every segment), beside
+/// any rotation curve: the body origin's path does not depend on the rotation mode.
 #[test]
-fn the_screw_path_refuses_piecewise_and_rounded_tangents() {
-    let times = [0.0, 1.0, 2.0, 3.0];
-    let keys: Vec<Isometry3<f64>> =
-        times.iter().map(|&t| Isometry3::new(Vector3::new(t, t * t, 0.0), Vector3::new(0.0, 0.0, 0.3 * t))).collect();
-    for tangents in [kinspline::Tangents::CHORD, kinspline::Tangents::ROUNDED] {
-        let o =
-            SplineOptions { translation_tangents: tangents, ..kinspline::selection::screw_path(SplineOptions::c2()) };
-        match KinematicSpline::new(&times, &keys, &o) {
-            Err(Error::Unsupported(m)) => assert!(m.contains("screw path"), "{m}"),
-            other => panic!("{tangents:?}: {other:?}"),
+fn the_screw_path_with_piecewise_or_rounded_tangents_is_sclerp_between_the_corners() {
+    let times = [0.0, 1.0, 2.5, 3.0];
+    let keys: Vec<Isometry3<f64>> = times
+        .iter()
+        .map(|&t| Isometry3::new(Vector3::new(t, t * t, 0.0), Vector3::new(0.0, 0.2 * t, 0.3 * t)))
+        .collect();
+    for (tangents, corners) in [(kinspline::Tangents::CHORD, false), (kinspline::Tangents::ROUNDED, true)] {
+        for base in [SplineOptions::c2(), SplineOptions::time_aware()] {
+            let o = SplineOptions { translation_tangents: tangents, ..kinspline::selection::screw_path(base) };
+            let s = KinematicSpline::new(&times, &keys, &o).unwrap();
+            for i in 0..3 {
+                let (a, b) = (times[i], times[i + 1]);
+                for u in [0.0, 0.02, 0.3, 0.5, 0.7, 0.98, 1.0] {
+                    let want = kinspline::sclerp(&keys[i], &keys[i + 1], u).translation.vector;
+                    let got = s.pose(a + u * (b - a)).unwrap().translation.vector;
+                    let off = (got - want).norm();
+                    // In a corner (within an eighth of the shorter segment of an interior key) the
+                    // rounded path leaves the screw motion.
+                    let in_corner = corners && ((u == 0.02 && i > 0) || (u == 0.98 && i < 2));
+                    assert_eq!(off > 1e-9, in_corner, "{tangents:?} segment {i} at {u}: {off}");
+                }
+            }
         }
     }
-    let span = SplineOptions {
-        translation_tangents: kinspline::Tangents::span(0.0),
-        ..kinspline::selection::screw_path(SplineOptions::c2())
-    };
-    assert!(KinematicSpline::new(&times, &keys, &span).is_ok());
 }

@@ -419,7 +419,7 @@ fn helical_translation_depends_on_the_origin() {
 }
 
 #[test]
-fn screw_mode_is_invariant_to_the_body_frame() {
+fn screw_modes_are_invariant_to_the_body_frame() {
     let h =
         Isometry3::from_parts(Translation3::new(-7.0, 3.0, 55.0), UnitQuaternion::from_euler_angles(-0.3, 0.8, 0.1));
     let times = uneven_times();
@@ -433,13 +433,26 @@ fn screw_mode_is_invariant_to_the_body_frame() {
             assert!(r < 1e-9 && d < 1e-9, "at {t}: {r} {d}");
         }
     }
-    // ... which the direct translation is not.
-    let o = SplineOptions::c2();
-    let a = build(&times, &keys, &o);
-    let b = build(&times, &moved, &o);
-    let worst =
-        probes(&a).iter().map(|&t| pose_error(&(a.pose(t).unwrap() * h), &b.pose(t).unwrap()).1).fold(0.0, f64::max);
-    assert!(worst > 1e-6, "direct C2 depends on the body frame: {worst}");
+    // So is the rounded screw path with its own rounded rotation (the automatic choice's
+    // fallback where the keys cannot judge), and plain ScLERP.
+    for o in [kinspline::selection::rounded_screw(), kinspline::selection::screw_path(kinspline::selection::linear())] {
+        let a = build(&times, &keys, &o);
+        let b = build(&times, &moved, &o);
+        for t in probes(&a) {
+            let (r, d) = pose_error(&(a.pose(t).unwrap() * h), &b.pose(t).unwrap());
+            assert!(r < 1e-9 && d < 1e-9, "{o:?} at {t}: {r} {d}");
+        }
+    }
+    // ... which the direct translation is not, nor the plain straight line.
+    for o in [SplineOptions::c2(), kinspline::selection::rounded()] {
+        let a = build(&times, &keys, &o);
+        let b = build(&times, &moved, &o);
+        let worst = probes(&a)
+            .iter()
+            .map(|&t| pose_error(&(a.pose(t).unwrap() * h), &b.pose(t).unwrap()).1)
+            .fold(0.0, f64::max);
+        assert!(worst > 1e-6, "{o:?} depends on the body frame: {worst}");
+    }
 }
 
 /// The helical translation is built from the motions relative to the reference, which a change

@@ -72,6 +72,33 @@ pub fn rounded() -> SplineOptions {
     SplineOptions { rotation_tangents: t, translation_tangents: t, ..SplineOptions::time_aware() }
 }
 
+/// [`rounded`] with the body origin along the screw motion between consecutive poses, its
+/// corners rounded alike ([`TranslationMode::ScrewPath`] with
+/// [`TangentRule::Rounded`](crate::TangentRule::Rounded), `crate::rounded_screw`): with the
+/// rounded rotation, which it shares, the pose is piecewise ScLERP with rounded corners, plain
+/// interpolation on SE(3). It is what the automatic choice falls back to where too few left-out
+/// keys test the curve inside a segment ([`Choice::segments_untested`](super::Choice)): the keys
+/// cannot judge any curve there, and of the two plain interpolations this one does not depend on
+/// which body point is the origin (straight-line interpolation of the origin does: the screw
+/// path of every body point is the same motion), and it carries an origin that turns about a
+/// remote joint on its arc, where the straight line cuts the chord (the paper's point about the
+/// helical axis, Eq. 1 and 2, taken between consecutive poses). Measured on the CT-like series
+/// of 56 fresh seed sets (`families seeds 6 90000` … `200000`, step 2000; 1008 instances): the
+/// default's translation 2.7 % better than with the straight line (geometric mean), more than
+/// 0.5 % better at 676 and more than 0.5 % worse at 10 (at most 1.019× slerp + linear); nothing
+/// else changed. With 1 mm noise on the origins and a joint centre drifting 3 mm per scan
+/// (30 seeds, a scratch variant of the generator), piecewise ScLERP predicted the left-out scans'
+/// origins as well as the straight line did (geometric mean of the ratio 0.998, the worst 1.026
+/// of 90); without them, 0.974.
+/// It is not a candidate of the scores: offered to leave-one-out in place of [`rounded`], it
+/// won at the four keys of `few-keys-4` and was up to 2.4× behind the C² spline chosen before,
+/// and on `noisy-dense` (an origin noisier than its rotation) it lost to the splines clearly more
+/// often than the straight line, which left four more instances more than 2 % behind slerp +
+/// linear.
+pub fn rounded_screw() -> SplineOptions {
+    screw_path(rounded())
+}
+
 /// The paper's rotation made C¹ in the real parameter: Shoemake's tangent directions with the
 /// spacing adjustment ([`TangentRule::Bisect`](crate::TangentRule::Bisect)), equal to the
 /// paper's rotation on evenly spaced keys; the body origin by time-aware Catmull–Rom.

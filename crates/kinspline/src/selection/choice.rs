@@ -32,7 +32,8 @@ pub struct Choice {
     /// near-repeated pairs, predicted from their twins: fewer than
     /// [`MIN_SEGMENT_FOLDS`](super::untested_segments::MIN_SEGMENT_FOLDS), or fewer than
     /// [`FEW_FOLDS`] and no more than the twins' folds), so both parts are plain interpolation
-    /// (`rounded`) whatever the scores ([`choose_explained`]).
+    /// (`rounded`, the body origin along the screw motion between consecutive poses:
+    /// [`rounded_screw`](super::rounded_screw)) whatever the scores ([`choose_explained`]).
     pub segments_untested: bool,
     /// Number of left-out keys that tested the curve inside a segment (not beside a twin); 0
     /// for left-out runs and without cross-validation.
@@ -94,7 +95,8 @@ pub fn choose_for(
 /// are combined into one configuration (not-a-knot ends for its C² parts). When too few left-out
 /// keys test a segment's inside (the others are members of near-repeated pairs,
 /// `untested_segments::too_few_test_segments`, [`Choice::segments_untested`]), both parts are plain
-/// interpolation (`rounded`).
+/// interpolation (`rounded`), the body origin along the screw motion between consecutive poses
+/// ([`rounded_screw`](super::rounded_screw)).
 pub fn choose_explained(times: &[f64], poses: &[Isometry3<f64>], closure: crate::Closure) -> Result<Choice, Error> {
     choose_with(times, poses, closure, 1)
 }
@@ -145,7 +147,9 @@ fn choose_with(times: &[f64], poses: &[Isometry3<f64>], closure: crate::Closure,
         score.is_some_and(|s| !ok(&s.excursion)) && scores.iter().any(|s| ok(&s.excursion))
     };
     let get = |n: &str| c.iter().find(|x| x.0 == n).map(|x| x.1).expect("a scored candidate");
-    let options = combined(&get(r), &get(t));
+    // Where the keys cannot judge, the origin follows the screw motion between the poses.
+    let to = if segments_untested { rounded_screw() } else { get(t) };
+    let options = combined(&get(r), &to);
     Ok(Choice {
         name: name_of(r, t, &options),
         options,
@@ -239,6 +243,8 @@ fn name_of(r: &'static str, t: &'static str, options: &SplineOptions) -> String 
     };
     let translation_part = if options.translation_spline == TranslationSpline::Cubic {
         "cubic"
+    } else if t == PLAIN && options.translation == TranslationMode::ScrewPath {
+        "rounded-screw"
     } else if options.translation == TranslationMode::ScrewPath {
         t
     } else if t == PLAIN {

@@ -36,7 +36,8 @@ mod keys_spacing;
 mod untested_segments;
 
 pub use candidates::{
-    auto_candidates, candidates, linear, robust, rounded, screw_path, shoemake, time_aware_cubic, SCREW_PATH,
+    auto_candidates, candidates, linear, robust, rounded, rounded_screw, screw_path, shoemake, time_aware_cubic,
+    SCREW_PATH,
 };
 pub use choice::{choose, choose_explained, choose_for, choose_for_gaps, Choice};
 pub use clear_win::{wins_clearly, CLEAR_WIN, FEW_FOLDS};

@@ -220,7 +220,7 @@ fn twins_at_both_ends_of_one_long_segment_give_plain_interpolation() {
     assert!(c.segments_untested, "{c:?}");
     assert_eq!(
         (c.rotation_from, c.translation_from, c.name.as_str()),
-        ("rounded", "rounded", "rounded-slerp+rounded-linear")
+        ("rounded", "rounded", "rounded-slerp+rounded-screw")
     );
     // The rule decides: the scores alone would take another rotation.
     let r = pick(&c.scores, |s| (s.rotation, &s.rotation_folds), Excursion::rotation_ok, false).unwrap();
@@ -239,7 +239,7 @@ fn twins_outnumbering_the_folds_inside_segments_give_plain_interpolation() {
     let c = choose_explained(&scans, &poses_at(&scans), crate::Closure::Open).unwrap();
     assert_eq!((c.folds, c.segment_folds), (6, 2), "{c:?}");
     assert!(c.segments_untested, "{c:?}");
-    assert_eq!(c.name, "rounded-slerp+rounded-linear");
+    assert_eq!(c.name, "rounded-slerp+rounded-screw");
     // Three more scans away from the pairs: five test a segment against four beside a twin.
     let more = [-34.0, -27.0, -20.0, -10.0, -0.2, 0.2, 11.2, 11.6, 23.0, 29.0, 35.1];
     let c = choose_explained(&more, &poses_at(&more), crate::Closure::Open).unwrap();

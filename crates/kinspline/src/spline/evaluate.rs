@@ -83,6 +83,11 @@ impl KinematicSpline {
                 let (_, xu) = TranslationCurve::screw_path_jet(c, i, u);
                 bezier::screw_jet2(&c[i], u).a * (du * du) + xu * ddu
             }
+            TranslationCurve::RoundedScrew(c) => {
+                let (u, du, ddu) = self.retime2(i, s);
+                let (_, xu, xuu) = c.jet2(i, u);
+                xuu * (du * du) + xu * ddu
+            }
             TranslationCurve::Screw => unreachable!("the screw rotation carries it"),
         };
         Some(Acceleration { angular: per_time(alpha), linear: Some(per_time(linear)) })
@@ -109,6 +114,10 @@ impl KinematicSpline {
                     TranslationCurve::Helical(curve) => curve.value_and_rate(&q, &(q * w), i, s, u, du),
                     TranslationCurve::ScrewPath(c) => {
                         let (x, xu) = TranslationCurve::screw_path_jet(c, i, u);
+                        (x, xu * du)
+                    }
+                    TranslationCurve::RoundedScrew(c) => {
+                        let (x, xu, _) = c.jet2(i, u);
                         (x, xu * du)
                     }
                     TranslationCurve::Screw => unreachable!(),
@@ -183,6 +192,7 @@ impl KinematicSpline {
             TranslationCurve::Direct(curve) => curve.value(i, u),
             TranslationCurve::Helical(curve) => curve.value(q, i, s, u),
             TranslationCurve::ScrewPath(c) => bezier::screw_value(&c[i], u).translation.vector,
+            TranslationCurve::RoundedScrew(c) => c.value(i, u),
             TranslationCurve::Screw => unreachable!(),
         }
     }
@@ -215,6 +225,14 @@ impl KinematicSpline {
                 let mut d = Vecs { x: [0.0; L], y: [0.0; L], z: [0.0; L] };
                 for (l, &ul) in u.iter().enumerate() {
                     let p = bezier::screw_value(&c[i], ul).translation.vector;
+                    (d.x[l], d.y[l], d.z[l]) = (p.x, p.y, p.z);
+                }
+                d
+            }
+            TranslationCurve::RoundedScrew(c) => {
+                let mut d = Vecs { x: [0.0; L], y: [0.0; L], z: [0.0; L] };
+                for (l, &ul) in u.iter().enumerate() {
+                    let p = c.value(i, ul);
                     (d.x[l], d.y[l], d.z[l]) = (p.x, p.y, p.z);
                 }
                 d

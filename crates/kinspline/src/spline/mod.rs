@@ -35,10 +35,12 @@ mod translation;
 pub(crate) use keys::check_keys;
 pub use keys::{CLOSING_TOLERANCE, HALF_TURN_TOLERANCE, STATIONARY_ANGLE, UNIT_NORM_TOLERANCE};
 
+use crate::rounded_screw::RoundedScrew;
+use crate::TangentRule;
 use keys::Keys;
 use plan::Plan;
 use retiming::Retiming;
-use rotation::{rotation_curve, screw_controls, RotationCurve};
+use rotation::{rotation_curve, screw_controls, still_poses, RotationCurve};
 use translation::{direct_translation, TranslationCurve};
 
 /// A pose of the interpolated motion with its first derivatives, in units per unit of the
@@ -129,6 +131,17 @@ impl KinematicSpline {
             (TranslationMode::Helical, _) => {
                 let references = options.reference.poses_among(poses)?;
                 TranslationCurve::Helical(spline.helical_translation(&references, &spacing, &plan)?)
+            }
+            (TranslationMode::ScrewPath, _)
+                if matches!(options.translation_tangents.rule, TangentRule::Chord | TangentRule::Rounded) =>
+            {
+                TranslationCurve::RoundedScrew(RoundedScrew::new(
+                    &spline.keys,
+                    &spacing,
+                    options.translation_tangents.rule == TangentRule::Rounded,
+                    plan.closed,
+                    &still_poses(&spline.keys, &keys.still_rotation),
+                ))
             }
             (TranslationMode::ScrewPath, _) => TranslationCurve::ScrewPath(screw_controls(
                 &spline.keys,

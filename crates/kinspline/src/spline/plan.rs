@@ -6,7 +6,7 @@ use std::borrow::Cow;
 
 use crate::hermite::Order;
 use crate::options::{RotationMode, SplineOptions, TranslationMode, TranslationSpline};
-use crate::tangents::{EndCondition, TangentRule};
+use crate::tangents::EndCondition;
 use crate::Error;
 
 /// How each part of the spline is built.
@@ -49,11 +49,6 @@ impl<'k> Plan<'k> {
         }
         if options.translation == TranslationMode::Screw && options.rotation == RotationMode::C2 {
             return Err(Error::Unsupported("the screw mode with the C² rotation mode"));
-        }
-        if options.translation == TranslationMode::ScrewPath
-            && matches!(options.translation_tangents.rule, TangentRule::Chord | TangentRule::Rounded)
-        {
-            return Err(Error::Unsupported("the screw path with piecewise or rounded tangents"));
         }
         let two_keys = n == 1;
         let ends = if two_keys { EndCondition::Reflect } else { options.ends };

@@ -160,6 +160,17 @@ fn bisect_controls(q: &[UnitQuaternion<f64>], dt: &[f64], closed: bool, still: &
     c
 }
 
+/// Per segment, whether its two poses are the same: the rotation still (`still_rotation`) and the
+/// origins identical to rounding ([`STATIONARY_RELATIVE_DISTANCE`]).
+pub(super) fn still_poses(keys: &[Isometry3<f64>], still_rotation: &[bool]) -> Vec<bool> {
+    (0..keys.len() - 1)
+        .map(|i| {
+            let (a, b) = (keys[i].translation.vector, keys[i + 1].translation.vector);
+            still_rotation[i] && (b - a).norm() <= STATIONARY_RELATIVE_DISTANCE * a.norm().max(b.norm()).max(1.0)
+        })
+        .collect()
+}
+
 /// Screw controls: the same Catmull–Rom construction in the tangent space of SE(3),
 /// `aᵢ = exp(hᵢ ξᵢ/3) Xᵢ`, `bᵢ = exp(−hᵢ₋₁ ξᵢ/3) Xᵢ`, chords `log(Xᵢ₊₁ Xᵢ⁻¹)/hᵢ`, the velocities
 /// `ξᵢ` by the tangent rule `tangents` (the screw mode's is the time-aware Catmull–Rom).
@@ -173,12 +184,7 @@ pub(super) fn screw_controls(
 ) -> Vec<[Isometry3<f64>; 4]> {
     let n = h.len();
     let chords: Vec<Vector6<f64>> = (0..n).map(|i| se3_log(&(keys[i + 1] * keys[i].inverse())) / h[i]).collect();
-    let still: Vec<bool> = (0..n)
-        .map(|i| {
-            let (a, b) = (keys[i].translation.vector, keys[i + 1].translation.vector);
-            still_rotation[i] && (b - a).norm() <= STATIONARY_RELATIVE_DISTANCE * a.norm().max(b.norm()).max(1.0)
-        })
-        .collect();
+    let still = still_poses(keys, still_rotation);
     let v = velocities_with(|i| chords[i], h, closed, &still, Vector6::zeros(), tangents);
     let mut c: Vec<[Isometry3<f64>; 4]> = (0..n)
         .map(|i| {

@@ -11,6 +11,7 @@ use crate::helical_axis::Anchor;
 use crate::helical_curve::{HelicalCurve, Layout};
 use crate::hermite::VectorCurve;
 use crate::kernels::{Quats, Vecs};
+use crate::rounded_screw::RoundedScrew;
 use crate::Error;
 
 /// The helical translation: the paper's, relative to one reference, or the mean of the curves
@@ -104,6 +105,9 @@ pub(super) enum TranslationCurve {
     /// The origin's path of a screw curve of its own ([`crate::TranslationMode::ScrewPath`]):
     /// the four SE(3) controls per segment.
     ScrewPath(Vec<[Isometry3<f64>; 4]>),
+    /// The screw path with piecewise or rounded tangents: piecewise ScLERP, with rounded
+    /// corners or none ([`crate::rounded_screw`]).
+    RoundedScrew(RoundedScrew),
 }
 
 impl TranslationCurve {

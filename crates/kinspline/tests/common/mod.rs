@@ -91,6 +91,9 @@ pub fn open_modes() -> Vec<(&'static str, SplineOptions)> {
         ("screw-uniform", SplineOptions { rotation: RotationMode::Shoemake, ..SplineOptions::screw() }),
         ("c2-screw-path", kinspline::selection::screw_path(SplineOptions::c2())),
         ("time-aware-screw-path", kinspline::selection::screw_path(ta)),
+        ("rounded-screw", kinspline::selection::rounded_screw()),
+        ("linear-screw", kinspline::selection::screw_path(kinspline::selection::linear())),
+        ("rounded-screw-synchronised", SplineOptions { synchronisation: cum, ..kinspline::selection::rounded_screw() }),
         (
             "robust-screw-path-synchronised",
             SplineOptions {
@@ -121,6 +124,7 @@ pub fn closed_modes(period: f64) -> Vec<(&'static str, SplineOptions)> {
             "closed-screw-path",
             SplineOptions { closure, ..kinspline::selection::screw_path(SplineOptions::time_aware()) },
         ),
+        ("closed-rounded-screw", SplineOptions { closure, ..kinspline::selection::rounded_screw() }),
         (
             "closed-helical",
             SplineOptions { closure, translation: TranslationMode::Helical, ..SplineOptions::time_aware() },
