@@ -90,6 +90,16 @@ pub(crate) fn corner<const D: usize>(
     (tau * (w_in + delta * g), w_in + delta * (g + tau * g1), delta * (2.0 * g1 + tau * g2))
 }
 
+/// The per-segment rates before and after key `k`, wrapping around on a closed curve (key `0`
+/// takes the last segment's as its rate before, key `n` the first's as its rate after).
+#[inline]
+pub(crate) fn rates_around<T: Copy>(rates: &[T], k: usize) -> (T, T) {
+    let n = rates.len();
+    let before = if k == 0 { rates[n - 1] } else { rates[k - 1] };
+    let after = if k == n { rates[0] } else { rates[k] };
+    (before, after)
+}
+
 /// Where parameter `s ∈ [0, 1]` of segment `i` (spacing `h`) lies: in the corner of its first
 /// key (`τ = s h`), of its last key (`τ = (s − 1) h`), or on the chord, given the half-widths of
 /// the two corners.
@@ -156,12 +166,9 @@ impl RoundedRotation {
         RoundedRotation { keys: keys.to_vec(), rates, h: h.to_vec(), extents }
     }
 
-    /// The rates before and after key `k` (wrapping around on a closed curve).
+    /// The rates before and after key `k` ([`rates_around`]).
     fn rates_at(&self, k: usize) -> (Vector3<f64>, Vector3<f64>) {
-        let n = self.rates.len();
-        let before = if k == 0 { self.rates[n - 1] } else { self.rates[k - 1] };
-        let after = if k == n { self.rates[0] } else { self.rates[k] };
-        (before, after)
+        rates_around(&self.rates, k)
     }
 
     /// Where `s` of segment `i` lies: on the chord, or in the corner of a key with the rates

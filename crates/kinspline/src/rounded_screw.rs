@@ -26,7 +26,7 @@
 use nalgebra::{Isometry3, Vector3, Vector6};
 
 use crate::lie::{left_jacobian, left_jacobian_derivative, left_jacobian_second_derivative_along, se3_log};
-use crate::rounded::{corner, corner_extents, place, Extent, Place};
+use crate::rounded::{corner, corner_extents, place, rates_around, Extent, Place};
 
 /// The body origin's path of a screw motion with rounded corners (or none).
 #[derive(Clone, Debug)]
@@ -53,14 +53,6 @@ impl RoundedScrew {
         RoundedScrew { keys: keys.to_vec(), rates, h: h.to_vec(), extents }
     }
 
-    /// The twists before and after key `k` (wrapping around on a closed curve).
-    fn rates_at(&self, k: usize) -> (Vector6<f64>, Vector6<f64>) {
-        let n = self.rates.len();
-        let before = if k == 0 { self.rates[n - 1] } else { self.rates[k - 1] };
-        let after = if k == n { self.rates[0] } else { self.rates[k] };
-        (before, after)
-    }
-
     /// The key that `s` of segment `i` is measured from, and the offset from it with its
     /// derivatives in `τ`: on the chord `τ ξᵢ` from the nearer key, in a corner
     /// [`corner`]'s.
@@ -70,11 +62,11 @@ impl RoundedScrew {
         match place(s, self.h[i], self.extents[i].1, self.extents[i + 1].0) {
             Place::Chord { from_end, tau } => (i + usize::from(from_end), (self.rates[i] * tau, self.rates[i], zero)),
             Place::Start(tau) => {
-                let (w_in, w_out) = self.rates_at(i);
+                let (w_in, w_out) = rates_around(&self.rates, i);
                 (i, corner(tau, self.extents[i], &w_in, &w_out))
             }
             Place::End(tau) => {
-                let (w_in, w_out) = self.rates_at(i + 1);
+                let (w_in, w_out) = rates_around(&self.rates, i + 1);
                 (i + 1, corner(tau, self.extents[i + 1], &w_in, &w_out))
             }
         }
