@@ -53,8 +53,10 @@ fn worst_step(spline: &KinematicSpline) -> (f64, f64) {
     let floor = 1e-9 * scale;
     let mut worst = (0.0, f64::NAN);
     for i in 0..spline.segments() {
-        let ts: Vec<f64> =
-            (0..=PER_SEGMENT).map(|j| k[i] + (k[i + 1] - k[i]) * j as f64 / PER_SEGMENT as f64).collect();
+        // The last sample is the knot itself: `k[i] + (k[i + 1] − k[i])` can round past it.
+        let ts: Vec<f64> = (0..=PER_SEGMENT)
+            .map(|j| (k[i] + (k[i + 1] - k[i]) * j as f64 / PER_SEGMENT as f64).min(k[i + 1]))
+            .collect();
         let samples = spline.samples(&ts).unwrap();
         for (j, w) in samples.windows(2).enumerate() {
             let step = (w[1].pose.translation.vector - w[0].pose.translation.vector).norm();

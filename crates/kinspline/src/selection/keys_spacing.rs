@@ -6,7 +6,7 @@ use nalgebra::Isometry3;
 
 use super::candidates::{PLAIN, SCREW_PATH};
 use super::clear_win::{mean_and_variance, wins_clearly, FEW_FOLDS};
-use super::cross_validation::{score_of, score_runs, spread, Score, CV_FOLDS};
+use super::cross_validation::{folds, score_of, score_runs, spread, Score, CV_FOLDS};
 use crate::options::SplineOptions;
 use crate::Error;
 
@@ -22,8 +22,8 @@ pub const MID_SEGMENT_BIAS: f64 = 0.25;
 /// ([`MID_SEGMENT_BIAS`]): `(1/3)(2/3)(3h)²` against `(1/2)(1/2)(2h)²`.
 const PAIR_BIAS: f64 = 2.0;
 
-/// Whether plain interpolation (`rounded`) predicts better than a candidate at the keys' own
-/// spacing, which leave-one-out cannot test: it leaves out a key halfway across twice the
+/// A candidate's advantage over plain interpolation (`rounded`) at the keys' own spacing, which
+/// leave-one-out cannot test: it leaves out a key halfway across twice the
 /// spacing, where plain interpolation's bias (`u(1 − u) s²`) is four times what it is
 /// mid-segment. The advantage `d` of a candidate over plain interpolation (plain's mean error
 /// minus its) is measured with one key left out (`one`) and with two consecutive keys left out
@@ -36,13 +36,8 @@ const PAIR_BIAS: f64 = 2.0;
 /// extrapolation negative: at the keys' spacing plain interpolation is the better predictor
 /// (`noisy-dense`, fresh seeds: the body origin's Catmull–Rom 4–5 % behind it, chosen from a
 /// 0.5–1.8 standard-error win at doubled spacing). On smooth motion `d` grows as plain
-/// interpolation's bias and stays positive.
-pub(super) fn plain_wins_at_the_keys_spacing(one: f64, two: f64) -> bool {
-    at_the_keys_spacing(one, two) < 0.0
-}
-
-/// The extrapolation of [`plain_wins_at_the_keys_spacing`]: `d(¼)` from `d₁` and `d₂`.
-fn at_the_keys_spacing(one: f64, two: f64) -> f64 {
+/// interpolation's bias and stays positive. Plain interpolation wins where this is negative.
+pub(super) fn at_the_keys_spacing(one: f64, two: f64) -> f64 {
     one - (1.0 - MID_SEGMENT_BIAS) / (PAIR_BIAS - 1.0) * (two - one)
 }
 
@@ -70,7 +65,7 @@ pub const SCATTER_GROWTH: f64 = 1.5;
 
 /// Whether a part's advantage over plain interpolation, per fold with one key left out (`one`)
 /// and with two (`two`), extrapolated to mid-segment at the keys' spacing
-/// ([`plain_wins_at_the_keys_spacing`]), exceeds `margin` standard errors (the two sets of
+/// ([`at_the_keys_spacing`]), exceeds `margin` standard errors (the two sets of
 /// folds taken as independent).
 pub(super) fn wins_at_the_keys_spacing(one: &[f64], two: &[f64], margin: f64) -> bool {
     if one.is_empty() || two.is_empty() {
@@ -84,7 +79,7 @@ pub(super) fn wins_at_the_keys_spacing(one: &[f64], two: &[f64], margin: f64) ->
 }
 
 /// The parts `(r, t)` of a choice, each replaced by plain interpolation (`rounded`) where it
-/// does not keep its lead at the keys' own spacing ([`plain_wins_at_the_keys_spacing`], with a
+/// does not keep its lead at the keys' own spacing ([`at_the_keys_spacing`], with a
 /// margin where the keys' scatter dominates: [`holds_against_plain`]). Needs
 /// [`FEW_FOLDS`] left-out keys: below that the rule the choice already applies to few folds
 /// (the robust family unless a clear win) is all the scores support, and an extrapolation from
@@ -137,7 +132,7 @@ fn holds_against_plain(plain_one: &[f64], one: &[f64], plain_two: &[f64], two: &
 
 /// The candidates named in `names` scored with runs of two consecutive keys left out, at most
 /// [`CV_FOLDS`] runs spread over the interior: the second spacing of the extrapolation to the
-/// keys' own ([`plain_wins_at_the_keys_spacing`]).
+/// keys' own ([`at_the_keys_spacing`]).
 fn score_pairs(
     times: &[f64],
     poses: &[Isometry3<f64>],
@@ -146,16 +141,72 @@ fn score_pairs(
 ) -> Result<Vec<Score>, Error> {
     let named: Vec<(&'static str, SplineOptions)> =
         candidates.iter().filter(|x| names.contains(&x.0)).cloned().collect();
-    let firsts = spread(&(1..times.len() - 2).collect::<Vec<_>>(), CV_FOLDS);
-    score_runs(times, poses, &named, 2, &firsts)
+    score_runs(times, poses, &named, 2, &pair_firsts(times.len()))
+}
+
+/// The first keys of the runs of two that [`score_pairs`] leaves out.
+fn pair_firsts(n: usize) -> Vec<usize> {
+    spread(&(1..n - 2).collect::<Vec<_>>(), CV_FOLDS)
+}
+
+/// Plain interpolation's bias factor `u(1 − u) s²` (the chord's error under curvature is it times
+/// half the curvature, [`MID_SEGMENT_BIAS`]) at each left-out key of leave-one-out
+/// (`(tⱼ − tⱼ₋₁)(tⱼ₊₁ − tⱼ)`) and, averaged over the run's two keys, at each run of two
+/// ([`pair_firsts`]: `(tₖ − tⱼ₋₁)(tⱼ₊₂ − tₖ)` for `k = j, j + 1`), and its mean at the keys' own
+/// spacing, mid-segment (`hᵢ²/4`), over the keys' range (each segment weighted by its length, as
+/// frames or queries spread evenly in time fall in it). With even spacing `h` these are `h²`,
+/// `2h²` and `h²/4`: [`MID_SEGMENT_BIAS`] and `PAIR_BIAS`.
+fn bias_factors(times: &[f64]) -> (Vec<f64>, Vec<f64>, f64) {
+    let n = times.len();
+    let one = folds(n, 1).into_iter().map(|j| (times[j] - times[j - 1]) * (times[j + 1] - times[j])).collect();
+    let two = pair_firsts(n)
+        .into_iter()
+        .map(|j| {
+            let (a, b) = (times[j - 1], times[j + 2]);
+            ((times[j] - a) * (b - times[j]) + (times[j + 1] - a) * (b - times[j + 1])) / 2.0
+        })
+        .collect();
+    let h: Vec<f64> = times.windows(2).map(|w| w[1] - w[0]).collect();
+    let own = h.iter().map(|h| h * h * h / 4.0).sum::<f64>() / h.iter().sum::<f64>();
+    (one, two, own)
+}
+
+/// The advantage `d` of one curve over another (per fold, with one key left out and with two)
+/// as a straight line in plain interpolation's bias factor ([`bias_factors`]), fitted by least
+/// squares over every fold and evaluated at the keys' own spacing: the extrapolation of
+/// [`at_the_keys_spacing`] with each fold at its own spacing. With even spacing the
+/// folds take two bias factors only, the line goes through the two means, and this is that
+/// extrapolation exactly; with uneven spacing the long intervals, where the bias is largest,
+/// weigh in both the fit and the target as they do in the error between the keys.
+pub(super) fn advantage_at_the_keys_spacing(times: &[f64], one: &[f64], two: &[f64]) -> f64 {
+    let (b_one, b_two, own) = bias_factors(times);
+    let points: Vec<(f64, f64)> = b_one.iter().zip(one).chain(b_two.iter().zip(two)).map(|(&b, &d)| (b, d)).collect();
+    let k = points.len() as f64;
+    let (mb, md) = (points.iter().map(|p| p.0).sum::<f64>() / k, points.iter().map(|p| p.1).sum::<f64>() / k);
+    let sbb: f64 = points.iter().map(|p| (p.0 - mb).powi(2)).sum();
+    let sbd: f64 = points.iter().map(|p| (p.0 - mb) * (p.1 - md)).sum();
+    let slope = if sbb > 0.0 { sbd / sbb } else { 0.0 };
+    md + slope * (own - mb)
 }
 
 /// Whether the screw path, best by leave-one-out, replaces `other`, the translation chosen
 /// without it: only where `other` is a spline (not plain interpolation), the screw path beats it
 /// clearly at the left-out keys ([`wins_clearly`]), and it also beats it at the keys' own
-/// spacing: their difference measured with
-/// one key and with two consecutive keys left out, extrapolated to mid-segment at the keys'
-/// spacing as for plain interpolation ([`plain_wins_at_the_keys_spacing`]). Where the motion is
+/// spacing: their difference per fold, with one key and with two consecutive keys left out,
+/// fitted as a line in plain interpolation's bias factor and evaluated at the keys' own spacing
+/// (`advantage_at_the_keys_spacing`; with even spacing the extrapolation of
+/// [`at_the_keys_spacing`] exactly). Each fold at its own spacing matters where the
+/// spacing is heavy-tailed: the error between the keys is then dominated by the long intervals,
+/// whose bias factor the target carries (on `heavy-tailed-jitter` about half the left-out keys'
+/// mean, against a quarter with even spacing), where the screw path's arc
+/// helps most. With the two means alone the screw path was refused on half of the fresh
+/// `heavy-tailed-jitter` instances where leave-one-out had it best by a clear margin. Measured
+/// with `families seeds 6 FIRST` on 56 sets (90000–200000, step 2000): `heavy-tailed-jitter`
+/// within 2 % of the best fixed translation at 191 → 255 of 336 instances, more than 25 % behind
+/// it at 31 → 9 (geometric mean of the ratio 1.064 → 1.030; 93 instances better by more than
+/// 0.5 %, 25 worse, by up to 1.57×: the fit decides on noisy folds either way); `long-gaps`
+/// 212 → 309 within 2 % (1.018 → 1.004; 167 better, 13 worse, by at most 2.1 %); no other
+/// family changed. Where the motion is
 /// a rotation about a remote axis the screw path's advantage is the chord's sagitta, which grows
 /// as the square of the spacing like plain interpolation's bias; where it is not, its error from
 /// coupling the origin to the rotation grows with the spacing too, and leave-one-out at doubled
@@ -182,10 +233,11 @@ pub(super) fn screw_path_refines(
         return Ok(false);
     }
     let two = score_pairs(times, poses, candidates, &[SCREW_PATH, other])?;
+    let diff = |a: &Score, b: &Score| -> Vec<f64> {
+        a.translation_folds.iter().zip(&b.translation_folds).map(|(a, b)| a - b).collect()
+    };
     Ok(match (score_of(&two, SCREW_PATH), score_of(&two, other)) {
-        (Some(a2), Some(o2)) => {
-            !plain_wins_at_the_keys_spacing(o.translation - screw.translation, o2.translation - a2.translation)
-        }
+        (Some(a2), Some(o2)) => advantage_at_the_keys_spacing(times, &diff(o, screw), &diff(o2, a2)) >= 0.0,
         _ => true,
     })
 }

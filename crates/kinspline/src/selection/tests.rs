@@ -74,15 +74,52 @@ fn a_spline_must_win_clearly_at_the_keys_spacing_only_by_the_margin_asked() {
 fn plain_interpolation_wins_at_the_keys_spacing_when_its_deficit_is_noise() {
     // Smooth motion: the spline's advantage grows as plain interpolation's bias, twice as
     // large with two keys left out; at the keys' own spacing it is a quarter: still ahead.
-    assert!(!plain_wins_at_the_keys_spacing(1.0, 2.0));
+    assert!(at_the_keys_spacing(1.0, 2.0) >= 0.0);
     // Noisy keys: plain interpolation amplifies the noise less (a constant −0.3) and its
     // bias costs 0.4 per unit: 0.1 ahead at one left out, 0.5 at two, −0.2 mid-segment.
-    assert!(plain_wins_at_the_keys_spacing(0.1, 0.5));
+    assert!(at_the_keys_spacing(0.1, 0.5) < 0.0);
     // Plain interpolation already better at one key left out stays better.
-    assert!(plain_wins_at_the_keys_spacing(-0.1, -0.05));
+    assert!(at_the_keys_spacing(-0.1, -0.05) < 0.0);
     // The break-even: d₁ = ¾ (d₂ − d₁).
-    assert!(!plain_wins_at_the_keys_spacing(0.3, 0.7 - 1e-9));
-    assert!(plain_wins_at_the_keys_spacing(0.3, 0.7 + 1e-9));
+    assert!(at_the_keys_spacing(0.3, 0.7 - 1e-9) >= 0.0);
+    assert!(at_the_keys_spacing(0.3, 0.7 + 1e-9) < 0.0);
+}
+
+#[test]
+fn the_fit_over_the_folds_is_the_extrapolation_with_even_spacing_and_weighs_long_intervals() {
+    // Even spacing: every left-out key has the bias factor h², every run of two 2h², and the
+    // line through the two means gives the extrapolation of the means exactly.
+    let even: Vec<f64> = (0..40).map(|i| i as f64 * 0.5).collect();
+    let one: Vec<f64> = (0..38).map(|j| 0.3 + 0.01 * ((j * 7) % 5) as f64).collect();
+    let two: Vec<f64> = (0..37).map(|j| 0.7 - 0.02 * ((j * 3) % 4) as f64).collect();
+    let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
+    let fit = advantage_at_the_keys_spacing(&even, &one, &two);
+    assert!((fit - at_the_keys_spacing(mean(&one), mean(&two))).abs() < 1e-12, "{fit}");
+    // One long interval among short ones: the advantage of the folds across it (large bias
+    // factor) carries the target, which the long interval's share of the range sets; a
+    // candidate ahead only across long intervals keeps a positive advantage there, where the
+    // two means alone extrapolate to a negative one.
+    let mut times: Vec<f64> = (0..40).map(|i| i as f64).collect();
+    for t in times.iter_mut().skip(20) {
+        *t += 30.0;
+    }
+    let (b_one, b_two): (Vec<f64>, Vec<f64>) = (
+        (1..39).map(|j| (times[j] - times[j - 1]) * (times[j + 1] - times[j])).collect(),
+        (1..38)
+            .map(|j| {
+                let (a, b) = (times[j - 1], times[j + 2]);
+                ((times[j] - a) * (b - times[j]) + (times[j + 1] - a) * (b - times[j + 1])) / 2.0
+            })
+            .collect(),
+    );
+    let d = |b: &f64| -0.05 + 0.01 * b;
+    let (one, two): (Vec<f64>, Vec<f64>) = (b_one.iter().map(d).collect(), b_two.iter().map(d).collect());
+    assert!(at_the_keys_spacing(mean(&one), mean(&two)) < 0.0);
+    let fit = advantage_at_the_keys_spacing(&times, &one, &two);
+    // The exact line evaluated at the range's mean mid-segment factor: (38·1/4 + 31³/4)/69.
+    let own = (38.0 * 0.25 + 31f64.powi(3) / 4.0) / 69.0;
+    assert!((fit - d(&own)).abs() < 1e-9, "{fit} vs {}", d(&own));
+    assert!(fit > 0.0);
 }
 
 #[test]
