@@ -195,25 +195,25 @@ pub(super) fn advantage_at_the_keys_spacing(times: &[f64], one: &[f64], two: &[f
 /// spacing: their difference per fold, with one key and with two consecutive keys left out,
 /// fitted as a line in plain interpolation's bias factor and evaluated at the keys' own spacing
 /// (`advantage_at_the_keys_spacing`; with even spacing the extrapolation of
-/// [`at_the_keys_spacing`] exactly). Each fold at its own spacing matters where the
-/// spacing is heavy-tailed: the error between the keys is then dominated by the long intervals,
-/// whose bias factor the target carries (on `heavy-tailed-jitter` about half the left-out keys'
-/// mean, against a quarter with even spacing), where the screw path's arc
-/// helps most. With the two means alone the screw path was refused on half of the fresh
-/// `heavy-tailed-jitter` instances where leave-one-out had it best by a clear margin. Measured
-/// with `families seeds 6 FIRST` on 56 sets (90000–200000, step 2000): `heavy-tailed-jitter`
-/// within 2 % of the best fixed translation at 191 → 255 of 336 instances, more than 25 % behind
-/// it at 31 → 9 (geometric mean of the ratio 1.064 → 1.030; 93 instances better by more than
-/// 0.5 %, 25 worse, by up to 1.57×: the fit decides on noisy folds either way); `long-gaps`
-/// 212 → 309 within 2 % (1.018 → 1.004; 167 better, 13 worse, by at most 2.1 %); no other
-/// family changed. Where the motion is
+/// [`at_the_keys_spacing`] exactly). Each fold at its own spacing matters where the spacing is
+/// heavy-tailed: the error between the keys is then dominated by the long intervals, where the
+/// screw path's arc helps most and whose bias factor the target carries (it is then more than the
+/// quarter of the left-out keys' mean that even spacing gives). With the two means alone the screw
+/// path was refused where leave-one-out had it clearly best and the difference grew from one key
+/// left out to two (`heavy-tailed-jitter` at 90006, 90007 and 90011: the cubic kept was
+/// 1.13–1.43× behind it at the held-out frames). Measured with `families seeds 6 FIRST` on 56
+/// sets (90000–200000, step 2000): `heavy-tailed-jitter` within 2 % of the best fixed
+/// translation at 191 → 255 of 336 instances, more than 25 % behind it at 31 → 9 (geometric mean
+/// of the ratio 1.064 → 1.030; 93 instances better by more than 0.5 %, 25 worse, by up to 1.57×:
+/// the fit decides on noisy folds either way); `long-gaps` 212 → 309 within 2 % (1.018 → 1.004;
+/// 167 better, 13 worse, by at most 2.1 %); no other family changed. Where the motion is
 /// a rotation about a remote axis the screw path's advantage is the chord's sagitta, which grows
 /// as the square of the spacing like plain interpolation's bias; where it is not, its error from
 /// coupling the origin to the rotation grows with the spacing too, and leave-one-out at doubled
 /// spacing favours it more than the keys' own spacing does. Without this check the screw path
 /// was chosen for the Optotrak arm (translation 7.60e-3 → 8.36e-3 m, 10 % worse) and the
-/// embedded jittered motion (0.2339 → 0.2572 mm); with it neither changes, and the heavy-tailed
-/// jitter keeps it (docs/validation.md). Where `other` is plain interpolation (the keys' noise
+/// embedded jittered motion (0.2339 → 0.2572 mm); with it neither changes, and the fresh
+/// heavy-tailed seeds take it where it helps (docs/validation.md). Where `other` is plain interpolation (the keys' noise
 /// outweighs a spline's smoothness at their spacing) the screw path, a spline too, is not
 /// offered; on a thigh-like cluster at
 /// 48 Hz with 0.5 mm of noise on an origin that does not follow the rotation, the screw path's
