@@ -53,7 +53,7 @@
 //! | [`helical_axis`] | HAM `(φ, n, t_ham, Q_L)`, the paper's `Q_L` rule, conditioning rule | Eq. 2; Spoor & Veldpaus (1980); Woltring et al. (1985) |
 //! | `helical_curve` | the helical translation curve: axis sign from the interpolated quaternion, small-rotation blend | the paper's Cartesian spline; Woltring et al. (1985) |
 //! | [`rounded`] | piecewise slerp / linear with rounded corners (C¹ through the keys) | Craig (2005) §7.3, made to interpolate |
-//! | `rounded_screw` | piecewise ScLERP with the same rounded corners on SE(3): the screw path's piecewise and rounded forms | Eq. 1–2 between consecutive poses; Barfoot (2017) Eq. 7.85 |
+//! | `rounded_screw` | piecewise ScLERP with the same rounded corners on SE(3): the screw path's piecewise and rounded forms | Eq. 1–2 between consecutive poses; Barfoot (2017) §7.1 |
 //! | [`arc_length`] | arc-length re-timing of the translation | Eq. 6 |
 //! | [`lie`] | SO(3)/SE(3) exponential Jacobians | Barfoot (2017) §7.1 |
 //! | [`continuity`] | C⁰/C¹/C² jumps at every knot; position and velocity jumps inside segments (dense sampling) | the paper's "C¹-continuity was verified" |

@@ -15,8 +15,9 @@
 //! arc, where straight-line interpolation of the origin cuts the chord. The rotation part of
 //! `Xₖ exp(r)` is `qₖ exp(r_φ)`, which is the rounded slerp's exactly.
 //!
-//! The origin is `xₖ + Rₖ J_l(r_φ) r_ρ` (`r = (r_φ, r_ρ)`; Barfoot 2017, Eq. 7.85), and its
-//! derivatives follow from those of `r` with [`crate::lie::left_jacobian_derivative`] and
+//! The origin is `xₖ + Rₖ J_l(r_φ) r_ρ` (`r = (r_φ, r_ρ)`: the translation of the SE(3)
+//! exponential, Barfoot 2017, §7.1), and its derivatives follow from those of `r` with
+//! [`crate::lie::left_jacobian_derivative`] and
 //! [`crate::lie::left_jacobian_second_derivative_along`]. The construction uses only products
 //! of the keys with each other, so it is invariant to the global frame; the twists change by the
 //! adjoint of a change of body frame, which `r` is linear in, so the curve of any body point is
