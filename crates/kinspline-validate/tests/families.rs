@@ -203,6 +203,39 @@ fn scans_with_many_twins_keep_plain_interpolation() {
     assert!(failures.is_empty(), "{failures:#?}");
 }
 
+/// CT-like scans at fresh seeds, where too few left-out keys test a segment and the choice is
+/// plain interpolation: the body origin follows the screw motion between consecutive poses
+/// (`selection::rounded_screw`), which carries a bone turning about the joint on its arc. Over
+/// the three CT-like generators at twelve seeds its translation is better than slerp + linear's
+/// by more than [`SCREW_FALLBACK_GAIN`] (geometric mean of the ratio, 0.976 here) and never
+/// worse by more than 2 %; with the straight line of `rounded` the mean ratio is 1.004 and the
+/// test fails.
+#[test]
+fn scans_the_keys_cannot_judge_move_the_origin_on_the_screw() {
+    let (mut log_sum, mut count, mut failures) = (0.0, 0, Vec::new());
+    for seed in [FRESH_SEED, 95_000].into_iter().flat_map(|first| first..first + FRESH_SEEDS) {
+        for f in [
+            ct_like("ct-like-5", 5, 2, 8, seed),
+            ct_like("ct-like-7", 7, 2, 8, seed),
+            ct_like("ct-like-11", 11, 3, 8, seed),
+        ] {
+            let (ratios, auto) = floor_ratios(&f);
+            if ratios[1] > MARGIN {
+                failures.push(format!("{} at {seed}: translation {:.3} ({:?})", f.name, ratios[1], auto.choices));
+            }
+            log_sum += ratios[1].ln();
+            count += 1;
+        }
+    }
+    let mean = (log_sum / count as f64).exp();
+    assert!(mean < SCREW_FALLBACK_GAIN, "geometric mean of the translation ratio {mean:.4}");
+    assert!(failures.is_empty(), "{failures:#?}");
+}
+
+/// The CT-like translation ratio to slerp + linear the screw fallback must beat on average: 1 %
+/// better, against 0.976 measured and 1.004 with the straight line.
+const SCREW_FALLBACK_GAIN: f64 = 0.99;
+
 /// The best rotation of every fixed configuration on `f` (degrees), and its name.
 fn best_fixed_rotation(f: &Family) -> (f64, String) {
     fixed_configurations()
@@ -253,7 +286,7 @@ fn jittered_capture_keeps_the_rotation_leave_one_out_vouches_for() {
 /// long intervals: without the screw-path candidate the median was 1.180 (13 of these 18 seeds
 /// beyond 10 %), with it 1.000 (`selection::candidates_for`). The best fixed translation is not
 /// the default's at every seed (the screw path is taken only where it also holds at the keys'
-/// own spacing), hence the median.
+/// own spacing), hence the median, and a count of the seeds left behind ([`JITTER_BEHIND`]).
 #[test]
 fn jittered_capture_follows_the_screw_path_where_it_holds() {
     let mut ratios = Vec::new();
@@ -269,7 +302,15 @@ fn jittered_capture_follows_the_screw_path_where_it_holds() {
     ratios.sort_by(f64::total_cmp);
     let median = 0.5 * (ratios[ratios.len() / 2 - 1] + ratios[ratios.len() / 2]);
     assert!(median <= MARGIN, "median {median:.3} of {ratios:.3?}");
+    let behind = ratios.iter().filter(|&&r| r > MARGIN).count();
+    assert!(behind <= JITTER_BEHIND, "{behind} seeds beyond 2 %: {ratios:.3?}");
 }
+
+/// At most this many of the 18 `heavy-tailed-jitter` seeds may leave the default's translation
+/// more than 2 % behind the best fixed one: 3 since stop 32, when the check at the keys' own
+/// spacing fitted each fold at its own spacing (`selection::screw_path_refines`); with the two
+/// means it was 6 (four of them beyond 10 %).
+const JITTER_BEHIND: usize = 3;
 
 /// Very few keys of a smooth motion at fresh seeds: the default's rotation within
 /// [`VOUCHED_MARGIN`] of the best fixed configuration's. With six keys (four left-out keys) the
