@@ -1,13 +1,14 @@
 //! Generated data families that reproduce the failure modes of an automatic choice tuned on a
 //! few recordings (issue 12): static positions against a *measured* independent variable with
 //! near-repeated values, heavy-tailed timing jitter, noisy dense capture, very few keys, long
-//! gaps inside dense capture. Every family comes from a fixed seed, so the Python peers
+//! gaps inside dense capture; and, among the fresh seeds only, a box set down with an impact
+//! (the Vicon box's motion, where the default is known to fall behind: docs/validation.md). Every family comes from a fixed seed, so the Python peers
 //! (`scripts/peers.py`) see exactly the same numbers when the tables are written out
 //! (`cargo run -p kinspline-validate --example families`).
 
 use kinspline::slerp::{angle_between, same_hemisphere, slerp};
 use kinspline::{Error, KinematicSpline};
-use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal, StandardNormal};
@@ -362,6 +363,67 @@ pub fn long_gaps(seed: u64) -> Family {
     }
 }
 
+/// Orientation noise of the set-down box at rest (rad per axis): 0.01°, an eight-marker rigid
+/// body on a ~200 mm base with ~0.02 mm marker noise, so that between the moves the keys differ
+/// by their noise alone.
+pub const BOX_ROTATION_NOISE: f64 = 0.01 * std::f64::consts::PI / 180.0;
+
+/// Position noise of the set-down box (mm per axis).
+pub const BOX_TRANSLATION_NOISE: f64 = 0.05;
+
+/// A box lifted, turned and set down, the Vicon box's motion (issue 12's table: its default 5 %
+/// behind the time-aware rotation): at rest for 0.8–1.5 s, lifted by 50–150 mm and carried
+/// 0–280 mm while turning 15–40° about a random axis over 1.2–2.0 s, then set down *while still
+/// moving*: the minimum-jerk profile is cut at 60–80 % of its course, so the velocity jumps to
+/// zero at the landing (an impact, as when an object meets a table or a foot the ground), and the
+/// box rocks by up to 1° at 5–10 Hz, damped in ~0.1 s; then at rest to 6 s. 100 Hz, decimated
+/// by 5 (20 Hz keys, the shared Vicon recording's protocol), with [`BOX_ROTATION_NOISE`] and
+/// [`BOX_TRANSLATION_NOISE`]. Most of the frames are at rest, where every interpolant predicts
+/// the noise and plain interpolation amplifies it least; the keys that judge the candidates are
+/// those of the move, where leave-one-out, at twice the keys' spacing, favours a spline, and
+/// the key at the landing, whose fold is an order of magnitude worse than any other.
+pub fn set_down(seed: u64) -> Family {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let unit = |rng: &mut ChaCha8Rng| {
+        Unit::new_normalize(Vector3::new(rng.gen_range(-1.0..1.0), rng.gen_range(-1.0..1.0), rng.gen_range(-1.0..1.0)))
+    };
+    let (axis, rock_axis) = (unit(&mut rng), unit(&mut rng));
+    let angle = rng.gen_range(15.0f64..40.0).to_radians();
+    let carry = Vector3::new(rng.gen_range(-200.0..200.0), rng.gen_range(-200.0..200.0), 0.0);
+    let lift = rng.gen_range(50.0..150.0);
+    let (start, duration) = (rng.gen_range(0.8..1.5), rng.gen_range(1.2..2.0));
+    let course = rng.gen_range(0.6..0.8);
+    let (rock, rock_rate) = (rng.gen_range(0.0f64..1.0).to_radians(), rng.gen_range(5.0..10.0));
+    let rn = Normal::new(0.0, BOX_ROTATION_NOISE).expect("finite sd");
+    let tn = Normal::new(0.0, BOX_TRANSLATION_NOISE).expect("finite sd");
+    // Minimum-jerk progress (Flash & Hogan 1985) over the part of its course the box completes.
+    let min_jerk = |u: f64| u * u * u * (10.0 - 15.0 * u + 6.0 * u * u);
+    let times: Vec<f64> = (0..=600).map(|i| i as f64 / 100.0).collect();
+    let poses = times
+        .iter()
+        .map(|&t| {
+            let s = min_jerk(((t - start) / duration).clamp(0.0, 1.0) * course) / min_jerk(course);
+            let up = lift * (std::f64::consts::PI * s).sin();
+            let mut r = UnitQuaternion::from_axis_angle(&axis, angle * s);
+            let after = t - start - duration;
+            if after > 0.0 {
+                let a = rock * (-after / 0.08).exp() * (std::f64::consts::TAU * rock_rate * after).sin();
+                r = UnitQuaternion::from_axis_angle(&rock_axis, a) * r;
+            }
+            let dr = Vector3::new(rn.sample(&mut rng), rn.sample(&mut rng), rn.sample(&mut rng));
+            let dt = Vector3::new(tn.sample(&mut rng), tn.sample(&mut rng), tn.sample(&mut rng));
+            let at = Vector3::new(50.0, -30.0, 700.0) + carry * s + Vector3::new(0.0, 0.0, up) + dt;
+            Isometry3::from_parts(Translation3::from(at), UnitQuaternion::from_scaled_axis(dr) * r)
+        })
+        .collect();
+    Family {
+        name: "set-down",
+        description: "100 Hz box lifted, turned and set down with an impact, mostly at rest",
+        bodies: vec![Body { name: "box".into(), times, poses }],
+        protocol: Protocol::Decimate(5),
+    }
+}
+
 /// Every family of issue 12, from fixed seeds.
 pub fn all() -> Vec<Family> {
     vec![
@@ -382,9 +444,12 @@ pub fn all() -> Vec<Family> {
 /// choice was tuned on.
 pub const FRESH_SEED: u64 = 90_000;
 
-/// Every generator of [`all`] (and CT-like scans at 5 positions) at seed `s` (from
-/// [`FRESH_SEED`] on): data the automatic choice was not tuned on, for the check that its floor
-/// is not an artefact of the committed seeds (`families seeds N [FIRST]`, `tests/families.rs`).
+/// Every generator of [`all`] (and CT-like scans at 5 positions, and the box set down with an
+/// impact, [`set_down`]) at seed `s` (from [`FRESH_SEED`] on): data the automatic choice was
+/// not tuned on, for the check that its floor is not an artefact of the committed seeds
+/// (`families seeds N [FIRST]`, `tests/families.rs`). `set_down` is here and not in [`all`]: on
+/// it the default is known to miss issue 12's 2 % at some seeds (docs/validation.md), which the
+/// committed families' test would have to exempt; the fresh seeds' bound holds on it.
 pub fn fresh(s: u64) -> Vec<Family> {
     vec![
         ct_like("ct-like-5", 5, 2, 8, s),
@@ -397,6 +462,7 @@ pub fn fresh(s: u64) -> Vec<Family> {
         few_keys("few-keys-5", 5, s),
         few_keys("few-keys-6", 6, s),
         long_gaps(s),
+        set_down(s),
     ]
 }
 
@@ -429,6 +495,25 @@ mod tests {
         for &i in &close {
             let deg = angle_between(&p[i].rotation, &p[i - 1].rotation).to_degrees();
             assert!(deg > 0.5, "the bones of a near-repeated pair differ ({deg}°)");
+        }
+    }
+
+    #[test]
+    fn set_down_rests_moves_and_lands_at_speed() {
+        for seed in [1, 2, 3] {
+            let b = &set_down(seed).bodies[0];
+            let steps: Vec<f64> =
+                b.poses.windows(2).map(|w| (w[1].translation.vector - w[0].translation.vector).norm()).collect();
+            let max = steps.iter().cloned().fold(0.0, f64::max);
+            // Moving: more than a millimetre per frame (the noise alone moves the box ~0.1 mm).
+            let first = steps.iter().position(|&s| s > 1.0).expect("the box moves");
+            let last = steps.iter().rposition(|&s| s > 1.0).expect("the box moves");
+            assert!(b.times[first] > 0.7 && b.times[last] < 3.6, "seed {seed}: moves {first}..{last}");
+            // An impact: the last moving frame is still fast, then the box is at rest.
+            assert!(steps[last] > 0.3 * max, "seed {seed}: lands at {} of the peak speed", steps[last] / max);
+            assert!(steps[last + 1..].iter().all(|&s| s < 0.5), "seed {seed}: at rest after landing");
+            let turn = angle_between(&b.poses[0].rotation, &b.poses[b.poses.len() - 1].rotation).to_degrees();
+            assert!((14.0..41.0).contains(&turn), "seed {seed}: turns {turn}°");
         }
     }
 
