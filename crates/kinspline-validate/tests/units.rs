@@ -30,12 +30,14 @@ fn summary(c: &Choice) -> String {
     )
 }
 
-/// The changes of units: the parameter scaled and shifted, the lengths scaled.
-const UNITS: [(&str, f64, f64, f64); 4] = [
-    ("milliseconds", 1000.0, 0.0, 1.0),
-    ("frame numbers from 250", 100.0, 250.0, 1.0),
-    ("radians", std::f64::consts::PI / 180.0, 0.0, 1.0),
-    ("metres", 1.0, 0.0, 1e-3),
+/// The changes: the parameter scaled and shifted (a negative scale: the keys reversed), the
+/// lengths scaled.
+const CHANGES: [(&str, f64, f64, f64); 5] = [
+    ("in milliseconds", 1000.0, 0.0, 1.0),
+    ("in frame numbers from 250", 100.0, 250.0, 1.0),
+    ("in radians", std::f64::consts::PI / 180.0, 0.0, 1.0),
+    ("in metres", 1.0, 0.0, 1e-3),
+    ("reversed", -1.0, 0.0, 1.0),
 ];
 
 /// Agreement of the curve in other units with the curve itself, back in the original units
@@ -61,16 +63,23 @@ fn the_choice_is_the_same_in_any_units_and_either_direction() {
             let choice = choose_explained(&t, &p, Closure::Open).unwrap();
             let base = summary(&choice);
             let spline = KinematicSpline::new(&t, &p, &choice.options).unwrap();
-            for (unit, scale, shift, length) in UNITS {
-                let ts: Vec<f64> = t.iter().map(|x| x * scale + shift).collect();
-                let ps: Vec<Isometry3<f64>> = p
+            for (unit, scale, shift, length) in CHANGES {
+                // A negative scale reverses the keys' order, so that the parameter still increases.
+                let mut order: Vec<usize> = (0..t.len()).collect();
+                if scale < 0.0 {
+                    order.reverse();
+                }
+                let ts: Vec<f64> = order.iter().map(|&i| t[i] * scale + shift).collect();
+                let ps: Vec<Isometry3<f64>> = order
                     .iter()
-                    .map(|x| Isometry3::from_parts(Translation3::from(x.translation.vector * length), x.rotation))
+                    .map(|&i| {
+                        Isometry3::from_parts(Translation3::from(p[i].translation.vector * length), p[i].rotation)
+                    })
                     .collect();
                 let choice = choose_explained(&ts, &ps, Closure::Open).unwrap();
                 let other = summary(&choice);
                 if other != base {
-                    failures.push(format!("{} {} in {unit}: {other}, not {base}", f.name, body.name));
+                    failures.push(format!("{} {} {unit}: {other}, not {base}", f.name, body.name));
                     continue;
                 }
                 let moved = KinematicSpline::new(&ts, &ps, &choice.options).unwrap();
@@ -81,27 +90,9 @@ fn the_choice_is_the_same_in_any_units_and_either_direction() {
                     let size = a.translation.vector.norm().max(1.0);
                     if angle > SAME_CURVE || distance > SAME_CURVE * size {
                         failures
-                            .push(format!("{} {} in {unit} at {u}: {angle:e} rad, {distance:e} mm", f.name, body.name));
+                            .push(format!("{} {} {unit} at {u}: {angle:e} rad, {distance:e} mm", f.name, body.name));
                         break;
                     }
-                }
-            }
-            let tr: Vec<f64> = t.iter().rev().map(|x| -x).collect();
-            let pr: Vec<Isometry3<f64>> = p.iter().rev().copied().collect();
-            let choice = choose_explained(&tr, &pr, Closure::Open).unwrap();
-            let reversed = summary(&choice);
-            if reversed != base {
-                failures.push(format!("{} {} reversed: {reversed}, not {base}", f.name, body.name));
-                continue;
-            }
-            let back = KinematicSpline::new(&tr, &pr, &choice.options).unwrap();
-            for (u, a) in inside_the_segments(&t).into_iter().zip(spline.poses(&inside_the_segments(&t)).unwrap()) {
-                let b = back.pose(-u).unwrap();
-                let angle = a.rotation.angle_to(&b.rotation);
-                let distance = (a.translation.vector - b.translation.vector).norm();
-                if angle > SAME_CURVE || distance > SAME_CURVE * a.translation.vector.norm().max(1.0) {
-                    failures.push(format!("{} {} reversed at {u}: {angle:e} rad, {distance:e} mm", f.name, body.name));
-                    break;
                 }
             }
             checked += 1;
