@@ -2,8 +2,9 @@
 //! few recordings (issue 12): static positions against a *measured* independent variable with
 //! near-repeated values, heavy-tailed timing jitter, noisy dense capture, very few keys, long
 //! gaps inside dense capture; and, among the fresh seeds only, a box set down with an impact
-//! (the Vicon box's motion, where the default is known to fall behind: docs/validation.md). Every family comes from a fixed seed, so the Python peers
-//! (`scripts/peers.py`) see exactly the same numbers when the tables are written out
+//! (the Vicon box's motion, where the default is known to fall behind: docs/validation.md).
+//! Every family comes from a fixed seed, so the Python peers (`scripts/peers.py`) see exactly
+//! the same numbers when the tables are written out
 //! (`cargo run -p kinspline-validate --example families`).
 
 use kinspline::slerp::{angle_between, same_hemisphere, slerp};

@@ -1,9 +1,10 @@
 //! The automatic choice does not depend on the units a lab records in, nor on the direction of
 //! the motion: the same keys with the parameter in milliseconds or in frame numbers, an
 //! angle in radians instead of degrees, the lengths in metres instead of millimetres, or the
-//! keys in reverse order give the same choice (the candidates, and every rule between them,
-//! compare ratios of errors of one kind, never an error with a fixed amount). Checked on every
-//! generated family, at its committed seed and at a fresh one.
+//! keys in reverse order give the same choice (the rules between the candidates compare errors
+//! of one kind with each other; the only fixed amount, the rounding-level test for repeated keys,
+//! `STATIONARY_RELATIVE_DISTANCE`, is far below any measured motion in any of these units).
+//! Checked on every generated family, at its committed seed and at a fresh one.
 
 use kinspline::selection::{choose_explained, Choice};
 use kinspline::{Closure, KinematicSpline};
@@ -62,7 +63,8 @@ fn the_choice_is_the_same_in_any_units_and_either_direction() {
             let (t, p) = keys(&f, body);
             let choice = choose_explained(&t, &p, Closure::Open).unwrap();
             let base = summary(&choice);
-            let spline = KinematicSpline::new(&t, &p, &choice.options).unwrap();
+            let probes = inside_the_segments(&t);
+            let expected = KinematicSpline::new(&t, &p, &choice.options).unwrap().poses(&probes).unwrap();
             for (unit, scale, shift, length) in CHANGES {
                 // A negative scale reverses the keys' order, so that the parameter still increases.
                 let mut order: Vec<usize> = (0..t.len()).collect();
@@ -83,7 +85,7 @@ fn the_choice_is_the_same_in_any_units_and_either_direction() {
                     continue;
                 }
                 let moved = KinematicSpline::new(&ts, &ps, &choice.options).unwrap();
-                for (u, a) in inside_the_segments(&t).into_iter().zip(spline.poses(&inside_the_segments(&t)).unwrap()) {
+                for (&u, a) in probes.iter().zip(&expected) {
                     let b = moved.pose(u * scale + shift).unwrap();
                     let angle = a.rotation.angle_to(&b.rotation);
                     let distance = (a.translation.vector - b.translation.vector / length).norm();
