@@ -2,7 +2,8 @@
 //! few recordings (issue 12): static positions against a *measured* independent variable with
 //! near-repeated values, heavy-tailed timing jitter, noisy dense capture, very few keys, long
 //! gaps inside dense capture; and, among the fresh seeds only, a box set down with an impact
-//! (the Vicon box's motion, where the default is known to fall behind: docs/validation.md).
+//! (the Vicon box's motion, where the default is known to fall behind: docs/validation.md), a
+//! robot's key-framed moves with holds and a thrown body spinning fast.
 //! Every family comes from a fixed seed, so the Python peers (`scripts/peers.py`) see exactly
 //! the same numbers when the tables are written out
 //! (`cargo run -p kinspline-validate --example families`).
@@ -385,22 +386,17 @@ pub const BOX_TRANSLATION_NOISE: f64 = 0.05;
 /// the key at the landing, whose fold is an order of magnitude worse than any other.
 pub fn set_down(seed: u64) -> Family {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let unit = |rng: &mut ChaCha8Rng| {
-        Unit::new_normalize(Vector3::new(rng.gen_range(-1.0..1.0), rng.gen_range(-1.0..1.0), rng.gen_range(-1.0..1.0)))
-    };
-    let (axis, rock_axis) = (unit(&mut rng), unit(&mut rng));
+    let (axis, rock_axis) = (random_axis(&mut rng), random_axis(&mut rng));
     let angle = rng.gen_range(15.0f64..40.0).to_radians();
     let carry = Vector3::new(rng.gen_range(-200.0..200.0), rng.gen_range(-200.0..200.0), 0.0);
     let lift = rng.gen_range(50.0..150.0);
     let (start, duration) = (rng.gen_range(0.8..1.5), rng.gen_range(1.2..2.0));
     let course = rng.gen_range(0.6..0.8);
     let (rock, rock_rate) = (rng.gen_range(0.0f64..1.0).to_radians(), rng.gen_range(5.0..10.0));
-    let rn = Normal::new(0.0, BOX_ROTATION_NOISE).expect("finite sd");
-    let tn = Normal::new(0.0, BOX_TRANSLATION_NOISE).expect("finite sd");
     // Minimum-jerk progress (Flash & Hogan 1985) over the part of its course the box completes.
     let min_jerk = |u: f64| u * u * u * (10.0 - 15.0 * u + 6.0 * u * u);
     let times: Vec<f64> = (0..=600).map(|i| i as f64 / 100.0).collect();
-    let poses = times
+    let poses: Vec<Isometry3<f64>> = times
         .iter()
         .map(|&t| {
             let s = min_jerk(((t - start) / duration).clamp(0.0, 1.0) * course) / min_jerk(course);
@@ -411,18 +407,154 @@ pub fn set_down(seed: u64) -> Family {
                 let a = rock * (-after / 0.08).exp() * (std::f64::consts::TAU * rock_rate * after).sin();
                 r = UnitQuaternion::from_axis_angle(&rock_axis, a) * r;
             }
-            let dr = Vector3::new(rn.sample(&mut rng), rn.sample(&mut rng), rn.sample(&mut rng));
-            let dt = Vector3::new(tn.sample(&mut rng), tn.sample(&mut rng), tn.sample(&mut rng));
-            let at = Vector3::new(50.0, -30.0, 700.0) + carry * s + Vector3::new(0.0, 0.0, up) + dt;
-            Isometry3::from_parts(Translation3::from(at), UnitQuaternion::from_scaled_axis(dr) * r)
+            let at = Vector3::new(50.0, -30.0, 700.0) + carry * s + Vector3::new(0.0, 0.0, up);
+            Isometry3::from_parts(Translation3::from(at), r)
         })
         .collect();
+    let poses = add_noise_to(&poses, &mut rng, BOX_ROTATION_NOISE, BOX_TRANSLATION_NOISE);
     Family {
         name: "set-down",
         description: "100 Hz box lifted, turned and set down with an impact, mostly at rest",
         bodies: vec![Body { name: "box".into(), times, poses }],
         protocol: Protocol::Decimate(5),
     }
+}
+
+/// Orientation noise of the tracked tool of [`move_hold`] (rad per axis): 0.02°, a rigid marker
+/// body on a robot's flange or a tool, at rest between the moves as a robot holds a pose.
+pub const TOOL_ROTATION_NOISE: f64 = 0.02 * std::f64::consts::PI / 180.0;
+
+/// Position noise of the tracked tool of [`move_hold`] (mm per axis).
+pub const TOOL_TRANSLATION_NOISE: f64 = 0.05;
+
+/// Progress along a move with a trapezoidal velocity profile (a robot controller's point-to-point
+/// move): constant acceleration over the fraction `accelerating` of the move, constant speed,
+/// constant deceleration; 0 at `u = 0`, 1 at `u = 1`. The acceleration jumps at four instants.
+fn trapezoidal(u: f64, accelerating: f64) -> f64 {
+    let top = 1.0 / (1.0 - accelerating);
+    if u < accelerating {
+        0.5 * top / accelerating * u * u
+    } else if u < 1.0 - accelerating {
+        0.5 * top * accelerating + top * (u - accelerating)
+    } else {
+        1.0 - 0.5 * top / accelerating * (1.0 - u).powi(2)
+    }
+}
+
+/// A key-framed track with holds, as a robot or an animation rig plays it: six point-to-point
+/// moves between seven poses (each turned 10–60° about a random axis from the one before and
+/// moved up to 300 mm), each 0.5–1.2 s long with a trapezoidal velocity profile (15–40 % of it
+/// accelerating, as much decelerating) along the geodesic (slerp and a straight line), held
+/// 0.15–0.8 s between moves; tracked at 100 Hz with [`TOOL_ROTATION_NOISE`] and
+/// [`TOOL_TRANSLATION_NOISE`], keys every 5th frame. The acceleration jumps at every start and
+/// stop of a move, so no curve is exact there, and plain interpolation is exact along the
+/// cruise of a move and at rest but not where a move starts or ends; leave-one-out, at twice
+/// the keys' spacing, has plain interpolation far behind the splines, and the straight-line
+/// extrapolation to the keys' own spacing once took the rotation to it, up to 30 % behind the
+/// paper's rotation (`selection::plain_cannot_win`).
+pub fn move_hold(seed: u64) -> Family {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let mut way = vec![Isometry3::identity()];
+    for _ in 0..6 {
+        let axis = random_axis(&mut rng);
+        let angle = rng.gen_range(10.0f64..60.0).to_radians();
+        let step =
+            Vector3::new(rng.gen_range(-300.0..300.0), rng.gen_range(-300.0..300.0), rng.gen_range(-100.0..100.0));
+        let last = way[way.len() - 1];
+        way.push(Isometry3::from_parts(
+            Translation3::from(last.translation.vector + step),
+            UnitQuaternion::from_axis_angle(&axis, angle) * last.rotation,
+        ));
+    }
+    // The moves' start times and durations, with the holds between them.
+    let mut moves = Vec::new();
+    let mut t = rng.gen_range(0.2..0.6);
+    for _ in 0..6 {
+        let duration = rng.gen_range(0.5..1.2);
+        moves.push((t, duration));
+        t += duration + rng.gen_range(0.15..0.8);
+    }
+    let accelerating = rng.gen_range(0.15..0.4);
+    let times: Vec<f64> = (0..=(t * 100.0) as usize).map(|i| i as f64 / 100.0).collect();
+    let poses: Vec<Isometry3<f64>> = times
+        .iter()
+        .map(|&t| {
+            // The move under way (or the last one begun), and how far along it is.
+            let k = moves.iter().rposition(|&(start, _)| t >= start);
+            let (k, u) = k.map_or((0, 0.0), |k| (k, ((t - moves[k].0) / moves[k].1).min(1.0)));
+            let s = trapezoidal(u, accelerating);
+            let (a, b) = (way[k], way[k + 1]);
+            let at = a.translation.vector * (1.0 - s) + b.translation.vector * s;
+            Isometry3::from_parts(Translation3::from(at), a.rotation.slerp(&b.rotation, s))
+        })
+        .collect();
+    let poses = add_noise_to(&poses, &mut rng, TOOL_ROTATION_NOISE, TOOL_TRANSLATION_NOISE);
+    Family {
+        name: "move-hold",
+        description: "100 Hz key-framed moves with trapezoidal velocity and holds (a robot's track)",
+        bodies: vec![Body { name: "tool".into(), times, poses }],
+        protocol: Protocol::Decimate(5),
+    }
+}
+
+/// A thrown body spinning fast: 1–2 turns per second about an axis that precesses at 0.8 rad/s,
+/// on a ballistic path (launched at 1–3 m/s forward, ±0.5 m/s sideways, 2–4 m/s up, under
+/// gravity), for 1.5 s at 100 Hz with the demo's noise, keys every 5th frame: 18–36° of rotation
+/// between keys. The spin about a slowly moving axis is nearly a geodesic between keys, so plain
+/// interpolation is close to the splines at the keys' spacing and far behind them at twice it.
+pub fn fast_spin(seed: u64) -> Family {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let spin = rng.gen_range(1.0..2.0) * std::f64::consts::TAU;
+    let (axis, precession) = (random_axis(&mut rng), random_axis(&mut rng));
+    let launch =
+        Vector3::new(rng.gen_range(1000.0..3000.0), rng.gen_range(-500.0..500.0), rng.gen_range(2000.0..4000.0));
+    let gravity = Vector3::new(0.0, 0.0, -9810.0);
+    let times: Vec<f64> = (0..=150).map(|i| i as f64 / 100.0).collect();
+    let poses: Vec<Isometry3<f64>> = times
+        .iter()
+        .map(|&t| {
+            let now = UnitQuaternion::from_axis_angle(&precession, 0.8 * t) * axis;
+            Isometry3::from_parts(
+                Translation3::from(launch * t + 0.5 * gravity * t * t),
+                UnitQuaternion::from_axis_angle(&now, spin * t),
+            )
+        })
+        .collect();
+    let noisy = add_noise_to(&poses, &mut rng, ROTATION_NOISE, TRANSLATION_NOISE);
+    Family {
+        name: "fast-spin",
+        description: "a thrown body spinning 1–2 turns/s, 100 Hz, 18–36° between keys",
+        bodies: vec![Body { name: "ball".into(), times, poses: noisy }],
+        protocol: Protocol::Decimate(5),
+    }
+}
+
+/// A direction drawn uniformly from the cube's directions (normalised), as [`set_down`] draws its axes.
+fn random_axis(rng: &mut ChaCha8Rng) -> Unit<Vector3<f64>> {
+    Unit::new_normalize(Vector3::new(rng.gen_range(-1.0..1.0), rng.gen_range(-1.0..1.0), rng.gen_range(-1.0..1.0)))
+}
+
+/// `poses` with independent Gaussian noise of the given standard deviations (rad and length per
+/// axis) from `rng`: a rotation by a random rotation vector before each pose's, a displacement.
+fn add_noise_to(
+    poses: &[Isometry3<f64>],
+    rng: &mut ChaCha8Rng,
+    rotation: f64,
+    translation: f64,
+) -> Vec<Isometry3<f64>> {
+    let rn = Normal::new(0.0, rotation).expect("finite sd");
+    let tn = Normal::new(0.0, translation).expect("finite sd");
+    poses
+        .iter()
+        .map(|p| {
+            let dr = Vector3::new(rn.sample(rng), rn.sample(rng), rn.sample(rng));
+            let dt = Vector3::new(tn.sample(rng), tn.sample(rng), tn.sample(rng));
+            Isometry3::from_parts(
+                Translation3::from(p.translation.vector + dt),
+                UnitQuaternion::from_scaled_axis(dr) * p.rotation,
+            )
+        })
+        .collect()
 }
 
 /// Every family of issue 12, from fixed seeds.
@@ -445,12 +577,15 @@ pub fn all() -> Vec<Family> {
 /// choice was tuned on.
 pub const FRESH_SEED: u64 = 90_000;
 
-/// Every generator of [`all`] (and CT-like scans at 5 positions, and the box set down with an
-/// impact, [`set_down`]) at seed `s` (from [`FRESH_SEED`] on): data the automatic choice was
+/// Every generator of [`all`] (and CT-like scans at 5 positions, the box set down with an
+/// impact, [`set_down`], the key-framed moves with holds, [`move_hold`], and the thrown body
+/// spinning, [`fast_spin`]) at seed `s` (from [`FRESH_SEED`] on): data the automatic choice was
 /// not tuned on, for the check that its floor is not an artefact of the committed seeds
-/// (`families seeds N [FIRST]`, `tests/families.rs`). `set_down` is here and not in [`all`]: on
-/// it the default is known to miss issue 12's 2 % at some seeds (docs/validation.md), which the
-/// committed families' test would have to exempt; the fresh seeds' bound holds on it.
+/// (`families seeds N [FIRST]`, `tests/families.rs`). `set_down` and `fast_spin` are here and not
+/// in [`all`]: on them the default is known to miss issue 12's 2 % at some seeds
+/// (docs/validation.md), which the committed families' test would have to exempt; the fresh
+/// seeds' bound holds on them. `move_hold` came with them and has no committed seed yet (its
+/// peers are not in the ledger).
 pub fn fresh(s: u64) -> Vec<Family> {
     vec![
         ct_like("ct-like-5", 5, 2, 8, s),
@@ -464,6 +599,8 @@ pub fn fresh(s: u64) -> Vec<Family> {
         few_keys("few-keys-6", 6, s),
         long_gaps(s),
         set_down(s),
+        move_hold(s),
+        fast_spin(s),
     ]
 }
 

@@ -12,8 +12,8 @@
 //! translation was 3.5 % behind the paper's helical one, listed here as an exception.
 
 use kinspline_validate::families::{
-    all, ct_like, evaluate, few_keys, fixed_configurations, fresh, heavy_tailed_jitter, noisy_dense, Family, Method,
-    Outcome, FRESH_SEED,
+    all, ct_like, evaluate, few_keys, fixed_configurations, fresh, heavy_tailed_jitter, move_hold, noisy_dense, Family,
+    Method, Outcome, FRESH_SEED,
 };
 use kinspline_validate::ledger::{parse, PeerRow};
 use kinspline_validate::Configuration;
@@ -178,6 +178,25 @@ fn noisy_capture_needs_a_clear_win_at_the_keys_spacing() {
     for seed in [92_005, 94_001, 106_000, 108_002, 111_004, 128_003, 140_002, 146_005] {
         let (ratios, auto) = floor_ratios(&noisy_dense(seed));
         if ratios[..2].iter().any(|&r| r > MARGIN) {
+            failures.push(format!("seed {seed}: {ratios:.3?} ({:?})", auto.choices));
+        }
+    }
+    assert!(failures.is_empty(), "{failures:#?}");
+}
+
+/// Key-framed moves with holds (`move-hold`, a robot's track) at every fresh seed: the default
+/// within issue 12's 2 % of slerp + linear (both parts) and of the paper's rotation. The
+/// straight-line extrapolation to the keys' spacing (`selection::MID_SEGMENT_BIAS`) took the
+/// rotation to plain interpolation where plain interpolation was 2–3× behind the C² and
+/// time-aware rotations with one key left out, and it was then 10–30 % behind the paper's
+/// rotation (90001, 90005, 95004, 95005, 97003); where its root-mean-square error there exceeds
+/// what noise and bias allow (`selection::plain_cannot_win`), the part stays a spline.
+#[test]
+fn plain_interpolation_stays_out_where_it_cannot_predict_better() {
+    let mut failures = Vec::new();
+    for seed in FRESH_SETS.into_iter().flat_map(|first| first..first + FRESH_SEEDS) {
+        let (ratios, auto) = floor_ratios(&move_hold(seed));
+        if ratios.iter().any(|&r| r > MARGIN) {
             failures.push(format!("seed {seed}: {ratios:.3?} ({:?})", auto.choices));
         }
     }

@@ -63,6 +63,55 @@ pub const KEYS_SPACING_MARGIN: f64 = 0.25;
 /// the margin changes nothing).
 pub const SCATTER_GROWTH: f64 = 1.5;
 
+/// The largest ratio, over the candidates, of the noise power of a prediction between the keys to
+/// plain interpolation's, the held-out pose's own noise included: with independent key noise of
+/// variance `σ²` a prediction's error has the variance `σ²(1 + Σ wᵢ²)`, `wᵢ` the weights the
+/// interpolant gives the keys (linear in the keys for small noise). Averaged over a segment,
+/// `Σ wᵢ²` is 2/3 for plain interpolation (`(1 − u)² + u²`) and 0.81–0.87 for the splines: the
+/// ratio is 1.085 for the Catmull–Rom curves and 1.1206 for the C² spline, the largest (the test
+/// `noise_power_of_every_candidate_is_within_the_bound` measures every candidate's and holds
+/// them to this bound, the largest rounded up). It bounds how much plain interpolation can gain
+/// from amplifying the noise least ([`plain_cannot_win`]).
+pub const NOISE_POWER_RATIO: f64 = 1.125;
+
+/// Root mean square of the errors `e`.
+fn rms(e: &[f64]) -> f64 {
+    (e.iter().map(|x| x * x).sum::<f64>() / e.len().max(1) as f64).sqrt()
+}
+
+/// The root-mean-square error of plain interpolation at one key left out beyond which it cannot
+/// predict better than a part at the keys' own spacing, as a multiple of the part's:
+/// `√(1 + (NOISE_POWER_RATIO − 1)/MID_SEGMENT_BIAS²)` = √3. Each error's mean square is a noise
+/// power `ν` (the same key noise, amplified: `ν_part ≤ NOISE_POWER_RATIO · ν_plain`) plus a mean
+/// squared bias `β`. Plain interpolation's bias at the keys' spacing is [`MID_SEGMENT_BIAS`] of
+/// its bias at one key left out (the chord's error, `u(1 − u) s²`); a part's falls at least as
+/// fast (a spline's error is `O(s³)` or `O(s⁴)`), so for plain interpolation to win there,
+/// `β_plain/16 < (NOISE_POWER_RATIO − 1) ν_plain + β_part/16` (the squares of the biases scale as
+/// the squares of [`MID_SEGMENT_BIAS`]), which bounds its mean square error at one key left out,
+/// `ν_plain + β_plain`, by `1 + 16 (NOISE_POWER_RATIO − 1)` times the part's, `ν_part + β_part ≥
+/// ν_plain + β_part`. Where a part's bias falls more slowly than plain interpolation's, this does
+/// not hold; a spline's does so only next to a discontinuity, where plain interpolation's error
+/// falls as slowly.
+fn plain_deficit_bound() -> f64 {
+    (1.0 + (NOISE_POWER_RATIO - 1.0) / (MID_SEGMENT_BIAS * MID_SEGMENT_BIAS)).sqrt()
+}
+
+/// Whether plain interpolation cannot be the better predictor at the keys' own spacing: its
+/// root-mean-square error with one key left out (`plain_one`) exceeds the part's (`one`) by more
+/// than noise and bias together allow ([`plain_deficit_bound`]). The straight-line extrapolation
+/// of [`at_the_keys_spacing`] says otherwise where the keys' noise, small against plain
+/// interpolation's bias at one and two keys left out, is not small against it at the keys'
+/// spacing: noise and bias add in quadrature, the straight line fitted where the bias dominates
+/// runs below plain interpolation's error there and crosses zero. On key-framed moves with holds
+/// (`move-hold`: a trapezoidal velocity profile, 0.02° of noise) and on a body spinning through
+/// 20–35° between keys (`fast-spin`) the extrapolation took the rotation to plain interpolation
+/// where plain interpolation was 2.4× and 3.1× behind at one key left out (root mean square, the
+/// two instances looked at), and it was then up to 30 % behind the paper's rotation at the
+/// held-out frames (docs/validation.md, "Plain interpolation where it cannot win").
+pub(super) fn plain_cannot_win(plain_one: &[f64], one: &[f64]) -> bool {
+    rms(plain_one) > plain_deficit_bound() * rms(one)
+}
+
 /// Whether a part's advantage over plain interpolation, per fold with one key left out (`one`)
 /// and with two (`two`), extrapolated to mid-segment at the keys' spacing
 /// ([`at_the_keys_spacing`]), exceeds `margin` standard errors (the two sets of
@@ -117,12 +166,16 @@ pub(super) fn plain_at_the_keys_spacing(
     Ok((keep(r, |s| &s.rotation_folds), keep(t, |s| &s.translation_folds)))
 }
 
-/// Whether a part keeps its lead over plain interpolation at the keys' own spacing: its
-/// per-fold errors with one key left out (`one`) and with two (`two`) against plain
-/// interpolation's (`plain_one`, `plain_two`), extrapolated ([`wins_at_the_keys_spacing`]),
-/// with the margin [`KEYS_SPACING_MARGIN`] where the keys' scatter dominates plain
-/// interpolation's error ([`SCATTER_GROWTH`]).
+/// Whether a part keeps its lead over plain interpolation at the keys' own spacing: always where
+/// plain interpolation cannot win there ([`plain_cannot_win`]); otherwise its per-fold errors
+/// with one key left out (`one`) and with two (`two`) against plain interpolation's
+/// (`plain_one`, `plain_two`), extrapolated ([`wins_at_the_keys_spacing`]), with the margin
+/// [`KEYS_SPACING_MARGIN`] where the keys' scatter dominates plain interpolation's error
+/// ([`SCATTER_GROWTH`]).
 fn holds_against_plain(plain_one: &[f64], one: &[f64], plain_two: &[f64], two: &[f64]) -> bool {
+    if plain_cannot_win(plain_one, one) {
+        return true;
+    }
     let diff = |p: &[f64], x: &[f64]| -> Vec<f64> { p.iter().zip(x).map(|(p, x)| p - x).collect() };
     let mean = |x: &[f64]| x.iter().sum::<f64>() / x.len().max(1) as f64;
     let scatter = mean(plain_two) < SCATTER_GROWTH * mean(plain_one);

@@ -421,3 +421,55 @@ fn folds_are_symmetric() {
         assert!(f.len() <= CV_FOLDS && f.iter().all(|&j| j >= 1 && j <= n - 2));
     }
 }
+
+#[test]
+fn noise_power_of_every_candidate_is_within_the_bound() {
+    // The weights each candidate gives the keys, by finite differences on keys of a steady screw
+    // motion (an interpolant is linear in small key noise; keys at rest would be stationary
+    // segments, held): the noise power of a prediction is `σ²(1 + Σ wᵢ²)`, the held-out pose's
+    // own noise included, averaged over a segment.
+    let n = 31;
+    let times: Vec<f64> = (0..n).map(|i| i as f64).collect();
+    let steady = |t: f64| Isometry3::new(Vector3::new(1.0, 0.5, 0.0) * t, Vector3::new(0.0, 0.0, 0.1 * t));
+    let keys: Vec<Isometry3<f64>> = times.iter().map(|&t| steady(t)).collect();
+    let queries: Vec<f64> = (12..18).flat_map(|k| (0..20).map(move |j| k as f64 + (j as f64 + 0.5) / 20.0)).collect();
+    let step = 1e-6;
+    let gain = |o: &SplineOptions, rotation: bool| -> f64 {
+        let base = KinematicSpline::new(&times, &keys, o).unwrap().poses(&queries).unwrap();
+        let mut sum = 0.0;
+        for i in 0..n {
+            for axis in 0..3 {
+                let mut moved = keys.clone();
+                let mut e = Vector3::zeros();
+                e[axis] = step;
+                let noise =
+                    if rotation { Isometry3::new(Vector3::zeros(), e) } else { Isometry3::new(e, Vector3::zeros()) };
+                moved[i] = noise * keys[i];
+                let got = KinematicSpline::new(&times, &moved, o).unwrap().poses(&queries).unwrap();
+                for (p, b) in got.iter().zip(&base) {
+                    let r = if rotation {
+                        crate::slerp::rotvec(&(p.rotation * b.rotation.inverse()))
+                    } else {
+                        p.translation.vector - b.translation.vector
+                    };
+                    sum += (r / step).norm_squared();
+                }
+            }
+        }
+        sum / (3.0 * queries.len() as f64)
+    };
+    let c = auto_candidates();
+    let plain = &c.iter().find(|x| x.0 == PLAIN).unwrap().1;
+    for rotation in [true, false] {
+        let g_plain = gain(plain, rotation);
+        // `(1 − u)² + u²` over a segment: 2/3 (by the midpoint rule over 20 steps: 0.6675), and
+        // a little more with the corners rounded.
+        assert!((g_plain - 2.0 / 3.0).abs() < 0.02, "plain interpolation's noise gain {g_plain}");
+        for (name, o) in &c {
+            let ratio = (1.0 + gain(o, rotation)) / (1.0 + g_plain);
+            let part = if rotation { "rotation" } else { "translation" };
+            println!("{name:18} {part}: noise power / plain interpolation's {ratio:.4}");
+            assert!((1.0 - 1e-6..=NOISE_POWER_RATIO).contains(&ratio), "{name}: {ratio}");
+        }
+    }
+}
