@@ -104,7 +104,7 @@ fn plain_deficit_bound() -> f64 {
 /// spacing: noise and bias add in quadrature, the straight line fitted where the bias dominates
 /// runs below plain interpolation's error there and crosses zero. On key-framed moves with holds
 /// (`move-hold`: a trapezoidal velocity profile, 0.02° of noise) and on a body spinning through
-/// 20–35° between keys (`fast-spin`) the extrapolation took the rotation to plain interpolation
+/// 18–36° between keys (`fast-spin`) the extrapolation took the rotation to plain interpolation
 /// where plain interpolation was 2.4× and 3.1× behind at one key left out (root mean square, the
 /// two instances looked at), and it was then up to 30 % behind the paper's rotation at the
 /// held-out frames (docs/validation.md, "Plain interpolation where it cannot win").
