@@ -16,7 +16,7 @@ use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal, StandardNormal};
 
 use crate::study::{decimate, Configuration};
-use crate::synthetic::{add_noise, ROTATION_NOISE, TRANSLATION_NOISE};
+use crate::synthetic::{add_noise, perturb, ROTATION_NOISE, TRANSLATION_NOISE};
 
 /// How the held-out poses of a family are chosen.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -411,7 +411,7 @@ pub fn set_down(seed: u64) -> Family {
             Isometry3::from_parts(Translation3::from(at), r)
         })
         .collect();
-    let poses = add_noise_to(&poses, &mut rng, BOX_ROTATION_NOISE, BOX_TRANSLATION_NOISE);
+    let poses = perturb(&poses, &mut rng, BOX_ROTATION_NOISE, BOX_TRANSLATION_NOISE);
     Family {
         name: "set-down",
         description: "100 Hz box lifted, turned and set down with an impact, mostly at rest",
@@ -488,7 +488,7 @@ pub fn move_hold(seed: u64) -> Family {
             Isometry3::from_parts(Translation3::from(at), a.rotation.slerp(&b.rotation, s))
         })
         .collect();
-    let poses = add_noise_to(&poses, &mut rng, TOOL_ROTATION_NOISE, TOOL_TRANSLATION_NOISE);
+    let poses = perturb(&poses, &mut rng, TOOL_ROTATION_NOISE, TOOL_TRANSLATION_NOISE);
     Family {
         name: "move-hold",
         description: "100 Hz key-framed moves with trapezoidal velocity and holds (a robot's track)",
@@ -520,11 +520,11 @@ pub fn fast_spin(seed: u64) -> Family {
             )
         })
         .collect();
-    let noisy = add_noise_to(&poses, &mut rng, ROTATION_NOISE, TRANSLATION_NOISE);
+    let poses = perturb(&poses, &mut rng, ROTATION_NOISE, TRANSLATION_NOISE);
     Family {
         name: "fast-spin",
         description: "a thrown body spinning 1–2 turns/s, 100 Hz, 18–36° between keys",
-        bodies: vec![Body { name: "ball".into(), times, poses: noisy }],
+        bodies: vec![Body { name: "ball".into(), times, poses }],
         protocol: Protocol::Decimate(5),
     }
 }
@@ -532,29 +532,6 @@ pub fn fast_spin(seed: u64) -> Family {
 /// A direction drawn uniformly from the cube's directions (normalised), as [`set_down`] draws its axes.
 fn random_axis(rng: &mut ChaCha8Rng) -> Unit<Vector3<f64>> {
     Unit::new_normalize(Vector3::new(rng.gen_range(-1.0..1.0), rng.gen_range(-1.0..1.0), rng.gen_range(-1.0..1.0)))
-}
-
-/// `poses` with independent Gaussian noise of the given standard deviations (rad and length per
-/// axis) from `rng`: a rotation by a random rotation vector before each pose's, a displacement.
-fn add_noise_to(
-    poses: &[Isometry3<f64>],
-    rng: &mut ChaCha8Rng,
-    rotation: f64,
-    translation: f64,
-) -> Vec<Isometry3<f64>> {
-    let rn = Normal::new(0.0, rotation).expect("finite sd");
-    let tn = Normal::new(0.0, translation).expect("finite sd");
-    poses
-        .iter()
-        .map(|p| {
-            let dr = Vector3::new(rn.sample(rng), rn.sample(rng), rn.sample(rng));
-            let dt = Vector3::new(tn.sample(rng), tn.sample(rng), tn.sample(rng));
-            Isometry3::from_parts(
-                Translation3::from(p.translation.vector + dt),
-                UnitQuaternion::from_scaled_axis(dr) * p.rotation,
-            )
-        })
-        .collect()
 }
 
 /// Every family of issue 12, from fixed seeds.

@@ -49,15 +49,21 @@ pub fn recording(
 
 /// The motion at the given times with noise.
 pub fn add_noise(times: &[f64], seed: u64, rotation_noise: f64, translation_noise: f64) -> Vec<Isometry3<f64>> {
-    let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let rn = Normal::new(0.0, rotation_noise.max(0.0)).expect("finite sd");
-    let tn = Normal::new(0.0, translation_noise.max(0.0)).expect("finite sd");
-    times
+    let motion: Vec<Isometry3<f64>> = times.iter().map(|&t| wrist_motion(t)).collect();
+    perturb(&motion, &mut ChaCha8Rng::seed_from_u64(seed), rotation_noise, translation_noise)
+}
+
+/// `poses` with independent Gaussian noise of the given standard deviations (rad and length per
+/// axis, negative taken as 0) drawn from `rng`, pose by pose, rotation first: a rotation by a
+/// random rotation vector before each pose's, and a displacement.
+pub fn perturb(poses: &[Isometry3<f64>], rng: &mut ChaCha8Rng, rotation: f64, translation: f64) -> Vec<Isometry3<f64>> {
+    let rn = Normal::new(0.0, rotation.max(0.0)).expect("finite sd");
+    let tn = Normal::new(0.0, translation.max(0.0)).expect("finite sd");
+    poses
         .iter()
-        .map(|&t| {
-            let p = wrist_motion(t);
-            let dr = Vector3::new(rn.sample(&mut rng), rn.sample(&mut rng), rn.sample(&mut rng));
-            let dt = Vector3::new(tn.sample(&mut rng), tn.sample(&mut rng), tn.sample(&mut rng));
+        .map(|p| {
+            let dr = Vector3::new(rn.sample(rng), rn.sample(rng), rn.sample(rng));
+            let dt = Vector3::new(tn.sample(rng), tn.sample(rng), tn.sample(rng));
             Isometry3::from_parts(
                 Translation3::from(p.translation.vector + dt),
                 UnitQuaternion::from_scaled_axis(dr) * p.rotation,
