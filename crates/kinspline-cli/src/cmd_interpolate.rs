@@ -672,6 +672,9 @@ fn explain_table(c: &kinspline::selection::Choice) -> String {
             s.push_str(&format!("  {part}: plain interpolation (rounded), the better predictor at the keys' own spacing (extrapolated from one and two left-out keys)\n"));
         }
     }
+    if c.c1_at_the_keys_spacing {
+        s.push_str(&format!("  rotation: {} (C¹) in place of the C² spline the scores chose, the better predictor at the keys' own spacing (mean square error extrapolated from one and two left-out keys)\n", c.rotation_from));
+    }
     for (part, overruled) in [("rotation", c.excursion_overruled.0), ("translation", c.excursion_overruled.1)] {
         if overruled {
             s.push_str(&format!(

@@ -288,7 +288,9 @@ impl Spline {
     /// ``segment_folds``, how many of them tested a segment's inside (not beside a twin);
     /// ``plain_at_the_keys_spacing``: ``{"rotation": bool, "translation": bool}``, True for a
     /// part moved to plain interpolation because it predicts better at the keys' own spacing
-    /// (extrapolated from one and two left-out keys); ``excursion_overruled``, the same form,
+    /// (extrapolated from one and two left-out keys); ``c1_at_the_keys_spacing``, True where the
+    /// rotation is a C¹ candidate in place of the C² spline the scores chose, because it predicts
+    /// better at the keys' own spacing; ``excursion_overruled``, the same form as the first,
     /// True for a part taken beyond the excursion limit because at least ten left-out keys test
     /// the curve inside segments and it wins there clearly; for a fixed preset the preset's
     /// name, ``table`` None, every flag False and both counts 0.
@@ -329,6 +331,7 @@ impl Spline {
         moved.set_item("rotation", rotation)?;
         moved.set_item("translation", translation)?;
         d.set_item("plain_at_the_keys_spacing", moved)?;
+        d.set_item("c1_at_the_keys_spacing", explained.as_ref().is_some_and(|c| c.c1_at_the_keys_spacing))?;
         let (rotation, translation) = explained.as_ref().map_or((false, false), |c| c.excursion_overruled);
         let overruled = PyDict::new(py);
         overruled.set_item("rotation", rotation)?;

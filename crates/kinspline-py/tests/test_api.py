@@ -218,6 +218,7 @@ def test_choice_refuses_a_candidate_that_strays_around_near_repeated_values():
     assert not c["segments_untested"] and (c["folds"], c["segment_folds"]) == (9, 5)
     # Eleven keys are too few for leave-one-out to overrule the check.
     assert c["excursion_overruled"] == {"rotation": False, "translation": False}
+    assert c["c1_at_the_keys_spacing"] is False
 
 
 def test_choice_overrules_the_excursion_check_where_many_left_out_keys_vouch_for_a_spline():

@@ -12,8 +12,8 @@
 //! translation was 3.5 % behind the paper's helical one, listed here as an exception.
 
 use kinspline_validate::families::{
-    all, ct_like, evaluate, few_keys, fixed_configurations, fresh, heavy_tailed_jitter, move_hold, noisy_dense, Family,
-    Method, Outcome, FRESH_SEED,
+    all, ct_like, evaluate, fast_spin, few_keys, fixed_configurations, fresh, heavy_tailed_jitter, move_hold,
+    noisy_dense, Family, Method, Outcome, FRESH_SEED,
 };
 use kinspline_validate::ledger::{parse, PeerRow};
 use kinspline_validate::Configuration;
@@ -196,6 +196,26 @@ fn plain_interpolation_stays_out_where_it_cannot_predict_better() {
     let mut failures = Vec::new();
     for seed in FRESH_SETS.into_iter().flat_map(|first| first..first + FRESH_SEEDS) {
         let (ratios, auto) = floor_ratios(&move_hold(seed));
+        if ratios.iter().any(|&r| r > MARGIN) {
+            failures.push(format!("seed {seed}: {ratios:.3?} ({:?})", auto.choices));
+        }
+    }
+    assert!(failures.is_empty(), "{failures:#?}");
+}
+
+/// A thrown body spinning 18–36° between keys (`fast-spin`) at fresh seeds where leave-one-out
+/// chose the C² rotation: the default within issue 12's 2 % of slerp + linear (both parts) and of
+/// the paper's rotation. With one key left out the C² spline's lower bias won; at the keys' own
+/// spacing the keys' noise, which it amplifies most, outweighed it, and it was 2–5 % behind a C¹
+/// rotation and up to 3 % behind the paper's (found on the 56 fresh sets of docs/validation.md).
+/// Where the C¹ rival's advantage in mean square error, extrapolated to the keys' spacing, is
+/// positive, the rotation is the rival (`selection::END_KEYS`, `selection::EVEN_SPACING`);
+/// without that the test fails at every one of these seeds.
+#[test]
+fn the_c2_rotation_gives_way_where_a_c1_one_predicts_better_between_the_keys() {
+    let mut failures = Vec::new();
+    for seed in [92_005, 94_001, 96_004, 98_003, 100_001, 100_002, 104_000, 112_001] {
+        let (ratios, auto) = floor_ratios(&fast_spin(seed));
         if ratios.iter().any(|&r| r > MARGIN) {
             failures.push(format!("seed {seed}: {ratios:.3?} ({:?})", auto.choices));
         }

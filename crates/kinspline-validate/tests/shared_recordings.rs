@@ -3,7 +3,9 @@
 //! choice) held to the peers' accuracy and to its own measured accuracy.
 //!
 //! Provenance: every constant below was measured on 2026-12-13 (the default on the Optotrak
-//! forearm and glove again on 2026-12-18, when the adjusted Shoemake candidate joined) with the commands in
+//! forearm and glove again on 2026-12-18, when the adjusted Shoemake candidate joined, and on the
+//! Vicon box on 2026-12-24, when the C²/C¹ check joined; the best of each table on 2026-12-24,
+//! from the tables of docs/validation.md) with the commands in
 //! docs/validation.md (`kinspline validate … --decimate 5` and `python3 scripts/peers.py …`,
 //! scipy 1.14.1). Margins: the default must stay within 2 % of scipy (the issue's target), and
 //! within 1 % of its own measured error (a regression guard that still tolerates last-digit
@@ -17,6 +19,11 @@ use kinspline_validate::study::{compare, STUDY_MIN_ANGLE};
 use kinspline_validate::{decimate, Comparison, Configuration};
 use nalgebra::Isometry3;
 
+/// The default's mean rotation error (°) on the Vicon box: the time-aware rotation since the
+/// C²/C¹ check at the keys' own spacing (stop 36, `selection::END_KEYS`; the C² rotation's
+/// 0.036076° before).
+const VICON_BOX_MEASURED: f64 = 0.034281;
+
 /// One recording's ledger entry.
 struct Ledger {
     name: &'static str,
@@ -26,6 +33,10 @@ struct Ledger {
     measured: (f64, f64),
     /// Whether the recording is gappy or jittered: the default must then beat scipy's rotation.
     irregular: bool,
+    /// The best mean rotation error (°) and translation error of every fixed configuration and
+    /// peer in the recording's table of docs/validation.md (issue 12's item 2: the default within
+    /// 2 % of it), as the table prints them.
+    best: (f64, f64),
 }
 
 fn study(times: &[f64], poses: &[Isometry3<f64>], config: &Configuration) -> Comparison {
@@ -66,6 +77,12 @@ fn check(l: &Ledger, times: &[f64], poses: &[Isometry3<f64>]) {
         );
     }
     assert!(
+        r <= l.best.0 * 1.02 && t <= l.best.1 * 1.02,
+        "{}: default {r} / {t}, the best configuration or peer {:?}",
+        l.name,
+        l.best
+    );
+    assert!(
         r <= l.measured.0 * 1.01 && t <= l.measured.1 * 1.01,
         "{}: regression: {r} {t} vs measured {:?}",
         l.name,
@@ -98,13 +115,13 @@ fn racing(cluster: &str) -> Option<(Vec<f64>, Vec<Isometry3<f64>>)> {
 
 #[test]
 fn optotrak_racing_clusters() {
-    for (cluster, scipy, measured) in [
-        ("ArmR", (3.8501, 0.00760387), (3.679712, 7.603873e-3)),
-        ("ForearmR", (5.6150, 0.0107171), (5.588045, 1.071707e-2)),
-        ("GloveR", (9.4611, 0.0206705), (9.184794, 1.990474e-2)),
+    for (cluster, scipy, measured, best) in [
+        ("ArmR", (3.8501, 0.00760387), (3.679712, 7.603873e-3), (3.6725, 0.007587)),
+        ("ForearmR", (5.6150, 0.0107171), (5.588045, 1.071707e-2), (5.5886, 0.01071)),
+        ("GloveR", (9.4611, 0.0206705), (9.184794, 1.990474e-2), (9.1932, 0.01989)),
     ] {
         let Some((t, p)) = racing(cluster) else { return };
-        check(&Ledger { name: cluster, scipy, measured, irregular: cluster == "GloveR" }, &t, &p);
+        check(&Ledger { name: cluster, scipy, measured, irregular: cluster == "GloveR", best }, &t, &p);
     }
 }
 
@@ -128,7 +145,13 @@ fn vicon_box() {
     .collect();
     let t = track_cluster(&trial, &labels, None).unwrap();
     check(
-        &Ledger { name: "Vicon box", scipy: (0.0361, 0.0818858), measured: (0.036076, 8.188579e-2), irregular: false },
+        &Ledger {
+            name: "Vicon box",
+            scipy: (0.0361, 0.0818858),
+            measured: (VICON_BOX_MEASURED, 8.188579e-2),
+            irregular: false,
+            best: (0.0343, 0.08189),
+        },
         &t.times,
         &t.poses,
     );
@@ -148,6 +171,7 @@ fn optitrack_arm_with_gaps() {
             scipy: (0.9398, 0.000653215),
             measured: (0.906271, 6.532152e-4),
             irregular: true,
+            best: (0.9063, 0.0006531),
         },
         &t.times,
         &t.poses,
@@ -162,7 +186,13 @@ fn cmu_bvh_root() {
     let poses = b.joint_poses("Hips").unwrap();
     let times: Vec<f64> = (0..poses.len()).map(|i| i as f64 * b.frame_time).collect();
     check(
-        &Ledger { name: "CMU root", scipy: (0.0566, 0.00292577), measured: (0.056173, 2.925773e-3), irregular: false },
+        &Ledger {
+            name: "CMU root",
+            scipy: (0.0566, 0.00292577),
+            measured: (0.056173, 2.925773e-3),
+            irregular: false,
+            best: (0.0562, 0.002926),
+        },
         &times,
         &poses,
     );
@@ -180,6 +210,7 @@ fn synthetic_motion_with_jittered_timing() {
             scipy: (0.1341, 0.233892),
             measured: (0.116868, 2.338918e-1),
             irregular: true,
+            best: (0.1169, 0.2339),
         },
         &t,
         &p,

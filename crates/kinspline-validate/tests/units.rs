@@ -26,8 +26,14 @@ fn keys(f: &Family, body: &Body) -> (Vec<f64>, Vec<Isometry3<f64>>) {
 /// that fired.
 fn summary(c: &Choice) -> String {
     format!(
-        "{} (rotation from {}, translation from {}; untested {}, plain at the keys' spacing {:?}, excursion overruled {:?})",
-        c.name, c.rotation_from, c.translation_from, c.segments_untested, c.plain_at_the_keys_spacing, c.excursion_overruled
+        "{} (rotation from {}, translation from {}; untested {}, plain at the keys' spacing {:?}, C¹ at the keys' spacing {}, excursion overruled {:?})",
+        c.name,
+        c.rotation_from,
+        c.translation_from,
+        c.segments_untested,
+        c.plain_at_the_keys_spacing,
+        c.c1_at_the_keys_spacing,
+        c.excursion_overruled
     )
 }
 

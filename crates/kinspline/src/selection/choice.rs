@@ -3,6 +3,7 @@
 
 use nalgebra::Isometry3;
 
+use super::c2_against_c1::c1_at_the_keys_spacing;
 use super::candidates::*;
 use super::clear_win::{pick, FEW_FOLDS};
 use super::cross_validation::{check_excursions, cross_validate_runs, Score};
@@ -42,6 +43,9 @@ pub struct Choice {
     /// predicts better at the keys' own spacing than the part the scores chose
     /// ([`MID_SEGMENT_BIAS`](super::keys_spacing::MID_SEGMENT_BIAS)).
     pub plain_at_the_keys_spacing: (bool, bool),
+    /// Whether the rotation was moved from the C² spline the scores chose to its best C¹ rival,
+    /// which predicts better at the keys' own spacing (`c2_against_c1::c1_at_the_keys_spacing`).
+    pub c1_at_the_keys_spacing: bool,
     /// Whether the rotation, and the translation, were taken from a candidate the excursion
     /// check excluded, because enough left-out keys test the segments and it wins clearly
     /// (`clear_win::overrules_the_excursion`).
@@ -60,6 +64,7 @@ impl Choice {
             segments_untested: false,
             segment_folds: 0,
             plain_at_the_keys_spacing: (false, false),
+            c1_at_the_keys_spacing: false,
             excursion_overruled: (false, false),
         }
     }
@@ -96,7 +101,9 @@ pub fn choose_for(
 /// keys test a segment's inside (the others are members of near-repeated pairs,
 /// `untested_segments::too_few_test_segments`, [`Choice::segments_untested`]), both parts are plain
 /// interpolation (`rounded`), the body origin along the screw motion between consecutive poses
-/// ([`rounded_screw`](super::rounded_screw)).
+/// ([`rounded_screw`](super::rounded_screw)). Otherwise a part gives way to plain interpolation
+/// where that predicts better at the keys' own spacing ([`Choice::plain_at_the_keys_spacing`]),
+/// and a C² rotation to its best C¹ rival where that does ([`Choice::c1_at_the_keys_spacing`]).
 pub fn choose_explained(times: &[f64], poses: &[Isometry3<f64>], closure: crate::Closure) -> Result<Choice, Error> {
     choose_with(times, poses, closure, 1)
 }
@@ -136,11 +143,13 @@ fn choose_with(times: &[f64], poses: &[Isometry3<f64>], closure: crate::Closure,
     let Some((picked_r, picked_t, screw_picked)) = pick_parts(&scores, segments_untested, inside >= FEW_FOLDS) else {
         return Ok(Choice::fixed("robust (no candidate built)", robust(0.0)));
     };
-    let (r, t) = if run == 1 && !segments_untested {
+    let judged = run == 1 && !segments_untested;
+    let (r_plain, t) = if judged {
         plain_at_the_keys_spacing(times, poses, &c, &scores, picked_r, picked_t)?
     } else {
         (picked_r, picked_t)
     };
+    let r = if judged { c1_at_the_keys_spacing(times, poses, &c, &scores, r_plain)? } else { r_plain };
     let t = if screw_picked && screw_path_refines(times, poses, &c, &scores, t)? { SCREW_PATH } else { t };
     let stray = |name: &str, ok: fn(&Excursion) -> bool| {
         let score = scores.iter().find(|s| s.name == name);
@@ -155,7 +164,8 @@ fn choose_with(times: &[f64], poses: &[Isometry3<f64>], closure: crate::Closure,
         options,
         rotation_from: r,
         translation_from: t,
-        plain_at_the_keys_spacing: (r != picked_r, t != picked_t && t == PLAIN),
+        plain_at_the_keys_spacing: (r_plain != picked_r, t != picked_t && t == PLAIN),
+        c1_at_the_keys_spacing: r != r_plain,
         excursion_overruled: (stray(r, Excursion::rotation_ok), stray(t, Excursion::translation_ok)),
         scores,
         folds,

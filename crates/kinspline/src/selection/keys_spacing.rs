@@ -186,7 +186,7 @@ fn holds_against_plain(plain_one: &[f64], one: &[f64], plain_two: &[f64], two: &
 /// The candidates named in `names` scored with runs of two consecutive keys left out, at most
 /// [`CV_FOLDS`] runs spread over the interior: the second spacing of the extrapolation to the
 /// keys' own ([`at_the_keys_spacing`]).
-fn score_pairs(
+pub(super) fn score_pairs(
     times: &[f64],
     poses: &[Isometry3<f64>],
     candidates: &[(&'static str, SplineOptions)],
@@ -198,7 +198,7 @@ fn score_pairs(
 }
 
 /// The first keys of the runs of two that [`score_pairs`] leaves out.
-fn pair_firsts(n: usize) -> Vec<usize> {
+pub(super) fn pair_firsts(n: usize) -> Vec<usize> {
     spread(&(1..n - 2).collect::<Vec<_>>(), CV_FOLDS)
 }
 

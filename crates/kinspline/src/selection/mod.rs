@@ -23,11 +23,14 @@
 //! - `untested_segments.rs`: when too few left-out keys test a segment ([`MIN_SEGMENT_FOLDS`]);
 //! - `keys_spacing.rs`: the extrapolation to the keys' own spacing ([`MID_SEGMENT_BIAS`],
 //!   [`KEYS_SPACING_MARGIN`]);
+//! - `c2_against_c1.rs`: the C² rotation against its best C¹ rival at the keys' own spacing
+//!   ([`END_KEYS`], [`EVEN_SPACING`]);
 //! - `choice.rs`: the choice itself, made of those ([`choose_explained`], [`Choice`]).
 //!
 //! A new candidate goes into `candidates.rs`; a new rule on the scores into a file of its own,
 //! called from `choice.rs`.
 
+mod c2_against_c1;
 mod candidates;
 mod choice;
 mod clear_win;
@@ -35,6 +38,7 @@ mod cross_validation;
 mod keys_spacing;
 mod untested_segments;
 
+pub use c2_against_c1::{END_KEYS, EVEN_SPACING};
 pub use candidates::{
     auto_candidates, candidates, linear, robust, rounded, rounded_screw, screw_path, shoemake, time_aware_cubic,
     SCREW_PATH,

@@ -1,3 +1,4 @@
+use super::c2_against_c1::even_folds;
 use super::candidates::*;
 use super::choice::*;
 use super::clear_win::*;
@@ -472,4 +473,35 @@ fn noise_power_of_every_candidate_is_within_the_bound() {
             assert!((1.0 - 1e-6..=NOISE_POWER_RATIO).contains(&ratio), "{name}: {ratio}");
         }
     }
+}
+
+/// The C²/C¹ comparison extrapolates only from evenly spaced folds away from the ends: on keys at
+/// 50 ms with one gap of 180 ms (the Vicon box's kind), the two left-out keys beside the gap and
+/// the three left-out pairs across it are taken as measured, the gap's share of the range is
+/// counted apart, and the folds among the first and last three keys are left out; on jittered
+/// keys (intervals alternating 40 and 60 ms) nothing is extrapolated.
+#[test]
+fn the_c1_comparison_extrapolates_from_even_folds_only() {
+    let gap_after = 20;
+    let mut times = vec![0.0];
+    for i in 0..40 {
+        let h = if i == gap_after { 0.18 } else { 0.05 };
+        times.push(times[i] + h);
+    }
+    let n = times.len();
+    let one = even_folds(&times, 1).expect("evenly spaced but for one gap");
+    let firsts = folds(n, 1);
+    for (k, &j) in firsts.iter().enumerate() {
+        let inside = (3..=n - 4).contains(&j);
+        let beside_the_gap = j == gap_after || j == gap_after + 1;
+        assert_eq!(one.kept[k], inside && !beside_the_gap, "left-out key {j}");
+        assert_eq!(one.uneven[k], inside && beside_the_gap, "left-out key {j}");
+    }
+    let range = times[n - 1] - times[0];
+    assert!((one.uneven_share - 0.18 / range).abs() < 1e-12, "{}", one.uneven_share);
+    let two = even_folds(&times, 2).expect("pairs too");
+    let across = (0..two.uneven.len()).filter(|&k| two.uneven[k]).count();
+    assert_eq!(across, 3, "the pairs whose three intervals include the gap");
+    let jittered: Vec<f64> = (0..=40).map(|i| 0.05 * i as f64 + if i % 2 == 1 { 0.01 } else { 0.0 }).collect();
+    assert!(even_folds(&jittered, 1).is_none());
 }
