@@ -380,3 +380,53 @@ def test_tables_round_trip(tmp_path, keys):
     assert path.read_text().startswith("angle,r11")
     (m,) = kinspline.read_table(path, by="angle")
     np.testing.assert_allclose(np.abs(np.sum(m["rotations"] * q, -1)), 1.0, atol=1e-14)
+
+
+def _thrown_spin(seed):
+    """A body thrown spinning 1–2 turns per second about an axis 20° off vertical that precesses,
+    sampled at 100 Hz for 1.5 s with 0.02° of orientation noise and 0.1 mm on the origin; the
+    keys are every fifth frame (18–36° apart). Returns the frame times, the noise-free
+    quaternions (w, x, y, z), the noisy ones and the noisy origins."""
+    from scipy.spatial.transform import Rotation
+
+    rng = np.random.default_rng(seed)
+    t = np.arange(151) / 100.0
+    rate = 2 * np.pi * rng.uniform(1.0, 2.0)
+    precession = rng.uniform(0.5, 1.5)
+    tilt = np.radians(20.0)
+    axis = np.stack(
+        [np.sin(tilt) * np.cos(precession * t), np.sin(tilt) * np.sin(precession * t), np.full_like(t, np.cos(tilt))],
+        -1,
+    )
+    rotations = [Rotation.identity()]
+    for a in axis[1:]:
+        rotations.append(Rotation.from_rotvec(a * rate / 100.0) * rotations[-1])
+    truth = Rotation.concatenate(rotations)
+    noisy = Rotation.from_rotvec(rng.normal(0.0, np.radians(0.02), (len(t), 3))) * truth
+    origin = np.stack([300 * t, 0 * t, 1000 + 500 * t - 4905 * t * t], -1) + rng.normal(0.0, 0.1, (len(t), 3))
+    def wxyz(r):
+        return np.roll(r.as_quat(), 1, axis=-1)
+
+    return t, wxyz(truth), wxyz(noisy), origin
+
+
+def test_choice_takes_a_c1_rotation_where_it_predicts_better_between_the_keys():
+    # With one key left out the C² rotation wins on its lower bias; at the keys' own spacing the
+    # keys' noise, which the C² spline amplifies most, outweighs it. At these seeds the choice
+    # moves the rotation to its C¹ rival, which is closer to the noise-free spin at every frame
+    # between the keys than the C² rotation is.
+    for seed in [1, 4, 5, 7, 9]:
+        t, truth, noisy, origin = _thrown_spin(seed)
+        keys = np.arange(0, len(t), 5)
+        between = np.setdiff1d(np.arange(len(t)), keys)
+        default = kinspline.Spline(t[keys], noisy[keys], origin[keys])
+        c = default.choice
+        assert c["c1_at_the_keys_spacing"], (seed, c["name"])
+        assert not c["name"].startswith("c2"), (seed, c["name"])
+
+        def error(spline):
+            q, _ = spline(t[between])
+            return np.degrees(2 * np.arccos(np.abs(np.sum(q * truth[between], -1)).clip(0, 1))).mean()
+
+        c2 = kinspline.Spline(t[keys], noisy[keys], origin[keys], preset="c2")
+        assert error(default) < error(c2), (seed, error(default), error(c2))
