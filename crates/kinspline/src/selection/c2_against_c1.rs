@@ -71,7 +71,8 @@ const SLOPE: f64 = (1.0 - OWN_SQUARED_BIAS) / (PAIR_SQUARED_BIAS - 1.0);
 /// - the rival replaces the C² rotation where the sum is positive: with [`FEW_FOLDS`] folds or
 ///   more the choice takes the better mean (`pick`).
 ///
-/// Needs [`FEW_FOLDS`] evenly spaced folds and at least half of those away from the ends: on
+/// Needs [`FEW_FOLDS`] evenly spaced folds, and at least half of the folds away from the ends
+/// evenly spaced: on
 /// jittered keys (`heavy-tailed-jitter`) neither part's model holds, and with the even folds' model
 /// applied to every fold the rival replaced the C² rotation at 7 of 336 fresh instances where it
 /// was 1.4–2× behind it at the held-out frames. On the Vicon box at K = 5 (the shared recordings,
@@ -140,8 +141,8 @@ pub(super) struct EvenFolds {
     pub(super) uneven_share: f64,
 }
 
-/// [`EvenFolds`] for runs of `run` keys; `None` where fewer than [`FEW_FOLDS`] are kept, or fewer
-/// than half of those away from the ends.
+/// [`EvenFolds`] for runs of `run` keys; `None` where fewer than [`FEW_FOLDS`] are kept, or where
+/// the kept are fewer than half of the folds away from the ends.
 pub(super) fn even_folds(times: &[f64], run: usize) -> Option<EvenFolds> {
     let n = times.len();
     let h: Vec<f64> = times.windows(2).map(|w| w[1] - w[0]).collect();
