@@ -2,12 +2,10 @@
 //! spline with the lowest bias across twice the spacing, the C² one, while at the keys' spacing
 //! the keys' noise, which the C² spline amplifies most, can outweigh that bias.
 
-use nalgebra::Isometry3;
-
 use super::candidates::PLAIN;
 use super::clear_win::FEW_FOLDS;
 use super::cross_validation::{folds, score_of, Score};
-use super::keys_spacing::{pair_firsts, score_pairs};
+use super::pair_scores::{pair_firsts, PairScores};
 use crate::options::SplineOptions;
 use crate::{Error, RotationMode};
 
@@ -81,12 +79,12 @@ const SLOPE: f64 = (1.0 - OWN_SQUARED_BIAS) / (PAIR_SQUARED_BIAS - 1.0);
 /// C¹ rotation at 38 of 336 fresh instances; both now take the C¹ rotation (docs/validation.md,
 /// "The C² rotation against its C¹ rival").
 pub(super) fn c1_at_the_keys_spacing(
-    times: &[f64],
-    poses: &[Isometry3<f64>],
+    pairs: &mut PairScores,
     candidates: &[(&'static str, SplineOptions)],
     scores: &[Score],
     r: &'static str,
 ) -> Result<&'static str, Error> {
+    let times = pairs.times();
     let n = times.len();
     let rotation_of = |name: &str| candidates.iter().find(|c| c.0 == name).map(|c| c.1.rotation);
     if folds(n, 1).len() < FEW_FOLDS || rotation_of(r) != Some(RotationMode::C2) {
@@ -98,7 +96,7 @@ pub(super) fn c1_at_the_keys_spacing(
     let (Some(one), Some(two)) = (even_folds(times, 1), even_folds(times, 2)) else {
         return Ok(r);
     };
-    let pairs = score_pairs(times, poses, candidates, &[r, rival])?;
+    let pairs = pairs.of(&[r, rival])?;
     let lead = |s: &[Score], kept: &[bool]| -> Option<Vec<f64>> {
         let (c2, c1) = (score_of(s, r)?, score_of(s, rival)?);
         Some(squared_lead(kept, &c2.rotation_folds, &c1.rotation_folds))
@@ -130,7 +128,7 @@ fn rival(scores: &[Score], c1: impl Fn(&str) -> bool) -> Option<&'static str> {
 }
 
 /// The folds of runs of `run` keys (1: leave-one-out's, [`folds`]; 2: the pairs of
-/// `score_pairs`) the comparison extrapolates from, those it takes as they are, and the share of
+/// [`PairScores`]) the comparison extrapolates from, those it takes as they are, and the share of
 /// the keys' range they cannot speak for.
 pub(super) struct EvenFolds {
     /// Away from the ends ([`END_KEYS`]) and evenly spaced ([`EVEN_SPACING`]).

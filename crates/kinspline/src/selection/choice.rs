@@ -8,6 +8,7 @@ use super::candidates::*;
 use super::clear_win::{pick, FEW_FOLDS};
 use super::cross_validation::{check_excursions, cross_validate_runs, Score};
 use super::keys_spacing::{plain_at_the_keys_spacing, screw_path_refines};
+use super::pair_scores::PairScores;
 use super::untested_segments::{folds_inside_segments, too_few_test_segments};
 use crate::excursion::Excursion;
 use crate::options::{SplineOptions, TranslationMode, TranslationSpline};
@@ -144,13 +145,12 @@ fn choose_with(times: &[f64], poses: &[Isometry3<f64>], closure: crate::Closure,
         return Ok(Choice::fixed("robust (no candidate built)", robust(0.0)));
     };
     let judged = run == 1 && !segments_untested;
-    let (r_plain, t) = if judged {
-        plain_at_the_keys_spacing(times, poses, &c, &scores, picked_r, picked_t)?
-    } else {
-        (picked_r, picked_t)
-    };
-    let r = if judged { c1_at_the_keys_spacing(times, poses, &c, &scores, r_plain)? } else { r_plain };
-    let t = if screw_picked && screw_path_refines(times, poses, &c, &scores, t)? { SCREW_PATH } else { t };
+    // The rules after the scores share one table of pair scores, each candidate scored once.
+    let mut pairs = PairScores::new(times, poses, &c);
+    let (r_plain, t) =
+        if judged { plain_at_the_keys_spacing(&mut pairs, &scores, picked_r, picked_t)? } else { (picked_r, picked_t) };
+    let r = if judged { c1_at_the_keys_spacing(&mut pairs, &c, &scores, r_plain)? } else { r_plain };
+    let t = if screw_picked && screw_path_refines(&mut pairs, &scores, t)? { SCREW_PATH } else { t };
     let stray = |name: &str, ok: fn(&Excursion) -> bool| {
         let score = scores.iter().find(|s| s.name == name);
         score.is_some_and(|s| !ok(&s.excursion)) && scores.iter().any(|s| ok(&s.excursion))

@@ -2,12 +2,10 @@
 //! and an extrapolation to the keys' own, where plain interpolation or a spline may rank
 //! otherwise (noisy dense capture), for the chosen parts and the screw path's refinement.
 
-use nalgebra::Isometry3;
-
 use super::candidates::{PLAIN, SCREW_PATH};
 use super::clear_win::{mean_and_variance, wins_clearly, FEW_FOLDS};
-use super::cross_validation::{folds, score_of, score_runs, spread, Score, CV_FOLDS};
-use crate::options::SplineOptions;
+use super::cross_validation::{folds, score_of, Score};
+use super::pair_scores::{pair_firsts, PairScores};
 use crate::Error;
 
 /// Plain interpolation's bias at the keys' own spacing, mid-segment, relative to its bias at a
@@ -27,7 +25,7 @@ const PAIR_BIAS: f64 = 2.0;
 /// spacing, where plain interpolation's bias (`u(1 − u) s²`) is four times what it is
 /// mid-segment. The advantage `d` of a candidate over plain interpolation (plain's mean error
 /// minus its) is measured with one key left out (`one`) and with two consecutive keys left out
-/// (`two`, [`CV_FOLDS`] runs), modelled as a constant (the two interpolants' noise
+/// (`two`, [`CV_FOLDS`](super::CV_FOLDS) runs), modelled as a constant (the two interpolants' noise
 /// amplification, independent of the spacing) plus a part proportional to plain
 /// interpolation's bias (a cubic spline's own bias, `O(s⁴)`, neglected), and extrapolated to
 /// mid-segment at the keys' spacing:
@@ -137,19 +135,17 @@ pub(super) fn wins_at_the_keys_spacing(one: &[f64], two: &[f64], margin: f64) ->
 /// that leave-one-out had 2.4× better than plain interpolation to plain interpolation, 5.7×
 /// behind the C² rotation at the held-out frames and 26 % behind the paper's.
 pub(super) fn plain_at_the_keys_spacing(
-    times: &[f64],
-    poses: &[Isometry3<f64>],
-    candidates: &[(&'static str, SplineOptions)],
+    pairs: &mut PairScores,
     scores: &[Score],
     r: &'static str,
     t: &'static str,
 ) -> Result<(&'static str, &'static str), Error> {
-    let n = times.len();
+    let n = pairs.times().len();
     let folds = scores.first().map_or(0, |s| s.rotation_folds.len());
     if folds < FEW_FOLDS || n < 5 || (r == PLAIN && t == PLAIN) {
         return Ok((r, t));
     }
-    let two = score_pairs(times, poses, candidates, &[r, t, PLAIN])?;
+    let two = pairs.of(&[r, t, PLAIN])?;
     let keep = |name: &'static str, part: fn(&Score) -> &[f64]| match (
         score_of(scores, name),
         score_of(scores, PLAIN),
@@ -181,25 +177,6 @@ fn holds_against_plain(plain_one: &[f64], one: &[f64], plain_two: &[f64], two: &
     let scatter = mean(plain_two) < SCATTER_GROWTH * mean(plain_one);
     let margin = if scatter { KEYS_SPACING_MARGIN } else { 0.0 };
     wins_at_the_keys_spacing(&diff(plain_one, one), &diff(plain_two, two), margin)
-}
-
-/// The candidates named in `names` scored with runs of two consecutive keys left out, at most
-/// [`CV_FOLDS`] runs spread over the interior: the second spacing of the extrapolation to the
-/// keys' own ([`at_the_keys_spacing`]).
-pub(super) fn score_pairs(
-    times: &[f64],
-    poses: &[Isometry3<f64>],
-    candidates: &[(&'static str, SplineOptions)],
-    names: &[&str],
-) -> Result<Vec<Score>, Error> {
-    let named: Vec<(&'static str, SplineOptions)> =
-        candidates.iter().filter(|x| names.contains(&x.0)).cloned().collect();
-    score_runs(times, poses, &named, 2, &pair_firsts(times.len()))
-}
-
-/// The first keys of the runs of two that [`score_pairs`] leaves out.
-pub(super) fn pair_firsts(n: usize) -> Vec<usize> {
-    spread(&(1..n - 2).collect::<Vec<_>>(), CV_FOLDS)
 }
 
 /// Plain interpolation's bias factor `u(1 − u) s²` (the chord's error under curvature is it times
@@ -272,25 +249,19 @@ pub(super) fn advantage_at_the_keys_spacing(times: &[f64], one: &[f64], two: &[f
 /// 48 Hz with 0.5 mm of noise on an origin that does not follow the rotation, the screw path's
 /// own comparison with plain interpolation was a tie in the extrapolation and it was 9 % behind
 /// plain interpolation at the frames between the keys.
-pub(super) fn screw_path_refines(
-    times: &[f64],
-    poses: &[Isometry3<f64>],
-    candidates: &[(&'static str, SplineOptions)],
-    scores: &[Score],
-    other: &'static str,
-) -> Result<bool, Error> {
+pub(super) fn screw_path_refines(pairs: &mut PairScores, scores: &[Score], other: &'static str) -> Result<bool, Error> {
     let (Some(screw), Some(o)) = (score_of(scores, SCREW_PATH), score_of(scores, other)) else {
         return Ok(false);
     };
     if other == PLAIN || other == SCREW_PATH || !wins_clearly(&screw.translation_folds, &o.translation_folds) {
         return Ok(false);
     }
-    let two = score_pairs(times, poses, candidates, &[SCREW_PATH, other])?;
+    let two = pairs.of(&[SCREW_PATH, other])?;
     let diff = |a: &Score, b: &Score| -> Vec<f64> {
         a.translation_folds.iter().zip(&b.translation_folds).map(|(a, b)| a - b).collect()
     };
     Ok(match (score_of(&two, SCREW_PATH), score_of(&two, other)) {
-        (Some(a2), Some(o2)) => advantage_at_the_keys_spacing(times, &diff(o, screw), &diff(o2, a2)) >= 0.0,
+        (Some(a2), Some(o2)) => advantage_at_the_keys_spacing(pairs.times(), &diff(o, screw), &diff(o2, a2)) >= 0.0,
         _ => true,
     })
 }

@@ -23,6 +23,8 @@
 //! - `untested_segments.rs`: when too few left-out keys test a segment ([`MIN_SEGMENT_FOLDS`]);
 //! - `keys_spacing.rs`: the extrapolation to the keys' own spacing ([`MID_SEGMENT_BIAS`],
 //!   [`KEYS_SPACING_MARGIN`]);
+//! - `pair_scores.rs`: the candidates scored with two consecutive keys left out, each once per
+//!   choice, for the rules that extrapolate to the keys' own spacing;
 //! - `c2_against_c1.rs`: the C² rotation against its best C¹ rival at the keys' own spacing
 //!   ([`END_KEYS`], [`EVEN_SPACING`]);
 //! - `choice.rs`: the choice itself, made of those ([`choose_explained`], [`Choice`]).
@@ -36,6 +38,7 @@ mod choice;
 mod clear_win;
 mod cross_validation;
 mod keys_spacing;
+mod pair_scores;
 mod untested_segments;
 
 pub use c2_against_c1::{END_KEYS, EVEN_SPACING};
