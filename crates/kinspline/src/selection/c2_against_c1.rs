@@ -96,13 +96,13 @@ pub(super) fn c1_at_the_keys_spacing(
     let (Some(one), Some(two)) = (even_folds(times, 1), even_folds(times, 2)) else {
         return Ok(r);
     };
-    let pairs = pairs.of(&[r, rival])?;
+    let two_out = pairs.of(&[r, rival])?;
     let lead = |s: &[Score], kept: &[bool]| -> Option<Vec<f64>> {
         let (c2, c1) = (score_of(s, r)?, score_of(s, rival)?);
         Some(squared_lead(kept, &c2.rotation_folds, &c1.rotation_folds))
     };
     let (Some(d_one), Some(d_two), Some(d_uneven)) =
-        (lead(scores, &one.kept), lead(&pairs, &two.kept), lead(scores, &one.uneven))
+        (lead(scores, &one.kept), lead(&two_out, &two.kept), lead(scores, &one.uneven))
     else {
         return Ok(r);
     };
