@@ -22,8 +22,9 @@ pub(super) fn pair_firsts(n: usize) -> Vec<usize> {
 /// and the rival) and the screw path's refinement (the screw path and the translation without
 /// it). Each candidate's pair scores depend on it and the keys alone (a candidate that cannot be
 /// built on a run is left out of the table, as [`score_runs`] does), so scoring them together or
-/// one by one gives the same folds; scoring each once saves up to [`CV_FOLDS`] builds per
-/// candidate that two rules share.
+/// one by one gives the same folds; scoring each once saves [`CV_FOLDS`] builds per candidate
+/// that two rules share (the C² rotation, examined by the first two; a spline translation, by the
+/// first and the third).
 pub(super) struct PairScores<'a> {
     times: &'a [f64],
     poses: &'a [Isometry3<f64>],
