@@ -18,7 +18,7 @@ pub const END_KEYS: usize = 3;
 
 /// Largest relative difference between a fold's intervals (the two around a left-out key, the
 /// three around a left-out pair) and the keys' median interval for the fold to count as evenly
-/// spaced. The extrapolation's factors ([`at_the_keys_spacing`]) are even spacing's: a C¹ curve's
+/// spaced. The extrapolation's factors (`at_the_keys_spacing`) are even spacing's: a C¹ curve's
 /// squared bias goes as the sixth power of the spacing, so a fold 5 % longer than the rest carries
 /// a third more of it (`1.05⁶ = 1.34`), about what the factors `8` and `1/64` can absorb. Keys of
 /// a clock-driven capture are evenly spaced to the clock's precision, except around a gap; 10 %
