@@ -6,7 +6,6 @@ use super::candidates::PLAIN;
 use super::clear_win::FEW_FOLDS;
 use super::cross_validation::{folds, score_of, Score};
 use super::pair_scores::{pair_firsts, PairScores};
-use crate::options::SplineOptions;
 use crate::{Error, RotationMode};
 
 /// Keys at each end whose folds the comparison leaves out. The extrapolation assumes each
@@ -80,11 +79,10 @@ const SLOPE: f64 = (1.0 - OWN_SQUARED_BIAS) / (PAIR_SQUARED_BIAS - 1.0);
 /// "The C² rotation against its C¹ rival").
 pub(super) fn c1_at_the_keys_spacing(
     pairs: &mut PairScores,
-    candidates: &[(&'static str, SplineOptions)],
     scores: &[Score],
     r: &'static str,
 ) -> Result<&'static str, Error> {
-    let times = pairs.times();
+    let (times, candidates) = (pairs.times(), pairs.candidates());
     let n = times.len();
     let rotation_of = |name: &str| candidates.iter().find(|c| c.0 == name).map(|c| c.1.rotation);
     if folds(n, 1).len() < FEW_FOLDS || rotation_of(r) != Some(RotationMode::C2) {

@@ -149,7 +149,7 @@ fn choose_with(times: &[f64], poses: &[Isometry3<f64>], closure: crate::Closure,
     let mut pairs = PairScores::new(times, poses, &c);
     let (r_plain, t) =
         if judged { plain_at_the_keys_spacing(&mut pairs, &scores, picked_r, picked_t)? } else { (picked_r, picked_t) };
-    let r = if judged { c1_at_the_keys_spacing(&mut pairs, &c, &scores, r_plain)? } else { r_plain };
+    let r = if judged { c1_at_the_keys_spacing(&mut pairs, &scores, r_plain)? } else { r_plain };
     let t = if screw_picked && screw_path_refines(&mut pairs, &scores, t)? { SCREW_PATH } else { t };
     let stray = |name: &str, ok: fn(&Excursion) -> bool| {
         let score = scores.iter().find(|s| s.name == name);

@@ -49,6 +49,11 @@ impl<'a> PairScores<'a> {
         self.times
     }
 
+    /// The candidates the scores are taken among.
+    pub(super) fn candidates(&self) -> &'a [(&'static str, SplineOptions)] {
+        self.candidates
+    }
+
     /// The scores of the candidates named in `names` (those that could be built), each scored
     /// the first time it is asked for. Their `combined` score is relative to the candidates
     /// scored with them; the rules read the folds only.
